@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.22)
+project(coflux LANGUAGES C CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+option(COFLUX_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+if(COFLUX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(CycloneDDS REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Every program in one folder, so the launcher finds the nodes beside itself.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# Where the launcher and the tests find the DDS configuration and the scenes.
+set(COFLUX_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(common)
+add_subdirectory(msgs)
+add_subdirectory(fluid_node)
+add_subdirectory(dem_node)
+add_subdirectory(coupler)
+add_subdirectory(launch)
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,63 @@
+#pragma once
+// Name -> factory maps for everything a scene picks by name (effects, drag laws, fluid models,
+// metrics), in the manner of LAMMPS styles. A style registers itself from its own file with
+// COFLUX_REGISTER, so adding one is one file plus one line in its CMakeLists; the libraries that
+// hold styles are CMake OBJECT libraries so the linker never drops a registration.
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace coflux {
+
+template <class Base, class... Args>
+class Registry {
+ public:
+  using Factory = std::function<std::unique_ptr<Base>(Args...)>;
+
+  static Registry& instance() {
+    static Registry r;
+    return r;
+  }
+  bool add(const std::string& name, Factory f) {
+    factories_[name] = std::move(f);
+    return true;
+  }
+  bool has(const std::string& name) const { return factories_.count(name) > 0; }
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& [k, v] : factories_) out.push_back(k);
+    return out;
+  }
+  std::string names_joined() const {
+    std::string s;
+    for (const auto& k : names()) s += (s.empty() ? "" : ", ") + k;
+    return s;
+  }
+  // Throws std::invalid_argument naming the known styles when `name` is not one of them.
+  std::unique_ptr<Base> make(const std::string& name, Args... args) const {
+    auto it = factories_.find(name);
+    if (it == factories_.end())
+      throw std::invalid_argument("unknown " + std::string(Base::kind) + " '" + name +
+                                  "' (known: " + names_joined() + ")");
+    return it->second(std::forward<Args>(args)...);
+  }
+
+ private:
+  std::map<std::string, Factory> factories_;
+};
+
+}  // namespace coflux
+
+#define COFLUX_CONCAT_INNER(a, b) a##b
+#define COFLUX_CONCAT(a, b) COFLUX_CONCAT_INNER(a, b)
+// COFLUX_REGISTER(RegistryType, "name", expression building a std::unique_ptr<Base> from `scene`)
+#define COFLUX_REGISTER(REGISTRY, NAME, CLASS)                                               \
+  namespace {                                                                                \
+  [[maybe_unused]] const bool COFLUX_CONCAT(registered_, __LINE__) =                        \
+      REGISTRY::instance().add(NAME, [](const ::coflux::scene::Scene& scene) {               \
+        return std::make_unique<CLASS>(scene);                                               \
+      });                                                                                    \
+  }

@@ -1,0 +1,6 @@
+add_library(coflux_coupler STATIC coupler.cpp)
+target_include_directories(coflux_coupler PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(coflux_coupler PUBLIC coflux_msgs coflux_common nlohmann_json::nlohmann_json)
+
+add_executable(coupler main.cpp)
+target_link_libraries(coupler PRIVATE coflux_coupler)

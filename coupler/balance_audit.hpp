@@ -1,0 +1,48 @@
+#pragma once
+// Newton's third law on the exchanged momentum. Each interval the particle side reports the
+// impulse its fluid forces delivered to the particles and the fluid side the impulse it received
+// from them; they must sum to zero. The coupler does not only check: what did not balance in
+// interval k is handed to the fluid as a source in interval k+1 (DESIGN.md), so the cumulative
+// exchange balances to round-off whatever the scheme.
+#include <Eigen/Core>
+#include <algorithm>
+
+namespace coflux::coupler {
+
+class BalanceAudit {
+ public:
+  // Records interval k; returns the momentum source the fluid must add in interval k+1.
+  Eigen::Vector3d add(const Eigen::Vector3d& on_particles, const Eigen::Vector3d& on_fluid) {
+    last_particles_ = on_particles;
+    last_fluid_ = on_fluid;
+    cum_particles_ += on_particles;
+    cum_fluid_ += on_fluid + pending_source_;  // the source handed over last interval counts now
+    last_rel_ = relative(on_particles, on_fluid);
+    max_rel_ = std::max(max_rel_, last_rel_);
+    pending_source_ = -(on_particles + on_fluid);
+    return pending_source_;
+  }
+
+  double last_rel() const { return last_rel_; }
+  double max_rel() const { return max_rel_; }
+  // Cumulative imbalance with the corrections applied so far.
+  double cumulative_rel() const { return relative(cum_particles_, cum_fluid_); }
+  const Eigen::Vector3d& last_particles() const { return last_particles_; }
+  const Eigen::Vector3d& last_fluid() const { return last_fluid_; }
+  const Eigen::Vector3d& cum_particles() const { return cum_particles_; }
+  const Eigen::Vector3d& cum_fluid() const { return cum_fluid_; }
+
+  // |a + b| relative to the larger of the two; zero when nothing was exchanged.
+  static double relative(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const double scale = std::max(a.norm(), b.norm());
+    return scale > 0 ? (a + b).norm() / scale : 0.0;
+  }
+
+ private:
+  Eigen::Vector3d last_particles_ = Eigen::Vector3d::Zero(), last_fluid_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d cum_particles_ = Eigen::Vector3d::Zero(), cum_fluid_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d pending_source_ = Eigen::Vector3d::Zero();
+  double last_rel_ = 0.0, max_rel_ = 0.0;
+};
+
+}  // namespace coflux::coupler

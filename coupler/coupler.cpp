@@ -1,0 +1,241 @@
+#include "coupler/coupler.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+#include "common/scene_grid.hpp"
+#include "msgs/node_link.hpp"
+
+namespace coflux::coupler {
+
+using namespace std::chrono;
+using msgs::NodeState;
+using msgs::Role;
+
+namespace {
+const Role kNodes[] = {Role::fluid, Role::dem};
+
+milliseconds seconds_key(const scene::Scene& s, const char* key) {
+  return milliseconds(int64_t(s.get_double(key) * 1000));
+}
+}  // namespace
+
+Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions options)
+    : bus_(bus),
+      scene_(scene),
+      opt_(std::move(options)),
+      grid_hash_(grid_from_scene(scene).hash()),
+      scene_out_(bus),
+      commands_(bus),
+      balance_out_(bus),
+      status_in_(bus) {
+  const std::string scheme = scene.get_string("coupling.scheme");
+  if (scheme != "explicit")
+    scene.fail("coupling.scheme", "the '" + scheme + "' scheme is not available yet; use \"explicit\"");
+  scene_out_.write({bus.run_id(), scene.source_name(), scene.canonical_text(), scene.hash()});
+}
+
+std::vector<msgs::NodeStatus> Coupler::take_status() {
+  std::vector<msgs::NodeStatus> out;
+  for (auto& s : status_in_.take()) {
+    if (!s.valid) {
+      // The instance lost its last writer: the node's process is gone.
+      auto it = instance_role_.find(s.instance);
+      if (it != instance_role_.end() && !reports_.count(it->second))
+        throw RunFailure(std::string(msgs::role_name(it->second)) +
+                         " died: its DDS liveliness lapsed (process killed or crashed?)");
+      continue;
+    }
+    if (s.data.run_id != bus_.run_id()) {
+      spdlog::warn("dropped a NodeStatus of foreign run '{}'", s.data.run_id);
+      continue;
+    }
+    if (s.data.role != Role::fluid && s.data.role != Role::dem) {
+      spdlog::warn("dropped a NodeStatus with unknown role {}", int(s.data.role));
+      continue;
+    }
+    instance_role_[s.instance] = s.data.role;
+    if (s.data.state == NodeState::error)
+      throw RunFailure(std::string(msgs::role_name(s.data.role)) + " failed: " + s.data.message);
+    out.push_back(std::move(s.data));
+  }
+  if (msgs::interrupted()) throw RunFailure("interrupted by the user");
+  return out;
+}
+
+void Coupler::handshake() {
+  std::set<Role> ready;
+  const auto timeout = seconds_key(scene_, "coupling.ready_timeout");
+  const bool ok = msgs::wait_until(bus_, timeout, [&] {
+    for (const auto& st : take_status()) {
+      if (st.state != NodeState::ready) continue;
+      const char* who = msgs::role_name(st.role);
+      if (st.scene_hash != scene_.hash())
+        throw RunFailure(fmt::format(
+            "refusing to start: {} runs scene {:016x} but the coupler has {:016x} (the nodes were given "
+            "different scene files or --set overrides)",
+            who, st.scene_hash, scene_.hash()));
+      if (st.grid_hash != grid_hash_)
+        throw RunFailure(fmt::format("refusing to start: {} has grid {:016x} but the coupler has {:016x}", who,
+                                     st.grid_hash, grid_hash_));
+      ready.insert(st.role);
+    }
+    return ready.size() == 2 && commands_.matched_readers() >= 2;
+  });
+  if (!ok) {
+    std::string missing;
+    for (Role r : kNodes)
+      if (!ready.count(r)) missing += std::string(missing.empty() ? "" : " and ") + msgs::role_name(r);
+    throw RunFailure("no ready " + (missing.empty() ? std::string("command readers") : missing) + " within " +
+                     std::to_string(timeout.count() / 1000.0) + " s (started? same run id and DDS configuration?)");
+  }
+  spdlog::info("fluid_node and dem_node ready; grid {:016x}, scene {:016x}", grid_hash_, scene_.hash());
+}
+
+void Coupler::step(uint64_t k, double t, double dt, const Eigen::Vector3d& source, Eigen::Vector3d& on_particles,
+                   Eigen::Vector3d& on_fluid) {
+  msgs::StepCommand cmd;
+  cmd.header = {bus_.run_id(), k, t, grid_hash_, scene_.hash()};
+  cmd.dt = dt;
+  cmd.command = msgs::Command::advance;
+  cmd.momentum_source = {source.x(), source.y(), source.z()};
+  commands_.write(cmd);
+
+  std::set<Role> stepped;
+  const auto deadline = seconds_key(scene_, "coupling.step_deadline");
+  const bool ok = msgs::wait_until(bus_, deadline, [&] {
+    for (const auto& st : take_status()) {
+      if (st.state != NodeState::stepped || st.step != k) continue;
+      const Eigen::Vector3d imp(st.impulse[0], st.impulse[1], st.impulse[2]);
+      (st.role == Role::dem ? on_particles : on_fluid) = imp;
+      stepped.insert(st.role);
+    }
+    return stepped.size() == 2;
+  });
+  if (!ok) {
+    for (Role r : kNodes)
+      if (!stepped.count(r))
+        throw RunFailure(fmt::format("{} did not finish step {} within the step deadline of {} s "
+                                     "(coupling.step_deadline): stuck?",
+                                     msgs::role_name(r), k, deadline.count() / 1000.0));
+  }
+}
+
+void Coupler::stop_nodes(uint64_t k) {
+  msgs::StepCommand cmd;
+  cmd.header = {bus_.run_id(), k, sim_time_, grid_hash_, scene_.hash()};
+  cmd.dt = scene_.get_double("coupling.interval");
+  cmd.command = msgs::Command::stop;
+  commands_.write(cmd);
+}
+
+void Coupler::finish() {
+  stop_nodes(steps_done_);
+  msgs::wait_until(bus_, seconds(10), [&] {
+    for (const auto& st : take_status())
+      if (st.state == NodeState::done) {
+        try {
+          reports_[st.role] = nlohmann::json::parse(st.report);
+        } catch (const std::exception& e) {
+          reports_[st.role] = {{"error", std::string("unreadable report: ") + e.what()}};
+        }
+        node_wall_[st.role] = st.wall_s;
+      }
+    return reports_.size() == 2;
+  });
+  if (reports_.size() != 2) throw RunFailure("a node did not report after the last step");
+}
+
+void Coupler::progress(uint64_t k, uint64_t n, double t, bool last) {
+  const auto now = steady_clock::now();
+  if (!last && now - last_progress_ < milliseconds(500)) return;
+  last_progress_ = now;
+  const double wall = duration<double>(now - start_).count();
+  const double eta = k > 0 ? wall / double(k) * double(n - k) : 0.0;
+  if (opt_.progress) {
+    std::printf("progress step %llu/%llu t=%.6g s wall=%.1f s eta=%.1f s\n", (unsigned long long)k,
+                (unsigned long long)n, t, wall, eta);
+    std::fflush(stdout);
+  } else {
+    spdlog::info("step {}/{}  t = {:.4g} s  ETA {:.1f} s", k, n, t, eta);
+  }
+}
+
+int Coupler::run() {
+  try {
+    handshake();
+    const double dt = scene_.get_double("coupling.interval");
+    const double duration = scene_.get_double("scene.duration");
+    const auto n = uint64_t(std::llround(duration / dt));
+    if (n == 0) scene_.fail("scene.duration", "is shorter than one coupling interval");
+    start_ = steady_clock::now();
+    Eigen::Vector3d source = Eigen::Vector3d::Zero();
+    for (uint64_t k = 0; k < n; ++k) {
+      const double t = double(k) * dt;
+      Eigen::Vector3d on_p, on_f;
+      step(k, t, dt, source, on_p, on_f);
+      source = audit_.add(on_p, on_f);
+      steps_done_ = k + 1;
+      sim_time_ = double(k + 1) * dt;
+
+      msgs::Balance b;
+      b.header = {bus_.run_id(), k, t, grid_hash_, scene_.hash()};
+      b.impulse_particles = {on_p.x(), on_p.y(), on_p.z()};
+      b.impulse_fluid = {on_f.x(), on_f.y(), on_f.z()};
+      b.rel_imbalance = audit_.last_rel();
+      b.cum_impulse_particles = {audit_.cum_particles().x(), audit_.cum_particles().y(), audit_.cum_particles().z()};
+      b.cum_impulse_fluid = {audit_.cum_fluid().x(), audit_.cum_fluid().y(), audit_.cum_fluid().z()};
+      b.cum_rel_imbalance = audit_.cumulative_rel();
+      balance_out_.write(b);
+      progress(k + 1, n, sim_time_, k + 1 == n);
+    }
+    finish();
+    write_result("ok", "");
+    spdlog::info("done: {} steps, {} s simulated, max relative imbalance {:.3g}", steps_done_, sim_time_,
+                 audit_.max_rel());
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    try {
+      stop_nodes(steps_done_);
+    } catch (const std::exception&) {
+    }
+    write_result("error", e.what());
+    return 1;
+  }
+}
+
+void Coupler::write_result(const std::string& status, const std::string& error) {
+  nlohmann::json j;
+  j["scene"] = scene_.get_string("scene.name");
+  j["scene_file"] = scene_.source_name();
+  j["run_id"] = bus_.run_id();
+  j["status"] = status;
+  j["error"] = error;
+  j["steps"] = steps_done_;
+  j["sim_time"] = sim_time_;
+  j["wall_s"] = {{"coupler", duration<double>(steady_clock::now() - start_).count()}};
+  for (Role r : kNodes)
+    if (node_wall_.count(r)) j["wall_s"][r == Role::fluid ? "fluid" : "dem"] = node_wall_[r];
+  j["balance"] = {{"max_rel_imbalance", audit_.max_rel()}, {"cumulative_rel_imbalance", audit_.cumulative_rel()}};
+  nlohmann::json metrics = nlohmann::json::object(), effects = nlohmann::json::object();
+  for (auto& [role, rep] : reports_) {
+    const std::string side = role == Role::fluid ? "fluid" : "dem";
+    if (rep.contains("metrics")) metrics.update(rep["metrics"]);
+    effects[side] = rep.value("effects", nlohmann::json::object());
+    j["counters"][side] = rep.value("counters", nlohmann::json::object());
+    j["solver_s"][side] = rep.value("solver_s", 0.0);
+  }
+  j["metrics"] = metrics;
+  j["effects"] = effects;
+  if (opt_.out_dir.empty()) return;
+  std::ofstream f(opt_.out_dir + "/coupler.json");
+  f << j.dump(2) << "\n";
+  if (!f) spdlog::error("could not write {}/coupler.json", opt_.out_dir);
+}
+
+}  // namespace coflux::coupler

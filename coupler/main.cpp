@@ -1,0 +1,36 @@
+// coupler: owns the clock of a coflux run. Started by `coflux run`, or by hand:
+//   coupler --run-id RUN --scene SCENE.toml [--set key=value]... [--out DIR]
+#include "coupler/coupler.hpp"
+#include "msgs/node_link.hpp"
+#include "msgs/node_options.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <fstream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"coflux coupler: releases each coupling step and audits the exchanged momentum"};
+  coflux::msgs::NodeOptions opt;
+  coflux::coupler::CouplerOptions copt;
+  coflux::msgs::add_node_options(app, opt, false);
+  app.add_option("--out", copt.out_dir, "Folder for coupler.json (created if missing)");
+  app.add_flag("--progress", copt.progress, "Print machine-readable progress lines on stdout");
+  CLI11_PARSE(app, argc, argv);
+  coflux::msgs::setup_logging("coupler", opt.log_level);
+  coflux::msgs::install_interrupt_handlers();
+  if (!copt.out_dir.empty()) std::filesystem::create_directories(copt.out_dir);
+  try {
+    coflux::msgs::Bus bus(opt.run_id);
+    const auto scene = coflux::msgs::obtain_scene(bus, opt);
+    coflux::coupler::Coupler c(bus, scene, copt);
+    return c.run();
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    if (!copt.out_dir.empty()) {
+      std::ofstream f(copt.out_dir + "/coupler.json");
+      f << nlohmann::json{{"status", "error"}, {"error", e.what()}}.dump(2) << "\n";
+    }
+    return 2;
+  }
+}

@@ -1,0 +1,15 @@
+# The particle solver as a library (no DDS), and dem_node, which binds it to the bus. The solver
+# is an OBJECT library so that every self-registered effect and drag law is linked.
+add_library(coflux_dem OBJECT
+  dem_solver.cpp
+  coupling_weights.cpp
+  effects/gravity.cpp
+  effects/pressure_gradient.cpp
+  effects/drag.cpp
+  drag_laws/paper.cpp
+)
+target_include_directories(coflux_dem PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(coflux_dem PUBLIC coflux_common nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+
+add_executable(dem_node main.cpp dem_node.cpp)
+target_link_libraries(dem_node PRIVATE coflux_dem coflux_msgs)

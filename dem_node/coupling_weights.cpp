@@ -1,0 +1,28 @@
+#include "dem_node/coupling_weights.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace coflux::dem {
+
+void centre_weights(const Particles& p, const Grid& g, CouplingWeights& w) {
+  const size_t n = p.size();
+  w.offset.resize(n + 1);
+  w.cell.resize(n);
+  w.weight.assign(n, 1.0);
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d x(p.x[i], p.y[i], p.z[i]);
+    if (!g.contains(x)) {
+      std::ostringstream m;
+      m << "particle " << i << " left the coupling grid at (" << x.x() << ", " << x.y() << ", "
+        << x.z() << ") m; the domain is [" << g.lo.transpose() << "] to [" << g.hi.transpose()
+        << "] m (make the domain larger or the run shorter)";
+      throw std::runtime_error(m.str());
+    }
+    w.offset[i] = uint32_t(i);
+    w.cell[i] = uint32_t(g.cell_of(x));
+  }
+  w.offset[n] = uint32_t(n);
+}
+
+}  // namespace coflux::dem

@@ -1,0 +1,26 @@
+#pragma once
+// dem_node binds the particle solver to the bus: one class whose constructor wires the endpoints,
+// and run() the step protocol (DESIGN.md "One coupling step", explicit scheme).
+#include "common/grid.hpp"
+#include "common/scene.hpp"
+#include "dem_node/dem_solver.hpp"
+#include "msgs/bus.hpp"
+#include "msgs/node_link.hpp"
+
+namespace coflux::dem {
+
+class DemNode {
+ public:
+  DemNode(msgs::Bus& bus, const scene::Scene& scene);
+  void run();
+
+ private:
+  const scene::Scene& scene_;
+  Grid grid_;
+  DemSolver solver_;
+  msgs::NodeLink link_;
+  msgs::Publisher<msgs::ParticleFields> fields_out_;
+  msgs::Subscriber<msgs::FluidFields> fluid_in_;
+};
+
+}  // namespace coflux::dem

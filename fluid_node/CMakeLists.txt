@@ -1,0 +1,11 @@
+# The fluid models as a library (no DDS), and fluid_node, which binds one to the bus. OBJECT
+# library so that every self-registered model is linked.
+add_library(coflux_fluid OBJECT
+  fluid_model.cpp
+  models/reservoir.cpp
+)
+target_include_directories(coflux_fluid PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(coflux_fluid PUBLIC coflux_common nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+
+add_executable(fluid_node main.cpp fluid_node.cpp)
+target_link_libraries(fluid_node PRIVATE coflux_fluid coflux_msgs)

@@ -1,0 +1,51 @@
+#pragma once
+// A fluid model is what fluid_node advances on the coupling grid: it publishes the velocity and
+// pressure gradient at cell centres and takes the particles' cell sums as a momentum source. The
+// scene's fluid.model picks one by name; the node around it is the same for every model.
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/grid.hpp"
+#include "common/registry.hpp"
+
+namespace coflux::scene {
+class Scene;
+}
+
+namespace coflux::fluid {
+
+// The particles' side of one interval, as the fluid reads it.
+struct ParticleView {
+  const double* porosity = nullptr;        // 1 per cell
+  const double* solid_velocity = nullptr;  // 3 per cell
+  const double* force_on_fluid = nullptr;  // 3 per cell, N
+  const double* beta = nullptr;            // 1 per cell
+};
+
+class FluidModel {
+ public:
+  static constexpr const char* kind = "fluid model";
+  virtual ~FluidModel() = default;
+  virtual const char* name() const = 0;
+
+  // Interstitial velocity and pressure gradient at the cell centres now (3 per cell each).
+  virtual void fields(std::vector<double>& velocity, std::vector<double>& pressure_gradient) const = 0;
+  // Advance by dt with the particles' forces on the fluid and an extra momentum source (N s over
+  // the interval, the coupler's correction); returns the impulse (N s) the fluid received from
+  // the particles over dt.
+  virtual Eigen::Vector3d advance(double dt, const ParticleView& particles, const Eigen::Vector3d& momentum_source) = 0;
+
+  virtual double density() const = 0;
+  virtual double viscosity() const = 0;
+  virtual nlohmann::json report() const = 0;
+};
+
+using FluidModelRegistry = Registry<FluidModel, const scene::Scene&>;
+
+// Builds the model the scene's fluid.model names, on the scene's grid.
+std::unique_ptr<FluidModel> make_fluid_model(const scene::Scene& scene);
+
+}  // namespace coflux::fluid

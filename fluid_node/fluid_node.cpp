@@ -1,0 +1,78 @@
+#include "fluid_node/fluid_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "common/scene_grid.hpp"
+#include "msgs/validate.hpp"
+
+namespace coflux::fluid {
+
+using namespace std::chrono;
+
+FluidNode::FluidNode(msgs::Bus& bus, const scene::Scene& scene)
+    : scene_(scene),
+      grid_(grid_from_scene(scene)),
+      model_(make_fluid_model(scene)),
+      link_(bus, msgs::Role::fluid, grid_.hash(), scene.hash()),
+      fields_out_(bus),
+      particles_in_(bus) {
+  spdlog::info("fluid model '{}' on {}x{}x{} cells", model_->name(), grid_.n[0], grid_.n[1], grid_.n[2]);
+}
+
+void FluidNode::run() {
+  const auto ready_timeout = milliseconds(int64_t(scene_.get_double("coupling.ready_timeout") * 1000));
+  const auto deadline = milliseconds(int64_t(scene_.get_double("coupling.step_deadline") * 1000));
+  link_.handshake(ready_timeout, [&] {
+    return fields_out_.matched_readers() >= 1 && particles_in_.matched_writers() >= 1;
+  });
+
+  msgs::FluidFields out;
+  out.header.run_id = link_.bus().run_id();
+  out.header.grid_hash = grid_.hash();
+  out.header.scene_hash = scene_.hash();
+  out.cells = uint32_t(grid_.cells());
+  out.density = model_->density();
+  out.viscosity = model_->viscosity();
+  msgs::ParticleFields in;
+  double solver_s = 0;
+
+  for (uint64_t k = 0;; ++k) {
+    const msgs::StepCommand cmd = link_.next_command(k, deadline);
+    if (cmd.command == msgs::Command::stop) break;
+
+    out.header.step = k;
+    out.header.time = cmd.header.time;
+    model_->fields(out.velocity, out.pressure_gradient);
+    fields_out_.write(out);
+
+    const msgs::Expected expect{link_.bus().run_id(), k, grid_.hash(), uint32_t(grid_.cells())};
+    bool got = false;
+    link_.wait(
+        [&] {
+          for (auto& s : particles_in_.take()) {
+            if (!s.valid) continue;
+            if (auto why = msgs::check(s.data, expect); !why.empty()) {
+              spdlog::warn("refused ParticleFields: {}", why);
+              continue;
+            }
+            in = std::move(s.data);
+            got = true;
+          }
+          return got;
+        },
+        deadline, "ParticleFields for step " + std::to_string(k));
+
+    const auto t0 = steady_clock::now();
+    const ParticleView view{in.porosity.data(), in.solid_velocity.data(), in.force_on_fluid.data(), in.beta.data()};
+    const Eigen::Vector3d ms(cmd.momentum_source[0], cmd.momentum_source[1], cmd.momentum_source[2]);
+    const Eigen::Vector3d impulse = model_->advance(cmd.dt, view, ms);
+    solver_s += duration<double>(steady_clock::now() - t0).count();
+    link_.announce(msgs::NodeState::stepped, k, {impulse.x(), impulse.y(), impulse.z()});
+  }
+  auto report = model_->report();
+  report["solver_s"] = solver_s;
+  report["model"] = model_->name();
+  link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
+}
+
+}  // namespace coflux::fluid

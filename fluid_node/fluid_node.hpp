@@ -1,0 +1,30 @@
+#pragma once
+// fluid_node binds a fluid model to the bus: one class whose constructor wires the endpoints, and
+// run() the step protocol (DESIGN.md "One coupling step", explicit scheme).
+#include <memory>
+
+#include "common/grid.hpp"
+#include "common/scene.hpp"
+#include "fluid_node/fluid_model.hpp"
+#include "msgs/bus.hpp"
+#include "msgs/node_link.hpp"
+
+namespace coflux::fluid {
+
+class FluidNode {
+ public:
+  FluidNode(msgs::Bus& bus, const scene::Scene& scene);
+  // Runs until the coupler says stop; throws msgs::LinkError or std::exception on failure.
+  void run();
+  msgs::NodeLink& link() { return link_; }
+
+ private:
+  const scene::Scene& scene_;
+  Grid grid_;
+  std::unique_ptr<FluidModel> model_;
+  msgs::NodeLink link_;
+  msgs::Publisher<msgs::FluidFields> fields_out_;
+  msgs::Subscriber<msgs::ParticleFields> particles_in_;
+};
+
+}  // namespace coflux::fluid

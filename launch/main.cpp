@@ -1,0 +1,45 @@
+// coflux: the launcher. `coflux run [SCENE] [--out DIR] [--set key=value]...` runs a
+// co-simulation as three processes over DDS (see run_launcher.hpp). The shell script beside this
+// file (launch/coflux) installs what is missing and builds before it calls this program.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+
+#include "common/scene_schema.hpp"
+#include "launch/run_launcher.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"coflux: CFD-DEM co-simulation over Cyclone DDS"};
+  app.require_subcommand(1);
+
+  coflux::launch::RunRequest run;
+  run.bin_dir = std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
+  auto* r = app.add_subcommand("run", "Run a scene: coupler, fluid_node and dem_node as separate processes");
+  r->add_option("scene", run.scene_file, "Scene file (TOML); default: the embedded default scene")
+      ->check(CLI::ExistingFile);
+  r->add_option("--out", run.out_dir, "Output folder (default: runs/<scene>-<date>-<time>)");
+  r->add_option("--set", run.overrides, "Override a scene key, e.g. --set particles.diameter=3e-3 (repeatable)")
+      ->take_all();
+  r->add_option("--dds-config", run.dds_config,
+                "Cyclone DDS configuration (default: launch/cyclonedds-loopback.xml, loopback only)")
+      ->check(CLI::ExistingFile);
+  r->add_flag("--quiet", run.quiet, "No progress or summary on the terminal");
+
+  auto* keys = app.add_subcommand("scene-keys", "List every scene key with its type, default, range and unit");
+
+  CLI11_PARSE(app, argc, argv);
+  if (*r) return coflux::launch::run_scene(run);
+  if (*keys) {
+    for (const auto& k : coflux::scene::all_keys()) {
+      std::cout << k.path << "  (" << coflux::scene::kind_name(k.kind) << (k.unit.empty() ? "" : ", " + k.unit)
+                << (k.required ? ", required" : "") << (k.default_toml ? ", default " + *k.default_toml : "") << ")";
+      if (!k.choices.empty()) {
+        std::cout << "  one of:";
+        for (const auto& c : k.choices) std::cout << " " << c;
+      }
+      std::cout << "\n    " << k.description << "\n";
+    }
+    return 0;
+  }
+  return 1;
+}

@@ -1,0 +1,229 @@
+#include "launch/run_launcher.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <random>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/scene.hpp"
+#include "launch/child_process.hpp"
+
+namespace coflux::launch {
+
+namespace fs = std::filesystem;
+using namespace std::chrono;
+using nlohmann::json;
+
+namespace {
+
+volatile sig_atomic_t g_interrupts = 0;
+void on_interrupt(int) { g_interrupts = g_interrupts + 1; }
+
+std::string fresh_run_id() {
+  std::random_device rd;
+  std::ostringstream s;
+  s << "coflux-" << std::hex << ((uint64_t(rd()) << 32) ^ rd() ^ uint64_t(::getpid())) << "-"
+    << duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count() % 100000000;
+  return s.str();
+}
+
+std::string default_out_dir(const std::string& scene_name) {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return "runs/" + scene_name + "-" + buf;
+}
+
+std::string tail_of(const std::string& path, size_t lines) {
+  std::ifstream f(path);
+  std::vector<std::string> all;
+  for (std::string l; std::getline(f, l);) all.push_back(l);
+  std::string out;
+  for (size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) out += all[i] + "\n";
+  return out;
+}
+
+void write_json(const std::string& path, const json& j) {
+  std::ofstream f(path);
+  f << j.dump(2) << "\n";
+}
+
+// Parses the coupler's "progress step K/N t=T s wall=W s eta=E s" line.
+bool render_progress(const std::string& line, bool tty) {
+  unsigned long long k = 0, n = 0;
+  double t = 0, wall = 0, eta = 0;
+  if (std::sscanf(line.c_str(), "progress step %llu/%llu t=%lf s wall=%lf s eta=%lf s", &k, &n, &t, &wall, &eta) != 5)
+    return false;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "  step %llu/%llu  t = %.4g s  wall %.1f s  ETA %.1f s", k, n, t, wall, eta);
+  if (tty) {
+    std::fprintf(stderr, "\r%-78s", buf);
+    if (k == n) std::fprintf(stderr, "\n");
+  } else {
+    std::fprintf(stderr, "%s\n", buf);
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string default_dds_config() {
+  for (const fs::path& p : {fs::path(COFLUX_SOURCE_DIR) / "launch" / "cyclonedds-loopback.xml",
+                           fs::read_symlink("/proc/self/exe").parent_path() / "cyclonedds-loopback.xml"})
+    if (fs::exists(p)) return fs::absolute(p).string();
+  throw std::runtime_error("cyclonedds-loopback.xml not found beside the launcher or in launch/");
+}
+
+int run_scene(const RunRequest& req) {
+  const auto t0 = steady_clock::now();
+  json summary = {{"scene", req.scene_file.empty() ? "<default scene>" : req.scene_file},
+                  {"status", "error"},
+                  {"error", ""},
+                  {"steps", 0},
+                  {"sim_time", 0.0},
+                  {"wall_s", {{"total", 0.0}}},
+                  {"balance", json::object()},
+                  {"metrics", json::object()}};
+
+  // The scene is checked here first, so a bad key fails at once with its file, line and key.
+  std::unique_ptr<scene::Scene> sc;
+  std::string out = req.out_dir;
+  try {
+    sc = std::make_unique<scene::Scene>(req.scene_file.empty() ? scene::Scene::embedded_default(req.overrides)
+                                                               : scene::Scene::load_file(req.scene_file, req.overrides));
+    summary["scene"] = sc->get_string("scene.name");
+    if (out.empty()) out = default_out_dir(sc->get_string("scene.name"));
+  } catch (const std::exception& e) {
+    std::cerr << "coflux: " << e.what() << "\n";
+    if (!out.empty()) {
+      fs::create_directories(out);
+      summary["error"] = e.what();
+      write_json(out + "/summary.json", summary);
+    }
+    return 2;
+  }
+  fs::create_directories(out);
+  const std::string run_id = fresh_run_id();
+  const std::string dds = req.dds_config.empty() ? default_dds_config() : req.dds_config;
+
+  SpawnOptions base;
+  base.env["CYCLONEDDS_URI"] = "file://" + fs::absolute(dds).string();
+  base.env["COFLUX_RUN_ID"] = run_id;
+  // Large field samples: keep glibc from returning pages to the kernel between steps
+  // (DDS-NOTES.md: first-touch page faults dominated 32 MiB round trips).
+  base.env["MALLOC_MMAP_MAX_"] = "0";
+  base.env["MALLOC_TRIM_THRESHOLD_"] = "4294967296";
+  base.env["MALLOC_ARENA_MAX"] = "1";
+
+  std::vector<std::string> scene_args;
+  if (!req.scene_file.empty()) scene_args = {"--scene", fs::absolute(req.scene_file).string()};
+  for (const auto& o : req.overrides) scene_args.insert(scene_args.end(), {"--set", o});
+
+  auto argv_of = [&](const std::string& prog, std::vector<std::string> extra) {
+    std::vector<std::string> a{(fs::path(req.bin_dir) / prog).string(), "--run-id", run_id};
+    a.insert(a.end(), scene_args.begin(), scene_args.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+
+  struct sigaction sa{};
+  sa.sa_handler = on_interrupt;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  if (!req.quiet)
+    std::cerr << "coflux: run " << run_id << " of '" << sc->get_string("scene.name") << "' into " << out << "\n";
+  SpawnOptions copt = base;
+  copt.capture_stdout = true;
+  copt.stderr_file = out + "/coupler.log";
+  SpawnOptions fopt = base, dopt = base;
+  fopt.stdout_file = fopt.stderr_file = out + "/fluid_node.log";
+  fopt.stderr_file = "=stdout";
+  dopt.stdout_file = out + "/dem_node.log";
+  dopt.stderr_file = "=stdout";
+  fs::remove(out + "/coupler.json");
+
+  ChildProcess coupler(argv_of("coupler", {"--out", out, "--progress"}), copt);
+  ChildProcess fluid(argv_of("fluid_node", {}), fopt);
+  ChildProcess dem(argv_of("dem_node", {}), dopt);
+  write_json(out + "/processes.json", {{"run_id", run_id},
+                                       {"coupler", coupler.pid()},
+                                       {"fluid_node", fluid.pid()},
+                                       {"dem_node", dem.pid()}});
+
+  const bool tty = ::isatty(STDERR_FILENO) && !req.quiet;
+  int forwarded = 0;
+  std::optional<steady_clock::time_point> coupler_end;
+  while (coupler.running() || fluid.running() || dem.running()) {
+    if (auto line = coupler.read_line(milliseconds(100))) {
+      if (!render_progress(*line, tty) && !req.quiet) std::cerr << *line << "\n";
+    }
+    // Ctrl-C: first the coupler (it stops the nodes cleanly), a second one kills everything.
+    if (g_interrupts > forwarded) {
+      forwarded = g_interrupts;
+      if (forwarded == 1) {
+        std::cerr << "\ncoflux: interrupted, stopping the run (Ctrl-C again to kill)\n";
+        coupler.signal(SIGINT);
+      } else {
+        for (auto* p : {&coupler, &fluid, &dem}) p->signal(SIGKILL);
+      }
+    }
+    if (!coupler.running() && !coupler_end) coupler_end = steady_clock::now();
+    // A node outliving the coupler by a few seconds is stuck: it is told, then made, to stop.
+    if (coupler_end && steady_clock::now() - *coupler_end > seconds(5))
+      for (auto* p : {&fluid, &dem}) p->signal(steady_clock::now() - *coupler_end > seconds(8) ? SIGKILL : SIGTERM);
+  }
+  while (coupler.read_line(milliseconds(0))) {
+  }
+
+  const int cc = *coupler.poll(), fc = *fluid.poll(), dc = *dem.poll();
+  std::ifstream cj(out + "/coupler.json");
+  json result;
+  if (cj) try {
+      result = json::parse(cj);
+    } catch (const std::exception&) {
+    }
+  for (const auto& [k, v] : result.items()) summary[k] = v;
+  summary["wall_s"]["total"] = duration<double>(steady_clock::now() - t0).count();
+  summary["exit_codes"] = {{"coupler", cc}, {"fluid_node", fc}, {"dem_node", dc}};
+  summary["out_dir"] = out;
+  const bool ok = result.value("status", "") == "ok" && cc == 0 && fc == 0 && dc == 0;
+  summary["status"] = ok ? "ok" : "error";
+  if (!ok && summary.value("error", "").empty()) {
+    std::string why;
+    for (auto [name, code] : {std::pair{"coupler", cc}, {"fluid_node", fc}, {"dem_node", dc}})
+      if (code != 0) why += std::string(why.empty() ? "" : "; ") + name + " exited with code " + std::to_string(code);
+    if (why.empty()) why = "the coupler wrote no result";
+    summary["error"] = why + "; see the logs in " + out;
+  }
+  write_json(out + "/summary.json", summary);
+
+  if (!req.quiet) {
+    if (ok) {
+      std::cerr << "coflux: done, " << summary["steps"] << " steps, " << summary["sim_time"] << " s simulated in "
+                << summary["wall_s"]["total"].get<double>() << " s\n";
+      for (const auto& [k, v] : summary["metrics"].items()) std::cerr << "  metrics." << k << " = " << v << "\n";
+      std::cerr << "  balance.max_rel_imbalance = " << summary["balance"].value("max_rel_imbalance", 0.0) << "\n";
+    } else {
+      std::cerr << "coflux: run failed: " << summary["error"].get<std::string>() << "\n";
+      for (const char* log : {"coupler.log", "fluid_node.log", "dem_node.log"}) {
+        const auto t = tail_of(out + "/" + log, 3);
+        if (!t.empty()) std::cerr << "--- " << log << " (last lines)\n" << t;
+      }
+    }
+    std::cerr << "coflux: summary in " << out << "/summary.json\n";
+  }
+  return ok ? 0 : 1;
+}
+
+}  // namespace coflux::launch

@@ -1,0 +1,26 @@
+#pragma once
+// `coflux run`: a run as a declaration (a scene, its overrides, an output folder). Starts the
+// coupler, fluid_node and dem_node as separate processes in a fresh run id (the DDS partition)
+// on the loopback DDS configuration, shows progress, forwards Ctrl-C, collects the exit codes and
+// writes DIR/summary.json.
+#include <string>
+#include <vector>
+
+namespace coflux::launch {
+
+struct RunRequest {
+  std::string scene_file;  // empty: the embedded default scene
+  std::vector<std::string> overrides;
+  std::string out_dir;     // empty: runs/<scene name>-<date>-<time>
+  std::string dds_config;  // empty: the loopback configuration beside the launcher
+  std::string bin_dir;     // where coupler, fluid_node and dem_node are
+  bool quiet = false;
+};
+
+// Returns the launcher's exit code: 0 when the run finished with status ok.
+int run_scene(const RunRequest& req);
+
+// The Cyclone DDS configuration a run uses unless told otherwise (loopback only).
+std::string default_dds_config();
+
+}  // namespace coflux::launch

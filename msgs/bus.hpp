@@ -1,0 +1,97 @@
+#pragma once
+// The only door to DDS. A Bus is one participant in the run's partition; Publisher<T> and
+// Subscriber<T> are typed endpoints with the QoS profile of their topic (bus_qos.cpp). Solvers
+// and nodes include this header and messages.hpp, never dds.h.
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "msgs/messages.hpp"
+
+namespace coflux::msgs {
+
+class BusError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A taken sample with what the bus knows of where it came from. A sample that is not `valid`
+// carries no data: its instance lost all its writers (the node died) or was disposed.
+template <class T>
+struct Sample {
+  T data;
+  bool valid = true;
+  uint64_t writer = 0;    // publication handle of the writer that sent it
+  uint64_t instance = 0;  // instance handle (keyed topics: one per node)
+};
+
+class Bus {
+ public:
+  // The run id is also the DDS partition, so two runs on one machine never see each other.
+  explicit Bus(std::string run_id);
+  ~Bus();
+  Bus(const Bus&) = delete;
+  Bus& operator=(const Bus&) = delete;
+
+  const std::string& run_id() const { return run_id_; }
+  // Blocks until a subscriber of this bus has a sample or a liveliness change, or the timeout
+  // passes; returns false on timeout.
+  bool wait(std::chrono::milliseconds timeout);
+
+  int32_t participant() const { return participant_; }
+  int32_t waitset() const { return waitset_; }
+
+ private:
+  std::string run_id_;
+  int32_t participant_ = 0;
+  int32_t waitset_ = 0;
+};
+
+template <class T>
+class Publisher {
+ public:
+  explicit Publisher(Bus& bus);
+  void write(const T& msg);
+  uint32_t matched_readers() const;
+
+ private:
+  int32_t topic_ = 0;
+  int32_t writer_ = 0;
+};
+
+template <class T>
+class Subscriber {
+ public:
+  explicit Subscriber(Bus& bus);
+  // Takes every sample waiting, in arrival order.
+  std::vector<Sample<T>> take();
+  uint32_t matched_writers() const;
+  // Writers of this topic that are alive now (liveliness), and the handle of the last one whose
+  // liveliness changed.
+  uint32_t alive_writers() const;
+
+ private:
+  int32_t topic_ = 0;
+  int32_t reader_ = 0;
+  int32_t read_condition_ = 0;
+  int32_t status_condition_ = 0;
+};
+
+// Blocks (on the bus's waitset) until `ready()` is true or the timeout passes.
+template <class Pred>
+bool wait_until(Bus& bus, std::chrono::milliseconds timeout, Pred ready) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!ready()) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        end - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    bus.wait(std::min(left, std::chrono::milliseconds(50)));
+  }
+  return true;
+}
+
+}  // namespace coflux::msgs

@@ -1,0 +1,87 @@
+#pragma once
+// C++ mirrors of the wire types in coflux.idl. Solvers and nodes use these; only the bus
+// implementation sees the generated C types, so nothing outside msgs/ includes dds.h.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace coflux::msgs {
+
+using Vec3 = std::array<double, 3>;
+
+enum class Role : int32_t { coupler = 0, fluid = 1, dem = 2 };
+enum class NodeState : int32_t { starting = 0, ready = 1, stepped = 2, done = 3, error = 4 };
+enum class Command : int32_t { advance = 0, checkpoint = 1, stop = 2 };
+
+const char* role_name(Role r);        // "coupler", "fluid_node", "dem_node"
+const char* state_name(NodeState s);
+
+struct Header {
+  std::string run_id;
+  uint64_t step = 0;
+  double time = 0.0;
+  uint64_t grid_hash = 0;
+  uint64_t scene_hash = 0;
+};
+
+struct Scene {
+  std::string run_id;
+  std::string source;
+  std::string text;
+  uint64_t hash = 0;
+};
+
+struct StepCommand {
+  Header header;
+  double dt = 0.0;
+  Command command = Command::advance;
+  Vec3 momentum_source{};
+};
+
+struct FluidFields {
+  Header header;
+  uint32_t cells = 0;
+  double density = 0.0;
+  double viscosity = 0.0;
+  std::vector<double> velocity;           // 3 per cell
+  std::vector<double> pressure_gradient;  // 3 per cell
+};
+
+struct ParticleFields {
+  Header header;
+  uint32_t cells = 0;
+  std::vector<double> porosity;        // 1 per cell
+  std::vector<double> solid_velocity;  // 3 per cell
+  std::vector<double> force_on_fluid;  // 3 per cell
+  std::vector<double> beta;            // 1 per cell
+  Vec3 force_on_particles{};
+  uint32_t particle_count = 0;
+  double solid_volume = 0.0;
+};
+
+struct NodeStatus {
+  std::string run_id;
+  Role role = Role::coupler;
+  NodeState state = NodeState::starting;
+  uint64_t step = 0;
+  uint64_t grid_hash = 0;
+  uint64_t scene_hash = 0;
+  Vec3 impulse{};
+  double wall_s = 0.0;
+  double solver_s = 0.0;
+  std::string message;
+  std::string report;
+};
+
+struct Balance {
+  Header header;
+  Vec3 impulse_particles{};
+  Vec3 impulse_fluid{};
+  double rel_imbalance = 0.0;
+  Vec3 cum_impulse_particles{};
+  Vec3 cum_impulse_fluid{};
+  double cum_rel_imbalance = 0.0;
+};
+
+}  // namespace coflux::msgs

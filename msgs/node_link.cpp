@@ -1,0 +1,113 @@
+#include "msgs/node_link.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <csignal>
+
+#include "msgs/validate.hpp"
+
+namespace coflux::msgs {
+
+namespace {
+volatile std::sig_atomic_t g_interrupted = 0;
+void on_signal(int) { g_interrupted = 1; }
+}  // namespace
+
+void install_interrupt_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+bool interrupted() { return g_interrupted != 0; }
+
+NodeLink::NodeLink(Bus& bus, Role role, uint64_t grid_hash, uint64_t scene_hash)
+    : bus_(bus), role_(role), grid_hash_(grid_hash), scene_hash_(scene_hash), status_(bus), commands_(bus) {}
+
+double NodeLink::wall_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void NodeLink::announce(NodeState state, uint64_t step, const Vec3& impulse, const std::string& message,
+                        const std::string& report) {
+  NodeStatus s;
+  s.run_id = bus_.run_id();
+  s.role = role_;
+  s.state = state;
+  s.step = step;
+  s.grid_hash = grid_hash_;
+  s.scene_hash = scene_hash_;
+  s.impulse = impulse;
+  s.wall_s = wall_s();
+  s.message = message;
+  s.report = report;
+  status_.write(s);
+}
+
+void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<bool()>& ready) {
+  const bool ok = wait_until(bus_, timeout, [&] {
+    if (interrupted()) throw LinkError("interrupted before the run started");
+    return status_.matched_readers() >= 1 && commands_.matched_writers() >= 1 && ready();
+  });
+  if (!ok)
+    throw LinkError("no coupler or peer found within " + std::to_string(timeout.count() / 1000.0) +
+                    " s (is the coupler running with the same run id and DDS configuration?)");
+  coupler_seen_ = true;
+  announce(NodeState::ready, 0);
+}
+
+void NodeLink::check_coupler() {
+  if (interrupted()) throw LinkError("interrupted");
+  if (coupler_seen_ && commands_.alive_writers() == 0)
+    throw LinkError("the coupler is gone (its liveliness lapsed)");
+}
+
+StepCommand NodeLink::next_command(uint64_t expected, std::chrono::milliseconds timeout) {
+  std::optional<StepCommand> found;
+  const Expected e{bus_.run_id(), expected, grid_hash_, 0};
+  auto take = [&] {
+    for (auto& s : commands_.take()) {
+      if (!s.valid) continue;
+      if (auto why = check(s.data, e); !why.empty()) {
+        spdlog::warn("dropped a StepCommand: {}", why);
+        continue;
+      }
+      pending_.push_back(std::move(s.data));
+    }
+    for (auto it = pending_.begin(); it != pending_.end(); ++it)
+      if (it->header.step == expected || it->command == Command::stop) {
+        found = std::move(*it);
+        pending_.erase(it);
+        return true;
+      }
+    return false;
+  };
+  if (!take()) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (!take()) {
+      check_coupler();
+      if (std::chrono::steady_clock::now() > end)
+        throw LinkError("no command for step " + std::to_string(expected) + " within " +
+                        std::to_string(timeout.count() / 1000.0) + " s");
+      bus_.wait(std::chrono::milliseconds(100));
+    }
+  }
+  return *found;
+}
+
+void NodeLink::wait(const std::function<bool()>& done, std::chrono::milliseconds timeout, const std::string& what) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    check_coupler();
+    // A stop while waiting means the coupler has given up on this step (another node failed).
+    for (auto& s : commands_.take())
+      if (s.valid && s.data.header.run_id == bus_.run_id()) {
+        if (s.data.command == Command::stop) throw LinkError("the coupler stopped the run while this node waited for " + what);
+        pending_.push_back(std::move(s.data));
+      }
+    if (std::chrono::steady_clock::now() > end)
+      throw LinkError("no " + what + " within " + std::to_string(timeout.count() / 1000.0) + " s");
+    bus_.wait(std::chrono::milliseconds(100));
+  }
+}
+
+}  // namespace coflux::msgs

@@ -1,0 +1,61 @@
+#pragma once
+// What every solver node shares in the step protocol (DESIGN.md "One coupling step"), in the
+// manner of preCICE's small participant interface: announce a state, wait for the coupler's next
+// command, and wait for a peer's sample while watching that the coupler is still alive and that
+// the user has not pressed Ctrl-C. A node that loses the coupler stops with an error instead of
+// waiting forever.
+#include <chrono>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "msgs/bus.hpp"
+#include "msgs/messages.hpp"
+
+namespace coflux::msgs {
+
+class LinkError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// SIGINT/SIGTERM set a flag that every wait checks.
+void install_interrupt_handlers();
+bool interrupted();
+
+class NodeLink {
+ public:
+  NodeLink(Bus& bus, Role role, uint64_t grid_hash, uint64_t scene_hash);
+
+  Bus& bus() { return bus_; }
+  void announce(NodeState state, uint64_t step, const Vec3& impulse = {}, const std::string& message = {},
+                const std::string& report = {});
+
+  // Until the coupler and `ready()` (the node's own endpoint checks) are matched, then announces
+  // ready. Throws LinkError after `timeout`.
+  void handshake(std::chrono::milliseconds timeout, const std::function<bool()>& ready);
+
+  // The coupler's command for step `expected` (stale or foreign ones are dropped with a warning).
+  StepCommand next_command(uint64_t expected, std::chrono::milliseconds timeout);
+
+  // Calls `done()` on every wake until it returns true; throws LinkError when the coupler dies,
+  // sends stop, the user interrupts, or `timeout` passes (`what` says what was awaited).
+  void wait(const std::function<bool()>& done, std::chrono::milliseconds timeout, const std::string& what);
+
+  double wall_s() const;
+
+ private:
+  void check_coupler();
+
+  Bus& bus_;
+  Role role_;
+  uint64_t grid_hash_, scene_hash_;
+  Publisher<NodeStatus> status_;
+  Subscriber<StepCommand> commands_;
+  std::vector<StepCommand> pending_;
+  bool coupler_seen_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace coflux::msgs

@@ -1,0 +1,42 @@
+#pragma once
+// Command-line options every process of a run shares (coupler, fluid_node, dem_node, replay), so
+// that a user who starts the nodes by hand, on different hosts, passes the same few flags.
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "common/scene.hpp"
+#include "msgs/bus.hpp"
+
+namespace coflux::msgs {
+
+struct NodeOptions {
+  std::string run_id;
+  std::string scene_file;  // empty: the embedded default scene
+  std::vector<std::string> overrides;
+  bool scene_from_bus = false;
+  std::string log_level = "info";
+  double bus_timeout_s = 30.0;
+};
+
+void add_node_options(CLI::App& app, NodeOptions& o, bool allow_scene_from_bus);
+
+// Sets spdlog's level and a pattern that names the process.
+void setup_logging(const std::string& process, const std::string& level);
+
+// The scene from --scene/--set, or from the coupler's Scene topic with --scene-from-bus.
+scene::Scene obtain_scene(Bus& bus, const NodeOptions& o);
+
+}  // namespace coflux::msgs
+
+#include <functional>
+
+namespace coflux::msgs {
+
+// The body of a node's main: joins the bus, obtains the scene, runs `body`; on any failure logs
+// it, tells the coupler through a NodeStatus in state error (so the run ends naming this node and
+// the reason) and returns a non-zero exit code (2 for a bad scene, 1 otherwise).
+int run_node(const NodeOptions& o, Role role,
+             const std::function<void(Bus&, const scene::Scene&)>& body);
+
+}  // namespace coflux::msgs

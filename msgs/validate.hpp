@@ -1,0 +1,24 @@
+#pragma once
+// Checks every received sample before a node uses it (DESIGN.md: "Nodes reject a sample with the
+// wrong run id, step, grid hash, array length or a non-finite value, and say why"). Each check
+// returns an empty string for a good sample and the reason otherwise.
+#include <cstdint>
+#include <string>
+
+#include "msgs/messages.hpp"
+
+namespace coflux::msgs {
+
+struct Expected {
+  std::string run_id;
+  uint64_t step = 0;
+  uint64_t grid_hash = 0;
+  uint32_t cells = 0;
+};
+
+std::string check(const Header& h, const Expected& e);
+std::string check(const FluidFields& m, const Expected& e);
+std::string check(const ParticleFields& m, const Expected& e);
+std::string check(const StepCommand& m, const Expected& e);
+
+}  // namespace coflux::msgs

@@ -1,0 +1,206 @@
+#pragma once
+// Private to msgs/: how each C++ message maps onto its generated C type, its topic name and its
+// QoS profile. Writing borrows the C++ buffers (the C sequences point into the vectors and are
+// never released by us); reading copies out of Cyclone's loaned sample.
+#include <algorithm>
+#include <cstring>
+
+#include "coflux.h"
+#include "msgs/messages.hpp"
+
+namespace coflux::msgs {
+
+enum class QosProfile { scene, lockstep, liveliness };
+inline constexpr int kLivelinessLeaseMs = 500;
+
+namespace wire {
+
+inline char* borrow(const std::string& s) { return const_cast<char*>(s.c_str()); }
+inline std::string own(const char* s) { return s ? std::string(s) : std::string(); }
+
+inline void borrow(const std::vector<double>& v, dds_sequence_double& seq) {
+  seq._buffer = const_cast<double*>(v.data());
+  seq._length = seq._maximum = static_cast<uint32_t>(v.size());
+  seq._release = false;
+}
+inline void own(const dds_sequence_double& seq, std::vector<double>& v) {
+  v.assign(seq._buffer, seq._buffer + seq._length);
+}
+inline void copy3(const Vec3& a, double (&b)[3]) { std::copy(a.begin(), a.end(), b); }
+inline void copy3(const double (&b)[3], Vec3& a) { std::copy(b, b + 3, a.begin()); }
+
+inline void to_wire(const Header& h, coflux_wire_Header& w) {
+  w.run_id = borrow(h.run_id);
+  w.step = h.step;
+  w.time = h.time;
+  w.grid_hash = h.grid_hash;
+  w.scene_hash = h.scene_hash;
+}
+inline void from_wire(const coflux_wire_Header& w, Header& h) {
+  h.run_id = own(w.run_id);
+  h.step = w.step;
+  h.time = w.time;
+  h.grid_hash = w.grid_hash;
+  h.scene_hash = w.scene_hash;
+}
+
+}  // namespace wire
+
+template <class T>
+struct WireTraits;
+
+template <>
+struct WireTraits<Scene> {
+  using Wire = coflux_wire_Scene;
+  static constexpr const char* topic_name = "coflux_Scene";
+  static constexpr QosProfile profile = QosProfile::scene;
+  static const dds_topic_descriptor_t* descriptor() { return &coflux_wire_Scene_desc; }
+  static void to_wire(const Scene& m, Wire& w) {
+    w.run_id = wire::borrow(m.run_id);
+    w.source = wire::borrow(m.source);
+    w.text = wire::borrow(m.text);
+    w.hash = m.hash;
+  }
+  static void from_wire(const Wire& w, Scene& m) {
+    m.run_id = wire::own(w.run_id);
+    m.source = wire::own(w.source);
+    m.text = wire::own(w.text);
+    m.hash = w.hash;
+  }
+};
+
+template <>
+struct WireTraits<StepCommand> {
+  using Wire = coflux_wire_StepCommand;
+  static constexpr const char* topic_name = "coflux_StepCommand";
+  static constexpr QosProfile profile = QosProfile::liveliness;
+  static const dds_topic_descriptor_t* descriptor() { return &coflux_wire_StepCommand_desc; }
+  static void to_wire(const StepCommand& m, Wire& w) {
+    wire::to_wire(m.header, w.header);
+    w.dt = m.dt;
+    w.command = static_cast<int32_t>(m.command);
+    wire::copy3(m.momentum_source, w.momentum_source);
+  }
+  static void from_wire(const Wire& w, StepCommand& m) {
+    wire::from_wire(w.header, m.header);
+    m.dt = w.dt;
+    m.command = static_cast<Command>(w.command);
+    wire::copy3(w.momentum_source, m.momentum_source);
+  }
+};
+
+template <>
+struct WireTraits<FluidFields> {
+  using Wire = coflux_wire_FluidFields;
+  static constexpr const char* topic_name = "coflux_FluidFields";
+  static constexpr QosProfile profile = QosProfile::lockstep;
+  static const dds_topic_descriptor_t* descriptor() { return &coflux_wire_FluidFields_desc; }
+  static void to_wire(const FluidFields& m, Wire& w) {
+    wire::to_wire(m.header, w.header);
+    w.cells = m.cells;
+    w.density = m.density;
+    w.viscosity = m.viscosity;
+    wire::borrow(m.velocity, w.velocity);
+    wire::borrow(m.pressure_gradient, w.pressure_gradient);
+  }
+  static void from_wire(const Wire& w, FluidFields& m) {
+    wire::from_wire(w.header, m.header);
+    m.cells = w.cells;
+    m.density = w.density;
+    m.viscosity = w.viscosity;
+    wire::own(w.velocity, m.velocity);
+    wire::own(w.pressure_gradient, m.pressure_gradient);
+  }
+};
+
+template <>
+struct WireTraits<ParticleFields> {
+  using Wire = coflux_wire_ParticleFields;
+  static constexpr const char* topic_name = "coflux_ParticleFields";
+  static constexpr QosProfile profile = QosProfile::lockstep;
+  static const dds_topic_descriptor_t* descriptor() { return &coflux_wire_ParticleFields_desc; }
+  static void to_wire(const ParticleFields& m, Wire& w) {
+    wire::to_wire(m.header, w.header);
+    w.cells = m.cells;
+    wire::borrow(m.porosity, w.porosity);
+    wire::borrow(m.solid_velocity, w.solid_velocity);
+    wire::borrow(m.force_on_fluid, w.force_on_fluid);
+    wire::borrow(m.beta, w.beta);
+    wire::copy3(m.force_on_particles, w.force_on_particles);
+    w.particle_count = m.particle_count;
+    w.solid_volume = m.solid_volume;
+  }
+  static void from_wire(const Wire& w, ParticleFields& m) {
+    wire::from_wire(w.header, m.header);
+    m.cells = w.cells;
+    wire::own(w.porosity, m.porosity);
+    wire::own(w.solid_velocity, m.solid_velocity);
+    wire::own(w.force_on_fluid, m.force_on_fluid);
+    wire::own(w.beta, m.beta);
+    wire::copy3(w.force_on_particles, m.force_on_particles);
+    m.particle_count = w.particle_count;
+    m.solid_volume = w.solid_volume;
+  }
+};
+
+template <>
+struct WireTraits<NodeStatus> {
+  using Wire = coflux_wire_NodeStatus;
+  static constexpr const char* topic_name = "coflux_NodeStatus";
+  static constexpr QosProfile profile = QosProfile::liveliness;
+  static const dds_topic_descriptor_t* descriptor() { return &coflux_wire_NodeStatus_desc; }
+  static void to_wire(const NodeStatus& m, Wire& w) {
+    w.run_id = wire::borrow(m.run_id);
+    w.role = static_cast<int32_t>(m.role);
+    w.state = static_cast<int32_t>(m.state);
+    w.step = m.step;
+    w.grid_hash = m.grid_hash;
+    w.scene_hash = m.scene_hash;
+    wire::copy3(m.impulse, w.impulse);
+    w.wall_s = m.wall_s;
+    w.solver_s = m.solver_s;
+    w.message = wire::borrow(m.message);
+    w.report = wire::borrow(m.report);
+  }
+  static void from_wire(const Wire& w, NodeStatus& m) {
+    m.run_id = wire::own(w.run_id);
+    m.role = static_cast<Role>(w.role);
+    m.state = static_cast<NodeState>(w.state);
+    m.step = w.step;
+    m.grid_hash = w.grid_hash;
+    m.scene_hash = w.scene_hash;
+    wire::copy3(w.impulse, m.impulse);
+    m.wall_s = w.wall_s;
+    m.solver_s = w.solver_s;
+    m.message = wire::own(w.message);
+    m.report = wire::own(w.report);
+  }
+};
+
+template <>
+struct WireTraits<Balance> {
+  using Wire = coflux_wire_Balance;
+  static constexpr const char* topic_name = "coflux_Balance";
+  static constexpr QosProfile profile = QosProfile::lockstep;
+  static const dds_topic_descriptor_t* descriptor() { return &coflux_wire_Balance_desc; }
+  static void to_wire(const Balance& m, Wire& w) {
+    wire::to_wire(m.header, w.header);
+    wire::copy3(m.impulse_particles, w.impulse_particles);
+    wire::copy3(m.impulse_fluid, w.impulse_fluid);
+    w.rel_imbalance = m.rel_imbalance;
+    wire::copy3(m.cum_impulse_particles, w.cum_impulse_particles);
+    wire::copy3(m.cum_impulse_fluid, w.cum_impulse_fluid);
+    w.cum_rel_imbalance = m.cum_rel_imbalance;
+  }
+  static void from_wire(const Wire& w, Balance& m) {
+    wire::from_wire(w.header, m.header);
+    wire::copy3(w.impulse_particles, m.impulse_particles);
+    wire::copy3(w.impulse_fluid, m.impulse_fluid);
+    m.rel_imbalance = w.rel_imbalance;
+    wire::copy3(w.cum_impulse_particles, m.cum_impulse_particles);
+    wire::copy3(w.cum_impulse_fluid, m.cum_impulse_fluid);
+    m.cum_rel_imbalance = w.cum_rel_imbalance;
+  }
+};
+
+}  // namespace coflux::msgs
