@@ -5,3 +5,25 @@ add_executable(scene_test scene_test.cpp)
 target_link_libraries(scene_test PRIVATE coflux_common GTest::gtest_main)
 target_compile_definitions(scene_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
 gtest_discover_tests(scene_test)
+
+add_executable(sample_validation_test sample_validation_test.cpp)
+target_link_libraries(sample_validation_test PRIVATE coflux_msgs GTest::gtest_main)
+gtest_discover_tests(sample_validation_test)
+
+add_executable(dem_solver_test dem_solver_test.cpp)
+target_link_libraries(dem_solver_test PRIVATE coflux_dem coflux_process GTest::gtest_main)
+target_compile_definitions(dem_solver_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
+                                                   COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+gtest_discover_tests(dem_solver_test)
+
+# Integration tests: the real launcher and nodes over DDS on loopback. Each test starts its own
+# processes in its own run id, so ctest may run them in parallel.
+foreach(t settling_sphere_test run_failures_test concurrent_runs_test)
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE coflux_process nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
+                                          COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(${t} coflux coupler fluid_node dem_node)
+  gtest_discover_tests(${t} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+                       DISCOVERY_TIMEOUT 30)
+endforeach()

@@ -1,0 +1,152 @@
+// How a run fails, end to end with real processes: a bad scene is refused before anything starts,
+// with its file, line and key; a node killed mid-run is noticed by the coupler within 3 s and the
+// run reports it; nodes started with different scenes are refused at the handshake.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <thread>
+
+#include "tests/run_helpers.hpp"
+
+namespace coflux::test {
+namespace {
+
+using namespace std::chrono;
+
+struct BadScene {
+  const char* file;
+  int line;
+  const char* key;
+};
+
+// Readable test names in ctest instead of the parameter's bytes.
+void PrintTo(const BadScene& b, std::ostream* os) { *os << b.file; }
+
+class MalformedScene : public ::testing::TestWithParam<BadScene> {};
+
+TEST_P(MalformedScene, RefusedNamingFileLineAndKey) {
+  const BadScene b = GetParam();
+  const std::string out = fresh_dir(std::string("bad-") + b.file);
+  const std::string path = source(std::string("tests/scenes_bad/") + b.file);
+  const auto r = run({path}, out, seconds(20));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  const std::string where = path + ":" + std::to_string(b.line) + ": " + b.key + ":";
+  EXPECT_NE(r.output.find(where), std::string::npos) << "expected '" << where << "' in:\n" << r.output;
+  EXPECT_EQ(r.summary.value("status", ""), "error");
+  EXPECT_NE(r.summary.value("error", "").find(where), std::string::npos) << r.summary.dump(2);
+  // Nothing was started: no node logs.
+  EXPECT_FALSE(std::filesystem::exists(out + "/coupler.log"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Fixtures, MalformedScene,
+                         ::testing::Values(BadScene{"syntax_error.toml", 19, "particles.diameter"},
+                                           BadScene{"unknown_key.toml", 17, "fluid.velocty"},
+                                           BadScene{"wrong_type.toml", 20, "particles.density"},
+                                           BadScene{"negative_diameter.toml", 19, "particles.diameter"},
+                                           BadScene{"restitution_above_one.toml", 25, "contacts.restitution"},
+                                           BadScene{"nan_value.toml", 16, "fluid.viscosity"}),
+                         [](const auto& info) {
+                           std::string n = info.param.file;
+                           return n.substr(0, n.find('.'));
+                         });
+
+TEST(RunFailures, OverrideOfUnknownKeyIsRefused) {
+  const std::string out = fresh_dir("bad-override");
+  const auto r = run({"--set", "fluid.densty=1000"}, out, seconds(20));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--set fluid.densty=1000: unknown key 'fluid.densty'"), std::string::npos) << r.output;
+}
+
+// A scene that runs long enough to be killed in the middle: no gravity, so the bead stays put.
+std::vector<std::string> long_run() {
+  return {source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=1000", "--set", "gravity.g=[0,0,0]"};
+}
+
+int wait_for_step(const std::string& out, int step, seconds timeout) {
+  const auto end = steady_clock::now() + timeout;
+  while (steady_clock::now() < end) {
+    const std::string log = read_file(out + "/launcher.out");
+    (void)log;
+    const auto procs = read_json(out + "/processes.json");
+    if (!procs.is_null() && std::filesystem::exists(out + "/coupler.log")) {
+      std::this_thread::sleep_for(milliseconds(100));
+      // The nodes are stepping once the coupler logged that both are ready.
+      if (read_file(out + "/coupler.log").find("ready") != std::string::npos) {
+        std::this_thread::sleep_for(milliseconds(step));
+        return procs["dem_node"].get<int>();
+      }
+    }
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  return -1;
+}
+
+bool alive(pid_t pid) {
+  // A zombie (exited, not yet reaped by the launcher) counts as gone.
+  const std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
+  if (stat.empty()) return false;
+  const auto close = stat.rfind(')');
+  return close != std::string::npos && stat.size() > close + 2 && stat[close + 2] != 'Z';
+}
+
+TEST(RunFailures, KilledDemNodeIsNoticedWithinThreeSeconds) {
+  const std::string out = fresh_dir("kill-dem");
+  auto launcher = start_run(long_run(), out);
+  ASSERT_GT(wait_for_step(out, 500, seconds(30)), 0) << read_file(out + "/launcher.out");
+  const auto procs = read_json(out + "/processes.json");
+  const pid_t dem = procs["dem_node"].get<int>(), coupler = procs["coupler"].get<int>();
+  ASSERT_TRUE(alive(coupler));
+  const auto killed_at = steady_clock::now();
+  ASSERT_EQ(::kill(dem, SIGKILL), 0);
+  while (alive(coupler) && steady_clock::now() - killed_at < seconds(10)) std::this_thread::sleep_for(milliseconds(10));
+  const double noticed_s = duration<double>(steady_clock::now() - killed_at).count();
+  EXPECT_LT(noticed_s, 3.0) << "the coupler took " << noticed_s << " s to notice";
+
+  const auto r = finish_run(*launcher, out, seconds(30));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.summary.value("status", ""), "error");
+  EXPECT_NE(r.summary["exit_codes"]["coupler"].get<int>(), 0);
+  EXPECT_NE(r.summary.value("error", "").find("dem_node"), std::string::npos) << r.summary.dump(2);
+  EXPECT_GT(r.summary["steps"].get<int>(), 0);
+}
+
+TEST(RunFailures, KilledFluidNodeIsNoticedAndNamed) {
+  const std::string out = fresh_dir("kill-fluid");
+  auto launcher = start_run(long_run(), out);
+  ASSERT_GT(wait_for_step(out, 300, seconds(30)), 0);
+  const auto procs = read_json(out + "/processes.json");
+  ASSERT_EQ(::kill(procs["fluid_node"].get<int>(), SIGKILL), 0);
+  const auto r = finish_run(*launcher, out, seconds(30));
+  EXPECT_EQ(r.summary.value("status", ""), "error");
+  EXPECT_NE(r.summary.value("error", "").find("fluid_node"), std::string::npos) << r.summary.dump(2);
+}
+
+// Nodes started by hand with different scenes (as on different hosts): the coupler refuses to
+// start and says which node differs.
+TEST(RunFailures, DifferentScenesAreRefusedAtTheHandshake) {
+  const std::string out = fresh_dir("hash-mismatch");
+  const std::string run_id = "mismatch-" + std::to_string(::getpid());
+  const std::string scene = source("launch/scenes/settling_sphere.toml");
+  launch::SpawnOptions o;
+  o.env = loopback_env();
+  o.stdout_file = out + "/coupler.log";
+  o.stderr_file = "=stdout";
+  launch::ChildProcess coupler({bin("coupler"), "--run-id", run_id, "--scene", scene, "--out", out}, o);
+  o.stdout_file = out + "/fluid.log";
+  launch::ChildProcess fluid({bin("fluid_node"), "--run-id", run_id, "--scene", scene}, o);
+  o.stdout_file = out + "/dem.log";
+  launch::ChildProcess dem({bin("dem_node"), "--run-id", run_id, "--scene", scene, "--set", "particles.density=2500"}, o);
+  const auto code = coupler.wait_for(seconds(30));
+  ASSERT_TRUE(code.has_value());
+  EXPECT_NE(*code, 0);
+  const auto result = read_json(out + "/coupler.json");
+  const std::string err = result.value("error", "");
+  EXPECT_NE(err.find("refusing to start"), std::string::npos) << err;
+  EXPECT_NE(err.find("dem_node"), std::string::npos) << err;
+  // The nodes are told to stop and do not wait forever.
+  EXPECT_TRUE(fluid.wait_for(seconds(10)).has_value());
+  EXPECT_TRUE(dem.wait_for(seconds(10)).has_value());
+}
+
+}  // namespace
+}  // namespace coflux::test

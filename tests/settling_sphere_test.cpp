@@ -1,0 +1,62 @@
+// The settling sphere end to end: the real launcher, coupler, fluid_node and dem_node over DDS on
+// loopback. The terminal velocity the run reports must equal the one of the same drag law,
+// solved here independently by bisection, within 0.5%; the exchanged momentum must balance to
+// round-off (1e-12).
+#include <gtest/gtest.h>
+
+#include "tests/run_helpers.hpp"
+
+namespace coflux::test {
+namespace {
+
+struct Case {
+  const char* name;
+  double d, rho_p, rho_f, mu;
+};
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
+class SettlingSphere : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SettlingSphere, TerminalVelocityMatchesDragLaw) {
+  const Case c = GetParam();
+  const std::string out = fresh_dir(std::string("settling-") + c.name);
+  const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set", "particles.diameter=" + std::to_string(c.d),
+                      "--set", "particles.density=" + std::to_string(c.rho_p), "--set",
+                      "fluid.density=" + std::to_string(c.rho_f), "--set", "fluid.viscosity=" + std::to_string(c.mu)},
+                     out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.summary.value("status", ""), "ok") << r.summary.dump(2);
+
+  // The scene's tank: 0.1 x 0.1 x 1.0 m in 5 x 5 x 50 cells; eps of the bead's cell.
+  const double vcell = 0.02 * 0.02 * 0.02;
+  const double eps = 1.0 - std::numbers::pi * c.d * c.d * c.d / 6.0 / vcell;
+  const double expected = paper_terminal_velocity(c.d, c.rho_p, c.rho_f, c.mu, 9.81, eps, 4.7);
+  const double got = r.summary["metrics"]["terminal_velocity"].get<double>();
+  EXPECT_NEAR(got, expected, 0.005 * expected) << "expected " << expected << " m/s";
+  EXPECT_LE(r.summary["balance"]["max_rel_imbalance"].get<double>(), 1e-12);
+  EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
+  EXPECT_EQ(r.summary["steps"].get<int>(), 1000);
+  for (const char* node : {"coupler", "fluid", "dem", "total"}) EXPECT_GT(r.summary["wall_s"][node].get<double>(), 0.0) << node;
+}
+
+INSTANTIATE_TEST_SUITE_P(Combinations, SettlingSphere,
+                         ::testing::Values(Case{"glass_in_water", 2e-3, 2442, 1000, 1e-3},
+                                           Case{"steel_in_water", 2e-3, 7800, 1000, 1e-3},
+                                           Case{"large_glass_in_water", 3e-3, 2442, 1000, 1e-3},
+                                           Case{"glass_in_viscous_brine", 2e-3, 2442, 1100, 1e-2}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(SettlingSphere, DefaultSceneIsTheSettlingSphere) {
+  const std::string out = fresh_dir("settling-default");
+  const auto r = run({}, out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double eps = 1.0 - std::numbers::pi * 8e-9 / 6.0 / 8e-6;
+  const double expected = paper_terminal_velocity(2e-3, 2442, 1000, 1e-3, 9.81, eps, 4.7);
+  EXPECT_NEAR(r.summary["metrics"]["terminal_velocity"].get<double>(), expected, 0.005 * expected);
+  // Independent of the drag law: the free-settling value REFERENCE.md quotes for glass in water.
+  EXPECT_NEAR(expected, 0.261, 0.002);
+}
+
+}  // namespace
+}  // namespace coflux::test
