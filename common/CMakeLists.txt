@@ -42,6 +42,10 @@ inline constexpr std::string_view kDefaultSceneText = R\"@COFLUX_SCENE_DELIMITER
 add_library(coflux_common STATIC
   scene.cpp
   scene_schema.cpp
+  schema/run_keys.cpp
+  schema/fluid_keys.cpp
+  schema/dem_keys.cpp
+  schema/output_keys.cpp
 )
 target_include_directories(coflux_common
   PUBLIC ${COFLUX_REPO_DIR}

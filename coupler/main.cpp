@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   coflux::msgs::setup_logging("coupler", opt.log_level);
   coflux::msgs::install_interrupt_handlers();
   if (!copt.out_dir.empty()) std::filesystem::create_directories(copt.out_dir);
+  coflux::msgs::tune_allocator_for_large_samples();
   try {
     coflux::msgs::Bus bus(opt.run_id);
     const auto scene = coflux::msgs::obtain_scene(bus, opt);

@@ -3,6 +3,7 @@
 add_library(coflux_dem OBJECT
   dem_solver.cpp
   coupling_weights.cpp
+  scene_check.cpp
   effects/gravity.cpp
   effects/pressure_gradient.cpp
   effects/drag.cpp

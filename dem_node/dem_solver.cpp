@@ -5,10 +5,12 @@
 #include <stdexcept>
 
 #include "common/scene.hpp"
+#include "dem_node/scene_check.hpp"
 
 namespace coflux::dem {
 
 DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid) {
+  check_scene_names(s);
   const double d = s.get_double("particles.diameter");
   const double rho = s.get_double("particles.density");
   const auto pos = s.get_vec3_list("particles.positions");
@@ -36,11 +38,7 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid) {
   metrics_ = s.get_strings("output.metrics");
 
   for (const auto& name : s.get_strings("dem.effects")) {
-    try {
-      effects_.push_back(EffectRegistry::instance().make(name, s));
-    } catch (const std::invalid_argument& e) {
-      s.fail("dem.effects", e.what());
-    }
+    effects_.push_back(EffectRegistry::instance().make(name, s));
     Effect* e = effects_.back().get();
     if (e->hooks() & kFluidForce) fluid_force_effects_.push_back(e);
     if (e->hooks() & kBodyForce) body_force_effects_.push_back(e);

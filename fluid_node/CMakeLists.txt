@@ -2,6 +2,7 @@
 # library so that every self-registered model is linked.
 add_library(coflux_fluid OBJECT
   fluid_model.cpp
+  scene_check.cpp
   models/reservoir.cpp
 )
 target_include_directories(coflux_fluid PUBLIC ${CMAKE_SOURCE_DIR})

@@ -16,6 +16,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common/scene.hpp"
+#include "common/scene_grid.hpp"
+#include "dem_node/scene_check.hpp"
+#include "fluid_node/scene_check.hpp"
 #include "launch/child_process.hpp"
 
 namespace coflux::launch {
@@ -102,6 +105,9 @@ int run_scene(const RunRequest& req) {
     sc = std::make_unique<scene::Scene>(req.scene_file.empty() ? scene::Scene::embedded_default(req.overrides)
                                                                : scene::Scene::load_file(req.scene_file, req.overrides));
     summary["scene"] = sc->get_string("scene.name");
+    dem::check_scene_names(*sc);
+    fluid::check_scene_names(*sc);
+    grid_from_scene(*sc);
     if (out.empty()) out = default_out_dir(sc->get_string("scene.name"));
   } catch (const std::exception& e) {
     std::cerr << "coflux: " << e.what() << "\n";
@@ -119,11 +125,6 @@ int run_scene(const RunRequest& req) {
   SpawnOptions base;
   base.env["CYCLONEDDS_URI"] = "file://" + fs::absolute(dds).string();
   base.env["COFLUX_RUN_ID"] = run_id;
-  // Large field samples: keep glibc from returning pages to the kernel between steps
-  // (DDS-NOTES.md: first-touch page faults dominated 32 MiB round trips).
-  base.env["MALLOC_MMAP_MAX_"] = "0";
-  base.env["MALLOC_TRIM_THRESHOLD_"] = "4294967296";
-  base.env["MALLOC_ARENA_MAX"] = "1";
 
   std::vector<std::string> scene_args;
   if (!req.scene_file.empty()) scene_args = {"--scene", fs::absolute(req.scene_file).string()};

@@ -3,6 +3,8 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <malloc.h>
+
 #include <cstdlib>
 #include <memory>
 #include <optional>
@@ -26,6 +28,12 @@ void add_node_options(CLI::App& app, NodeOptions& o, bool allow_scene_from_bus) 
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_option("--bus-timeout", o.bus_timeout_s, "Seconds to wait for the scene from the bus")
       ->check(CLI::PositiveNumber);
+}
+
+void tune_allocator_for_large_samples() {
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_ARENA_MAX, 1);
 }
 
 void setup_logging(const std::string& process, const std::string& level) {
@@ -61,6 +69,7 @@ int run_node(const NodeOptions& o, Role role, const std::function<void(Bus&, con
   std::unique_ptr<Bus> bus;
   int code = 1;
   std::string message;
+  tune_allocator_for_large_samples();
   try {
     bus = std::make_unique<Bus>(o.run_id);
     const scene::Scene s = obtain_scene(*bus, o);

@@ -21,6 +21,11 @@ struct NodeOptions {
 
 void add_node_options(CLI::App& app, NodeOptions& o, bool allow_scene_from_bus);
 
+// Large field samples: keep glibc from handing out fresh pages for every DDS buffer and from
+// returning them between steps (DDS-NOTES.md: first-touch page faults dominated 32 MiB round
+// trips). Call before the first Bus.
+void tune_allocator_for_large_samples();
+
 // Sets spdlog's level and a pattern that names the process.
 void setup_logging(const std::string& process, const std::string& level);
 

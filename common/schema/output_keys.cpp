@@ -1,0 +1,19 @@
+// Keys of what a run reports and records.
+#include "common/schema/key_builder.hpp"
+
+namespace coflux::scene::schema {
+
+void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys) {
+  using K = Kind;
+  sections.push_back({"output", false, "what a run reports"});
+  keys.insert(keys.end(), {
+      // A metric listed twice would be computed and recorded twice under one name.
+      Key("output.metrics", K::StringList, "metrics the run computes and records")
+          .one_of({"terminal_velocity", "particle_count", "kinetic_energy"})
+          .or_default("[]")
+          .no_repeats(),
+      Key("output.progress_every", K::Int, "coupling steps between progress reports").ge(1).or_default("1"),
+  });
+}
+
+}  // namespace coflux::scene::schema

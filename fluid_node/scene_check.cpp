@@ -1,0 +1,15 @@
+#include "fluid_node/scene_check.hpp"
+
+#include "common/scene.hpp"
+#include "fluid_node/fluid_model.hpp"
+
+namespace coflux::fluid {
+
+void check_scene_names(const scene::Scene& s) {
+  if (!s.has("fluid.density")) return;  // no fluid section
+  const auto& models = FluidModelRegistry::instance();
+  const std::string m = s.get_string("fluid.model");
+  if (!models.has(m)) s.fail("fluid.model", "unknown fluid model '" + m + "' (known: " + models.names_joined() + ")");
+}
+
+}  // namespace coflux::fluid
