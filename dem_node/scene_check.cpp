@@ -6,6 +6,8 @@
 
 namespace coflux::dem {
 
+std::vector<std::string> metric_names() { return {"terminal_velocity", "particle_count", "kinetic_energy"}; }
+
 void check_scene_names(const scene::Scene& s) {
   if (!s.has("particles.diameter")) return;  // no particles: no DEM
   const auto& effects = EffectRegistry::instance();

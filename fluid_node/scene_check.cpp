@@ -5,6 +5,8 @@
 
 namespace coflux::fluid {
 
+std::vector<std::string> metric_names() { return {}; }
+
 void check_scene_names(const scene::Scene& s) {
   if (!s.has("fluid.density")) return;  // no fluid section
   const auto& models = FluidModelRegistry::instance();

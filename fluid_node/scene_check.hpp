@@ -1,5 +1,8 @@
 #pragma once
 // The checks of a scene that need the fluid's registries: fluid.model names a registered model.
+#include <string>
+#include <vector>
+
 namespace coflux::scene {
 class Scene;
 }
@@ -7,5 +10,7 @@ class Scene;
 namespace coflux::fluid {
 
 void check_scene_names(const scene::Scene& scene);
+// The figures of merit the fluid side can report (names for output.metrics).
+std::vector<std::string> metric_names();
 
 }  // namespace coflux::fluid

@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -78,6 +79,18 @@ bool render_progress(const std::string& line, bool tty) {
   return true;
 }
 
+// Every figure of merit the scene asks for must be one that one of the two sides computes.
+void check_metric_names(const scene::Scene& s) {
+  auto known = dem::metric_names();
+  for (const auto& m : fluid::metric_names()) known.push_back(m);
+  for (const auto& m : s.get_strings("output.metrics"))
+    if (std::find(known.begin(), known.end(), m) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      s.fail("output.metrics", "unknown metric '" + m + "' (known: " + list + ")");
+    }
+}
+
 }  // namespace
 
 std::string default_dds_config() {
@@ -108,6 +121,7 @@ int run_scene(const RunRequest& req) {
     dem::check_scene_names(*sc);
     fluid::check_scene_names(*sc);
     grid_from_scene(*sc);
+    check_metric_names(*sc);
     if (out.empty()) out = default_out_dir(sc->get_string("scene.name"));
   } catch (const std::exception& e) {
     std::cerr << "coflux: " << e.what() << "\n";

@@ -27,3 +27,8 @@ foreach(t settling_sphere_test run_failures_test concurrent_runs_test)
   gtest_discover_tests(${t} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
                        DISCOVERY_TIMEOUT 30)
 endforeach()
+
+# Each area keeps its own tests in its own folder.
+add_subdirectory(dem)
+add_subdirectory(fluid)
+add_subdirectory(coupler)

@@ -8,8 +8,8 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
   sections.push_back({"output", false, "what a run reports"});
   keys.insert(keys.end(), {
       // A metric listed twice would be computed and recorded twice under one name.
-      Key("output.metrics", K::StringList, "metrics the run computes and records")
-          .one_of({"terminal_velocity", "particle_count", "kinetic_energy"})
+      // The names are checked against what the two solvers can compute (their metric_names()).
+      Key("output.metrics", K::StringList, "figures of merit the run computes and reports")
           .or_default("[]")
           .no_repeats(),
       Key("output.progress_every", K::Int, "coupling steps between progress reports").ge(1).or_default("1"),

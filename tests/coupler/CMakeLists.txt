@@ -1,0 +1,1 @@
+# coupler tests (see ../CMakeLists.txt for the helpers)

@@ -1,0 +1,1 @@
+# dem tests (see ../CMakeLists.txt for the helpers)

@@ -1,0 +1,1 @@
+# fluid tests (see ../CMakeLists.txt for the helpers)
