@@ -53,3 +53,4 @@ target_include_directories(coflux_common
 )
 target_link_libraries(coflux_common PUBLIC tomlplusplus::tomlplusplus Eigen3::Eigen)
 target_compile_features(coflux_common PUBLIC cxx_std_20)
+add_subdirectory(h5)

@@ -11,6 +11,13 @@ namespace coflux::coupler {
 
 class BalanceAudit {
  public:
+  // one_way coupling: the fluid never receives the particles' force, so handing the imbalance
+  // back to it would make the coupling two-way. The audit then only reports: the impulse on the
+  // particles, the fluid's (zero) and their relative imbalance (1 whenever the particles felt the
+  // fluid), and returns no source.
+  explicit BalanceAudit(bool enforce = true) : enforce_(enforce) {}
+  bool enforcing() const { return enforce_; }
+
   // Records interval k; returns the momentum source the fluid must add in interval k+1.
   Eigen::Vector3d add(const Eigen::Vector3d& on_particles, const Eigen::Vector3d& on_fluid) {
     last_particles_ = on_particles;
@@ -19,7 +26,8 @@ class BalanceAudit {
     cum_fluid_ += on_fluid + pending_source_;  // the source handed over last interval counts now
     last_rel_ = relative(on_particles, on_fluid);
     max_rel_ = std::max(max_rel_, last_rel_);
-    pending_source_ = -(on_particles + on_fluid);
+    pending_source_ =
+        enforce_ ? Eigen::Vector3d(-(on_particles + on_fluid)) : Eigen::Vector3d::Zero();
     return pending_source_;
   }
 
@@ -43,6 +51,7 @@ class BalanceAudit {
   Eigen::Vector3d cum_particles_ = Eigen::Vector3d::Zero(), cum_fluid_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d pending_source_ = Eigen::Vector3d::Zero();
   double last_rel_ = 0.0, max_rel_ = 0.0;
+  bool enforce_ = true;
 };
 
 }  // namespace coflux::coupler

@@ -9,6 +9,7 @@
 
 #include "common/scene_grid.hpp"
 #include "msgs/node_link.hpp"
+#include "msgs/validate.hpp"
 
 namespace coflux::coupler {
 
@@ -29,14 +30,82 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
       scene_(scene),
       opt_(std::move(options)),
       grid_hash_(grid_from_scene(scene).hash()),
+      grid_cells_(uint32_t(grid_from_scene(scene).cells())),
       scene_out_(bus),
       commands_(bus),
       balance_out_(bus),
-      status_in_(bus) {
-  const std::string scheme = scene.get_string("coupling.scheme");
-  if (scheme != "explicit")
-    scene.fail("coupling.scheme", "the '" + scheme + "' scheme is not available yet; use \"explicit\"");
+      status_in_(bus),
+      scheme_(scene.get_string("coupling.scheme")),
+      audit_(scheme_ != "one_way") {
+  if (!opt_.out_dir.empty() && scene.get_int("output.record_every") > 0) {
+    recorder_ =
+        std::make_unique<Recorder>(opt_.out_dir, scene, grid_from_scene(scene), bus.run_id());
+    // Before the Scene goes out: the nodes wait for these readers before they announce ready.
+    fluid_in_ = std::make_unique<msgs::Subscriber<msgs::FluidFields>>(bus);
+    particles_in_ = std::make_unique<msgs::Subscriber<msgs::ParticleFields>>(bus);
+    snapshots_in_ = std::make_unique<msgs::Subscriber<msgs::ParticleSnapshot>>(bus);
+  }
   scene_out_.write({bus.run_id(), scene.source_name(), scene.canonical_text(), scene.hash()});
+}
+
+namespace {
+// A sample of step k, or k + 1 for the fluid's u_f(t_k + dt) in the semi-implicit scheme.
+msgs::Expected expected_for(uint64_t sample_step, uint64_t k, const std::string& run_id,
+                            uint64_t grid_hash, uint32_t cells) {
+  return {run_id, sample_step == k + 1 ? k + 1 : k, grid_hash, cells};
+}
+}  // namespace
+
+void Coupler::take_fields(uint64_t k) {
+  if (!recorder_) return;
+  const uint32_t cells = grid_cells_;
+  for (auto& s : fluid_in_->take()) {
+    if (!s.valid) continue;
+    const auto e = expected_for(s.data.header.step, k, bus_.run_id(), grid_hash_, cells);
+    if (auto why = msgs::check(s.data, e); !why.empty()) {
+      spdlog::warn("record: refused FluidFields: {}", why);
+      continue;
+    }
+    fluid_by_step_[s.data.header.step] = std::move(s.data);
+  }
+  for (auto& s : particles_in_->take()) {
+    if (!s.valid) continue;
+    if (auto why = msgs::check(s.data, {bus_.run_id(), k, grid_hash_, cells}); !why.empty()) {
+      spdlog::warn("record: refused ParticleFields: {}", why);
+      continue;
+    }
+    particles_by_step_[k] = std::move(s.data);
+  }
+  for (auto& s : snapshots_in_->take()) {
+    if (!s.valid) continue;
+    if (auto why = msgs::check(s.data, {bus_.run_id(), k, grid_hash_, 0}, s.data.count);
+        !why.empty()) {
+      spdlog::warn("record: refused ParticleSnapshot: {}", why);
+      continue;
+    }
+    snapshot_by_step_[k] = std::move(s.data);
+  }
+}
+
+bool Coupler::have_fields(uint64_t k) const {
+  if (!recorder_ || !recorder_->records(k)) return true;
+  if (!fluid_by_step_.count(k) || !particles_by_step_.count(k)) return false;
+  // The snapshot must be there too, unless the DEM side publishes none (a replayed DEM whose
+  // recording had no particles).
+  return snapshot_by_step_.count(k) || snapshots_in_->matched_writers() == 0;
+}
+
+void Coupler::record(uint64_t k, const msgs::Balance& b) {
+  if (!recorder_) return;
+  if (recorder_->records(k)) {
+    auto snap = snapshot_by_step_.find(k);
+    recorder_->add_fields(fluid_by_step_.at(k), particles_by_step_.at(k),
+                          snap == snapshot_by_step_.end() ? nullptr : &snap->second);
+  }
+  recorder_->add_balance(b);
+  fluid_by_step_.erase(fluid_by_step_.begin(), fluid_by_step_.upper_bound(k));
+  particles_by_step_.erase(particles_by_step_.begin(), particles_by_step_.upper_bound(k));
+  snapshot_by_step_.erase(snapshot_by_step_.begin(), snapshot_by_step_.upper_bound(k));
 }
 
 std::vector<msgs::NodeStatus> Coupler::take_status() {
@@ -75,13 +144,15 @@ void Coupler::handshake() {
       if (st.state != NodeState::ready) continue;
       const char* who = msgs::role_name(st.role);
       if (st.scene_hash != scene_.hash())
-        throw RunFailure(fmt::format(
-            "refusing to start: {} runs scene {:016x} but the coupler has {:016x} (the nodes were given "
-            "different scene files or --set overrides)",
-            who, st.scene_hash, scene_.hash()));
+        throw RunFailure(
+            fmt::format("refusing to start: {} runs scene {:016x} but the coupler has {:016x} (the "
+                        "nodes were given "
+                        "different scene files or --set overrides)",
+                        who, st.scene_hash, scene_.hash()));
       if (st.grid_hash != grid_hash_)
-        throw RunFailure(fmt::format("refusing to start: {} has grid {:016x} but the coupler has {:016x}", who,
-                                     st.grid_hash, grid_hash_));
+        throw RunFailure(
+            fmt::format("refusing to start: {} has grid {:016x} but the coupler has {:016x}", who,
+                        st.grid_hash, grid_hash_));
       ready.insert(st.role);
     }
     return ready.size() == 2 && commands_.matched_readers() >= 2;
@@ -89,15 +160,18 @@ void Coupler::handshake() {
   if (!ok) {
     std::string missing;
     for (Role r : kNodes)
-      if (!ready.count(r)) missing += std::string(missing.empty() ? "" : " and ") + msgs::role_name(r);
-    throw RunFailure("no ready " + (missing.empty() ? std::string("command readers") : missing) + " within " +
-                     std::to_string(timeout.count() / 1000.0) + " s (started? same run id and DDS configuration?)");
+      if (!ready.count(r))
+        missing += std::string(missing.empty() ? "" : " and ") + msgs::role_name(r);
+    throw RunFailure("no ready " + (missing.empty() ? std::string("command readers") : missing) +
+                     " within " + std::to_string(timeout.count() / 1000.0) +
+                     " s (started? same run id and DDS configuration?)");
   }
-  spdlog::info("fluid_node and dem_node ready; grid {:016x}, scene {:016x}", grid_hash_, scene_.hash());
+  spdlog::info("fluid_node and dem_node ready; grid {:016x}, scene {:016x}", grid_hash_,
+               scene_.hash());
 }
 
-void Coupler::step(uint64_t k, double t, double dt, const Eigen::Vector3d& source, Eigen::Vector3d& on_particles,
-                   Eigen::Vector3d& on_fluid) {
+void Coupler::step(uint64_t k, double t, double dt, const Eigen::Vector3d& source,
+                   Eigen::Vector3d& on_particles, Eigen::Vector3d& on_fluid) {
   msgs::StepCommand cmd;
   cmd.header = {bus_.run_id(), k, t, grid_hash_, scene_.hash()};
   cmd.dt = dt;
@@ -114,14 +188,20 @@ void Coupler::step(uint64_t k, double t, double dt, const Eigen::Vector3d& sourc
       (st.role == Role::dem ? on_particles : on_fluid) = imp;
       stepped.insert(st.role);
     }
-    return stepped.size() == 2;
+    take_fields(k);
+    return stepped.size() == 2 && have_fields(k);
   });
   if (!ok) {
     for (Role r : kNodes)
       if (!stepped.count(r))
-        throw RunFailure(fmt::format("{} did not finish step {} within the step deadline of {} s "
-                                     "(coupling.step_deadline): stuck?",
-                                     msgs::role_name(r), k, deadline.count() / 1000.0));
+        throw RunFailure(
+            fmt::format("{} did not finish step {} within the step deadline of {} s "
+                        "(coupling.step_deadline): stuck?",
+                        msgs::role_name(r), k, deadline.count() / 1000.0));
+    throw RunFailure(fmt::format(
+        "the fields of step {} for the record did not arrive within the step deadline of "
+        "{} s (coupling.step_deadline)",
+        k, deadline.count() / 1000.0));
   }
 }
 
@@ -187,22 +267,31 @@ int Coupler::run() {
       b.impulse_particles = {on_p.x(), on_p.y(), on_p.z()};
       b.impulse_fluid = {on_f.x(), on_f.y(), on_f.z()};
       b.rel_imbalance = audit_.last_rel();
-      b.cum_impulse_particles = {audit_.cum_particles().x(), audit_.cum_particles().y(), audit_.cum_particles().z()};
-      b.cum_impulse_fluid = {audit_.cum_fluid().x(), audit_.cum_fluid().y(), audit_.cum_fluid().z()};
+      b.cum_impulse_particles = {audit_.cum_particles().x(), audit_.cum_particles().y(),
+                                 audit_.cum_particles().z()};
+      b.cum_impulse_fluid = {audit_.cum_fluid().x(), audit_.cum_fluid().y(),
+                             audit_.cum_fluid().z()};
       b.cum_rel_imbalance = audit_.cumulative_rel();
       balance_out_.write(b);
+      record(k, b);
       progress(k + 1, n, sim_time_, k + 1 == n);
     }
     finish();
+    if (recorder_) recorder_->write_xdmf();
     write_result("ok", "");
-    spdlog::info("done: {} steps, {} s simulated, max relative imbalance {:.3g}", steps_done_, sim_time_,
-                 audit_.max_rel());
+    spdlog::info("done: {} steps, {} s simulated, max relative imbalance {:.3g}", steps_done_,
+                 sim_time_, audit_.max_rel());
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     try {
       stop_nodes(steps_done_);
     } catch (const std::exception&) {
+    }
+    try {
+      if (recorder_) recorder_->write_xdmf();  // the steps recorded before the failure
+    } catch (const std::exception& x) {
+      spdlog::error("could not write run.xdmf: {}", x.what());
     }
     write_result("error", e.what());
     return 1;
@@ -221,7 +310,18 @@ void Coupler::write_result(const std::string& status, const std::string& error) 
   j["wall_s"] = {{"coupler", duration<double>(steady_clock::now() - start_).count()}};
   for (Role r : kNodes)
     if (node_wall_.count(r)) j["wall_s"][r == Role::fluid ? "fluid" : "dem"] = node_wall_[r];
-  j["balance"] = {{"max_rel_imbalance", audit_.max_rel()}, {"cumulative_rel_imbalance", audit_.cumulative_rel()}};
+  j["scheme"] = scheme_;
+  // one_way: the fluid receives nothing, so the relative imbalance is 1 by definition whenever the
+  // particles felt the fluid; `enforced` false says the coupler did not hand it back.
+  j["balance"] = {
+      {"max_rel_imbalance", audit_.max_rel()},
+      {"cumulative_rel_imbalance", audit_.cumulative_rel()},
+      {"enforced", audit_.enforcing()},
+      {"cum_impulse_particles",
+       {audit_.cum_particles().x(), audit_.cum_particles().y(), audit_.cum_particles().z()}},
+      {"cum_impulse_fluid",
+       {audit_.cum_fluid().x(), audit_.cum_fluid().y(), audit_.cum_fluid().z()}}};
+  if (recorder_) j["record"] = {{"file", recorder_->path()}, {"every", recorder_->every()}};
   nlohmann::json metrics = nlohmann::json::object(), effects = nlohmann::json::object();
   for (auto& [role, rep] : reports_) {
     const std::string side = role == Role::fluid ? "fluid" : "dem";

@@ -1,20 +1,21 @@
 // coupler: owns the clock of a coflux run. Started by `coflux run`, or by hand:
 //   coupler --run-id RUN --scene SCENE.toml [--set key=value]... [--out DIR]
-#include "coupler/coupler.hpp"
-#include "msgs/node_link.hpp"
-#include "msgs/node_options.hpp"
-
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
 #include <fstream>
+
+#include "coupler/coupler.hpp"
+#include "msgs/node_link.hpp"
+#include "msgs/node_options.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"coflux coupler: releases each coupling step and audits the exchanged momentum"};
   coflux::msgs::NodeOptions opt;
   coflux::coupler::CouplerOptions copt;
   coflux::msgs::add_node_options(app, opt, false);
-  app.add_option("--out", copt.out_dir, "Folder for coupler.json (created if missing)");
+  app.add_option("--out", copt.out_dir,
+                 "Folder for coupler.json and the record run.h5 + run.xdmf (created if missing)");
   app.add_flag("--progress", copt.progress, "Print machine-readable progress lines on stdout");
   CLI11_PARSE(app, argc, argv);
   coflux::msgs::setup_logging("coupler", opt.log_level);

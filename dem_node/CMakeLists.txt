@@ -8,6 +8,19 @@ add_library(coflux_dem OBJECT
   effects/pressure_gradient.cpp
   effects/drag.cpp
   drag_laws/paper.cpp
+  drag_laws/di_felice.cpp
+  drag_laws/wen_yu.cpp
+  drag_laws/gidaspow.cpp
+  drag_laws/beetstra.cpp
+  porosity_models/centre.cpp
+  porosity_models/divided.cpp
+  porosity_models/kernel.cpp
+  neighbour_list.cpp
+  walls.cpp
+  contacts.cpp
+  nscd.cpp
+  contact_models/linear_spring_dashpot.cpp
+  contact_models/hertz_mindlin.cpp
 )
 target_include_directories(coflux_dem PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(coflux_dem PUBLIC coflux_common nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

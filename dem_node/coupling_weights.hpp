@@ -14,7 +14,7 @@ namespace coflux::dem {
 struct CouplingWeights {
   std::vector<uint32_t> offset;  // particle i owns entries offset[i] .. offset[i+1]-1
   std::vector<uint32_t> cell;
-  std::vector<double> weight;    // sums to 1 over a particle's entries inside the domain
+  std::vector<double> weight;  // sums to 1 over a particle's entries inside the domain
 };
 
 // `centre`: the whole particle in the cell that holds its centre. Throws std::runtime_error

@@ -19,8 +19,14 @@ class DemNode {
   Grid grid_;
   DemSolver solver_;
   msgs::NodeLink link_;
+  // The FluidFields of step `step`, checked; throws msgs::LinkError past the deadline.
+  void receive_fluid(uint64_t step, std::chrono::milliseconds deadline, msgs::FluidFields& in);
+  void publish_snapshot(uint64_t step, double time);
+
   msgs::Publisher<msgs::ParticleFields> fields_out_;
+  msgs::Publisher<msgs::ParticleSnapshot> snapshot_out_;
   msgs::Subscriber<msgs::FluidFields> fluid_in_;
+  msgs::ParticleSnapshot snapshot_;
 };
 
 }  // namespace coflux::dem

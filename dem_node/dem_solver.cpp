@@ -5,6 +5,9 @@
 #include <stdexcept>
 
 #include "common/scene.hpp"
+#include "dem_node/contacts.hpp"
+#include "dem_node/nscd.hpp"
+#include "dem_node/porosity_model.hpp"
 #include "dem_node/scene_check.hpp"
 
 namespace coflux::dem {
@@ -25,6 +28,7 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid) {
     p_.diameter[i] = d;
     p_.volume[i] = vol;
     p_.mass[i] = rho * vol;
+    p_.inertia[i] = 0.1 * p_.mass[i] * d * d;  // 2/5 m r^2, solid sphere
   }
   if (s.has("particles.velocities")) {
     const auto vel = s.get_vec3_list("particles.velocities");
@@ -35,6 +39,8 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid) {
     }
   }
   substeps_ = int(s.get_int("dem.substeps"));
+  porosity_model_ = PorosityModelRegistry::instance().make(s.get_string("dem.porosity_model"), s);
+  min_porosity_ = s.get_double("dem.min_porosity");
   metrics_ = s.get_strings("output.metrics");
 
   for (const auto& name : s.get_strings("dem.effects")) {
@@ -44,13 +50,29 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid) {
     if (e->hooks() & kBodyForce) body_force_effects_.push_back(e);
     needs_ |= e->needs();
   }
+  // Contacts are asked for by contacts.model, not listed in dem.effects: one key says which model.
+  const std::string contact_model = s.get_string("contacts.model");
+  if (contact_model == "nscd") {
+    auto c = std::make_unique<Nscd>(s, grid_);
+    nscd_ = c.get();
+    impulse_effects_.push_back(nscd_);
+    effects_.push_back(std::move(c));
+    needs_ |= nscd_->needs();
+  } else if (contact_model != "none") {
+    auto c = std::make_unique<Contacts>(s, grid_);
+    contacts_ = c.get();
+    contact_effects_.push_back(contacts_);
+    effects_.push_back(std::move(c));
+    needs_ |= contacts_->needs();
+  }
 
   const size_t n = p_.size(), c = grid_.cells();
   fluid_force_.assign(n);
-  body_force_.assign(n);
+  substep_force_.assign(n, !contact_effects_.empty());
   at_.assign(n);
   drag_coefficient_.assign(n, 0.0);
   sums_.porosity.assign(c, 1.0);
+  cell_solid_.assign(c, 0.0);
   sums_.solid_velocity.assign(3 * c, 0.0);
   sums_.force_on_fluid.assign(3 * c, 0.0);
   sums_.beta.assign(c, 0.0);
@@ -95,7 +117,7 @@ void DemSolver::interpolate_fluid(const FluidView& f) {
 const CellSums& DemSolver::couple(const FluidView& fluid) {
   const size_t n = p_.size(), nc = grid_.cells();
   const double vcell = grid_.cell_volume();
-  centre_weights(p_, grid_, weights_);
+  porosity_model_->weights(p_, grid_, weights_);
 
   // Porosity and solid velocity from the particle volumes.
   std::fill(sums_.solid_velocity.begin(), sums_.solid_velocity.end(), 0.0);
@@ -112,23 +134,49 @@ const CellSums& DemSolver::couple(const FluidView& fluid) {
       sums_.solid_velocity[3 * c + 2] += v * p_.vz[i];
       sums_.solid_volume += v;
     }
+  porosity_clamps_last_ = 0;
   for (size_t c = 0; c < nc; ++c) {
+    cell_solid_[c] = solid[c];
     if (solid[c] > 0)
       for (int a = 0; a < 3; ++a) sums_.solid_velocity[3 * c + a] /= solid[c];
     solid[c] = 1.0 - solid[c] / vcell;
+    if (solid[c] < min_porosity_) {  // a cell packed beyond what the drag laws can take
+      solid[c] = min_porosity_;
+      ++porosity_clamps_last_;
+    }
   }
+  porosity_clamps_ += porosity_clamps_last_;
 
   interpolate_fluid(fluid);
+  fluid_forces_and_sums();
+  coupled_ = true;
+  return sums_;
+}
+
+const CellSums& DemSolver::refresh_fluid_forces(const FluidView& fluid) {
+  if (!coupled_)
+    throw std::logic_error("DemSolver::refresh_fluid_forces: call couple() first in this interval");
+  interpolate_fluid(fluid);
+  fluid_forces_and_sums();
+  return sums_;
+}
+
+void DemSolver::fluid_forces_and_sums() {
+  const size_t n = p_.size();
+  const double vcell = grid_.cell_volume();
   fluid_force_.zero();
   std::fill(drag_coefficient_.begin(), drag_coefficient_.end(), 0.0);
-  for (Effect* e : fluid_force_effects_) e->add_fluid_force(p_, at_, fluid_force_, drag_coefficient_);
+  for (Effect* e : fluid_force_effects_)
+    e->add_fluid_force(p_, at_, fluid_force_, drag_coefficient_);
 
-  // Scheme 3: the force on the fluid is minus the sum of the particle forces, with the same weights.
+  // Scheme 3: the force on the fluid is minus the sum of the particle forces, with the same
+  // weights.
   std::fill(sums_.force_on_fluid.begin(), sums_.force_on_fluid.end(), 0.0);
   std::fill(sums_.beta.begin(), sums_.beta.end(), 0.0);
   sums_.force_on_particles.setZero();
   for (size_t i = 0; i < n; ++i) {
-    sums_.force_on_particles += Eigen::Vector3d(fluid_force_.fx[i], fluid_force_.fy[i], fluid_force_.fz[i]);
+    sums_.force_on_particles +=
+        Eigen::Vector3d(fluid_force_.fx[i], fluid_force_.fy[i], fluid_force_.fz[i]);
     for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
       const size_t c = weights_.cell[e];
       const double w = weights_.weight[e];
@@ -138,21 +186,43 @@ const CellSums& DemSolver::couple(const FluidView& fluid) {
       sums_.beta[c] += w * drag_coefficient_[i] / vcell;
     }
   }
-  return sums_;
+}
+
+void DemSolver::substep_forces(double h) {
+  substep_force_.zero();
+  for (Effect* e : body_force_effects_) e->add_body_force(p_, substep_force_);
+  for (Effect* e : contact_effects_) e->add_contact_force(p_, substep_force_, h);
+}
+
+void DemSolver::kick(double h) {
+  const size_t n = p_.size();
+  for (size_t i = 0; i < n; ++i) {
+    const double inv_m = h / p_.mass[i];
+    p_.vx[i] += inv_m * (fluid_force_.fx[i] + substep_force_.fx[i]);
+    p_.vy[i] += inv_m * (fluid_force_.fy[i] + substep_force_.fy[i]);
+    p_.vz[i] += inv_m * (fluid_force_.fz[i] + substep_force_.fz[i]);
+  }
+  if (contact_effects_.empty()) return;  // only contacts exert torques
+  for (size_t i = 0; i < n; ++i) {
+    const double inv_i = h / p_.inertia[i];
+    p_.wx[i] += inv_i * substep_force_.tx[i];
+    p_.wy[i] += inv_i * substep_force_.ty[i];
+    p_.wz[i] += inv_i * substep_force_.tz[i];
+  }
 }
 
 Eigen::Vector3d DemSolver::advance(double dt) {
   const size_t n = p_.size();
   const double h = dt / substeps_;
+  // Symplectic Euler, read as leapfrog: the stored velocity is the one at the half step, so the
+  // scheme is second order and time-reversible for conservative forces (an elastic collision gives
+  // its energy back) with one force evaluation per substep. The fluid force is frozen over the
+  // interval (Scheme 3); body and contact forces are evaluated every substep.
   for (int s = 0; s < substeps_; ++s) {
-    body_force_.zero();
-    for (Effect* e : body_force_effects_) e->add_body_force(p_, body_force_);
-    // Symplectic Euler: velocity first, then position with the new velocity.
+    substep_forces(h);
+    kick(h);
+    for (Effect* e : impulse_effects_) e->apply_impulses(p_, h);
     for (size_t i = 0; i < n; ++i) {
-      const double inv_m = 1.0 / p_.mass[i];
-      p_.vx[i] += h * inv_m * (fluid_force_.fx[i] + body_force_.fx[i]);
-      p_.vy[i] += h * inv_m * (fluid_force_.fy[i] + body_force_.fy[i]);
-      p_.vz[i] += h * inv_m * (fluid_force_.fz[i] + body_force_.fz[i]);
       p_.x[i] += h * p_.vx[i];
       p_.y[i] += h * p_.vy[i];
       p_.z[i] += h * p_.vz[i];
@@ -161,7 +231,17 @@ Eigen::Vector3d DemSolver::advance(double dt) {
   }
   t_ += dt;
   ++intervals_;
+  coupled_ = false;  // the next refresh_fluid_forces() needs a couple() first
   return sums_.force_on_particles * dt;
+}
+
+double DemSolver::kinetic_energy() const {
+  double k = 0;
+  const size_t n = p_.size();
+  for (size_t i = 0; i < n; ++i)
+    k += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]) +
+         0.5 * p_.inertia[i] * (p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i]);
+  return k;
 }
 
 nlohmann::json DemSolver::report() const {
@@ -172,21 +252,36 @@ nlohmann::json DemSolver::report() const {
     if (name == "terminal_velocity") {
       // Mean particle speed at the end of the run: for a settled-out single sphere, v_t.
       double s = 0;
-      for (size_t i = 0; i < n; ++i) s += std::sqrt(p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
+      for (size_t i = 0; i < n; ++i)
+        s += std::sqrt(p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
       m[name] = n ? s / double(n) : 0.0;
     } else if (name == "particle_count") {
       m[name] = n;
     } else if (name == "kinetic_energy") {
-      double k = 0;
-      for (size_t i = 0; i < n; ++i)
-        k += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
-      m[name] = k;
+      m[name] = kinetic_energy();
     }
   }
   auto& eff = r["effects"] = nlohmann::json::object();
   for (const auto& e : effects_)
-    eff[e->name()] = {{"calls", e->counters().calls}, {"particle_evaluations", e->counters().particle_evaluations}};
-  r["counters"] = {{"intervals", intervals_}, {"substeps", substeps_done_}, {"particles", n}};
+    eff[e->name()] = {{"calls", e->counters().calls},
+                      {"particle_evaluations", e->counters().particle_evaluations}};
+  if (contacts_) eff[contacts_->name()] = contacts_->counters_json();
+  if (nscd_) eff[nscd_->name()] = nscd_->counters_json();
+  const nlohmann::json contacts = contacts_ ? contacts_->counters_json() : nlohmann::json();
+  r["counters"] = {{"intervals", intervals_},
+                   {"substeps", substeps_done_},
+                   {"particles", n},
+                   {"kinetic_energy", kinetic_energy()},
+                   {"porosity_model", porosity_model_->name()},
+                   {"porosity_clamps", porosity_clamps_},
+                   {"porosity_clamps_last", porosity_clamps_last_},
+                   {"neighbour_rebuilds", contacts_ ? contacts_->neighbour_rebuilds()
+                                          : nscd_   ? nscd_->neighbour_rebuilds()
+                                                    : 0},
+                   {"contacts", contacts_ ? contacts["contacts"].get<uint64_t>()
+                                : nscd_   ? nscd_->touching()
+                                          : 0},
+                   {"wall_contacts", contacts_ ? contacts["wall_contacts"].get<uint64_t>() : 0}};
   return r;
 }
 

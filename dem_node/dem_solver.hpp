@@ -9,10 +9,9 @@
 // by construction.
 #include <Eigen/Core>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "common/grid.hpp"
 #include "dem_node/coupling_weights.hpp"
@@ -24,6 +23,10 @@ class Scene;
 }
 
 namespace coflux::dem {
+
+class Contacts;
+class Nscd;
+class PorosityModel;
 
 struct FluidView {
   const double* velocity = nullptr;           // 3 per cell, interstitial, m/s
@@ -47,10 +50,27 @@ class DemSolver {
   ~DemSolver();
 
   const CellSums& couple(const FluidView& fluid);
+  // semi_implicit coupling (DESIGN.md "One coupling step"): after couple() with u_f(t_k) has given
+  // the fluid eps, u_s and beta, recomputes every particle's fluid force from the fluid's
+  // u_f(t_k + dt) with the same kernel weights and porosity, and the cell sums of those forces
+  // (force_on_fluid, force_on_particles); advance() then uses these forces. Precondition: couple()
+  // was called this interval.
+  const CellSums& refresh_fluid_forces(const FluidView& fluid);
   // Returns the impulse (N s) the fluid forces delivered to the particles over dt.
   Eigen::Vector3d advance(double dt);
 
   const Particles& particles() const { return p_; }
+  // For tests and set-up code that place particles or give them spin before the first step.
+  Particles& mutable_particles() { return p_; }
+  // The contact pipeline, or nullptr when contacts.model is "none".
+  const Contacts* contacts() const { return contacts_; }
+  // The hard-contact pipeline, or nullptr unless contacts.model is "nscd".
+  const Nscd* nscd() const { return nscd_; }
+  // Solid volume per cell from the last couple(), before the porosity clamp, m^3.
+  const std::vector<double>& cell_solid_volume() const { return cell_solid_; }
+  const CouplingWeights& weights() const { return weights_; }
+  // Translational + rotational kinetic energy of all particles, J.
+  double kinetic_energy() const;
   double time() const { return t_; }
   std::vector<std::string> active_effects() const;
   // Metrics the scene asked for (output.metrics), effect counters, step counters.
@@ -58,16 +78,31 @@ class DemSolver {
 
  private:
   void interpolate_fluid(const FluidView& fluid);
+  // The forces that change every substep (body and contact), at the current state.
+  void substep_forces(double h);
+  // Velocity (and spin) update by h under the frozen fluid force and the substep forces.
+  void kick(double h);
+  // The fluid forces of the particles at the interpolated fluid, and their cell sums (Scheme 3).
+  void fluid_forces_and_sums();
+  bool coupled_ = false;  // couple() ran since the last advance()
 
   Grid grid_;
   Particles p_;
-  Forces fluid_force_, body_force_;
+  Forces fluid_force_;
+  Forces substep_force_;  // body + contact; carries torques only when contacts are active
   FluidAtParticles at_;
   std::vector<double> drag_coefficient_;
   CouplingWeights weights_;
+  std::unique_ptr<PorosityModel> porosity_model_;
+  double min_porosity_ = 0.0;
+  std::vector<double> cell_solid_;
+  uint64_t porosity_clamps_ = 0, porosity_clamps_last_ = 0;
   CellSums sums_;
   std::vector<std::unique_ptr<Effect>> effects_;
-  std::vector<Effect*> fluid_force_effects_, body_force_effects_;
+  std::vector<Effect*> fluid_force_effects_, body_force_effects_, contact_effects_,
+      impulse_effects_;
+  Contacts* contacts_ = nullptr;
+  Nscd* nscd_ = nullptr;
   unsigned needs_ = 0;
   int substeps_ = 1;
   double t_ = 0.0;

@@ -19,12 +19,15 @@ namespace coflux::dem {
 enum Hook : unsigned {
   kFluidForce = 1u << 0,  // once per coupling interval, from the fluid at the particles
   kBodyForce = 1u << 1,   // every substep, force independent of the fluid
+  kContact = 1u << 2,     // every substep, forces and torques between particles and walls
+  kImpulse = 1u << 3,     // every substep, after the forces' kick: contact impulses (hard contacts)
 };
 
 enum Need : unsigned {
   kNeedFluidVelocity = 1u << 0,
   kNeedPressureGradient = 1u << 1,
   kNeedPorosity = 1u << 2,
+  kNeedNeighbours = 1u << 3,  // a neighbour search (linked cells + Verlet lists)
 };
 
 struct EffectCounters {
@@ -46,6 +49,12 @@ class Effect {
                                std::vector<double>& /*drag_coefficient*/) {}
   // kBodyForce: add this effect's force on each particle to f.
   virtual void add_body_force(const Particles&, Forces&) {}
+  // kContact: add this effect's contact forces and torques (f.tx.. are sized) for a substep of
+  // length h (the tangential springs integrate their history over it).
+  virtual void add_contact_force(const Particles&, Forces&, double /*h*/) {}
+  // kImpulse: change the velocities and spins by contact impulses, so that the drift over the
+  // substep h that follows keeps every contact unilateral.
+  virtual void apply_impulses(Particles&, double /*h*/) {}
 
   const EffectCounters& counters() const { return counters_; }
 

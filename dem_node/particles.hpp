@@ -1,6 +1,7 @@
 #pragma once
 // Particle state as a structure of arrays: each loop over particles streams through a few
 // contiguous arrays, which is what keeps the DEM's hot loops vectorizable and cache-friendly.
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -9,33 +10,40 @@ namespace coflux::dem {
 struct Particles {
   std::vector<double> x, y, z;     // centre, m
   std::vector<double> vx, vy, vz;  // velocity, m/s
+  std::vector<double> wx, wy, wz;  // angular velocity, rad/s
   std::vector<double> diameter;    // m
   std::vector<double> mass;        // kg
   std::vector<double> volume;      // m^3
+  std::vector<double> inertia;     // moment of inertia about the centre, kg m^2 (2/5 m r^2)
 
   size_t size() const { return x.size(); }
   void resize(size_t n) {
-    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &diameter, &mass, &volume}) v->assign(n, 0.0);
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &diameter, &mass, &volume, &inertia})
+      v->assign(n, 0.0);
   }
 };
 
 // Per-particle force arrays, one set per force family (fluid forces are frozen over a coupling
 // interval; body and contact forces change every substep).
+// Torques are only assigned (and only read) by the contact pipeline, so a scene without contacts
+// carries none.
 struct Forces {
   std::vector<double> fx, fy, fz;
-  void assign(size_t n) {
+  std::vector<double> tx, ty, tz;  // torque about the centre, N m
+  void assign(size_t n, bool with_torque = false) {
     for (auto* v : {&fx, &fy, &fz}) v->assign(n, 0.0);
+    for (auto* v : {&tx, &ty, &tz}) v->assign(with_torque ? n : 0, 0.0);
   }
   void zero() {
-    for (auto* v : {&fx, &fy, &fz}) std::fill(v->begin(), v->end(), 0.0);
+    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz}) std::fill(v->begin(), v->end(), 0.0);
   }
 };
 
 // The fluid seen by each particle, interpolated from the coupling grid with the same weights the
 // cell sums use (so the forces on the two sides stay equal and opposite).
 struct FluidAtParticles {
-  double density = 0.0;    // kg/m^3
-  double viscosity = 0.0;  // Pa s
+  double density = 0.0;               // kg/m^3
+  double viscosity = 0.0;             // Pa s
   std::vector<double> ux, uy, uz;     // interstitial fluid velocity, m/s
   std::vector<double> gpx, gpy, gpz;  // pressure gradient, Pa/m
   std::vector<double> porosity;

@@ -16,14 +16,20 @@ FluidNode::FluidNode(msgs::Bus& bus, const scene::Scene& scene)
       link_(bus, msgs::Role::fluid, grid_.hash(), scene.hash()),
       fields_out_(bus),
       particles_in_(bus) {
-  spdlog::info("fluid model '{}' on {}x{}x{} cells", model_->name(), grid_.n[0], grid_.n[1], grid_.n[2]);
+  spdlog::info("fluid model '{}' on {}x{}x{} cells, {} coupling", model_->name(), grid_.n[0],
+               grid_.n[1], grid_.n[2], scene.get_string("coupling.scheme"));
 }
 
 void FluidNode::run() {
-  const auto ready_timeout = milliseconds(int64_t(scene_.get_double("coupling.ready_timeout") * 1000));
+  const auto ready_timeout =
+      milliseconds(int64_t(scene_.get_double("coupling.ready_timeout") * 1000));
   const auto deadline = milliseconds(int64_t(scene_.get_double("coupling.step_deadline") * 1000));
+  const std::string scheme = scene_.get_string("coupling.scheme");
+  // The coupler reads the fields too when it records; volatile samples written before its reader
+  // matched would be lost.
+  const uint32_t readers = 1 + (scene_.get_int("output.record_every") > 0 ? 1 : 0);
   link_.handshake(ready_timeout, [&] {
-    return fields_out_.matched_readers() >= 1 && particles_in_.matched_writers() >= 1;
+    return fields_out_.matched_readers() >= readers && particles_in_.matched_writers() >= 1;
   });
 
   msgs::FluidFields out;
@@ -36,14 +42,28 @@ void FluidNode::run() {
   msgs::ParticleFields in;
   double solver_s = 0;
 
+  // one_way: the fluid ignores the particles, so its model sees no particle at all (eps = 1, no
+  // force, no drag coefficient); the ParticleFields are still awaited and checked, to keep the
+  // lockstep and the record.
+  const size_t nc = grid_.cells();
+  const std::vector<double> ones(nc, 1.0), zeros3(3 * nc, 0.0), zeros(nc, 0.0);
+  const ParticleView no_particles{ones.data(), zeros3.data(), zeros3.data(), zeros.data()};
+
+  auto publish = [&](uint64_t step, double time) {
+    out.header.step = step;
+    out.header.time = time;
+    model_->fields(out.velocity, out.pressure_gradient);
+    fields_out_.write(out);
+  };
+
   for (uint64_t k = 0;; ++k) {
     const msgs::StepCommand cmd = link_.next_command(k, deadline);
     if (cmd.command == msgs::Command::stop) break;
 
-    out.header.step = k;
-    out.header.time = cmd.header.time;
-    model_->fields(out.velocity, out.pressure_gradient);
-    fields_out_.write(out);
+    // explicit and one_way: u_f(t_k) goes out first. semi_implicit: u_f(t_k) went out at the end
+    // of the previous step (or here, for the first one), and u_f(t_k + dt) goes out after the
+    // advance, with the step number k + 1 it starts.
+    if (scheme != "semi_implicit" || k == 0) publish(k, cmd.header.time);
 
     const msgs::Expected expect{link_.bus().run_id(), k, grid_.hash(), uint32_t(grid_.cells())};
     bool got = false;
@@ -63,10 +83,15 @@ void FluidNode::run() {
         deadline, "ParticleFields for step " + std::to_string(k));
 
     const auto t0 = steady_clock::now();
-    const ParticleView view{in.porosity.data(), in.solid_velocity.data(), in.force_on_fluid.data(), in.beta.data()};
-    const Eigen::Vector3d ms(cmd.momentum_source[0], cmd.momentum_source[1], cmd.momentum_source[2]);
+    const ParticleView view = scheme == "one_way"
+                                  ? no_particles
+                                  : ParticleView{in.porosity.data(), in.solid_velocity.data(),
+                                                 in.force_on_fluid.data(), in.beta.data()};
+    const Eigen::Vector3d ms(cmd.momentum_source[0], cmd.momentum_source[1],
+                             cmd.momentum_source[2]);
     const Eigen::Vector3d impulse = model_->advance(cmd.dt, view, ms);
     solver_s += duration<double>(steady_clock::now() - t0).count();
+    if (scheme == "semi_implicit") publish(k + 1, cmd.header.time + cmd.dt);
     link_.announce(msgs::NodeState::stepped, k, {impulse.x(), impulse.y(), impulse.z()});
   }
   auto report = model_->report();

@@ -1,9 +1,17 @@
-# The launcher (`coflux run`), and the child-process helper it shares with the tests.
+# The launcher (`coflux run`, `coflux replay`), the recording reader and replay_node, and the child-process helper it shares with the tests.
 add_library(coflux_process STATIC child_process.cpp)
 target_include_directories(coflux_process PUBLIC ${CMAKE_SOURCE_DIR})
 
-add_executable(coflux main.cpp run_launcher.cpp)
+add_library(coflux_recording STATIC recording.cpp)
+target_include_directories(coflux_recording PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(coflux_recording PUBLIC coflux_h5 coflux_msgs)
+
+# replay_node: stands in for fluid_node or dem_node with a recorded run.
+add_executable(replay_node replay_main.cpp replay_node.cpp)
+target_link_libraries(replay_node PRIVATE coflux_recording coflux_msgs coflux_common nlohmann_json::nlohmann_json)
+
+add_executable(coflux main.cpp run_launcher.cpp replay_launcher.cpp)
 target_compile_definitions(coflux PRIVATE COFLUX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(coflux PRIVATE coflux_process coflux_common coflux_dem coflux_fluid CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(coflux PRIVATE coflux_process coflux_recording coflux_common coflux_dem coflux_fluid CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The loopback DDS configuration travels with the binaries.
 configure_file(cyclonedds-loopback.xml ${CMAKE_BINARY_DIR}/bin/cyclonedds-loopback.xml COPYONLY)

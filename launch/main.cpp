@@ -1,11 +1,14 @@
 // coflux: the launcher. `coflux run [SCENE] [--out DIR] [--set key=value]...` runs a
-// co-simulation as three processes over DDS (see run_launcher.hpp). The shell script beside this
-// file (launch/coflux) installs what is missing and builds before it calls this program.
+// co-simulation as three processes over DDS (see run_launcher.hpp); `coflux replay RUN.h5 --as
+// fluid|dem [--out DIR] [--verify]` replays one side of a recorded run (replay_launcher.hpp). The
+// shell script beside this file (launch/coflux) installs what is missing and builds before it calls
+// this program.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 
 #include "common/scene_schema.hpp"
+#include "launch/replay_launcher.hpp"
 #include "launch/run_launcher.hpp"
 
 int main(int argc, char** argv) {
@@ -14,25 +17,50 @@ int main(int argc, char** argv) {
 
   coflux::launch::RunRequest run;
   run.bin_dir = std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
-  auto* r = app.add_subcommand("run", "Run a scene: coupler, fluid_node and dem_node as separate processes");
+  auto* r = app.add_subcommand(
+      "run", "Run a scene: coupler, fluid_node and dem_node as separate processes");
   r->add_option("scene", run.scene_file, "Scene file (TOML); default: the embedded default scene")
       ->check(CLI::ExistingFile);
   r->add_option("--out", run.out_dir, "Output folder (default: runs/<scene>-<date>-<time>)");
-  r->add_option("--set", run.overrides, "Override a scene key, e.g. --set particles.diameter=3e-3 (repeatable)")
+  r->add_option("--set", run.overrides,
+                "Override a scene key, e.g. --set particles.diameter=3e-3 (repeatable)")
       ->take_all();
-  r->add_option("--dds-config", run.dds_config,
-                "Cyclone DDS configuration (default: launch/cyclonedds-loopback.xml, loopback only)")
+  r->add_option(
+       "--dds-config", run.dds_config,
+       "Cyclone DDS configuration (default: launch/cyclonedds-loopback.xml, loopback only)")
       ->check(CLI::ExistingFile);
   r->add_flag("--quiet", run.quiet, "No progress or summary on the terminal");
 
-  auto* keys = app.add_subcommand("scene-keys", "List every scene key with its type, default, range and unit");
+  coflux::launch::ReplayRequest replay;
+  replay.bin_dir = run.bin_dir;
+  auto* rp =
+      app.add_subcommand("replay", "Replay one side of a recorded run against the live other side");
+  rp->add_option("recording", replay.recording, "The record of a run (its run.h5)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  rp->add_option("--as", replay.as, "The side the recording stands in for")
+      ->required()
+      ->check(CLI::IsMember({"fluid", "dem"}));
+  rp->add_option("--out", replay.out_dir, "Output folder (default: runs/replay-<date>-<time>)");
+  rp->add_flag("--verify", replay.verify,
+               "Exit non-zero (3) when a field of the live node differs from the recording, naming "
+               "the first");
+  rp->add_option("--dds-config", replay.dds_config,
+                 "Cyclone DDS configuration (default: loopback only)")
+      ->check(CLI::ExistingFile);
+  rp->add_flag("--quiet", replay.quiet, "No progress or summary on the terminal");
+
+  auto* keys = app.add_subcommand("scene-keys",
+                                  "List every scene key with its type, default, range and unit");
 
   CLI11_PARSE(app, argc, argv);
   if (*r) return coflux::launch::run_scene(run);
+  if (*rp) return coflux::launch::replay_run(replay);
   if (*keys) {
     for (const auto& k : coflux::scene::all_keys()) {
-      std::cout << k.path << "  (" << coflux::scene::kind_name(k.kind) << (k.unit.empty() ? "" : ", " + k.unit)
-                << (k.required ? ", required" : "") << (k.default_toml ? ", default " + *k.default_toml : "") << ")";
+      std::cout << k.path << "  (" << coflux::scene::kind_name(k.kind)
+                << (k.unit.empty() ? "" : ", " + k.unit) << (k.required ? ", required" : "")
+                << (k.default_toml ? ", default " + *k.default_toml : "") << ")";
       if (!k.choices.empty()) {
         std::cout << "  one of:";
         for (const auto& c : k.choices) std::cout << " " << c;

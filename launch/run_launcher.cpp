@@ -11,10 +11,9 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
@@ -53,7 +52,8 @@ std::string tail_of(const std::string& path, size_t lines) {
   std::vector<std::string> all;
   for (std::string l; std::getline(f, l);) all.push_back(l);
   std::string out;
-  for (size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) out += all[i] + "\n";
+  for (size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i)
+    out += all[i] + "\n";
   return out;
 }
 
@@ -66,10 +66,12 @@ void write_json(const std::string& path, const json& j) {
 bool render_progress(const std::string& line, bool tty) {
   unsigned long long k = 0, n = 0;
   double t = 0, wall = 0, eta = 0;
-  if (std::sscanf(line.c_str(), "progress step %llu/%llu t=%lf s wall=%lf s eta=%lf s", &k, &n, &t, &wall, &eta) != 5)
+  if (std::sscanf(line.c_str(), "progress step %llu/%llu t=%lf s wall=%lf s eta=%lf s", &k, &n, &t,
+                  &wall, &eta) != 5)
     return false;
   char buf[160];
-  std::snprintf(buf, sizeof buf, "  step %llu/%llu  t = %.4g s  wall %.1f s  ETA %.1f s", k, n, t, wall, eta);
+  std::snprintf(buf, sizeof buf, "  step %llu/%llu  t = %.4g s  wall %.1f s  ETA %.1f s", k, n, t,
+                wall, eta);
   if (tty) {
     std::fprintf(stderr, "\r%-78s", buf);
     if (k == n) std::fprintf(stderr, "\n");
@@ -94,8 +96,9 @@ void check_metric_names(const scene::Scene& s) {
 }  // namespace
 
 std::string default_dds_config() {
-  for (const fs::path& p : {fs::path(COFLUX_SOURCE_DIR) / "launch" / "cyclonedds-loopback.xml",
-                           fs::read_symlink("/proc/self/exe").parent_path() / "cyclonedds-loopback.xml"})
+  for (const fs::path& p :
+       {fs::path(COFLUX_SOURCE_DIR) / "launch" / "cyclonedds-loopback.xml",
+        fs::read_symlink("/proc/self/exe").parent_path() / "cyclonedds-loopback.xml"})
     if (fs::exists(p)) return fs::absolute(p).string();
   throw std::runtime_error("cyclonedds-loopback.xml not found beside the launcher or in launch/");
 }
@@ -115,8 +118,9 @@ int run_scene(const RunRequest& req) {
   std::unique_ptr<scene::Scene> sc;
   std::string out = req.out_dir;
   try {
-    sc = std::make_unique<scene::Scene>(req.scene_file.empty() ? scene::Scene::embedded_default(req.overrides)
-                                                               : scene::Scene::load_file(req.scene_file, req.overrides));
+    sc = std::make_unique<scene::Scene>(
+        req.scene_file.empty() ? scene::Scene::embedded_default(req.overrides)
+                               : scene::Scene::load_file(req.scene_file, req.overrides));
     summary["scene"] = sc->get_string("scene.name");
     dem::check_scene_names(*sc);
     fluid::check_scene_names(*sc);
@@ -151,13 +155,14 @@ int run_scene(const RunRequest& req) {
     return a;
   };
 
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_interrupt;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
   if (!req.quiet)
-    std::cerr << "coflux: run " << run_id << " of '" << sc->get_string("scene.name") << "' into " << out << "\n";
+    std::cerr << "coflux: run " << run_id << " of '" << sc->get_string("scene.name") << "' into "
+              << out << "\n";
   SpawnOptions copt = base;
   copt.capture_stdout = true;
   copt.stderr_file = out + "/coupler.log";
@@ -169,8 +174,13 @@ int run_scene(const RunRequest& req) {
   fs::remove(out + "/coupler.json");
 
   ChildProcess coupler(argv_of("coupler", {"--out", out, "--progress"}), copt);
-  ChildProcess fluid(argv_of("fluid_node", {}), fopt);
-  ChildProcess dem(argv_of("dem_node", {}), dopt);
+  auto node_argv = [&](const std::string& node, SpawnOptions& o) {
+    if (!req.stand_in || req.stand_in->node != node) return argv_of(node, {});
+    o.stdout_file = out + "/" + req.stand_in->program + ".log";
+    return argv_of(req.stand_in->program, req.stand_in->args);
+  };
+  ChildProcess fluid(node_argv("fluid_node", fopt), fopt);
+  ChildProcess dem(node_argv("dem_node", dopt), dopt);
   write_json(out + "/processes.json", {{"run_id", run_id},
                                        {"coupler", coupler.pid()},
                                        {"fluid_node", fluid.pid()},
@@ -181,7 +191,7 @@ int run_scene(const RunRequest& req) {
   std::optional<steady_clock::time_point> coupler_end;
   while (coupler.running() || fluid.running() || dem.running()) {
     if (auto line = coupler.read_line(milliseconds(100))) {
-      if (!render_progress(*line, tty) && !req.quiet) std::cerr << *line << "\n";
+      if (!req.quiet && !render_progress(*line, tty)) std::cerr << *line << "\n";
     }
     // Ctrl-C: first the coupler (it stops the nodes cleanly), a second one kills everything.
     if (g_interrupts > forwarded) {
@@ -196,7 +206,8 @@ int run_scene(const RunRequest& req) {
     if (!coupler.running() && !coupler_end) coupler_end = steady_clock::now();
     // A node outliving the coupler by a few seconds is stuck: it is told, then made, to stop.
     if (coupler_end && steady_clock::now() - *coupler_end > seconds(5))
-      for (auto* p : {&fluid, &dem}) p->signal(steady_clock::now() - *coupler_end > seconds(8) ? SIGKILL : SIGTERM);
+      for (auto* p : {&fluid, &dem})
+        p->signal(steady_clock::now() - *coupler_end > seconds(8) ? SIGKILL : SIGTERM);
   }
   while (coupler.read_line(milliseconds(0))) {
   }
@@ -217,7 +228,9 @@ int run_scene(const RunRequest& req) {
   if (!ok && summary.value("error", "").empty()) {
     std::string why;
     for (auto [name, code] : {std::pair{"coupler", cc}, {"fluid_node", fc}, {"dem_node", dc}})
-      if (code != 0) why += std::string(why.empty() ? "" : "; ") + name + " exited with code " + std::to_string(code);
+      if (code != 0)
+        why += std::string(why.empty() ? "" : "; ") + name + " exited with code " +
+               std::to_string(code);
     if (why.empty()) why = "the coupler wrote no result";
     summary["error"] = why + "; see the logs in " + out;
   }
@@ -225,13 +238,15 @@ int run_scene(const RunRequest& req) {
 
   if (!req.quiet) {
     if (ok) {
-      std::cerr << "coflux: done, " << summary["steps"] << " steps, " << summary["sim_time"] << " s simulated in "
-                << summary["wall_s"]["total"].get<double>() << " s\n";
-      for (const auto& [k, v] : summary["metrics"].items()) std::cerr << "  metrics." << k << " = " << v << "\n";
-      std::cerr << "  balance.max_rel_imbalance = " << summary["balance"].value("max_rel_imbalance", 0.0) << "\n";
+      std::cerr << "coflux: done, " << summary["steps"] << " steps, " << summary["sim_time"]
+                << " s simulated in " << summary["wall_s"]["total"].get<double>() << " s\n";
+      for (const auto& [k, v] : summary["metrics"].items())
+        std::cerr << "  metrics." << k << " = " << v << "\n";
+      std::cerr << "  balance.max_rel_imbalance = "
+                << summary["balance"].value("max_rel_imbalance", 0.0) << "\n";
     } else {
       std::cerr << "coflux: run failed: " << summary["error"].get<std::string>() << "\n";
-      for (const char* log : {"coupler.log", "fluid_node.log", "dem_node.log"}) {
+      for (const char* log : {"coupler.log", "fluid_node.log", "dem_node.log", "replay_node.log"}) {
         const auto t = tail_of(out + "/" + log, 3);
         if (!t.empty()) std::cerr << "--- " << log << " (last lines)\n" << t;
       }

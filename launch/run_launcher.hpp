@@ -3,10 +3,19 @@
 // coupler, fluid_node and dem_node as separate processes in a fresh run id (the DDS partition)
 // on the loopback DDS configuration, shows progress, forwards Ctrl-C, collects the exit codes and
 // writes DIR/summary.json.
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace coflux::launch {
+
+// A program that takes a node's place in the run (replay_node for `coflux replay`): it gets the
+// same --run-id and scene arguments as the node, then `args`.
+struct StandIn {
+  std::string node;     // "fluid_node" or "dem_node"
+  std::string program;  // in bin_dir
+  std::vector<std::string> args;
+};
 
 struct RunRequest {
   std::string scene_file;  // empty: the embedded default scene
@@ -15,6 +24,7 @@ struct RunRequest {
   std::string dds_config;  // empty: the loopback configuration beside the launcher
   std::string bin_dir;     // where coupler, fluid_node and dem_node are
   bool quiet = false;
+  std::optional<StandIn> stand_in;
 };
 
 // Returns the launcher's exit code: 0 when the run finished with status ok.

@@ -14,7 +14,7 @@ enum class Role : int32_t { coupler = 0, fluid = 1, dem = 2 };
 enum class NodeState : int32_t { starting = 0, ready = 1, stepped = 2, done = 3, error = 4 };
 enum class Command : int32_t { advance = 0, checkpoint = 1, stop = 2 };
 
-const char* role_name(Role r);        // "coupler", "fluid_node", "dem_node"
+const char* role_name(Role r);  // "coupler", "fluid_node", "dem_node"
 const char* state_name(NodeState s);
 
 struct Header {
@@ -58,6 +58,14 @@ struct ParticleFields {
   Vec3 force_on_particles{};
   uint32_t particle_count = 0;
   double solid_volume = 0.0;
+};
+
+struct ParticleSnapshot {
+  Header header;
+  uint32_t count = 0;
+  std::vector<double> position;  // 3 per particle
+  std::vector<double> velocity;  // 3 per particle
+  std::vector<double> diameter;  // 1 per particle
 };
 
 struct NodeStatus {

@@ -27,39 +27,64 @@ std::string check_finite3(const char* name, const Vec3& v) {
 }  // namespace
 
 std::string check(const Header& h, const Expected& e) {
-  if (h.run_id != e.run_id) return "foreign run id '" + h.run_id + "' (this run is '" + e.run_id + "')";
+  if (h.run_id != e.run_id)
+    return "foreign run id '" + h.run_id + "' (this run is '" + e.run_id + "')";
   if (h.step < e.step)
     return "stale step " + std::to_string(h.step) + " (expected " + std::to_string(e.step) + ")";
   if (h.step > e.step)
-    return "step " + std::to_string(h.step) + " from the future (expected " + std::to_string(e.step) + ")";
+    return "step " + std::to_string(h.step) + " from the future (expected " +
+           std::to_string(e.step) + ")";
   if (h.grid_hash != e.grid_hash) return "grid hash differs from this node's grid";
   if (!std::isfinite(h.time)) return "time is not finite";
   return {};
 }
 
+// The fields checks look at the sample itself (run id, shape, finiteness) before its step, so
+// that the reason given for a malformed sample does not depend on when it arrived.
 std::string check(const FluidFields& m, const Expected& e) {
-  if (auto r = check(m.header, e); !r.empty()) return r;
+  if (m.header.run_id != e.run_id) return check(m.header, e);
   if (m.cells != e.cells)
     return "cells = " + std::to_string(m.cells) + ", the grid has " + std::to_string(e.cells);
   if (!(std::isfinite(m.density) && m.density > 0)) return "fluid density is not a positive number";
-  if (!(std::isfinite(m.viscosity) && m.viscosity > 0)) return "fluid viscosity is not a positive number";
+  if (!(std::isfinite(m.viscosity) && m.viscosity > 0))
+    return "fluid viscosity is not a positive number";
   if (auto r = check_array("velocity", m.velocity, 3 * size_t{e.cells}); !r.empty()) return r;
-  return check_array("pressure_gradient", m.pressure_gradient, 3 * size_t{e.cells});
+  if (auto r = check_array("pressure_gradient", m.pressure_gradient, 3 * size_t{e.cells});
+      !r.empty())
+    return r;
+  return check(m.header, e);
 }
 
 std::string check(const ParticleFields& m, const Expected& e) {
-  if (auto r = check(m.header, e); !r.empty()) return r;
+  if (m.header.run_id != e.run_id) return check(m.header, e);
   if (m.cells != e.cells)
     return "cells = " + std::to_string(m.cells) + ", the grid has " + std::to_string(e.cells);
   if (auto r = check_array("porosity", m.porosity, e.cells); !r.empty()) return r;
   for (size_t i = 0; i < m.porosity.size(); ++i)
     if (m.porosity[i] < 0.0 || m.porosity[i] > 1.0)
-      return "porosity[" + std::to_string(i) + "] = " + std::to_string(m.porosity[i]) + " is outside [0, 1]";
-  if (auto r = check_array("solid_velocity", m.solid_velocity, 3 * size_t{e.cells}); !r.empty()) return r;
-  if (auto r = check_array("force_on_fluid", m.force_on_fluid, 3 * size_t{e.cells}); !r.empty()) return r;
+      return "porosity[" + std::to_string(i) + "] = " + std::to_string(m.porosity[i]) +
+             " is outside [0, 1]";
+  if (auto r = check_array("solid_velocity", m.solid_velocity, 3 * size_t{e.cells}); !r.empty())
+    return r;
+  if (auto r = check_array("force_on_fluid", m.force_on_fluid, 3 * size_t{e.cells}); !r.empty())
+    return r;
   if (auto r = check_array("beta", m.beta, e.cells); !r.empty()) return r;
   if (auto r = check_finite3("force_on_particles", m.force_on_particles); !r.empty()) return r;
-  if (!(std::isfinite(m.solid_volume) && m.solid_volume >= 0)) return "solid volume is not a non-negative number";
+  if (!(std::isfinite(m.solid_volume) && m.solid_volume >= 0))
+    return "solid volume is not a non-negative number";
+  return check(m.header, e);
+}
+
+std::string check(const ParticleSnapshot& m, const Expected& e, uint32_t particles) {
+  if (auto r = check(m.header, e); !r.empty()) return r;
+  if (m.count != particles)
+    return "count = " + std::to_string(m.count) + ", expected " + std::to_string(particles) +
+           " particles";
+  if (auto r = check_array("position", m.position, 3 * size_t{particles}); !r.empty()) return r;
+  if (auto r = check_array("velocity", m.velocity, 3 * size_t{particles}); !r.empty()) return r;
+  if (auto r = check_array("diameter", m.diameter, particles); !r.empty()) return r;
+  for (size_t i = 0; i < m.diameter.size(); ++i)
+    if (!(m.diameter[i] > 0)) return "diameter[" + std::to_string(i) + "] is not positive";
   return {};
 }
 

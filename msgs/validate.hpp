@@ -20,5 +20,8 @@ std::string check(const Header& h, const Expected& e);
 std::string check(const FluidFields& m, const Expected& e);
 std::string check(const ParticleFields& m, const Expected& e);
 std::string check(const StepCommand& m, const Expected& e);
+// `particles` is the count the snapshot must have (the DEM's particle count); Expected::cells is
+// not used.
+std::string check(const ParticleSnapshot& m, const Expected& e, uint32_t particles);
 
 }  // namespace coflux::msgs

@@ -144,6 +144,28 @@ struct WireTraits<ParticleFields> {
 };
 
 template <>
+struct WireTraits<ParticleSnapshot> {
+  using Wire = coflux_wire_ParticleSnapshot;
+  static constexpr const char* topic_name = "coflux_ParticleSnapshot";
+  static constexpr QosProfile profile = QosProfile::lockstep;
+  static const dds_topic_descriptor_t* descriptor() { return &coflux_wire_ParticleSnapshot_desc; }
+  static void to_wire(const ParticleSnapshot& m, Wire& w) {
+    wire::to_wire(m.header, w.header);
+    w.count = m.count;
+    wire::borrow(m.position, w.position);
+    wire::borrow(m.velocity, w.velocity);
+    wire::borrow(m.diameter, w.diameter);
+  }
+  static void from_wire(const Wire& w, ParticleSnapshot& m) {
+    wire::from_wire(w.header, m.header);
+    m.count = w.count;
+    wire::own(w.position, m.position);
+    wire::own(w.velocity, m.velocity);
+    wire::own(w.diameter, m.diameter);
+  }
+};
+
+template <>
 struct WireTraits<NodeStatus> {
   using Wire = coflux_wire_NodeStatus;
   static constexpr const char* topic_name = "coflux_NodeStatus";

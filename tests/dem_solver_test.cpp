@@ -40,7 +40,8 @@ TEST(PaperDrag, UnknownLawListsTheKnownOnes) {
     DragLawRegistry::instance().make("stokes_please", s);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("known: paper"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("known: beetstra, di_felice, gidaspow, paper, wen_yu"), std::string::npos)
+        << e.what();
   }
 }
 

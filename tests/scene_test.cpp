@@ -267,9 +267,9 @@ TEST(Overrides, MalformedOverridesAreRefused) {
 
 TEST(Overrides, BadChoiceSuggestsTheChoiceItAbbreviates) {
   const std::string e =
-      error_of([] { Scene::load_file(kSettlingSphere, {"contacts.model=hertz"}); });
-  EXPECT_EQ(e.rfind("--set contacts.model=hertz: contacts.model: must be one of ", 0), 0u) << e;
-  EXPECT_NE(e.find("(did you mean 'hertz_mindlin'?)"), std::string::npos) << e;
+      error_of([] { Scene::load_file(kSettlingSphere, {"coupling.scheme=semi"}); });
+  EXPECT_EQ(e.rfind("--set coupling.scheme=semi: coupling.scheme: must be one of ", 0), 0u) << e;
+  EXPECT_NE(e.find("(did you mean 'semi_implicit'?)"), std::string::npos) << e;
 }
 
 TEST(Overrides, NewSectionMustStillBeComplete) {

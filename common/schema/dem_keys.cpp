@@ -7,33 +7,136 @@ namespace coflux::scene::schema {
 
 void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys) {
   using K = Kind;
-  sections.insert(sections.end(), {
-                                      {"particles", false, "the particles' properties and initial state"},
-                                      {"dem", false, "the DEM integrator and the forces it applies"},
-                                      {"drag", false, "fluid-particle drag law"},
-                                      {"contacts", false, "particle-particle contact model"},
-                                  });
-  keys.insert(keys.end(), {
-      Key("particles.diameter", K::Double, "particle diameter").gt(0).le(1).mandatory().in("m"),
-      Key("particles.density", K::Double, "particle material density").gt(0).mandatory().in("kg/m^3"),
-      Key("particles.positions", K::Vec3List, "initial particle centres").mandatory().in("m"),
-      Key("particles.velocities", K::Vec3List, "initial particle velocities, one per position (at rest if absent)")
-          .in("m/s"),
+  sections.insert(
+      sections.end(),
+      {
+          {"particles", false, "the particles' properties and initial state"},
+          {"dem", false, "the DEM integrator and the forces it applies"},
+          {"drag", false, "fluid-particle drag law"},
+          {"contacts", false, "particle-particle and particle-wall contact model"},
+          {"walls", false, "walls the particles collide with (used by the contact model)"},
+      });
+  keys.insert(
+      keys.end(),
+      {
+          Key("particles.diameter", K::Double, "particle diameter").gt(0).le(1).mandatory().in("m"),
+          Key("particles.density", K::Double, "particle material density")
+              .gt(0)
+              .mandatory()
+              .in("kg/m^3"),
+          Key("particles.positions", K::Vec3List, "initial particle centres").mandatory().in("m"),
+          Key("particles.velocities", K::Vec3List,
+              "initial particle velocities, one per position (at rest if absent)")
+              .in("m/s"),
 
-      Key("dem.substeps", K::Int, "DEM steps per coupling interval").ge(1).le(100000).or_default("10"),
-      Key("dem.effects", K::StringList, "forces the DEM applies to the particles (names of DEM effects)")
-          .or_default(R"(["gravity", "pressure_gradient", "drag"])")
-          .no_repeats(),
+          Key("dem.substeps", K::Int, "DEM steps per coupling interval")
+              .ge(1)
+              .le(100000)
+              .or_default("10"),
+          Key("dem.effects", K::StringList,
+              "forces the DEM applies to the particles (names of DEM effects)")
+              .or_default(R"(["gravity", "pressure_gradient", "drag"])")
+              .no_repeats(),
 
-      Key("drag.law", K::String, "drag correlation (name of a drag law)").or_default(R"("paper")"),
-      Key("drag.mn", K::Double, "exponent m*n of the porosity function eps^(-m*n)").gt(0).le(10).or_default("3.0"),
+          // The porosity model names are checked against their registry (dem_node/scene_check.cpp).
+          Key("dem.porosity_model", K::String,
+              "how particle volume is spread over the cells (name of a porosity model)")
+              .or_default(R"("centre")"),
+          Key("dem.min_porosity", K::Double,
+              "lowest void fraction passed to the fluid and the drag (each clamp is counted)")
+              .gt(0)
+              .le(0.99)
+              .or_default("0.1"),
+          Key("dem.kernel_width", K::Double,
+              "half-width of the kernel porosity model's hat (default: a particle diameter)")
+              .gt(0)
+              .in("m"),
 
-      Key("contacts.model", K::String, "particle-particle contact model")
-          .one_of({"none", "linear_spring_dashpot", "hertz_mindlin", "nscd"})
-          .or_default(R"("none")"),
-      Key("contacts.restitution", K::Double, "normal coefficient of restitution").ge(0).le(1).or_default("0.9"),
-      Key("contacts.friction", K::Double, "Coulomb friction coefficient").ge(0).le(10).or_default("0.3"),
-  });
+          Key("drag.law", K::String, "drag correlation (name of a drag law)")
+              .or_default(R"("paper")"),
+          Key("drag.mn", K::Double, "exponent m*n of the porosity function eps^(-m*n)")
+              .gt(0)
+              .le(10)
+              .or_default("3.0"),
+
+          // The model names are checked against the contact-model registry
+          // (dem_node/scene_check.cpp).
+          Key("contacts.model", K::String, "contact model (name of a contact model, or none)")
+              .or_default(R"("none")"),
+          Key("contacts.restitution", K::Double,
+              "normal coefficient of restitution, particle-particle")
+              .ge(0)
+              .le(1)
+              .or_default("0.9"),
+          Key("contacts.friction", K::Double, "Coulomb friction coefficient, particle-particle")
+              .ge(0)
+              .le(10)
+              .or_default("0.3"),
+          Key("contacts.wall_restitution", K::Double,
+              "normal coefficient of restitution, particle-wall")
+              .ge(0)
+              .le(1)
+              .or_default("0.9"),
+          Key("contacts.wall_friction", K::Double, "Coulomb friction coefficient, particle-wall")
+              .ge(0)
+              .le(10)
+              .or_default("0.3"),
+          Key("contacts.stiffness", K::Double,
+              "normal spring stiffness k_n (linear_spring_dashpot)")
+              .gt(0)
+              .or_default("1.0e4")
+              .in("N/m"),
+          Key("contacts.tangential_stiffness_ratio", K::Double,
+              "k_t / k_n of the tangential spring (linear_spring_dashpot)")
+              .ge(0)
+              .le(10)
+              .or_default("0.2857142857142857"),
+          Key("contacts.youngs_modulus", K::Double,
+              "Young's modulus of particles and walls (hertz_mindlin)")
+              .gt(0)
+              .or_default("1.0e8")
+              .in("Pa"),
+          Key("contacts.poisson_ratio", K::Double,
+              "Poisson ratio of particles and walls (hertz_mindlin)")
+              .ge(0)
+              .le(0.49)
+              .or_default("0.25"),
+          Key("contacts.max_impact_speed", K::Double,
+              "highest impact speed the DEM step must resolve (the Hertz contact time shrinks with "
+              "it)")
+              .gt(0)
+              .or_default("1.0")
+              .in("m/s"),
+          Key("contacts.neighbour_skin", K::Double,
+              "Verlet-list skin: pairs closer than this are listed")
+              .gt(0)
+              .or_default("2.0e-4")
+              .in("m"),
+
+          Key("contacts.nscd_tolerance", K::Double,
+              "nscd: Gauss-Seidel sweeps stop when no impulse changes by more than this times the "
+              "largest")
+              .gt(0)
+              .le(0.1)
+              .or_default("1.0e-6"),
+          Key("contacts.nscd_max_sweeps", K::Int,
+              "nscd: most Gauss-Seidel sweeps per step (a step that needs more is counted)")
+              .ge(1)
+              .le(1000000)
+              .or_default("1000"),
+
+          Key("walls.planes", K::StringList,
+              "faces of the domain that are walls (z_hi closes the top)")
+              .one_of({"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"})
+              .or_default("[]")
+              .no_repeats(),
+          Key("walls.cylinder_axis", K::DoubleList,
+              "[x, y] of the vertical axis of a cylindrical column")
+              .in("m"),
+          Key("walls.cylinder_radius", K::Double, "inner radius of the cylindrical column")
+              .gt(0)
+              .in("m"),
+      });
 }
 
 }  // namespace coflux::scene::schema

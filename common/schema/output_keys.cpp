@@ -6,14 +6,27 @@ namespace coflux::scene::schema {
 void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys) {
   using K = Kind;
   sections.push_back({"output", false, "what a run reports"});
-  keys.insert(keys.end(), {
-      // A metric listed twice would be computed and recorded twice under one name.
-      // The names are checked against what the two solvers can compute (their metric_names()).
-      Key("output.metrics", K::StringList, "figures of merit the run computes and reports")
-          .or_default("[]")
-          .no_repeats(),
-      Key("output.progress_every", K::Int, "coupling steps between progress reports").ge(1).or_default("1"),
-  });
+  keys.insert(
+      keys.end(),
+      {
+          // A metric listed twice would be computed and recorded twice under one name.
+          // The names are checked against what the two solvers can compute (their metric_names()).
+          Key("output.metrics", K::StringList, "figures of merit the run computes and reports")
+              .or_default("[]")
+              .no_repeats(),
+          // Every step by default: only a run recorded at every step can be replayed (coflux
+          // replay),
+          // and the fields compress well (shuffle + deflate). Larger values thin the record for
+          // long
+          // runs; 0 writes no run.h5 at all.
+          Key("output.record_every", K::Int,
+              "coupling steps between two recorded steps in run.h5 (0: no record)")
+              .ge(0)
+              .or_default("1"),
+          Key("output.progress_every", K::Int, "coupling steps between progress reports")
+              .ge(1)
+              .or_default("1"),
+      });
 }
 
 }  // namespace coflux::scene::schema

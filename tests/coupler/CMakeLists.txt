@@ -1,1 +1,26 @@
 # coupler tests (see ../CMakeLists.txt for the helpers)
+
+# Unit tests, no DDS.
+add_executable(h5_wrapper_test h5_wrapper_test.cpp)
+target_link_libraries(h5_wrapper_test PRIVATE coflux_h5 GTest::gtest_main)
+gtest_discover_tests(h5_wrapper_test)
+
+add_executable(semi_implicit_solver_test semi_implicit_solver_test.cpp)
+target_link_libraries(semi_implicit_solver_test PRIVATE coflux_dem GTest::gtest_main)
+gtest_discover_tests(semi_implicit_solver_test)
+
+
+# bus_injector: a small program that joins a run's bus and publishes malformed samples (faults_test).
+add_executable(bus_injector bus_injector.cpp)
+target_link_libraries(bus_injector PRIVATE coflux_msgs coflux_common CLI11::CLI11)
+
+# Integration tests: the real launcher, coupler, nodes and replay_node over DDS on loopback.
+foreach(t record_test replay_test schemes_test faults_test scene_from_bus_test netns_test)
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
+                                          COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(${t} coflux coupler fluid_node dem_node replay_node bus_injector)
+  gtest_discover_tests(${t} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+                       DISCOVERY_TIMEOUT 30)
+endforeach()

@@ -1,0 +1,108 @@
+#include "common/h5/dataset.hpp"
+
+namespace coflux::h5 {
+
+Dataset::Dataset(Id id, std::string path) : id_(std::move(id)), path_(std::move(path)) {
+  Id space(H5Dget_space(id_.get()), H5Sclose, path_ + ": H5Dget_space");
+  const int rank =
+      int(check(H5Sget_simple_extent_ndims(space.get()), path_ + ": H5Sget_simple_extent_ndims"));
+  if (rank < 1) throw Error(path_ + ": a dataset of rows needs at least one dimension");
+  std::vector<hsize_t> dims(static_cast<size_t>(rank));
+  check(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr),
+        path_ + ": H5Sget_simple_extent_dims");
+  rows_ = dims[0];
+  for (int i = 1; i < rank; ++i) {
+    row_shape_.push_back(dims[size_t(i)]);
+    row_size_ *= dims[size_t(i)];
+  }
+}
+
+uint64_t Dataset::rows() const { return rows_; }
+
+void Dataset::append(const double* values, uint64_t n) { append_raw(values, n, H5T_NATIVE_DOUBLE); }
+void Dataset::append(const uint64_t* values, uint64_t n) {
+  append_raw(values, n, H5T_NATIVE_UINT64);
+}
+
+void Dataset::append_raw(const void* values, uint64_t n, hid_t mem_type) {
+  if (n != row_size_)
+    throw Error(path_ + ": a row has " + std::to_string(row_size_) + " values, got " +
+                std::to_string(n));
+  std::vector<hsize_t> dims{rows_ + 1}, start{rows_}, count{1};
+  for (auto d : row_shape_) {
+    dims.push_back(d);
+    start.push_back(0);
+    count.push_back(d);
+  }
+  check(H5Dset_extent(id_.get(), dims.data()), path_ + ": H5Dset_extent");
+  Id file_space(H5Dget_space(id_.get()), H5Sclose, path_ + ": H5Dget_space");
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                            nullptr),
+        path_ + ": H5Sselect_hyperslab");
+  const hsize_t flat[1] = {row_size_};
+  Id mem_space(H5Screate_simple(1, flat, nullptr), H5Sclose, path_ + ": H5Screate_simple");
+  check(H5Dwrite(id_.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, values),
+        path_ + ": H5Dwrite");
+  ++rows_;
+}
+
+Id Dataset::select_rows(uint64_t first, uint64_t count_rows) const {
+  if (first + count_rows > rows_)
+    throw Error(path_ + ": row " + std::to_string(first + count_rows - 1) +
+                " asked, the dataset has " + std::to_string(rows_) + " rows");
+  std::vector<hsize_t> start{first}, count{count_rows};
+  for (auto d : row_shape_) {
+    start.push_back(0);
+    count.push_back(d);
+  }
+  Id file_space(H5Dget_space(id_.get()), H5Sclose, path_ + ": H5Dget_space");
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                            nullptr),
+        path_ + ": H5Sselect_hyperslab");
+  return file_space;
+}
+
+void Dataset::write_row(uint64_t row, const std::vector<double>& values) {
+  if (values.size() != row_size_)
+    throw Error(path_ + ": a row has " + std::to_string(row_size_) + " values, got " +
+                std::to_string(values.size()));
+  Id file_space = select_rows(row, 1);
+  const hsize_t flat[1] = {row_size_};
+  Id mem_space(H5Screate_simple(1, flat, nullptr), H5Sclose, path_ + ": H5Screate_simple");
+  check(H5Dwrite(id_.get(), H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(), H5P_DEFAULT,
+                 values.data()),
+        path_ + ": H5Dwrite");
+}
+
+void Dataset::read_raw(uint64_t first, uint64_t count_rows, void* out, hid_t mem_type) const {
+  if (count_rows == 0) return;
+  Id file_space = select_rows(first, count_rows);
+  const hsize_t flat[1] = {count_rows * row_size_};
+  Id mem_space(H5Screate_simple(1, flat, nullptr), H5Sclose, path_ + ": H5Screate_simple");
+  check(H5Dread(id_.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, out),
+        path_ + ": H5Dread");
+}
+
+void Dataset::read_row(uint64_t row, std::vector<double>& out) const {
+  out.resize(row_size_);
+  read_raw(row, 1, out.data(), H5T_NATIVE_DOUBLE);
+}
+
+void Dataset::read_row(uint64_t row, std::vector<uint64_t>& out) const {
+  out.resize(row_size_);
+  read_raw(row, 1, out.data(), H5T_NATIVE_UINT64);
+}
+
+std::vector<double> Dataset::read_all_double() const {
+  std::vector<double> v(rows_ * row_size_);
+  read_raw(0, rows_, v.data(), H5T_NATIVE_DOUBLE);
+  return v;
+}
+
+std::vector<uint64_t> Dataset::read_all_u64() const {
+  std::vector<uint64_t> v(rows_ * row_size_);
+  read_raw(0, rows_, v.data(), H5T_NATIVE_UINT64);
+  return v;
+}
+
+}  // namespace coflux::h5

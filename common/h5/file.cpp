@@ -1,0 +1,219 @@
+#include "common/h5/file.hpp"
+
+#include "common/h5/dataset.hpp"
+
+namespace coflux::h5 {
+
+namespace {
+
+// HDF5 prints its error stack to stderr by default; our exceptions say what failed instead.
+struct QuietErrors {
+  QuietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+const QuietErrors quiet_errors;
+
+// Rows below this size share chunks and are stored uncompressed: a flush every step would
+// otherwise re-compress each partly filled chunk every step, for a few bytes of gain.
+constexpr uint64_t kSmallRowBytes = 4096;
+
+std::string join(const std::string& path, const std::string& name) {
+  return path == "/" ? "/" + name : path + "/" + name;
+}
+
+// A dataset's chunk: one row when rows are large (a field of many cells), otherwise enough rows
+// to make about 4 KiB, so per-step scalars do not end up in chunks of a few bytes.
+std::vector<hsize_t> chunk_of(const std::vector<uint64_t>& row_shape, size_t value_bytes) {
+  uint64_t row = 1;
+  for (auto d : row_shape) row *= d;
+  const uint64_t bytes = row * value_bytes;
+  std::vector<hsize_t> chunk{hsize_t(bytes >= kSmallRowBytes ? 1 : kSmallRowBytes / bytes)};
+  for (auto d : row_shape) chunk.push_back(d);
+  return chunk;
+}
+
+Dataset create_rows(hid_t parent, const std::string& path, const std::string& name,
+                    const std::vector<uint64_t>& row_shape, hid_t file_type, size_t value_bytes) {
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED};
+  for (auto d : row_shape) {
+    if (d == 0) throw Error(join(path, name) + ": a row dimension is zero");
+    dims.push_back(d);
+    maxdims.push_back(d);
+  }
+  const std::string full = join(path, name);
+  Id space(H5Screate_simple(int(dims.size()), dims.data(), maxdims.data()), H5Sclose,
+           full + ": H5Screate_simple");
+  Id plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, full + ": H5Pcreate");
+  const auto chunk = chunk_of(row_shape, value_bytes);
+  check(H5Pset_chunk(plist.get(), int(chunk.size()), chunk.data()), full + ": H5Pset_chunk");
+  if (chunk[0] == 1) {
+    check(H5Pset_shuffle(plist.get()), full + ": H5Pset_shuffle");
+    check(H5Pset_deflate(plist.get(), 1), full + ": H5Pset_deflate");
+  }
+  Id ds(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, plist.get(),
+                   H5P_DEFAULT),
+        H5Dclose, full + ": H5Dcreate2");
+  return Dataset(std::move(ds), full);
+}
+
+Id attribute_space(size_t n) {
+  const hsize_t dims[1] = {hsize_t(n)};
+  return Id(H5Screate_simple(1, dims, nullptr), H5Sclose, "H5Screate_simple");
+}
+
+void replace_attribute(hid_t obj, const std::string& name, const std::string& what) {
+  if (check(H5Aexists(obj, name.c_str()), what + ": H5Aexists") > 0)
+    check(H5Adelete(obj, name.c_str()), what + ": H5Adelete");
+}
+
+template <class T>
+void set_numeric(hid_t obj, const std::string& what, const std::string& name,
+                 const std::vector<T>& v, hid_t type) {
+  replace_attribute(obj, name, what);
+  Id space = attribute_space(v.size());
+  Id a(H5Acreate2(obj, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+       what + ": H5Acreate2");
+  check(H5Awrite(a.get(), type, v.data()), what + ": H5Awrite");
+}
+
+template <class T>
+std::vector<T> get_numeric(hid_t obj, const std::string& what, const std::string& name,
+                           hid_t type) {
+  if (check(H5Aexists(obj, name.c_str()), what + ": H5Aexists") == 0)
+    throw Error(what + ": no such attribute");
+  Id a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, what + ": H5Aopen");
+  Id space(H5Aget_space(a.get()), H5Sclose, what + ": H5Aget_space");
+  const auto n =
+      check(H5Sget_simple_extent_npoints(space.get()), what + ": H5Sget_simple_extent_npoints");
+  std::vector<T> v(static_cast<size_t>(n));
+  check(H5Aread(a.get(), type, v.data()), what + ": H5Aread");
+  return v;
+}
+
+}  // namespace
+
+int64_t check(int64_t rc, const std::string& what) {
+  if (rc < 0) throw Error(what + ": HDF5 call failed");
+  return rc;
+}
+
+Id::Id(hid_t id, Closer close, const std::string& what) : id_(id), close_(close) {
+  if (id < 0) throw Error(what + ": HDF5 call failed");
+}
+
+Id& Id::operator=(Id&& o) noexcept {
+  if (this != &o) {
+    reset();
+    id_ = o.id_;
+    close_ = o.close_;
+    o.id_ = -1;
+  }
+  return *this;
+}
+
+void Id::reset() {
+  if (id_ >= 0 && close_) close_(id_);
+  id_ = -1;
+}
+
+Group Group::create_group(const std::string& name) {
+  const std::string full = join(path_, name);
+  return Group(Id(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                  full + ": H5Gcreate2"),
+               full);
+}
+
+Group Group::open_group(const std::string& name) const {
+  const std::string full = join(path_, name);
+  if (!has(name)) throw Error(full + ": no such group in the file");
+  return Group(Id(H5Gopen2(id(), name.c_str(), H5P_DEFAULT), H5Gclose, full + ": H5Gopen2"), full);
+}
+
+bool Group::has(const std::string& name) const {
+  return check(H5Lexists(id(), name.c_str(), H5P_DEFAULT), join(path_, name) + ": H5Lexists") > 0;
+}
+
+Dataset Group::create_rows_double(const std::string& name, const std::vector<uint64_t>& row_shape) {
+  return create_rows(id(), path_, name, row_shape, H5T_IEEE_F64LE, sizeof(double));
+}
+
+Dataset Group::create_rows_u64(const std::string& name, const std::vector<uint64_t>& row_shape) {
+  return create_rows(id(), path_, name, row_shape, H5T_STD_U64LE, sizeof(uint64_t));
+}
+
+Dataset Group::open_dataset(const std::string& name) const {
+  const std::string full = join(path_, name);
+  if (!has(name)) throw Error(full + ": no such dataset in the file");
+  return Dataset(Id(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose, full + ": H5Dopen2"),
+                 full);
+}
+
+void Group::set_attribute(const std::string& name, const std::string& value) {
+  const std::string what = path_ + "@" + name;
+  replace_attribute(id(), name, what);
+  // A fixed-length string of the text's size: h5py and h5dump read it as plain text.
+  Id type(H5Tcopy(H5T_C_S1), H5Tclose, what + ": H5Tcopy");
+  check(H5Tset_size(type.get(), std::max<size_t>(1, value.size())), what + ": H5Tset_size");
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLPAD), what + ": H5Tset_strpad");
+  Id space(H5Screate(H5S_SCALAR), H5Sclose, what + ": H5Screate");
+  Id a(H5Acreate2(id(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+       what + ": H5Acreate2");
+  const std::string padded = value.empty() ? std::string(1, '\0') : value;
+  check(H5Awrite(a.get(), type.get(), padded.data()), what + ": H5Awrite");
+}
+
+void Group::set_attribute(const std::string& name, const std::vector<double>& value) {
+  set_numeric(id(), path_ + "@" + name, name, value, H5T_NATIVE_DOUBLE);
+}
+
+void Group::set_attribute(const std::string& name, const std::vector<uint64_t>& value) {
+  set_numeric(id(), path_ + "@" + name, name, value, H5T_NATIVE_UINT64);
+}
+
+std::string Group::string_attribute(const std::string& name) const {
+  const std::string what = path_ + "@" + name;
+  if (check(H5Aexists(id(), name.c_str()), what + ": H5Aexists") == 0)
+    throw Error(what + ": no such attribute");
+  Id a(H5Aopen(id(), name.c_str(), H5P_DEFAULT), H5Aclose, what + ": H5Aopen");
+  Id type(H5Aget_type(a.get()), H5Tclose, what + ": H5Aget_type");
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) > 0)
+    throw Error(what + ": not a fixed-length string attribute");
+  std::string s(H5Tget_size(type.get()), '\0');
+  check(H5Aread(a.get(), type.get(), s.data()), what + ": H5Aread");
+  s.resize(s.find('\0') == std::string::npos ? s.size() : s.find('\0'));
+  return s;
+}
+
+std::vector<double> Group::double_attribute(const std::string& name) const {
+  return get_numeric<double>(id(), path_ + "@" + name, name, H5T_NATIVE_DOUBLE);
+}
+
+std::vector<uint64_t> Group::u64_attribute(const std::string& name) const {
+  return get_numeric<uint64_t>(id(), path_ + "@" + name, name, H5T_NATIVE_UINT64);
+}
+
+File::File(Id id, std::string path)
+    : id_(std::move(id)),
+      path_(std::move(path)),
+      root_(Id(H5Gopen2(id_.get(), "/", H5P_DEFAULT), H5Gclose, path_ + ": H5Gopen2 /"), "/") {}
+
+File File::create(const std::string& path) {
+  return File(Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                 path + ": H5Fcreate (is the folder writable?)"),
+              path);
+}
+
+File File::open_read(const std::string& path) {
+  return File(Id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+                 path + ": H5Fopen (missing, or not an HDF5 file?)"),
+              path);
+}
+
+File File::open_write(const std::string& path) {
+  return File(Id(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose,
+                 path + ": H5Fopen for writing (missing, read-only, or not an HDF5 file?)"),
+              path);
+}
+
+void File::flush() { check(H5Fflush(id_.get(), H5F_SCOPE_GLOBAL), path_ + ": H5Fflush"); }
+
+}  // namespace coflux::h5

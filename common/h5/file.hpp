@@ -1,0 +1,96 @@
+#pragma once
+// A small RAII wrapper over the HDF5 C API, enough for the run record (coupler/recorder.hpp) and
+// its replay: files, groups, string and numeric attributes, and extendible datasets. Every HDF5
+// call's return code is checked; a failure throws h5::Error naming the call and the object.
+// HDF5's own error stack printing is switched off so the message says it once.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace coflux::h5 {
+
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One HDF5 identifier with the function that closes it; movable, not copyable.
+class Id {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Id() = default;
+  Id(hid_t id, Closer close, const std::string& what);  // throws if id < 0
+  ~Id() { reset(); }
+  Id(Id&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Id& operator=(Id&& o) noexcept;
+  Id(const Id&) = delete;
+  Id& operator=(const Id&) = delete;
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  void reset();
+
+ private:
+  hid_t id_ = -1;
+  Closer close_ = nullptr;
+};
+
+// Throws Error("what: HDF5 call failed") when rc < 0; returns rc otherwise.
+int64_t check(int64_t rc, const std::string& what);
+
+class Dataset;
+
+// A group (the file's root included): children, attributes.
+class Group {
+ public:
+  Group(Id id, std::string path) : id_(std::move(id)), path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+  hid_t id() const { return id_.get(); }
+
+  Group create_group(const std::string& name);
+  Group open_group(const std::string& name) const;
+  bool has(const std::string& name) const;
+
+  // An extendible dataset of `row_shape` rows (e.g. {cells, 3}), zero rows at first, chunked;
+  // rows of 4 KiB and more are deflate-compressed, one row a chunk (with the shuffle filter,
+  // which helps doubles compress).
+  Dataset create_rows_double(const std::string& name, const std::vector<uint64_t>& row_shape);
+  Dataset create_rows_u64(const std::string& name, const std::vector<uint64_t>& row_shape);
+  Dataset open_dataset(const std::string& name) const;
+
+  void set_attribute(const std::string& name, const std::string& value);
+  void set_attribute(const std::string& name, const std::vector<double>& value);
+  void set_attribute(const std::string& name, const std::vector<uint64_t>& value);
+  std::string string_attribute(const std::string& name) const;
+  std::vector<double> double_attribute(const std::string& name) const;
+  std::vector<uint64_t> u64_attribute(const std::string& name) const;
+
+ private:
+  Id id_;
+  std::string path_;
+};
+
+class File {
+ public:
+  // Truncates an existing file.
+  static File create(const std::string& path);
+  static File open_read(const std::string& path);
+  static File open_write(const std::string& path);  // an existing file, to change it in place
+
+  Group& root() { return root_; }
+  const Group& root() const { return root_; }
+  const std::string& path() const { return path_; }
+  // Writes every cached change to disk, so that a process killed afterwards leaves a readable
+  // file with everything written so far.
+  void flush();
+
+ private:
+  File(Id id, std::string path);
+  Id id_;
+  std::string path_;
+  Group root_;
+};
+
+}  // namespace coflux::h5

@@ -1,0 +1,33 @@
+#pragma once
+// The layout of run.h5, the record of one run, shared by the writer (coupler/recorder.hpp) and
+// the readers (coflux replay, the tests). S is the number of recorded steps (one row each, every
+// output.record_every coupling steps), K the number of coupling steps done, C the grid's cells,
+// N the particles; 3-vectors are the last dimension.
+//
+//   /                    attributes run_id, scheme, record_every (u64), format ("coflux-run 1")
+//   /scene               attributes canonical (resolved TOML), original (the text as read),
+//                        source (file name), hash (u64, FNV-1a of canonical)
+//   /grid                attributes lo [3], hi [3] (m), cells [3] (u64), hash (u64)
+//   /steps/step          [S] u64      coupling step k of each recorded row
+//   /steps/time          [S]          t_k (s)
+//   /fields/fluid/velocity           [S, C, 3]  interstitial u_f (m/s)
+//   /fields/fluid/pressure_gradient  [S, C, 3]  (Pa/m)
+//   /fields/fluid/density, viscosity [S]
+//   /fields/particles/porosity       [S, C]
+//   /fields/particles/solid_velocity [S, C, 3]  (m/s)
+//   /fields/particles/force_on_fluid [S, C, 3]  (N per cell)
+//   /fields/particles/beta           [S, C]     (kg/(m^3 s))
+//   /fields/particles/force_on_particles [S, 3] (N), particle_count [S] u64, solid_volume [S] (m^3)
+//   /particles/position  [S, N, 3] (m), velocity [S, N, 3] (m/s), diameter [S, N] (m)
+//   /balance/step        [K] u64, time [K] (s), one row per coupling step, recorded or not:
+//   /balance/impulse_particles, impulse_fluid, cum_impulse_particles, cum_impulse_fluid [K, 3] (N
+//   s) /balance/rel_imbalance, cum_rel_imbalance [K]
+//
+// Row k of /fields holds the fields exchanged at t_k. /steps/step is extended last in every step
+// and the file is flushed after it, so a reader that trusts /steps/step's length (and
+// /balance/step's) reads only complete steps, even from a run that was killed.
+namespace coflux::record {
+
+inline constexpr const char* kFormat = "coflux-run 1";
+
+}  // namespace coflux::record

@@ -1,0 +1,140 @@
+#include "coupler/recorder.hpp"
+
+#include <filesystem>
+
+#include "coupler/record_layout.hpp"
+#include "coupler/xdmf_writer.hpp"
+
+namespace coflux::coupler {
+
+namespace {
+std::vector<double> v3(const msgs::Vec3& a) { return {a[0], a[1], a[2]}; }
+}  // namespace
+
+Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const Grid& grid,
+                   const std::string& run_id)
+    : out_dir_(out_dir),
+      path_((std::filesystem::path(out_dir) / "run.h5").string()),
+      grid_(grid),
+      every_(uint64_t(scene.get_int("output.record_every"))),
+      file_(h5::File::create(path_)) {
+  h5::Group& root = file_.root();
+  root.set_attribute("format", std::string(record::kFormat));
+  root.set_attribute("run_id", run_id);
+  root.set_attribute("scheme", scene.get_string("coupling.scheme"));
+  root.set_attribute("record_every", std::vector<uint64_t>{every_});
+
+  h5::Group sc = root.create_group("scene");
+  sc.set_attribute("canonical", scene.canonical_text());
+  sc.set_attribute("original", scene.original_text());
+  sc.set_attribute("source", scene.source_name());
+  sc.set_attribute("hash", std::vector<uint64_t>{scene.hash()});
+
+  h5::Group g = root.create_group("grid");
+  g.set_attribute("lo", std::vector<double>{grid.lo.x(), grid.lo.y(), grid.lo.z()});
+  g.set_attribute("hi", std::vector<double>{grid.hi.x(), grid.hi.y(), grid.hi.z()});
+  g.set_attribute("cells", std::vector<uint64_t>{uint64_t(grid.n[0]), uint64_t(grid.n[1]),
+                                                 uint64_t(grid.n[2])});
+  g.set_attribute("hash", std::vector<uint64_t>{grid.hash()});
+
+  const uint64_t c = grid.cells();
+  h5::Group steps = root.create_group("steps");
+  sets_.emplace("/steps/step", steps.create_rows_u64("step", {}));
+  sets_.emplace("/steps/time", steps.create_rows_double("time", {}));
+  h5::Group fields = root.create_group("fields");
+  h5::Group fl = fields.create_group("fluid");
+  sets_.emplace("/fields/fluid/velocity", fl.create_rows_double("velocity", {c, 3}));
+  sets_.emplace("/fields/fluid/pressure_gradient",
+                fl.create_rows_double("pressure_gradient", {c, 3}));
+  sets_.emplace("/fields/fluid/density", fl.create_rows_double("density", {}));
+  sets_.emplace("/fields/fluid/viscosity", fl.create_rows_double("viscosity", {}));
+  h5::Group pf = fields.create_group("particles");
+  sets_.emplace("/fields/particles/porosity", pf.create_rows_double("porosity", {c}));
+  sets_.emplace("/fields/particles/solid_velocity",
+                pf.create_rows_double("solid_velocity", {c, 3}));
+  sets_.emplace("/fields/particles/force_on_fluid",
+                pf.create_rows_double("force_on_fluid", {c, 3}));
+  sets_.emplace("/fields/particles/beta", pf.create_rows_double("beta", {c}));
+  sets_.emplace("/fields/particles/force_on_particles",
+                pf.create_rows_double("force_on_particles", {3}));
+  sets_.emplace("/fields/particles/particle_count", pf.create_rows_u64("particle_count", {}));
+  sets_.emplace("/fields/particles/solid_volume", pf.create_rows_double("solid_volume", {}));
+  root.create_group("particles");
+  h5::Group b = root.create_group("balance");
+  sets_.emplace("/balance/step", b.create_rows_u64("step", {}));
+  sets_.emplace("/balance/time", b.create_rows_double("time", {}));
+  for (const char* n :
+       {"impulse_particles", "impulse_fluid", "cum_impulse_particles", "cum_impulse_fluid"})
+    sets_.emplace(std::string("/balance/") + n, b.create_rows_double(n, {3}));
+  sets_.emplace("/balance/rel_imbalance", b.create_rows_double("rel_imbalance", {}));
+  sets_.emplace("/balance/cum_rel_imbalance", b.create_rows_double("cum_rel_imbalance", {}));
+  file_.flush();
+}
+
+h5::Dataset& Recorder::set(const std::string& path) {
+  auto it = sets_.find(path);
+  if (it == sets_.end()) throw h5::Error(path_ + ": no dataset " + path + " in the record");
+  return it->second;
+}
+
+void Recorder::create_particle_sets(uint64_t n) {
+  h5::Group p = file_.root().open_group("particles");
+  sets_.emplace("/particles/position", p.create_rows_double("position", {n, 3}));
+  sets_.emplace("/particles/velocity", p.create_rows_double("velocity", {n, 3}));
+  sets_.emplace("/particles/diameter", p.create_rows_double("diameter", {n}));
+  particle_count_ = n;
+}
+
+void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields& p,
+                          const msgs::ParticleSnapshot* snap) {
+  set("/fields/fluid/velocity").append(f.velocity);
+  set("/fields/fluid/pressure_gradient").append(f.pressure_gradient);
+  set("/fields/fluid/density").append(f.density);
+  set("/fields/fluid/viscosity").append(f.viscosity);
+  set("/fields/particles/porosity").append(p.porosity);
+  set("/fields/particles/solid_velocity").append(p.solid_velocity);
+  set("/fields/particles/force_on_fluid").append(p.force_on_fluid);
+  set("/fields/particles/beta").append(p.beta);
+  set("/fields/particles/force_on_particles").append(v3(p.force_on_particles));
+  set("/fields/particles/particle_count").append(uint64_t(p.particle_count));
+  set("/fields/particles/solid_volume").append(p.solid_volume);
+  if (snap && snap->count > 0) {
+    // The record holds one particle count; a DEM whose count changes would need one group per
+    // count (not needed while particles are neither inserted nor removed).
+    if (!particles_recorded_) create_particle_sets(snap->count);
+    if (snap->count != particle_count_)
+      throw h5::Error(path_ + ": the particle count changed from " +
+                      std::to_string(particle_count_) + " to " + std::to_string(snap->count) +
+                      "; the record holds one count");
+    set("/particles/position").append(snap->position);
+    set("/particles/velocity").append(snap->velocity);
+    set("/particles/diameter").append(snap->diameter);
+    particles_recorded_ = true;
+  }
+  set("/steps/time").append(f.header.time);
+  set("/steps/step").append(uint64_t(f.header.step));  // last: a row counts once this is written
+  recorded_times_.push_back(f.header.time);
+}
+
+void Recorder::add_balance(const msgs::Balance& b) {
+  set("/balance/time").append(b.header.time);
+  set("/balance/impulse_particles").append(v3(b.impulse_particles));
+  set("/balance/impulse_fluid").append(v3(b.impulse_fluid));
+  set("/balance/cum_impulse_particles").append(v3(b.cum_impulse_particles));
+  set("/balance/cum_impulse_fluid").append(v3(b.cum_impulse_fluid));
+  set("/balance/rel_imbalance").append(b.rel_imbalance);
+  set("/balance/cum_rel_imbalance").append(b.cum_rel_imbalance);
+  set("/balance/step").append(uint64_t(b.header.step));
+  file_.flush();
+}
+
+void Recorder::write_xdmf() const {
+  XdmfRecord r;
+  r.h5_name = "run.h5";
+  r.grid = grid_;
+  r.times = recorded_times_;
+  r.particles = particles_recorded_ ? particle_count_ : 0;
+  write_xdmf_file((std::filesystem::path(out_dir_) / "run.xdmf").string(), r);
+}
+
+}  // namespace coflux::coupler

@@ -1,0 +1,56 @@
+#pragma once
+// The run record (DESIGN.md "Outputs"): every exchanged field at every recorded step, the
+// momentum balance of every step, the scene and the grid, the particle snapshots, in run.h5
+// (layout in record_layout.hpp), with run.xdmf beside it for ParaView. Like rosbag2, it stores
+// what went over the bus without interpreting it; the coupler hands it samples it has validated.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/grid.hpp"
+#include "common/h5/dataset.hpp"
+#include "common/h5/file.hpp"
+#include "common/scene.hpp"
+#include "msgs/messages.hpp"
+
+namespace coflux::coupler {
+
+class Recorder {
+ public:
+  // Creates DIR/run.h5 (truncating an old one) and writes the scene and the grid.
+  Recorder(const std::string& out_dir, const scene::Scene& scene, const Grid& grid,
+           const std::string& run_id);
+
+  uint64_t every() const { return every_; }
+  bool records(uint64_t step) const { return every_ > 0 && step % every_ == 0; }
+
+  // Step k's exchanged samples (records(k) must hold); `snapshot` may be absent only when the DEM
+  // side publishes none (a replayed DEM without snapshots in its recording).
+  void add_fields(const msgs::FluidFields& fluid, const msgs::ParticleFields& particles,
+                  const msgs::ParticleSnapshot* snapshot);
+  // Step k's balance, every step; then the file is flushed.
+  void add_balance(const msgs::Balance& b);
+
+  // Rewrites run.xdmf for the steps recorded so far.
+  void write_xdmf() const;
+  const std::string& path() const { return path_; }
+
+ private:
+  // Datasets by path ("/fields/fluid/velocity"); the particle ones are made at the first snapshot,
+  // when the particle count is known.
+  h5::Dataset& set(const std::string& path);
+  void create_particle_sets(uint64_t particles);
+
+  std::string out_dir_, path_;
+  Grid grid_;
+  uint64_t every_;
+  h5::File file_;
+  std::map<std::string, h5::Dataset> sets_;
+  std::vector<double> recorded_times_;
+  uint64_t particle_count_ = 0;
+  bool particles_recorded_ = false;
+};
+
+}  // namespace coflux::coupler

@@ -1,0 +1,116 @@
+#include "coupler/xdmf_writer.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace coflux::coupler {
+
+namespace {
+
+// Row `row` of the dataset `path` of shape [rows, tail...], shown as `shown` (the row reshaped,
+// e.g. nz ny nx 3 for a vector field on the grid).
+std::string row_of(const XdmfRecord& r, const std::string& path, size_t row,
+                   const std::vector<uint64_t>& tail, const std::string& shown) {
+  const size_t rows = r.times.size();
+  std::ostringstream start, stride, count, dims;
+  start << row;
+  stride << 1;
+  count << 1;
+  dims << rows;
+  for (auto d : tail) {
+    start << " 0";
+    stride << " 1";
+    count << " " << d;
+    dims << " " << d;
+  }
+  std::ostringstream s;
+  s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << shown << "\" Type=\"HyperSlab\">"
+    << "<DataItem Dimensions=\"3 " << tail.size() + 1 << "\" Format=\"XML\">" << start.str() << " "
+    << stride.str() << " " << count.str() << "</DataItem>"
+    << "<DataItem Dimensions=\"" << dims.str()
+    << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << r.h5_name << ":" << path
+    << "</DataItem></DataItem>";
+  return s.str();
+}
+
+}  // namespace
+
+std::string xdmf_text(const XdmfRecord& r) {
+  const uint64_t c = r.grid.cells();
+  const auto h = r.grid.spacing();
+  const int nx = r.grid.n[0], ny = r.grid.n[1], nz = r.grid.n[2];
+  const std::string cells =
+      std::to_string(nz) + " " + std::to_string(ny) + " " + std::to_string(nx);
+  std::ostringstream x;
+  x.precision(17);
+  x << "<?xml version=\"1.0\" ?>\n<!-- coflux run record: " << r.h5_name
+    << " (layout in coupler/record_layout.hpp) -->\n"
+    << "<Xdmf Version=\"2.0\">\n<Domain>\n";
+
+  x << "<Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (size_t s = 0; s < r.times.size(); ++s) {
+    x << "<Grid Name=\"fields_" << s << "\" GridType=\"Uniform\">\n<Time Value=\"" << r.times[s]
+      << "\"/>\n"
+      << "<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nz + 1 << " " << ny + 1 << " "
+      << nx + 1 << "\"/>\n"
+      << "<Geometry GeometryType=\"ORIGIN_DXDYDZ\">"
+      << "<DataItem Dimensions=\"3\" Format=\"XML\">" << r.grid.lo.z() << " " << r.grid.lo.y()
+      << " " << r.grid.lo.x() << "</DataItem><DataItem Dimensions=\"3\" Format=\"XML\">" << h.z()
+      << " " << h.y() << " " << h.x() << "</DataItem></Geometry>\n";
+    const struct {
+      const char* name;
+      const char* path;
+      bool vector;
+    } fields[] = {{"fluid_velocity", "/fields/fluid/velocity", true},
+                  {"pressure_gradient", "/fields/fluid/pressure_gradient", true},
+                  {"porosity", "/fields/particles/porosity", false},
+                  {"solid_velocity", "/fields/particles/solid_velocity", true},
+                  {"force_on_fluid", "/fields/particles/force_on_fluid", true},
+                  {"beta", "/fields/particles/beta", false}};
+    for (const auto& f : fields) {
+      x << "<Attribute Name=\"" << f.name << "\" AttributeType=\""
+        << (f.vector ? "Vector" : "Scalar") << "\" Center=\"Cell\">"
+        << (f.vector ? row_of(r, f.path, s, {c, 3}, cells + " 3")
+                     : row_of(r, f.path, s, {c}, cells))
+        << "</Attribute>\n";
+    }
+    x << "</Grid>\n";
+  }
+  x << "</Grid>\n";
+
+  if (r.particles > 0) {
+    const std::string n = std::to_string(r.particles);
+    x << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (size_t s = 0; s < r.times.size(); ++s) {
+      x << "<Grid Name=\"particles_" << s << "\" GridType=\"Uniform\">\n<Time Value=\""
+        << r.times[s] << "\"/>\n"
+        << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+        << "\" NodesPerElement=\"1\"/>\n"
+        << "<Geometry GeometryType=\"XYZ\">"
+        << row_of(r, "/particles/position", s, {r.particles, 3}, n + " 3") << "</Geometry>\n"
+        << "<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">"
+        << row_of(r, "/particles/velocity", s, {r.particles, 3}, n + " 3") << "</Attribute>\n"
+        << "<Attribute Name=\"diameter\" AttributeType=\"Scalar\" Center=\"Node\">"
+        << row_of(r, "/particles/diameter", s, {r.particles}, n) << "</Attribute>\n"
+        << "</Grid>\n";
+    }
+    x << "</Grid>\n";
+  }
+  x << "</Domain>\n</Xdmf>\n";
+  return x.str();
+}
+
+void write_xdmf_file(const std::string& path, const XdmfRecord& r) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << xdmf_text(r);
+    if (!f) throw std::runtime_error("could not write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace coflux::coupler

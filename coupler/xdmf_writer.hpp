@@ -1,0 +1,26 @@
+#pragma once
+// run.xdmf: an XDMF 2 description of run.h5 so that ParaView (or VisIt) opens the record as two
+// time series: the fields on the coupling grid (3DCoRectMesh, one value per cell) and the
+// particles (Polyvertex points carrying velocity and diameter). Each time step selects its row of
+// the [S, ...] datasets with a HyperSlab, so nothing is copied out of run.h5.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/grid.hpp"
+
+namespace coflux::coupler {
+
+struct XdmfRecord {
+  std::string h5_name;  // run.h5, relative to the .xdmf file
+  Grid grid;
+  std::vector<double> times;  // t_k of each recorded row
+  uint64_t particles = 0;     // 0: the record has no particle snapshots
+};
+
+std::string xdmf_text(const XdmfRecord& r);
+// Writes xdmf_text(r) to `path` through a temporary file and a rename, so a reader never sees
+// half a file.
+void write_xdmf_file(const std::string& path, const XdmfRecord& r);
+
+}  // namespace coflux::coupler

@@ -1,0 +1,57 @@
+#pragma once
+// The contact pipeline, built only when the scene names a contact model (contacts.model other than
+// "none"): the neighbour list, the walls, the per-contact tangential histories and the model that
+// turns each overlap into a force. It is the only DEM effect that asks for a neighbour search, so a
+// scene without contacts never runs one.
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "common/grid.hpp"
+#include "dem_node/contact_model.hpp"
+#include "dem_node/effect.hpp"
+#include "dem_node/neighbour_list.hpp"
+#include "dem_node/walls.hpp"
+
+namespace coflux::dem {
+
+// The explicit step must resolve the shortest collision: h <= kMaxStepFraction * t_contact.
+inline constexpr double kMaxStepFraction = 0.1;
+
+class Contacts final : public Effect {
+ public:
+  Contacts(const scene::Scene& s, const Grid& g);
+  const char* name() const override { return "contacts"; }
+  unsigned hooks() const override { return kContact; }
+  unsigned needs() const override { return kNeedNeighbours; }
+
+  void add_contact_force(const Particles& p, Forces& f, double h) override;
+
+  const ContactModel& model() const { return *model_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  // Work counters for the report: contacts found (summed over substeps), neighbour rebuilds, ...
+  nlohmann::json counters_json() const;
+  uint64_t neighbour_rebuilds() const { return list_.rebuilds(); }
+  uint64_t touching_pairs() const { return contacts_now_; }       // at the last substep
+  uint64_t touching_walls() const { return wall_contacts_now_; }  // at the last substep
+
+ private:
+  std::unique_ptr<ContactModel> model_;
+  std::vector<Wall> walls_;
+  NeighbourList list_;
+  std::vector<Eigen::Vector3d> wall_shear_;  // particle i, wall w at i * walls + w
+  // Per-pair results of the parallel pass, summed into the particles serially (no races, and the
+  // sum order, hence the result, does not depend on the thread count).
+  std::vector<Eigen::Vector3d> pair_force_, pair_moment_;
+  std::vector<uint8_t> pair_touching_;
+  uint64_t contacts_found_ = 0, wall_contacts_found_ = 0, pairs_checked_ = 0;
+  uint64_t contacts_now_ = 0, wall_contacts_now_ = 0;
+};
+
+// Refuses (scene.fail on dem.substeps) a DEM step coupling.interval / dem.substeps above
+// kMaxStepFraction of the shortest contact time of the scene's model, stating the limit. Does
+// nothing when contacts.model is "none".
+void check_contact_step(const scene::Scene& s);
+
+}  // namespace coflux::dem

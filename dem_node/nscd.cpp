@@ -1,0 +1,182 @@
+#include "dem_node/nscd.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "common/scene.hpp"
+
+namespace coflux::dem {
+
+Nscd::Nscd(const scene::Scene& s, const Grid& g)
+    : walls_(walls_from_scene(s, g)),
+      // Rebuilt at a quarter of the skin, so pairs up to half the skin apart are always listed:
+      // enough, with check_nscd_step, for every pair that can close within a substep.
+      list_(s.get_double("contacts.neighbour_skin"), 0.25),
+      list_skin_(s.get_double("contacts.neighbour_skin")),
+      e_{s.get_double("contacts.restitution"), s.get_double("contacts.wall_restitution")},
+      mu_{s.get_double("contacts.friction"), s.get_double("contacts.wall_friction")},
+      tolerance_(s.get_double("contacts.nscd_tolerance")),
+      max_sweeps_(int(s.get_int("contacts.nscd_max_sweeps"))) {}
+
+void Nscd::relative_motion(const Particles& p, const Contact& c, double& approach,
+                           Eigen::Vector3d& slip) const {
+  const uint32_t i = c.i;
+  const double ri = 0.5 * p.diameter[i];
+  Eigen::Vector3d v = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) +
+                      ri * Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]).cross(c.n);
+  if (c.j < kWall) {
+    const uint32_t j = c.j;
+    const double rj = 0.5 * p.diameter[j];
+    v -= Eigen::Vector3d(p.vx[j], p.vy[j], p.vz[j]) -
+         rj * Eigen::Vector3d(p.wx[j], p.wy[j], p.wz[j]).cross(c.n);
+  }
+  approach = v.dot(c.n);
+  slip = v - approach * c.n;
+}
+
+void Nscd::apply(Particles& p, const Contact& c, double dpn, const Eigen::Vector3d& dpt) const {
+  // Impulse on i: -dpn n + dpt; on j the opposite. Torques r n x dpt on both (as for the soft
+  // contacts).
+  const Eigen::Vector3d imp = -dpn * c.n + dpt, arm = c.n.cross(dpt);
+  const uint32_t i = c.i;
+  const double ri = 0.5 * p.diameter[i];
+  p.vx[i] += imp.x() / p.mass[i], p.vy[i] += imp.y() / p.mass[i], p.vz[i] += imp.z() / p.mass[i];
+  p.wx[i] += ri * arm.x() / p.inertia[i], p.wy[i] += ri * arm.y() / p.inertia[i],
+      p.wz[i] += ri * arm.z() / p.inertia[i];
+  if (c.j >= kWall) return;
+  const uint32_t j = c.j;
+  const double rj = 0.5 * p.diameter[j];
+  p.vx[j] -= imp.x() / p.mass[j], p.vy[j] -= imp.y() / p.mass[j], p.vz[j] -= imp.z() / p.mass[j];
+  p.wx[j] += rj * arm.x() / p.inertia[j], p.wy[j] += rj * arm.y() / p.inertia[j],
+      p.wz[j] += rj * arm.z() / p.inertia[j];
+}
+
+void Nscd::gather(const Particles& p, double h) {
+  contacts_.clear();
+  list_.update(p);
+  // Every listed pair within half the skin takes part (a far one only ever binds if its
+  // neighbours push it shut). Newton's law for a new impact, non-penetration for the rest.
+  const double reach = 0.5 * list_skin_;
+  auto consider = [&](Contact c, double gap) {
+    if (gap > reach) return;
+    double a;
+    Eigen::Vector3d slip;
+    relative_motion(p, c, a, slip);
+    const uint64_t key = uint64_t(c.i) << 32 | c.j;
+    const bool lasting = std::binary_search(loaded_before_.begin(), loaded_before_.end(), key);
+    c.target = !lasting && a > 0 && gap - h * a <= 0 ? -c.e * a : gap / h;
+    contacts_.push_back(c);
+  };
+  for (size_t k = 0; k < list_.pairs(); ++k) {
+    const uint32_t i = list_.first()[k], j = list_.second()[k];
+    const Eigen::Vector3d d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
+    const double dist = d.norm(), ri = 0.5 * p.diameter[i], rj = 0.5 * p.diameter[j];
+    if (dist == 0) continue;
+    Contact c{i,
+              j,
+              d / dist,
+              0,
+              1 / p.mass[i] + 1 / p.mass[j],
+              1 / p.mass[i] + ri * ri / p.inertia[i] + 1 / p.mass[j] + rj * rj / p.inertia[j],
+              e_[0],
+              mu_[0]};
+    consider(c, dist - ri - rj);
+  }
+  for (uint32_t i = 0; i < p.size(); ++i) {
+    const double r = 0.5 * p.diameter[i];
+    for (size_t w = 0; w < walls_.size(); ++w) {
+      // Walls report overlap; a gap is minus that. Test a sphere grown by the reach.
+      Eigen::Vector3d n;
+      const double overlap = walls_[w].overlap(p.x[i], p.y[i], p.z[i], r + reach, n);
+      if (overlap <= 0) continue;
+      Contact c{i,
+                kWall + uint32_t(w),
+                n,
+                0,
+                1 / p.mass[i],
+                1 / p.mass[i] + r * r / p.inertia[i],
+                e_[1],
+                mu_[1]};
+      consider(c, reach - overlap);
+    }
+  }
+}
+
+void Nscd::apply_impulses(Particles& p, double h) {
+  gather(p, h);
+  contacts_now_ = contacts_.size();
+  contacts_found_ += contacts_.size();
+  sweeps_last_ = 0;
+  residual_last_ = 0;
+  ++counters_.calls;
+  counters_.particle_evaluations += p.size();
+  if (contacts_.empty()) {
+    loaded_before_.clear();
+    return;
+  }
+  for (int sweep = 1; sweep <= max_sweeps_; ++sweep) {
+    double change = 0, largest = 0;
+    for (Contact& c : contacts_) {
+      double a;
+      Eigen::Vector3d slip;
+      relative_motion(p, c, a, slip);
+      // Normal: the impulse that brings a^+ + e a^- to zero, or none if the contact opens.
+      const double pn = std::max(0.0, c.pn + (a - c.target) / c.inv_mn);
+      const double dpn = pn - c.pn;
+      // Tangential: the impulse that stops the slip, cut to Coulomb's disc |P_t| <= mu P_n. The
+      // slip after the normal update is unchanged (the operator is diagonal).
+      Eigen::Vector3d pt = c.pt - slip / c.inv_mt;
+      const double limit = c.mu * pn, norm = pt.norm();
+      if (norm > limit) pt *= norm > 0 ? limit / norm : 0.0;
+      const Eigen::Vector3d dpt = pt - c.pt;
+      apply(p, c, dpn, dpt);
+      c.pn = pn;
+      c.pt = pt;
+      change = std::max(change, std::abs(dpn) + dpt.norm());
+      largest = std::max(largest, pn + pt.norm());
+    }
+    sweeps_last_ = sweep;
+    residual_last_ = largest > 0 ? change / largest : 0.0;
+    if (residual_last_ <= tolerance_) break;
+  }
+  sweeps_total_ += uint64_t(sweeps_last_);
+  loaded_now_.clear();
+  for (const Contact& c : contacts_)
+    if (c.pn > 0) loaded_now_.push_back(uint64_t(c.i) << 32 | c.j);
+  std::sort(loaded_now_.begin(), loaded_now_.end());
+  loaded_before_.swap(loaded_now_);
+  if (residual_last_ > tolerance_) ++unconverged_;
+}
+
+nlohmann::json Nscd::counters_json() const {
+  return {{"calls", counters_.calls},
+          {"particle_evaluations", counters_.particle_evaluations},
+          {"model", "nscd"},
+          {"walls", walls_.size()},
+          {"neighbour_rebuilds", list_.rebuilds()},
+          {"listed_pairs", list_.pairs()},
+          {"contacts", contacts_now_},
+          {"contacts_found", contacts_found_},
+          {"sweeps", sweeps_last_},
+          {"sweeps_total", sweeps_total_},
+          {"residual", residual_last_},
+          {"unconverged_steps", unconverged_}};
+}
+
+void check_nscd_step(const scene::Scene& s) {
+  const double h = s.get_double("coupling.interval") / double(s.get_int("dem.substeps"));
+  const double v = s.get_double("contacts.max_impact_speed"),
+               skin = s.get_double("contacts.neighbour_skin");
+  if (skin < 2 * h * v) {
+    std::ostringstream m;
+    m.precision(4);
+    m << "NSCD sees only pairs within half the skin, so the skin must be at least 2 h v = "
+      << 2 * h * v << " m for the DEM step h = coupling.interval / dem.substeps = " << h
+      << " s and contacts.max_impact_speed = " << v << " m/s; got " << skin << " m";
+    s.fail("contacts.neighbour_skin", m.str());
+  }
+}
+
+}  // namespace coflux::dem

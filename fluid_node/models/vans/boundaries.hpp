@@ -1,0 +1,48 @@
+#pragma once
+// What happens on each of the six faces of the box (scene keys fluid.boundary_<axis>_<lo|hi>):
+//   wall      no slip, u = u_wall (tangential, fluid.wall_velocity_<face>), no flux;
+//   slip      free slip: no flux, zero tangential stress;
+//   inlet     superficial velocity U(t) along the inward normal (fluid.inlet_velocity or the
+//             (t, U) table fluid.inlet_table), zero tangential velocity;
+//   outlet    pressure p = fluid.outlet_pressure, zero normal gradient of the velocity;
+//   periodic  the opposite face must be periodic too.
+// An axis with a single cell is periodic whatever its keys say: that is how a scene is 2-D or 1-D.
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+namespace coflux::scene {
+class Scene;
+}
+
+namespace coflux::fluid::vans {
+
+enum class BoundaryKind { Wall, Slip, Inlet, Outlet, Periodic };
+
+struct FaceBoundary {
+  BoundaryKind kind = BoundaryKind::Wall;
+  Eigen::Vector3d wall_velocity = Eigen::Vector3d::Zero();
+};
+
+class Boundaries {
+ public:
+  Boundaries(const scene::Scene& s, const std::array<int, 3>& cells);
+
+  // side 0 = lower face of the axis, 1 = upper.
+  const FaceBoundary& face(int axis, int side) const { return faces_[2 * axis + side]; }
+  bool periodic(int axis) const { return faces_[2 * axis].kind == BoundaryKind::Periodic; }
+  bool has_outlet() const;
+  // Superficial inlet velocity at time t (m/s), from the table when one is given.
+  double inlet_velocity(double t) const;
+  double outlet_pressure() const { return outlet_pressure_; }
+
+  static const char* face_name(int axis, int side);
+
+ private:
+  std::array<FaceBoundary, 6> faces_;
+  double inlet_velocity_ = 0.0, outlet_pressure_ = 0.0;
+  std::vector<double> table_t_, table_u_;
+};
+
+}  // namespace coflux::fluid::vans

@@ -1,0 +1,65 @@
+// Viscous stress of the fluid phase, with tau = mu grad u (the transpose part, zero for a
+// divergence-free uniform-porosity flow, is left out as in most CFD-DEM codes):
+//   model B:  (1 / (rho eps)) div(mu grad u)
+//   model A:  (1 / (rho eps)) div(eps mu grad u)
+// discretised with the 7-point Laplacian on the MAC faces; wall ghosts give second order at walls.
+#include "common/scene.hpp"
+#include "fluid_node/models/vans/fluid_effect.hpp"
+
+namespace coflux::fluid::vans {
+namespace {
+
+class Viscosity final : public FluidEffect {
+ public:
+  explicit Viscosity(const scene::Scene&) {}
+  const char* name() const override { return "viscosity"; }
+
+  void add_terms(const FlowState& s, MomentumTerms& t) override {
+    const bool model_a = s.model == VansModel::A;
+    std::array<double, 3> inv_h2;
+    for (int b = 0; b < 3; ++b) inv_h2[b] = 1.0 / (s.mac.h[b] * s.mac.h[b]);
+    uint64_t evaluations = 0;
+    for_each_solved_face(s, [&](int a, int i, int j, int k, size_t f) {
+      const std::array<int, 3> p{i, j, k};
+      const double u0 = s.u[a][f];
+      const double eps0 = s.eps_face[a][f];
+      double lap = 0.0;
+      for (int b = 0; b < 3; ++b) {
+        if (s.mac.n[b] == 1) continue;  // nothing varies along a collapsed axis
+        auto pm = p, pp = p;
+        --pm[b];
+        ++pp[b];
+        const double um = s.velocity(a, pm), up = s.velocity(a, pp);
+        if (!model_a) {
+          lap += (up - 2.0 * u0 + um) * inv_h2[b];
+          continue;
+        }
+        double eps_m, eps_p;
+        if (b == a) {  // the control volume's faces along a are cell centres
+          eps_p = s.eps[s.mac.cell(p[0], p[1], p[2])];
+          auto c = pm;
+          for (int d = 0; d < 3; ++d)
+            if (c[d] < 0) c[d] += s.mac.n[d];
+          eps_m = s.eps[s.mac.cell(c[0], c[1], c[2])];
+        } else {  // edges: mean of the two faces, the outer one taken equal past a boundary
+          eps_m =
+              pm[b] < 0 ? eps0 : 0.5 * (eps0 + s.eps_face[a][s.mac.face(a, pm[0], pm[1], pm[2])]);
+          eps_p = pp[b] >= s.mac.n[b]
+                      ? eps0
+                      : 0.5 * (eps0 + s.eps_face[a][s.mac.face(a, pp[0], pp[1], pp[2])]);
+        }
+        lap += (eps_p * (up - u0) - eps_m * (u0 - um)) * inv_h2[b];
+      }
+      t.acceleration[a][f] += s.viscosity / (s.density * eps0) * lap;
+      ++evaluations;
+    });
+    face_evaluations_ += evaluations;
+    ++calls_;
+  }
+};
+
+}  // namespace
+}  // namespace coflux::fluid::vans
+
+COFLUX_REGISTER(coflux::fluid::vans::FluidEffectRegistry, "viscosity",
+                coflux::fluid::vans::Viscosity)

@@ -1,0 +1,348 @@
+#include "fluid_node/models/vans/vans_solver.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "common/scene.hpp"
+#include "common/scene_grid.hpp"
+
+namespace coflux::fluid::vans {
+
+VansSolver::VansSolver(const scene::Scene& s)
+    : mac_(grid_from_scene(s)),
+      bc_(s, mac_.n),
+      state_(mac_, bc_),
+      terms_(mac_),
+      lo_(s.get_vec3("domain.lo")),
+      cfl_(s.get_double("fluid.cfl")),
+      pressure_(mac_.cells(), 0.0),
+      eps_prev_(mac_.cells(), 1.0),
+      coefficient_(make_face_field(mac_, 1.0)) {
+  state_.density = s.get_double("fluid.density");
+  state_.viscosity = s.get_double("fluid.viscosity");
+  state_.model = s.get_string("fluid.vans_model") == "A" ? VansModel::A : VansModel::B;
+  const auto& registry = FluidEffectRegistry::instance();
+  for (const auto& name : s.get_strings("fluid.effects")) {
+    if (!registry.has(name))
+      s.fail("fluid.effects",
+             "unknown fluid effect '" + name + "' (known: " + registry.names_joined() + ")");
+    effects_.push_back(registry.make(name, s));
+    g_hydro_ += effects_.back()->hydrostatic_gravity();
+  }
+  const std::string scheme = s.get_string("coupling.scheme");
+  const auto active = active_effects();
+  reads_particles_ =
+      scheme != "one_way" && std::count(active.begin(), active.end(), "particle_coupling") > 0;
+  semi_implicit_ = scheme == "semi_implicit";
+  body_force_ = s.get_vec3("fluid.body_force");
+  pressure_solver_ = make_pressure_solver(s.get_string("fluid.pressure_solver"),
+                                          s.get_double("fluid.pressure_tolerance"),
+                                          int(s.get_int("fluid.pressure_max_iterations")), mac_.n);
+  const Eigen::Vector3d u0 = s.get_vec3("fluid.velocity");
+  for (int a = 0; a < 3; ++a) std::fill(state_.u[a].begin(), state_.u[a].end(), u0[a]);
+  apply_boundary_velocities(state_.u, 0.0);
+  rhs_.setZero(Eigen::Index(mac_.cells()));
+  q_.setZero(Eigen::Index(mac_.cells()));
+  std::string names;
+  for (const auto& n : active) names += (names.empty() ? "" : ", ") + n;
+  spdlog::info("vans: model {}, pressure solver {}, effects [{}]",
+               state_.model == VansModel::A ? "A" : "B", pressure_solver_->name(), names);
+}
+
+VansSolver::~VansSolver() = default;
+
+std::vector<std::string> VansSolver::active_effects() const {
+  std::vector<std::string> out;
+  for (const auto& e : effects_) out.push_back(e->name());
+  return out;
+}
+
+void VansSolver::set_velocity(const std::function<Eigen::Vector3d(const Eigen::Vector3d&)>& field) {
+  for (int a = 0; a < 3; ++a) {
+    const auto d = mac_.face_dims(a);
+    for (int k = 0; k < d[2]; ++k)
+      for (int j = 0; j < d[1]; ++j)
+        for (int i = 0; i < d[0]; ++i) {
+          const std::array<int, 3> p{i, j, k};
+          Eigen::Vector3d x;
+          for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? p[b] : p[b] + 0.5) * mac_.h[b];
+          state_.u[a][mac_.face(a, i, j, k)] = field(x)[a];
+        }
+  }
+  apply_boundary_velocities(state_.u, state_.time);
+}
+
+double VansSolver::fluid_volume() const {
+  double v = 0.0;
+  for (double e : state_.eps) v += e;
+  return v * mac_.cell_volume();
+}
+
+void VansSolver::set_porosity(const std::vector<double>& eps) {
+  state_.eps = eps;
+  for (int a = 0; a < 3; ++a) {
+    const auto d = mac_.face_dims(a);
+    for (int k = 0; k < d[2]; ++k)
+      for (int j = 0; j < d[1]; ++j)
+        for (int i = 0; i < d[0]; ++i) {
+          std::array<int, 3> r{i, j, k}, l{i, j, k};
+          --l[a];
+          if (r[a] == mac_.n[a]) r[a] = bc_.periodic(a) ? 0 : mac_.n[a] - 1;
+          if (l[a] < 0) l[a] = bc_.periodic(a) ? mac_.n[a] - 1 : 0;
+          state_.eps_face[a][mac_.face(a, i, j, k)] =
+              0.5 * (eps[mac_.cell(l[0], l[1], l[2])] + eps[mac_.cell(r[0], r[1], r[2])]);
+        }
+  }
+}
+
+void VansSolver::apply_boundary_velocities(FaceField& u, double t) const {
+  const double inlet = bc_.inlet_velocity(t);
+  for (int a = 0; a < 3; ++a) {
+    const auto d = mac_.face_dims(a);
+    const int n = mac_.n[a];
+    for (int side = 0; side < 2; ++side) {
+      const FaceBoundary& fb = bc_.face(a, side);
+      const int layer = side == 0 ? 0 : n;
+      for (int k = 0; k < d[2]; ++k)
+        for (int j = 0; j < d[1]; ++j)
+          for (int i = 0; i < d[0]; ++i) {
+            std::array<int, 3> p{i, j, k};
+            if (p[a] != layer) continue;
+            const size_t f = mac_.face(a, i, j, k);
+            switch (fb.kind) {
+              case BoundaryKind::Wall:
+              case BoundaryKind::Slip:
+                u[a][f] = 0.0;
+                break;
+              case BoundaryKind::Inlet:
+                u[a][f] = (side == 0 ? inlet : -inlet) / state_.eps_face[a][f];
+                break;
+              case BoundaryKind::Outlet: {
+                auto q = p;
+                q[a] = side == 0 ? 1 : n - 1;
+                u[a][f] = u[a][mac_.face(a, q[0], q[1], q[2])];
+                break;
+              }
+              case BoundaryKind::Periodic:
+                if (side == 1) {
+                  auto q = p;
+                  q[a] = 0;
+                  u[a][f] = u[a][mac_.face(a, q[0], q[1], q[2])];
+                }
+                break;
+            }
+          }
+    }
+  }
+}
+
+double VansSolver::stable_dt() const {
+  const auto active = active_effects();
+  const bool advection = std::count(active.begin(), active.end(), "advection") > 0;
+  const bool viscous = std::count(active.begin(), active.end(), "viscosity") > 0;
+  double rate = 0.0;  // 1/s: the explicit terms' largest eigenvalue bound
+  if (advection)
+    for (int a = 0; a < 3; ++a) {
+      if (mac_.n[a] == 1) continue;
+      double umax = 0.0;
+      for (double v : state_.u[a]) umax = std::max(umax, std::abs(v));
+      rate += umax / mac_.h[a];
+    }
+  if (viscous) {
+    const double eps_min = *std::min_element(state_.eps.begin(), state_.eps.end());
+    const double nu = state_.viscosity / (state_.density * eps_min);
+    for (int a = 0; a < 3; ++a)
+      if (mac_.n[a] > 1) rate += 2.0 * nu / (mac_.h[a] * mac_.h[a]);
+  }
+  return rate > 0.0 ? cfl_ / rate : std::numeric_limits<double>::infinity();
+}
+
+Eigen::Vector3d VansSolver::advance(double interval, const ParticleView& given,
+                                    const Eigen::Vector3d& momentum_source) {
+  ParticleView p = given;
+  if (semi_implicit_ && reads_particles_ && p.force_on_fluid && p.beta && p.solid_velocity) {
+    // The DEM's cell sums carry the drag at u_f(t_k) (Scheme 3); the drag is taken implicitly at
+    // the new velocity instead, so what stays explicit is F_pf + beta V (u_f(t_k) - u_s).
+    std::vector<double> u, gp;
+    fields(u, gp);
+    non_drag_force_.assign(p.force_on_fluid, p.force_on_fluid + 3 * mac_.cells());
+    const double v = mac_.cell_volume();
+    for (size_t c = 0; c < mac_.cells(); ++c)
+      for (int a = 0; a < 3; ++a)
+        non_drag_force_[3 * c + a] += p.beta[c] * v * (u[3 * c + a] - p.solid_velocity[3 * c + a]);
+    p.force_on_fluid = non_drag_force_.data();
+  }
+  std::vector<double> eps_new(mac_.cells(), 1.0);
+  Eigen::Vector3d explicit_impulse = Eigen::Vector3d::Zero();
+  if (reads_particles_) {
+    if (p.porosity != nullptr)
+      for (size_t c = 0; c < eps_new.size(); ++c) {
+        if (!(p.porosity[c] > 0.0 && p.porosity[c] <= 1.0))
+          throw std::runtime_error("vans: porosity " + std::to_string(p.porosity[c]) + " in cell " +
+                                   std::to_string(c) + " is outside (0, 1]");
+        eps_new[c] = p.porosity[c];
+      }
+    if (p.force_on_fluid != nullptr)
+      for (size_t c = 0; c < eps_new.size(); ++c)
+        explicit_impulse +=
+            interval * Eigen::Vector3d(p.force_on_fluid[3 * c], p.force_on_fluid[3 * c + 1],
+                                       p.force_on_fluid[3 * c + 2]);
+  }
+  if (intervals_ == 0) {
+    eps_prev_ = eps_new;
+    set_porosity(eps_new);
+    apply_boundary_velocities(state_.u, state_.time);
+  }
+  for (auto& e : effects_) e->begin_interval(p);
+  const double domain_volume = mac_.cell_volume() * double(mac_.cells());
+  const Eigen::Vector3d source_density = momentum_source / (interval * domain_volume);
+  const Eigen::Vector3d body = body_force_;
+  body_force_ += source_density;
+  interval_drag_impulse_.setZero();
+
+  std::vector<double> eps_a(mac_.cells()), eps_b(mac_.cells());
+  double tau = 0.0;
+  while (tau < interval * (1.0 - 1e-12)) {
+    const int remaining =
+        int(std::ceil((interval - tau) / std::min(stable_dt(), interval - tau) - 1e-9));
+    const double dt = (interval - tau) / std::max(1, remaining);
+    const double w0 = tau / interval, w1 = (tau + dt) / interval;
+    for (size_t c = 0; c < eps_a.size(); ++c) {
+      eps_a[c] = (1 - w0) * eps_prev_[c] + w0 * eps_new[c];
+      eps_b[c] = (1 - w1) * eps_prev_[c] + w1 * eps_new[c];
+    }
+    substep(dt, eps_a, eps_b);
+    tau += dt;
+  }
+  body_force_ = body;
+  eps_prev_ = eps_new;
+  const Eigen::Vector3d impulse = explicit_impulse + interval_drag_impulse_;
+  received_ += impulse;
+  corrections_ += momentum_source;
+  ++intervals_;
+  return impulse;
+}
+
+void VansSolver::step(double dt) { substep(dt, state_.eps, state_.eps); }
+
+void VansSolver::substep(double dt, const std::vector<double>& eps_start,
+                         const std::vector<double>& eps_end) {
+  set_porosity(eps_end);
+  terms_.clear();
+  for (auto& e : effects_) e->add_terms(state_, terms_);
+  const double rho = state_.density;
+  for_each_solved_face(state_, [&](int a, int, int, int, size_t f) {
+    const double rho_eps = rho * state_.eps_face[a][f];
+    double u = state_.u[a][f] +
+               dt * (terms_.acceleration[a][f] + (terms_.force[a][f] + body_force_[a]) / rho_eps);
+    double c = 1.0;
+    if (terms_.beta[a][f] != 0.0) {
+      c = 1.0 + dt * terms_.beta[a][f] / rho_eps;
+      u = (u + dt * terms_.beta_us[a][f] / rho_eps) / c;
+    }
+    coefficient_[a][f] = c;
+    state_.u[a][f] = u;
+  });
+  // An outlet face moves with the face inside it, drag included, so that the pressure drop of a
+  // bed reaches the outlet unchanged.
+  for (int a = 0; a < 3; ++a) {
+    if (bc_.periodic(a)) continue;
+    for (int side = 0; side < 2; ++side) {
+      if (bc_.face(a, side).kind != BoundaryKind::Outlet) continue;
+      const auto d = mac_.face_dims(a);
+      for (int k = 0; k < d[2]; ++k)
+        for (int j = 0; j < d[1]; ++j)
+          for (int i = 0; i < d[0]; ++i) {
+            std::array<int, 3> p{i, j, k};
+            if (p[a] != (side == 0 ? 0 : mac_.n[a])) continue;
+            auto q = p;
+            q[a] = side == 0 ? 1 : mac_.n[a] - 1;
+            coefficient_[a][mac_.face(a, i, j, k)] =
+                coefficient_[a][mac_.face(a, q[0], q[1], q[2])];
+          }
+    }
+  }
+  double cfl = 0.0;
+  for (int a = 0; a < 3; ++a)
+    if (mac_.n[a] > 1)
+      for (double v : state_.u[a]) cfl = std::max(cfl, std::abs(v) * dt / mac_.h[a]);
+  max_cfl_ = std::max(max_cfl_, cfl);
+  state_.time += dt;
+  apply_boundary_velocities(state_.u, state_.time);
+  project(dt, eps_start);
+  if (semi_implicit_) {
+    const double v = mac_.cell_volume();
+    for_each_solved_face(state_, [&](int a, int, int, int, size_t f) {
+      interval_drag_impulse_[a] -=
+          (terms_.beta[a][f] * state_.u[a][f] - terms_.beta_us[a][f]) * v * dt;
+    });
+  }
+  ++substeps_;
+}
+
+void VansSolver::fields(std::vector<double>& velocity,
+                        std::vector<double>& pressure_gradient) const {
+  const size_t n = mac_.cells();
+  velocity.resize(3 * n);
+  pressure_gradient.resize(3 * n);
+  const double rho = state_.density;
+  // Gradient of p' on the a-face (i, j, k); at a wall or inlet, that of the next interior face.
+  auto face_gradient = [&](int a, std::array<int, 3> r) {
+    const double h = mac_.h[a];
+    if (!state_.solved_face(a, r[a])) {
+      const int side = r[a] == 0 ? 0 : 1;
+      if (bc_.face(a, side).kind == BoundaryKind::Outlet) {
+        Eigen::Vector3d x;
+        for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? r[b] : r[b] + 0.5) * mac_.h[b];
+        const double pb = bc_.outlet_pressure() - rho * g_hydro_.dot(x - lo_);
+        if (side == 1) --r[a];
+        const double pc = pressure_[mac_.cell(r[0], r[1], r[2])];
+        return side == 1 ? (pb - pc) / (0.5 * h) : (pc - pb) / (0.5 * h);
+      }
+      r[a] = side == 0 ? 1 : mac_.n[a] - 1;
+    }
+    auto l = r;
+    if (--l[a] < 0) l[a] += mac_.n[a];
+    if (r[a] == mac_.n[a]) r[a] = 0;
+    return (pressure_[mac_.cell(r[0], r[1], r[2])] - pressure_[mac_.cell(l[0], l[1], l[2])]) / h;
+  };
+  for (int k = 0; k < mac_.n[2]; ++k)
+    for (int j = 0; j < mac_.n[1]; ++j)
+      for (int i = 0; i < mac_.n[0]; ++i) {
+        const size_t c = mac_.cell(i, j, k);
+        for (int a = 0; a < 3; ++a) {
+          std::array<int, 3> lo{i, j, k}, hi{i, j, k};
+          ++hi[a];
+          velocity[3 * c + a] = 0.5 * (state_.u[a][mac_.face(a, lo[0], lo[1], lo[2])] +
+                                       state_.u[a][mac_.face(a, hi[0], hi[1], hi[2])]);
+          const double dynamic =
+              mac_.n[a] == 1 ? 0.0 : 0.5 * (face_gradient(a, lo) + face_gradient(a, hi));
+          pressure_gradient[3 * c + a] = rho * g_hydro_[a] + dynamic;
+        }
+      }
+}
+
+nlohmann::json VansSolver::report() const {
+  nlohmann::json effects = nlohmann::json::object();
+  for (const auto& e : effects_) effects[e->name()] = e->counters();
+  return {{"metrics", nlohmann::json::object()},
+          {"effects", effects},
+          {"counters",
+           {{"intervals", intervals_},
+            {"substeps", substeps_},
+            {"pressure_solver", pressure_solver_->name()},
+            {"pressure_iterations", pressure_iterations_},
+            {"pressure_assemblies", assemblies_},
+            {"unconverged_pressure_solves", unconverged_},
+            {"max_relative_divergence", max_divergence_},
+            {"max_cfl", max_cfl_},
+            {"impulse_received", {received_.x(), received_.y(), received_.z()}},
+            {"momentum_source_total", {corrections_.x(), corrections_.y(), corrections_.z()}}}}};
+}
+
+}  // namespace coflux::fluid::vans
+
+COFLUX_REGISTER(coflux::fluid::FluidModelRegistry, "vans", coflux::fluid::vans::VansSolver)

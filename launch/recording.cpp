@@ -1,0 +1,108 @@
+#include "launch/recording.hpp"
+
+#include "coupler/record_layout.hpp"
+
+namespace coflux::launch {
+
+namespace {
+msgs::Vec3 to3(const std::vector<double>& v) { return {v.at(0), v.at(1), v.at(2)}; }
+}  // namespace
+
+Recording::Recording(const std::string& path) : path_(path), file_(h5::File::open_read(path)) {
+  const std::string format = file_.root().string_attribute("format");
+  if (format != record::kFormat)
+    throw h5::Error(path + ": record format '" + format + "', this build reads '" +
+                    record::kFormat + "'");
+}
+
+std::string Recording::scene_text() const {
+  return file_.root().open_group("scene").string_attribute("canonical");
+}
+uint64_t Recording::scene_hash() const {
+  return file_.root().open_group("scene").u64_attribute("hash").at(0);
+}
+std::string Recording::scheme() const { return file_.root().string_attribute("scheme"); }
+uint64_t Recording::record_every() const {
+  return file_.root().u64_attribute("record_every").at(0);
+}
+uint64_t Recording::grid_hash() const {
+  return file_.root().open_group("grid").u64_attribute("hash").at(0);
+}
+uint64_t Recording::rows() const {
+  return file_.root().open_group("steps").open_dataset("step").rows();
+}
+uint64_t Recording::balance_rows() const {
+  return file_.root().open_group("balance").open_dataset("step").rows();
+}
+bool Recording::has_particles() const {
+  return file_.root().open_group("particles").has("position");
+}
+
+void Recording::fluid(uint64_t row, msgs::FluidFields& out) const {
+  const h5::Group steps = file_.root().open_group("steps");
+  const h5::Group f = file_.root().open_group("fields").open_group("fluid");
+  std::vector<uint64_t> step;
+  std::vector<double> scalar;
+  steps.open_dataset("step").read_row(row, step);
+  steps.open_dataset("time").read_row(row, scalar);
+  out.header.step = step.at(0);
+  out.header.time = scalar.at(0);
+  f.open_dataset("velocity").read_row(row, out.velocity);
+  f.open_dataset("pressure_gradient").read_row(row, out.pressure_gradient);
+  out.cells = uint32_t(out.velocity.size() / 3);
+  f.open_dataset("density").read_row(row, scalar);
+  out.density = scalar.at(0);
+  f.open_dataset("viscosity").read_row(row, scalar);
+  out.viscosity = scalar.at(0);
+}
+
+void Recording::particle_fields(uint64_t row, msgs::ParticleFields& out) const {
+  const h5::Group steps = file_.root().open_group("steps");
+  const h5::Group p = file_.root().open_group("fields").open_group("particles");
+  std::vector<uint64_t> u;
+  std::vector<double> v;
+  steps.open_dataset("step").read_row(row, u);
+  out.header.step = u.at(0);
+  steps.open_dataset("time").read_row(row, v);
+  out.header.time = v.at(0);
+  p.open_dataset("porosity").read_row(row, out.porosity);
+  out.cells = uint32_t(out.porosity.size());
+  p.open_dataset("solid_velocity").read_row(row, out.solid_velocity);
+  p.open_dataset("force_on_fluid").read_row(row, out.force_on_fluid);
+  p.open_dataset("beta").read_row(row, out.beta);
+  p.open_dataset("force_on_particles").read_row(row, v);
+  out.force_on_particles = to3(v);
+  p.open_dataset("particle_count").read_row(row, u);
+  out.particle_count = uint32_t(u.at(0));
+  p.open_dataset("solid_volume").read_row(row, v);
+  out.solid_volume = v.at(0);
+}
+
+void Recording::snapshot(uint64_t row, msgs::ParticleSnapshot& out) const {
+  const h5::Group steps = file_.root().open_group("steps");
+  const h5::Group p = file_.root().open_group("particles");
+  std::vector<uint64_t> u;
+  std::vector<double> v;
+  steps.open_dataset("step").read_row(row, u);
+  out.header.step = u.at(0);
+  steps.open_dataset("time").read_row(row, v);
+  out.header.time = v.at(0);
+  p.open_dataset("position").read_row(row, out.position);
+  p.open_dataset("velocity").read_row(row, out.velocity);
+  p.open_dataset("diameter").read_row(row, out.diameter);
+  out.count = uint32_t(out.diameter.size());
+}
+
+msgs::Vec3 Recording::impulse_fluid(uint64_t step) const {
+  std::vector<double> v;
+  file_.root().open_group("balance").open_dataset("impulse_fluid").read_row(step, v);
+  return to3(v);
+}
+
+msgs::Vec3 Recording::impulse_particles(uint64_t step) const {
+  std::vector<double> v;
+  file_.root().open_group("balance").open_dataset("impulse_particles").read_row(step, v);
+  return to3(v);
+}
+
+}  // namespace coflux::launch

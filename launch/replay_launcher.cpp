@@ -1,0 +1,100 @@
+#include "launch/replay_launcher.hpp"
+
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "common/scene.hpp"
+#include "launch/recording.hpp"
+#include "launch/run_launcher.hpp"
+
+namespace coflux::launch {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+json read_json(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) return json();
+  try {
+    return json::parse(f);
+  } catch (const std::exception&) {
+    return json();
+  }
+}
+
+std::string default_out_dir() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return std::string("runs/replay-") + buf;
+}
+
+}  // namespace
+
+int replay_run(const ReplayRequest& req) {
+  std::string out = req.out_dir.empty() ? default_out_dir() : req.out_dir;
+  std::string scene_file;
+  try {
+    const Recording rec(req.recording);
+    fs::create_directories(out);
+    if (fs::exists(fs::path(out) / "run.h5") &&
+        fs::equivalent(fs::path(out) / "run.h5", req.recording))
+      throw std::runtime_error(
+          "--out " + out + " holds the recording itself; the replay's record would overwrite it");
+    // The recorded scene, as the coupler resolved it: every process of the replay reads this file.
+    scene_file = (fs::path(out) / "scene.toml").string();
+    std::ofstream(scene_file) << rec.scene_text();
+    const auto sc = scene::Scene::load_file(scene_file);
+    if (sc.hash() != rec.scene_hash())
+      throw std::runtime_error(req.recording +
+                               ": the recorded scene does not reproduce its recorded hash");
+  } catch (const std::exception& e) {
+    std::cerr << "coflux replay: " << e.what() << "\n";
+    return 2;
+  }
+
+  const std::string verdict_file = (fs::path(out) / "replay.json").string();
+  fs::remove(verdict_file);
+  RunRequest run;
+  run.scene_file = scene_file;
+  run.out_dir = out;
+  run.dds_config = req.dds_config;
+  run.bin_dir = req.bin_dir;
+  run.quiet = req.quiet;
+  run.stand_in = StandIn{req.as == "fluid" ? "fluid_node" : "dem_node",
+                         "replay_node",
+                         {"--recording", fs::absolute(req.recording).string(), "--as", req.as,
+                          "--verdict", fs::absolute(verdict_file).string()}};
+  const int rc = run_scene(run);
+
+  json summary = read_json(out + "/summary.json");
+  const json verdict = read_json(verdict_file);
+  summary["replay"] = verdict;
+  const bool identical = verdict.value("identical", false);
+  std::ofstream(out + "/summary.json") << summary.dump(2) << "\n";
+  if (rc != 0) return rc;
+  if (verdict.is_null()) {
+    std::cerr << "coflux replay: replay_node wrote no verdict; see " << out << "/replay_node.log\n";
+    return 1;
+  }
+  const std::string live = req.as == "fluid" ? "dem_node" : "fluid_node";
+  if (identical) {
+    if (!req.quiet)
+      std::cerr << "coflux replay: " << live << " reproduced the recording bit for bit over "
+                << verdict.value("steps_compared", 0) << " steps\n";
+    return 0;
+  }
+  const json& d = verdict["first_difference"];
+  std::cerr << "coflux replay: live " << live << " differs from the recording: first at step "
+            << d.value("step", 0) << ", field " << d.value("field", std::string()) << "["
+            << d.value("index", 0) << "]: live " << d.value("live", std::string()) << ", recorded "
+            << d.value("recorded", std::string()) << "\n";
+  return req.verify ? 3 : 0;
+}
+
+}  // namespace coflux::launch

@@ -1,0 +1,142 @@
+// Faults over the real bus: malformed samples injected into a running settling sphere (by
+// bus_injector) are refused by the nodes with their reason and never used, so the run's result
+// is bit for bit that of an undisturbed run; a node that is alive but stuck past
+// coupling.step_deadline ends the run with an error naming it.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <sstream>
+#include <thread>
+
+#include "tests/run_helpers.hpp"
+
+namespace coflux::test {
+namespace {
+
+using namespace std::chrono;
+
+size_t count_of(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = 0; (at = text.find(what, at)) != std::string::npos; at += what.size()) ++n;
+  return n;
+}
+
+TEST(Faults, MalformedSamplesAreRefusedWithAReasonAndNotUsed) {
+  // 10 s (10,000 steps) gives the injector time to join and inject 40 steps' worth; water rising
+  // at 0.25 m/s, just below v_t, keeps the bead from reaching the bottom in that time.
+  const std::vector<std::string> scene{source("launch/scenes/settling_sphere.toml"),
+                                       "--set",
+                                       "scene.duration=10",
+                                       "--set",
+                                       "fluid.velocity=[0.0, 0.0, 0.25]",
+                                       "--set",
+                                       "output.record_every=0"};
+  const std::string clean_dir = fresh_dir("faults-clean");
+  const auto clean = run(scene, clean_dir);
+  ASSERT_EQ(clean.exit_code, 0) << clean.output;
+
+  const std::string out = fresh_dir("faults-injected");
+  auto launcher = start_run(scene, out);
+  const auto t0 = steady_clock::now();
+  while (!std::filesystem::exists(out + "/processes.json") &&
+         steady_clock::now() - t0 < seconds(20))
+    std::this_thread::sleep_for(milliseconds(10));
+  const auto procs = read_json(out + "/processes.json");
+  ASSERT_TRUE(procs.contains("run_id"));
+  launch::SpawnOptions o;
+  o.stdout_file = out + "/injector.log";
+  o.stderr_file = "=stdout";
+  o.env = loopback_env();
+  launch::ChildProcess injector(
+      {bin("bus_injector"), "--run-id", procs["run_id"].get<std::string>(), "--scene",
+       source("launch/scenes/settling_sphere.toml"), "--count", "40"},
+      o);
+  const auto r = finish_run(*launcher, out, seconds(60));
+  const auto ic = injector.wait_for(seconds(10));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(ic.has_value());
+  ASSERT_EQ(*ic, 0) << "the injector did not inject everything before the run ended: "
+                    << read_file(out + "/injector.log");
+
+  const std::string dem = read_file(out + "/dem_node.log"),
+                    fluid = read_file(out + "/fluid_node.log");
+  // Each kind was injected ten times into each node; each refusal names its reason (the checks
+  // look at a sample's content before its step, so the reason does not depend on timing).
+  EXPECT_EQ(count_of(dem, "refused FluidFields: velocity has 3 values, expected 3750"), 10u) << dem;
+  EXPECT_EQ(count_of(dem, "refused FluidFields: velocity[1875] is not finite (nan)"), 10u) << dem;
+  EXPECT_EQ(count_of(dem, "refused FluidFields: stale step"), 10u) << dem;
+  EXPECT_EQ(count_of(dem, "refused FluidFields: foreign run id 'intruder-run'"), 10u) << dem;
+  EXPECT_EQ(count_of(fluid, "refused ParticleFields: porosity has 3 values, expected 1250"), 10u)
+      << fluid;
+  EXPECT_EQ(count_of(fluid, "refused ParticleFields: porosity[625] is not finite (nan)"), 10u)
+      << fluid;
+  EXPECT_EQ(count_of(fluid, "refused ParticleFields: stale step"), 10u) << fluid;
+  EXPECT_EQ(count_of(fluid, "refused ParticleFields: foreign run id 'intruder-run'"), 10u) << fluid;
+  EXPECT_EQ(count_of(dem, "refused FluidFields"), 40u) << dem;
+  EXPECT_EQ(count_of(fluid, "refused ParticleFields"), 40u) << fluid;
+  // None was used: the bead settled exactly as in the undisturbed run (the injected fluid moved
+  // up at 10 m/s, which would have changed every later digit).
+  EXPECT_EQ(r.summary["metrics"]["terminal_velocity"].get<double>(),
+            clean.summary["metrics"]["terminal_velocity"].get<double>());
+  EXPECT_EQ(r.summary["balance"]["cum_impulse_particles"],
+            clean.summary["balance"]["cum_impulse_particles"]);
+}
+
+TEST(Faults, NodeStuckPastTheStepDeadlineIsNamed) {
+  // 1,500 beads on a lattice and the most substeps allowed: one coupling step of the DEM takes
+  // well over a second on this machine, alive on the bus all along, far beyond a 0.3 s deadline.
+  std::ostringstream positions;
+  positions << "particles.positions=[";
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 15; ++k)
+        positions << (i + j + k ? "," : "") << "[" << 0.005 + 0.01 * i << "," << 0.005 + 0.01 * j
+                  << "," << 0.5 + 0.02 * k << "]";
+  positions << "]";
+  const std::string out = fresh_dir("faults-stuck");
+  const auto started = steady_clock::now();
+  const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set", positions.str(),
+                      "--set", "dem.substeps=100000", "--set", "coupling.step_deadline=0.3",
+                      "--set", "output.record_every=0"},
+                     out, seconds(60));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.summary.value("status", ""), "error");
+  EXPECT_NE(r.summary.value("error", "")
+                .find("dem_node did not finish step 0 within the step deadline of 0.3 s"),
+            std::string::npos)
+      << r.summary.dump(2);
+  EXPECT_LT(duration<double>(steady_clock::now() - started).count(), 30.0);
+}
+
+TEST(Faults, StoppedNodeIsNoticedAndNamed) {
+  // SIGSTOP freezes every thread of dem_node, its DDS lease too: the coupler learns of it by
+  // the lapsed liveliness (0.5 s lease) before the step deadline, and names the node. (Rising
+  // water keeps the bead in the tank for the 30 s the run would last.)
+  const std::string out = fresh_dir("faults-sigstop");
+  auto launcher =
+      start_run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=30",
+                 "--set", "fluid.velocity=[0.0, 0.0, 0.25]", "--set", "output.record_every=0"},
+                out);
+  const auto t0 = steady_clock::now();
+  while (!std::filesystem::exists(out + "/processes.json") &&
+         steady_clock::now() - t0 < seconds(20))
+    std::this_thread::sleep_for(milliseconds(10));
+  std::this_thread::sleep_for(milliseconds(1500));
+  const auto procs = read_json(out + "/processes.json");
+  const pid_t dem = procs["dem_node"].get<int>();
+  ASSERT_EQ(::kill(dem, SIGSTOP), 0);
+  const auto stopped_at = steady_clock::now();
+  const pid_t coupler = procs["coupler"].get<int>();
+  // The coupler is the launcher's child: it is reaped at once, so kill(pid, 0) fails once it ended.
+  while (::kill(coupler, 0) == 0 && steady_clock::now() - stopped_at < seconds(15))
+    std::this_thread::sleep_for(milliseconds(20));
+  const double noticed_s = duration<double>(steady_clock::now() - stopped_at).count();
+  ::kill(dem, SIGCONT);
+  const auto r = finish_run(*launcher, out, seconds(30));
+  EXPECT_LT(noticed_s, 5.0);
+  EXPECT_EQ(r.summary.value("status", ""), "error");
+  EXPECT_NE(r.summary.value("error", "").find("dem_node"), std::string::npos) << r.summary.dump(2);
+}
+
+}  // namespace
+}  // namespace coflux::test

@@ -1,0 +1,195 @@
+// The run record (coupler/recorder.hpp): a real run of the settling sphere writes run.h5, read
+// back here through the HDF5 wrapper, and run.xdmf. The recorded samples must be those the nodes
+// exchanged (checked against facts the physics fixes: the hydrostatic pressure gradient, the
+// bead's porosity, Scheme 3, a lone bead's solid velocity equal to its snapshot velocity), the
+// balance must be the one the summary reports, and a coupler killed mid-run must leave a file
+// that reads up to its last complete step.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <numbers>
+#include <regex>
+#include <thread>
+
+#include "common/h5/dataset.hpp"
+#include "common/h5/file.hpp"
+#include "tests/run_helpers.hpp"
+
+namespace coflux::test {
+namespace {
+
+using h5::Dataset;
+using h5::File;
+using h5::Group;
+
+Dataset dataset(const File& f, const std::string& path) {
+  // "/a/b/name" -> group a, group b, dataset name
+  Group g = f.root().open_group(path.substr(1, path.find('/', 1) - 1));
+  std::string rest = path.substr(path.find('/', 1) + 1);
+  while (rest.find('/') != std::string::npos) {
+    g = g.open_group(rest.substr(0, rest.find('/')));
+    rest = rest.substr(rest.find('/') + 1);
+  }
+  return g.open_dataset(rest);
+}
+
+std::vector<double> row(const File& f, const std::string& path, uint64_t r) {
+  std::vector<double> v;
+  dataset(f, path).read_row(r, v);
+  return v;
+}
+
+TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
+  const std::string out = fresh_dir("record");
+  constexpr uint64_t kSteps = 200;  // 0.2 s at 1 ms: the bead is still accelerating
+  constexpr double kDt = 1e-3;
+  const auto r =
+      run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.2"}, out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(std::filesystem::exists(out + "/run.h5"));
+  const File f = File::open_read(out + "/run.h5");
+
+  EXPECT_EQ(f.root().string_attribute("format"), "coflux-run 1");
+  EXPECT_EQ(f.root().string_attribute("scheme"), "explicit");
+  EXPECT_EQ(f.root().string_attribute("run_id"), r.summary["run_id"].get<std::string>());
+  const Group sc = f.root().open_group("scene");
+  EXPECT_NE(sc.string_attribute("canonical").find("name = \"settling_sphere\""), std::string::npos);
+  EXPECT_EQ(sc.string_attribute("original"),
+            read_file(source("launch/scenes/settling_sphere.toml")));
+  const Group grid = f.root().open_group("grid");
+  EXPECT_EQ(grid.u64_attribute("cells"), (std::vector<uint64_t>{5, 5, 50}));
+  EXPECT_EQ(grid.double_attribute("hi"), (std::vector<double>{0.1, 0.1, 1.0}));
+
+  const auto steps = dataset(f, "/steps/step").read_all_u64();
+  const auto times = dataset(f, "/steps/time").read_all_double();
+  ASSERT_EQ(steps.size(), kSteps);
+  ASSERT_EQ(dataset(f, "/balance/step").rows(), kSteps);
+  for (uint64_t k = 0; k < kSteps; ++k) {
+    EXPECT_EQ(steps[k], k);
+    EXPECT_EQ(times[k], double(k) * kDt);  // the coupler's t_k, computed the same way
+  }
+  for (const char* p :
+       {"/fields/fluid/velocity", "/fields/fluid/pressure_gradient", "/fields/particles/porosity",
+        "/fields/particles/solid_velocity", "/fields/particles/force_on_fluid",
+        "/fields/particles/beta", "/particles/position", "/particles/velocity"})
+    EXPECT_EQ(dataset(f, p).rows(), kSteps) << p;
+
+  const double d = 2e-3, vcell = 0.02 * 0.02 * 0.02;
+  const double eps_bead = 1.0 - std::numbers::pi * d * d * d / 6.0 / vcell;
+  for (uint64_t k : {uint64_t(0), uint64_t(99), kSteps - 1}) {
+    // Still water: u_f = 0 and grad p = rho_f g in every cell (the reservoir's hydrostatics).
+    const auto gp = row(f, "/fields/fluid/pressure_gradient", k);
+    for (size_t c = 0; c < gp.size() / 3; ++c)
+      EXPECT_DOUBLE_EQ(gp[3 * c + 2], -9810.0) << "cell " << c;
+    for (double u : row(f, "/fields/fluid/velocity", k)) EXPECT_EQ(u, 0.0);
+
+    // The bead's cell, from its recorded position (20 mm cells, 5 x 5 x 50).
+    const auto x = row(f, "/particles/position", k);
+    const size_t cell = size_t(x[0] / 0.02) + 5 * (size_t(x[1] / 0.02) + 5 * size_t(x[2] / 0.02));
+    const auto eps = row(f, "/fields/particles/porosity", k);
+    for (size_t c = 0; c < eps.size(); ++c) {
+      if (c == cell)
+        EXPECT_NEAR(eps[c], eps_bead, 1e-15) << "step " << k;
+      else
+        EXPECT_EQ(eps[c], 1.0) << "step " << k << " cell " << c;
+    }
+    // One bead: its cell's volume-weighted solid velocity is its own (to the rounding of v V / V).
+    const auto v = row(f, "/particles/velocity", k),
+               us = row(f, "/fields/particles/solid_velocity", k);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(us[3 * cell + a], v[a], 1e-15 * (std::abs(v[a]) + 1e-300));
+    EXPECT_EQ(row(f, "/particles/diameter", k), std::vector<double>{d});
+
+    // Scheme 3: the cell sums are minus the particle forces (one term: exact).
+    const auto fof = row(f, "/fields/particles/force_on_fluid", k),
+               fp = row(f, "/fields/particles/force_on_particles", k);
+    double sum_z = 0;
+    for (size_t c = 0; c < fof.size() / 3; ++c) sum_z += fof[3 * c + 2];
+    EXPECT_EQ(sum_z, -fp[2]);
+    // The DEM's impulse of the interval is its recorded force times dt, as the coupler audited it.
+    EXPECT_EQ(row(f, "/balance/impulse_particles", k)[2], fp[2] * kDt);
+  }
+  const auto cum = row(f, "/balance/cum_impulse_particles", kSteps - 1);
+  EXPECT_EQ(cum[2], r.summary["balance"]["cum_impulse_particles"][2].get<double>());
+  EXPECT_LE(row(f, "/balance/cum_rel_imbalance", kSteps - 1)[0], 1e-12);
+
+  // run.xdmf: one fields grid and one particle grid per recorded step, and every dataset it
+  // points at exists in run.h5.
+  const std::string xdmf = read_file(out + "/run.xdmf");
+  size_t times_listed = 0;
+  for (size_t at = 0; (at = xdmf.find("<Time Value=", at)) != std::string::npos; ++at)
+    ++times_listed;
+  EXPECT_EQ(times_listed, 2 * kSteps);
+  EXPECT_NE(xdmf.find("TopologyType=\"3DCoRectMesh\" Dimensions=\"51 6 6\""), std::string::npos);
+  EXPECT_NE(xdmf.find("TopologyType=\"Polyvertex\" NumberOfElements=\"1\""), std::string::npos);
+  const std::regex ref("run\\.h5:(/[a-z_/]+)");
+  size_t refs = 0;
+  for (auto it = std::sregex_iterator(xdmf.begin(), xdmf.end(), ref); it != std::sregex_iterator();
+       ++it, ++refs)
+    if (refs < 20) {
+      EXPECT_EQ(dataset(f, (*it)[1]).rows(), kSteps) << (*it)[1];
+    }
+  EXPECT_EQ(refs, kSteps * (6 + 3));
+}
+
+TEST(Record, RecordEveryThinsTheFieldsButKeepsEveryBalance) {
+  const std::string out = fresh_dir("record-every");
+  const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.1",
+                      "--set", "output.record_every=10"},
+                     out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const File f = File::open_read(out + "/run.h5");
+  const auto steps = dataset(f, "/steps/step").read_all_u64();
+  ASSERT_EQ(steps.size(), 10u);
+  for (uint64_t i = 0; i < steps.size(); ++i) EXPECT_EQ(steps[i], 10 * i);
+  EXPECT_EQ(dataset(f, "/particles/position").rows(), 10u);
+  EXPECT_EQ(dataset(f, "/balance/step").rows(), 100u);
+
+  const std::string off = fresh_dir("record-off");
+  const auto r0 = run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.1",
+                       "--set", "output.record_every=0"},
+                      off);
+  ASSERT_EQ(r0.exit_code, 0) << r0.output;
+  EXPECT_FALSE(std::filesystem::exists(off + "/run.h5"));
+  EXPECT_FALSE(std::filesystem::exists(off + "/run.xdmf"));
+  // Recording is observation only: the physics is the same bit for bit.
+  EXPECT_EQ(r0.summary["metrics"]["terminal_velocity"], r.summary["metrics"]["terminal_velocity"]);
+}
+
+TEST(Record, KilledCouplerLeavesAFileReadableUpToItsLastCompleteStep) {
+  const std::string out = fresh_dir("record-killed");
+  // Long enough (30,000 steps) that the kill lands mid-run; water rising at 0.25 m/s, just below
+  // v_t, keeps the bead in the tank all that time.
+  auto p = start_run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=30",
+                      "--set", "fluid.velocity=[0.0, 0.0, 0.25]"},
+                     out);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!std::filesystem::exists(out + "/processes.json") &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20))
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const auto procs = read_json(out + "/processes.json");
+  ASSERT_TRUE(procs.contains("coupler"));
+  ASSERT_EQ(::kill(procs["coupler"].get<int>(), SIGKILL), 0);
+  const auto r = finish_run(*p, out, std::chrono::seconds(30));
+  EXPECT_NE(r.exit_code, 0);
+
+  const File f = File::open_read(out + "/run.h5");
+  const auto steps = dataset(f, "/steps/step").read_all_u64();
+  ASSERT_GT(steps.size(), 10u) << "the kill came before the run got going";
+  ASSERT_LT(steps.size(), 30000u) << "the run finished before the kill";
+  for (uint64_t i = 0; i < steps.size(); ++i) ASSERT_EQ(steps[i], i);
+  const uint64_t last = steps.size() - 1;
+  for (const char* p : {"/fields/fluid/pressure_gradient", "/fields/particles/force_on_fluid",
+                        "/particles/velocity", "/balance/impulse_particles"})
+    EXPECT_GE(dataset(f, p).rows(), steps.size()) << p;
+  const auto gp = row(f, "/fields/fluid/pressure_gradient", last);
+  EXPECT_DOUBLE_EQ(gp[2], -9810.0);
+  // The bead sinks through the rising water: its velocity is downward, and slower than v_t.
+  const double vz = row(f, "/particles/velocity", last)[2];
+  EXPECT_LT(vz, 0.0);
+  EXPECT_GT(vz, -0.27);
+}
+
+}  // namespace
+}  // namespace coflux::test

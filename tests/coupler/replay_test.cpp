@@ -1,0 +1,143 @@
+// coflux replay: a recorded run of the settling sphere, replayed with replay_node standing in for
+// one side against the live other node, must reproduce the live side's recorded fields bit for
+// bit (the solvers are deterministic and fed the same inputs), and --verify must name the first
+// step and field where a recording was altered.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "common/h5/dataset.hpp"
+#include "common/h5/file.hpp"
+#include "tests/run_helpers.hpp"
+
+namespace coflux::test {
+namespace {
+
+using h5::File;
+
+struct Replay {
+  int exit_code = -1;
+  std::string output;
+  nlohmann::json summary;
+};
+
+Replay replay(const std::string& recording, const std::string& as, const std::string& out,
+              bool verify = true) {
+  std::vector<std::string> argv{bin("coflux"), "replay", recording, "--as", as,
+                                "--out",       out,      "--quiet"};
+  if (verify) argv.push_back("--verify");
+  launch::SpawnOptions o;
+  std::filesystem::create_directories(out);
+  o.stdout_file = out + "/launcher.out";
+  o.stderr_file = "=stdout";
+  o.env = loopback_env();
+  launch::ChildProcess p(argv, o);
+  Replay r;
+  const auto code = p.wait_for(std::chrono::seconds(60));
+  r.exit_code = code ? *code : -1;
+  r.output = read_file(out + "/launcher.out");
+  r.summary = read_json(out + "/summary.json");
+  return r;
+}
+
+std::vector<double> all(const File& f, const std::string& group, const std::string& name) {
+  return f.root().open_group("fields").open_group(group).open_dataset(name).read_all_double();
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// One recording for the whole suite: 300 steps of the settling sphere.
+class ReplayTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(fresh_dir("replay-source"));
+    const auto r =
+        run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.3"}, *dir_);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    terminal_ = r.summary["metrics"]["terminal_velocity"].get<double>();
+  }
+  static std::string recording() { return *dir_ + "/run.h5"; }
+  static std::string* dir_;
+  static double terminal_;
+};
+std::string* ReplayTest::dir_ = nullptr;
+double ReplayTest::terminal_ = 0;
+
+TEST_F(ReplayTest, LiveDemReproducesItsRecordedParticleFieldsBitForBit) {
+  const std::string out = fresh_dir("replay-as-fluid");
+  const auto r = replay(recording(), "fluid", out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.summary["status"], "ok");
+  EXPECT_EQ(r.summary["replay"]["identical"], true) << r.summary["replay"].dump();
+  EXPECT_EQ(r.summary["replay"]["steps_compared"], 300);
+  EXPECT_EQ(r.summary["metrics"]["terminal_velocity"].get<double>(), terminal_);
+  // The replay's own record holds the live DEM's fields: the same bytes as the original's.
+  const File a = File::open_read(recording()), b = File::open_read(out + "/run.h5");
+  for (const char* n :
+       {"porosity", "solid_velocity", "force_on_fluid", "beta", "force_on_particles"})
+    EXPECT_TRUE(same_bits(all(a, "particles", n), all(b, "particles", n))) << n;
+  EXPECT_TRUE(
+      same_bits(a.root().open_group("particles").open_dataset("position").read_all_double(),
+                b.root().open_group("particles").open_dataset("position").read_all_double()));
+  EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
+}
+
+TEST_F(ReplayTest, LiveFluidReproducesItsRecordedFluidFieldsBitForBit) {
+  const std::string out = fresh_dir("replay-as-dem");
+  const auto r = replay(recording(), "dem", out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.summary["replay"]["identical"], true) << r.summary["replay"].dump();
+  EXPECT_EQ(r.summary["replay"]["steps_compared"], 300);
+  const File a = File::open_read(recording()), b = File::open_read(out + "/run.h5");
+  for (const char* n : {"velocity", "pressure_gradient", "density", "viscosity"})
+    EXPECT_TRUE(same_bits(all(a, "fluid", n), all(b, "fluid", n))) << n;
+  // The replayed DEM's samples went through the bus and the coupler's record unchanged.
+  EXPECT_TRUE(
+      same_bits(all(a, "particles", "force_on_fluid"), all(b, "particles", "force_on_fluid")));
+  EXPECT_TRUE(same_bits(
+      a.root().open_group("balance").open_dataset("cum_impulse_particles").read_all_double(),
+      b.root().open_group("balance").open_dataset("cum_impulse_particles").read_all_double()));
+}
+
+TEST_F(ReplayTest, VerifyNamesTheFirstStepAndFieldThatDiffer) {
+  const std::string out = fresh_dir("replay-tampered");
+  const std::string tampered = out + "/tampered.h5";
+  std::filesystem::copy_file(recording(), tampered);
+  {
+    // One value of the DEM's step-7 porosity moved by one ulp: a change no tolerance would see.
+    File f = File::open_write(tampered);
+    auto ds = f.root().open_group("fields").open_group("particles").open_dataset("porosity");
+    std::vector<double> row;
+    ds.read_row(7, row);
+    row[0] = std::nextafter(row[0], 0.0);
+    ds.write_row(7, row);
+  }
+  const auto r = replay(tampered, "fluid", out + "/replay");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("first at step 7, field porosity[0]"), std::string::npos) << r.output;
+  EXPECT_EQ(r.summary["replay"]["identical"], false);
+  EXPECT_EQ(r.summary["replay"]["first_difference"]["step"], 7);
+  EXPECT_EQ(r.summary["replay"]["first_difference"]["field"], "porosity");
+  // Without --verify the difference is reported but the exit code is the run's.
+  const auto plain = replay(tampered, "fluid", out + "/replay-plain", false);
+  EXPECT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_EQ(plain.summary["replay"]["identical"], false);
+}
+
+TEST_F(ReplayTest, ThinnedRecordingIsRefusedWithAReason) {
+  const std::string src = fresh_dir("replay-thin-source");
+  const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.05",
+                      "--set", "output.record_every=5"},
+                     src);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string out = fresh_dir("replay-thin");
+  const auto p = replay(src + "/run.h5", "fluid", out);
+  EXPECT_NE(p.exit_code, 0);
+  EXPECT_NE(p.summary.value("error", "").find("output.record_every = 1"), std::string::npos)
+      << p.summary.dump(2);
+}
+
+}  // namespace
+}  // namespace coflux::test

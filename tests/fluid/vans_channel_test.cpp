@@ -1,0 +1,109 @@
+// Plane Poiseuille flow: a channel between two no-slip walls (z = 0 and z = H), periodic along
+// the flow (x), driven by a uniform body force G (the mean pressure gradient), started from rest.
+//   steady:   u(z) = G z (H - z) / (2 mu)
+//   start-up: u(z, t) = steady - sum_{n odd} 4 G H^2 / (mu pi^3 n^3) sin(n pi z / H) exp(-n^2 pi^2
+//   nu t / H^2)
+// The start-up flow is followed from nu t / H^2 = 0.02 (set as the initial state, so the
+// unresolvable instant of the start is not part of the measure) to 0.1 (half developed): its
+// truncation errors in space (the Laplacian on the higher modes) and time (explicit Euler with
+// dt ~ h^2) are both O(h^2), so the L2 error must fall by 4x per halving of h. The steady profile
+// is a parabola, which the quadratic wall closure and the 3-point Laplacian reproduce exactly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "fluid_node/models/vans/vans_solver.hpp"
+#include "tests/fluid/vans_scene.hpp"
+
+namespace coflux::fluid::vans {
+namespace {
+
+constexpr double kH = 0.01;   // m, channel height
+constexpr double kMu = 1e-3;  // Pa s (water)
+constexpr double kNu = 1e-6;  // m^2/s
+constexpr double kG = 0.8;    // N/m^3: centreline velocity G H^2 / (8 mu) = 0.01 m/s, Re = 100
+
+double startup_exact(double z, double t) {
+  const double pi = std::numbers::pi;
+  double u = kG * z * (kH - z) / (2.0 * kMu);
+  for (int n = 1; n < 400; n += 2)
+    u -= 4.0 * kG * kH * kH / (kMu * pi * pi * pi * n * n * n) * std::sin(n * pi * z / kH) *
+         std::exp(-n * n * pi * pi * kNu * t / (kH * kH));
+  return u;
+}
+
+// L2 error of the profile, relative to the L2 norm of the exact one, at time t (infinite: steady).
+double poiseuille_l2_error(int n, double t_start, double t_end, int intervals) {
+  test::VansScene sc;
+  sc.hi = "[0.02, 0.001, " + std::to_string(kH) + "]";
+  sc.cells = "[2, 1, " + std::to_string(n) + "]";
+  sc.interval = t_end / intervals;
+  sc.fluid = {"effects = [\"advection\", \"viscosity\", \"gravity\"]",
+              "boundary_x_lo = \"periodic\"", "boundary_x_hi = \"periodic\"",
+              "body_force = [0.8, 0.0, 0.0]"};
+  VansSolver solver(sc.build());
+  if (t_start > 0)
+    solver.set_velocity([&](const Eigen::Vector3d& x) {
+      return Eigen::Vector3d(startup_exact(x.z(), t_start), 0, 0);
+    });
+  const double span = t_end - t_start;
+  for (int step = 0; step < intervals; ++step)
+    solver.advance(span / intervals, {}, Eigen::Vector3d::Zero());
+  std::vector<double> u, gp;
+  solver.fields(u, gp);
+  double err2 = 0.0, ref2 = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double z = (k + 0.5) * kH / n;
+    const double exact = startup_exact(z, t_start + solver.state().time);
+    for (int i = 0; i < 2; ++i) {
+      const double got = u[3 * (i + 2 * k)];
+      err2 += (got - exact) * (got - exact);
+      ref2 += exact * exact;
+      EXPECT_NEAR(u[3 * (i + 2 * k) + 2], 0.0, 1e-12);  // no wall-normal flow
+    }
+  }
+  EXPECT_LT(solver.max_relative_divergence(), 1e-9);
+  return std::sqrt(err2 / ref2);
+}
+
+TEST(VansChannel, StartupPoiseuilleConvergesAtSecondOrderAndIsUnderHalfAPercentAt16Cells) {
+  const double t = 0.1 * kH * kH / kNu;  // 10 s
+  std::vector<int> cells{16, 32, 64, 128};
+  std::vector<double> err;
+  // One substep per interval, dt = 1/6 s * (8/n)^2: a fixed ratio dt/h^2, so the time error
+  // (explicit Euler) scales like the space error.
+  for (int n : cells) err.push_back(poiseuille_l2_error(n, 0.2 * t, t, 60 * (n / 8) * (n / 8)));
+  for (size_t i = 0; i < cells.size(); ++i)
+    std::printf("start-up Poiseuille %3d cells across: L2 error %.3e\n", cells[i], err[i]);
+  EXPECT_LT(err[0], 0.005);  // the brief's figure at 16 cells across
+  // The wall closure's local truncation error is O(h) on the near-wall row, which adds an O(h^3)
+  // part of the other sign to the O(h^2) interior error: the pair orders climb towards 2
+  // (measured 1.69, 1.85, 1.93). Over the three refinements the least-squares order must reach
+  // 1.8, and every pair but the coarsest must too.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const double x = std::log2(double(cells[i])), y = std::log2(err[i]);
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  const double m = double(cells.size());
+  const double fitted = -(m * sxy - sx * sy) / (m * sxx - sx * sx);
+  std::printf("least-squares order over %d..%d cells: %.3f\n", cells.front(), cells.back(), fitted);
+  EXPECT_GE(fitted, 1.8);
+  for (size_t i = 1; i < cells.size(); ++i) {
+    const double order = std::log2(err[i - 1] / err[i]);
+    std::printf("observed order %d -> %d: %.3f\n", cells[i - 1], cells[i], order);
+    EXPECT_GE(order, i == 1 ? 1.6 : 1.8);
+  }
+}
+
+TEST(VansChannel, SteadyPoiseuilleParabolaIsReproduced) {
+  // After 1.5 diffusion times H^2/nu the slowest mode is down by exp(-pi^2 * 1.5) = 4e-7; what
+  // is left of it bounds the error.
+  const double err = poiseuille_l2_error(16, 0.0, 150.0, 150);
+  std::printf("steady Poiseuille 16 cells across: L2 error %.3e\n", err);
+  EXPECT_LT(err, 2e-6);
+}
+
+}  // namespace
+}  // namespace coflux::fluid::vans
