@@ -57,8 +57,18 @@ void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<
 
 void NodeLink::check_coupler() {
   if (interrupted()) throw LinkError("interrupted");
-  if (coupler_seen_ && commands_.alive_writers() == 0)
-    throw LinkError("the coupler is gone (its liveliness lapsed)");
+  if (!coupler_seen_) return;
+  // A coupler starved of CPU for longer than the lease (a loaded 2-core machine) lapses and then
+  // comes back; only a lapse that lasts is taken as its death. The coupler itself watches the
+  // nodes without such grace, so a dead node is still noticed within the lease.
+  if (commands_.alive_writers() > 0) {
+    coupler_lapsed_since_.reset();
+    return;
+  }
+  const auto now = std::chrono::steady_clock::now();
+  if (!coupler_lapsed_since_) coupler_lapsed_since_ = now;
+  if (now - *coupler_lapsed_since_ > kCouplerGrace)
+    throw LinkError("the coupler is gone (its liveliness lapsed and did not come back)");
 }
 
 StepCommand NodeLink::next_command(uint64_t expected, std::chrono::milliseconds timeout) {

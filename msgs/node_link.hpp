@@ -55,6 +55,8 @@ class NodeLink {
   Subscriber<StepCommand> commands_;
   std::vector<StepCommand> pending_;
   bool coupler_seen_ = false;
+  static constexpr std::chrono::milliseconds kCouplerGrace{2000};
+  std::optional<std::chrono::steady_clock::time_point> coupler_lapsed_since_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
