@@ -4,6 +4,7 @@ add_library(coflux_dem OBJECT
   dem_solver.cpp
   coupling_weights.cpp
   scene_check.cpp
+  initial_state.cpp
   effects/gravity.cpp
   effects/pressure_gradient.cpp
   effects/drag.cpp

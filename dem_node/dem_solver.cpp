@@ -6,6 +6,7 @@
 
 #include "common/scene.hpp"
 #include "dem_node/contacts.hpp"
+#include "dem_node/initial_state.hpp"
 #include "dem_node/nscd.hpp"
 #include "dem_node/porosity_model.hpp"
 #include "dem_node/scene_check.hpp"
@@ -16,12 +17,14 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid) {
   check_scene_names(s);
   const double d = s.get_double("particles.diameter");
   const double rho = s.get_double("particles.density");
-  const auto pos = s.get_vec3_list("particles.positions");
+  const InitialState init = initial_state(s, grid_);
+  const auto& pos = init.positions;
   p_.resize(pos.size());
   const double vol = std::numbers::pi * d * d * d / 6.0;
   for (size_t i = 0; i < pos.size(); ++i) {
     if (!grid_.contains(pos[i]))
-      s.fail("particles.positions", "particle " + std::to_string(i) + " starts outside the domain");
+      s.fail(s.get_string("particles.init") == "file" ? "particles.file" : "particles.positions",
+             "particle " + std::to_string(i) + " starts outside the domain");
     p_.x[i] = pos[i].x();
     p_.y[i] = pos[i].y();
     p_.z[i] = pos[i].z();
@@ -30,8 +33,8 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid) {
     p_.mass[i] = rho * vol;
     p_.inertia[i] = 0.1 * p_.mass[i] * d * d;  // 2/5 m r^2, solid sphere
   }
-  if (s.has("particles.velocities")) {
-    const auto vel = s.get_vec3_list("particles.velocities");
+  {
+    const auto& vel = init.velocities;
     for (size_t i = 0; i < vel.size(); ++i) {
       p_.vx[i] = vel[i].x();
       p_.vy[i] = vel[i].y();

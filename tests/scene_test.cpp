@@ -370,7 +370,6 @@ viscosity = 1e-3
 [particles]
 diameter = 1e-3
 density = 2500
-positions = []
 [dem]
 [drag]
 [contacts]

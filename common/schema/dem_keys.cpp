@@ -24,7 +24,19 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .gt(0)
               .mandatory()
               .in("kg/m^3"),
-          Key("particles.positions", K::Vec3List, "initial particle centres").mandatory().in("m"),
+          Key("particles.init", K::String, "how the particles start (dem_node/initial_state.hpp)")
+              .one_of({"list", "lattice", "file"})
+              .or_default(R"("list")"),
+          Key("particles.positions", K::Vec3List, "list: initial particle centres").in("m"),
+          Key("particles.lattice_lo", K::Vec3, "lattice: lower corner of the box to fill").in("m"),
+          Key("particles.lattice_hi", K::Vec3, "lattice: upper corner of the box to fill").in("m"),
+          Key("particles.lattice_spacing", K::Double, "lattice: pitch (default 1.05 diameters)")
+              .gt(0)
+              .in("m"),
+          Key("particles.count", K::Int, "lattice: number of particles, lowest sites first")
+              .ge(1)
+              .le(100000000),
+          Key("particles.file", K::String, "file: CSV of x,y,z[,vx,vy,vz] per particle, relative to the scene"),
           Key("particles.velocities", K::Vec3List,
               "initial particle velocities, one per position (at rest if absent)")
               .in("m/s"),

@@ -1,0 +1,124 @@
+// Initial states: a lattice fills the 42.3 mm column from the bottom up with non-overlapping beads
+// inside the wall and the domain; a CSV bed is read back exactly; bad input is refused naming the
+// key (and the file line).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "common/scene.hpp"
+#include "common/scene_grid.hpp"
+#include "dem_node/dem_solver.hpp"
+#include "dem_node/initial_state.hpp"
+
+namespace coflux::dem {
+namespace {
+
+const char* kColumn = R"([scene]
+name = "column"
+duration = 0.1
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [0.0423, 0.0423, 0.3]
+cells = [4, 4, 24]
+[coupling]
+interval = 1.0e-4
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[particles]
+diameter = 2.0e-3
+density = 2442.0
+init = "lattice"
+lattice_lo = [0.0, 0.0, 0.0]
+lattice_hi = [0.0423, 0.0423, 0.3]
+[dem]
+substeps = 100
+[contacts]
+model = "hertz_mindlin"
+[walls]
+cylinder_axis = [0.02115, 0.02115]
+cylinder_radius = 0.02115
+)";
+
+TEST(InitialState, LatticeFillsTheColumnBottomUpWithoutOverlap) {
+  const auto s = scene::Scene::load_text(kColumn, "column.toml", {"particles.count=2000"});
+  const Grid g = grid_from_scene(s);
+  const auto st = initial_state(s, g);
+  ASSERT_EQ(st.positions.size(), 2000u);
+  const double d = 2e-3, r = 0.02115;
+  double zmax = 0;
+  for (size_t i = 0; i < st.positions.size(); ++i) {
+    const auto& x = st.positions[i];
+    EXPECT_LE(std::hypot(x.x() - r, x.y() - r), r - 0.5 * d + 1e-15) << i;  // inside the wall
+    EXPECT_GE(x.z() - 0.5 * d, -1e-15) << i;                               // above the floor
+    zmax = std::max(zmax, x.z());
+    for (size_t j = 0; j < i; ++j) ASSERT_GE((x - st.positions[j]).norm(), d * (1 - 1e-12)) << i << " " << j;
+  }
+  // Bottom up: 2000 beads at a 2.1 mm pitch in a 42.3 mm circle (about 300 per layer) need about
+  // seven layers, far below the 300 mm the box allows.
+  EXPECT_LT(zmax, 0.02);
+}
+
+TEST(InitialState, LatticeRefusesMoreParticlesThanItHolds) {
+  try {
+    const auto s = scene::Scene::load_text(kColumn, "column.toml", {"particles.count=2000", "particles.lattice_hi=[0.0423,0.0423,0.004]"});
+    initial_state(s, grid_from_scene(s));
+    FAIL() << "expected a refusal";
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("particles.count"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("holds only"), std::string::npos) << e.what();
+  }
+}
+
+TEST(InitialState, CsvBedIsReadBackExactly) {
+  const auto dir = std::filesystem::temp_directory_path() / ("coflux-init-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir / "bed.csv");
+    f << "# x,y,z,vx,vy,vz\n0.01,0.01,0.01,0,0,-0.1\n0.0125,0.02,0.03,0.5,0,0\n";
+  }
+  const std::string scene_path = (dir / "scene.toml").string();
+  std::string text = kColumn;
+  text.replace(text.find("init = \"lattice\""), 16, "init = \"file\"\nfile = \"bed.csv\"");
+  {
+    std::ofstream f(scene_path);
+    f << text;
+  }
+  const auto s = scene::Scene::load_file(scene_path);
+  const Grid g = grid_from_scene(s);
+  DemSolver solver(s, g);
+  ASSERT_EQ(solver.particles().size(), 2u);
+  EXPECT_EQ(solver.particles().y[1], 0.02);
+  EXPECT_EQ(solver.particles().vz[0], -0.1);
+  EXPECT_EQ(solver.particles().vx[1], 0.5);
+
+  {
+    std::ofstream f(dir / "bed.csv", std::ios::app);
+    f << "0.01,0.02\n";
+  }
+  try {
+    initial_state(s, g);
+    FAIL() << "expected a refusal";
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("bed.csv:4: expected x,y,z"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("particles.file"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(InitialState, ListWithoutPositionsIsRefused) {
+  std::string text = kColumn;
+  text.replace(text.find("init = \"lattice\""), 16, "init = \"list\"");
+  const auto s = scene::Scene::load_text(text, "column.toml");
+  try {
+    initial_state(s, grid_from_scene(s));
+    FAIL();
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("particles.positions"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace coflux::dem
