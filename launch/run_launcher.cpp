@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
@@ -142,6 +144,11 @@ int run_scene(const RunRequest& req) {
 
   SpawnOptions base;
   base.env["CYCLONEDDS_URI"] = "file://" + fs::absolute(dds).string();
+  // Both solvers advance at once in the explicit scheme, so each gets its share of the cores:
+  // OpenMP teams of all cores in two processes spin against each other (measured on 2 cores, 20,000
+  // beads and 8,000 cells: 1.73 s against 2.37 s). A user's own OMP_NUM_THREADS wins.
+  if (!std::getenv("OMP_NUM_THREADS"))
+    base.env["OMP_NUM_THREADS"] = std::to_string(std::max(1u, std::thread::hardware_concurrency() / 2));
   base.env["COFLUX_RUN_ID"] = run_id;
 
   std::vector<std::string> scene_args;
