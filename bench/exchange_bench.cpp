@@ -75,7 +75,8 @@ std::vector<double> fluid_side(const std::string& run, uint32_t cells, int excha
   Bus bus(run);
   Publisher<FluidFields> out(bus);
   Subscriber<ParticleFields> in(bus);
-  if (!wait_until(bus, seconds(30), [&] { return out.matched_readers() >= 1 && in.matched_writers() >= 1; }))
+  if (!wait_until(bus, seconds(30),
+                  [&] { return out.matched_readers() >= 1 && in.matched_writers() >= 1; }))
     throw std::runtime_error("the echo side did not match");
   FluidFields f = make_fluid(run, cells);
   std::vector<double> ms;
@@ -104,20 +105,25 @@ double pct(std::vector<double> v, double q) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Round-trip time of one coupling exchange over DDS (FluidFields out, ParticleFields back)"};
+  CLI::App app{
+      "Round-trip time of one coupling exchange over DDS (FluidFields out, ParticleFields back)"};
   std::vector<uint32_t> sizes{8000, 100000};
   int exchanges = 100;
   app.add_option("--cells", sizes, "Grid sizes in cells")->delimiter(',');
-  app.add_option("--exchanges", exchanges, "Exchanges per size (after 5 warm-up ones)")->check(CLI::Range(10, 100000));
+  app.add_option("--exchanges", exchanges, "Exchanges per size (after 5 warm-up ones)")
+      ->check(CLI::Range(10, 100000));
   CLI11_PARSE(app, argc, argv);
   if (!std::getenv("CYCLONEDDS_URI")) {
-    std::fprintf(stderr, "set CYCLONEDDS_URI=file://.../launch/cyclonedds-loopback.xml (loopback only)\n");
+    std::fprintf(stderr,
+                 "set CYCLONEDDS_URI=file://.../launch/cyclonedds-loopback.xml (loopback only)\n");
     return 2;
   }
   tune_allocator_for_large_samples();
-  std::printf("%-10s %-12s %-10s %-10s %-10s %-10s\n", "cells", "payload_MB", "median_ms", "p10_ms", "p90_ms", "exchanges");
+  std::printf("%-10s %-12s %-10s %-10s %-10s %-10s\n", "cells", "payload_MB", "median_ms", "p10_ms",
+              "p90_ms", "exchanges");
   for (uint32_t cells : sizes) {
-    const std::string run = "bench-exchange-" + std::to_string(::getpid()) + "-" + std::to_string(cells);
+    const std::string run =
+        "bench-exchange-" + std::to_string(::getpid()) + "-" + std::to_string(cells);
     const int total = exchanges + 5;
     const pid_t child = ::fork();
     if (child == 0) ::_exit(echo_side(run, cells, total));
@@ -126,8 +132,8 @@ int main(int argc, char** argv) {
     ::waitpid(child, &status, 0);
     ms.erase(ms.begin(), ms.begin() + 5);
     const double mb = (6.0 + 8.0) * 8.0 * cells / 1e6;
-    std::printf("%-10u %-12.2f %-10.3f %-10.3f %-10.3f %-10d\n", cells, mb, pct(ms, 0.5), pct(ms, 0.1), pct(ms, 0.9),
-                int(ms.size()));
+    std::printf("%-10u %-12.2f %-10.3f %-10.3f %-10.3f %-10d\n", cells, mb, pct(ms, 0.5),
+                pct(ms, 0.1), pct(ms, 0.9), int(ms.size()));
   }
   return 0;
 }

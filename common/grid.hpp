@@ -29,7 +29,9 @@ struct Grid {
     const auto h = spacing();
     return h.x() * h.y() * h.z();
   }
-  size_t index(int i, int j, int k) const { return size_t(i) + size_t(n[0]) * (j + size_t(n[1]) * k); }
+  size_t index(int i, int j, int k) const {
+    return size_t(i) + size_t(n[0]) * (j + size_t(n[1]) * k);
+  }
   Eigen::Vector3d centre(int i, int j, int k) const {
     const auto h = spacing();
     return lo + Eigen::Vector3d((i + 0.5) * h.x(), (j + 0.5) * h.y(), (k + 0.5) * h.z());

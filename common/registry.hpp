@@ -54,10 +54,8 @@ class Registry {
 #define COFLUX_CONCAT_INNER(a, b) a##b
 #define COFLUX_CONCAT(a, b) COFLUX_CONCAT_INNER(a, b)
 // COFLUX_REGISTER(RegistryType, "name", expression building a std::unique_ptr<Base> from `scene`)
-#define COFLUX_REGISTER(REGISTRY, NAME, CLASS)                                               \
-  namespace {                                                                                \
-  [[maybe_unused]] const bool COFLUX_CONCAT(registered_, __LINE__) =                        \
-      REGISTRY::instance().add(NAME, [](const ::coflux::scene::Scene& scene) {               \
-        return std::make_unique<CLASS>(scene);                                               \
-      });                                                                                    \
+#define COFLUX_REGISTER(REGISTRY, NAME, CLASS)                                                   \
+  namespace {                                                                                    \
+  [[maybe_unused]] const bool COFLUX_CONCAT(registered_, __LINE__) = REGISTRY::instance().add(   \
+      NAME, [](const ::coflux::scene::Scene& scene) { return std::make_unique<CLASS>(scene); }); \
   }

@@ -1,9 +1,9 @@
 #include "common/scene_schema.hpp"
 
-#include "common/schema/key_builder.hpp"
-
 #include <algorithm>
 #include <utility>
+
+#include "common/schema/key_builder.hpp"
 
 namespace coflux::scene {
 

@@ -23,10 +23,14 @@ InitialState from_list(const scene::Scene& s) {
 InitialState from_lattice(const scene::Scene& s, const Grid& g) {
   for (const char* k : {"particles.lattice_lo", "particles.lattice_hi"})
     if (!s.has(k)) s.fail("particles.init", std::string("\"lattice\" needs ") + k);
-  const Eigen::Vector3d lo = s.get_vec3("particles.lattice_lo"), hi = s.get_vec3("particles.lattice_hi");
+  const Eigen::Vector3d lo = s.get_vec3("particles.lattice_lo"),
+                        hi = s.get_vec3("particles.lattice_hi");
   const double d = s.get_double("particles.diameter");
-  const double pitch = s.has("particles.lattice_spacing") ? s.get_double("particles.lattice_spacing") : 1.05 * d;
-  if (pitch < d) s.fail("particles.lattice_spacing", "is below the particle diameter: the spheres would overlap");
+  const double pitch =
+      s.has("particles.lattice_spacing") ? s.get_double("particles.lattice_spacing") : 1.05 * d;
+  if (pitch < d)
+    s.fail("particles.lattice_spacing",
+           "is below the particle diameter: the spheres would overlap");
   const bool column = s.has("walls.cylinder_radius");
   double cx = 0, cy = 0, r_max = 0;
   if (column) {
@@ -42,9 +46,12 @@ InitialState from_lattice(const scene::Scene& s, const Grid& g) {
   for (int k = 0; k < nz && int64_t(st.positions.size()) < cap; ++k)
     for (int j = 0; j < ny && int64_t(st.positions.size()) < cap; ++j)
       for (int i = 0; i < nx && int64_t(st.positions.size()) < cap; ++i) {
-        const Eigen::Vector3d x = lo + Eigen::Vector3d(0.5 * d + i * pitch, 0.5 * d + j * pitch, 0.5 * d + k * pitch);
+        const Eigen::Vector3d x =
+            lo + Eigen::Vector3d(0.5 * d + i * pitch, 0.5 * d + j * pitch, 0.5 * d + k * pitch);
         if (column && std::hypot(x.x() - cx, x.y() - cy) > r_max) continue;
-        if (!((x.array() - 0.5 * d >= g.lo.array()).all() && (x.array() + 0.5 * d <= g.hi.array()).all())) continue;
+        if (!((x.array() - 0.5 * d >= g.lo.array()).all() &&
+              (x.array() + 0.5 * d <= g.hi.array()).all()))
+          continue;
         st.positions.push_back(x);
       }
   if (st.positions.empty())
@@ -56,7 +63,8 @@ InitialState from_lattice(const scene::Scene& s, const Grid& g) {
 }
 
 InitialState from_file(const scene::Scene& s) {
-  if (!s.has("particles.file")) s.fail("particles.init", "\"file\" needs particles.file = \"bed.csv\"");
+  if (!s.has("particles.file"))
+    s.fail("particles.init", "\"file\" needs particles.file = \"bed.csv\"");
   std::filesystem::path p = s.get_string("particles.file");
   if (p.is_relative()) p = std::filesystem::path(s.source_name()).parent_path() / p;
   std::ifstream f(p);
@@ -72,9 +80,11 @@ InitialState from_file(const scene::Scene& s) {
     int got = 0;
     while (got < 6 && in >> v[got]) ++got;
     if (got != 3 && got != 6)
-      s.fail("particles.file", p.string() + ":" + std::to_string(n) + ": expected x,y,z or x,y,z,vx,vy,vz");
+      s.fail("particles.file",
+             p.string() + ":" + std::to_string(n) + ": expected x,y,z or x,y,z,vx,vy,vz");
     for (int a = 0; a < got; ++a)
-      if (!std::isfinite(v[a])) s.fail("particles.file", p.string() + ":" + std::to_string(n) + ": not a finite number");
+      if (!std::isfinite(v[a]))
+        s.fail("particles.file", p.string() + ":" + std::to_string(n) + ": not a finite number");
     st.positions.emplace_back(v[0], v[1], v[2]);
     if (got == 6) st.velocities.emplace_back(v[3], v[4], v[5]);
   }

@@ -10,8 +10,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   coflux::msgs::setup_logging("dem_node", opt.log_level);
   coflux::msgs::install_interrupt_handlers();
-  return coflux::msgs::run_node(opt, coflux::msgs::Role::dem, [&](coflux::msgs::Bus& bus, const coflux::scene::Scene& s) {
-    coflux::dem::DemNode node(bus, s);
-    node.run();
-  });
+  return coflux::msgs::run_node(opt, coflux::msgs::Role::dem,
+                                [&](coflux::msgs::Bus& bus, const coflux::scene::Scene& s) {
+                                  coflux::dem::DemNode node(bus, s);
+                                  node.run();
+                                });
 }

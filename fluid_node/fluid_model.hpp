@@ -4,9 +4,8 @@
 // scene's fluid.model picks one by name; the node around it is the same for every model.
 #include <Eigen/Core>
 #include <memory>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "common/grid.hpp"
 #include "common/registry.hpp"
@@ -32,11 +31,13 @@ class FluidModel {
   virtual const char* name() const = 0;
 
   // Interstitial velocity and pressure gradient at the cell centres now (3 per cell each).
-  virtual void fields(std::vector<double>& velocity, std::vector<double>& pressure_gradient) const = 0;
+  virtual void fields(std::vector<double>& velocity,
+                      std::vector<double>& pressure_gradient) const = 0;
   // Advance by dt with the particles' forces on the fluid and an extra momentum source (N s over
   // the interval, the coupler's correction); returns the impulse (N s) the fluid received from
   // the particles over dt.
-  virtual Eigen::Vector3d advance(double dt, const ParticleView& particles, const Eigen::Vector3d& momentum_source) = 0;
+  virtual Eigen::Vector3d advance(double dt, const ParticleView& particles,
+                                  const Eigen::Vector3d& momentum_source) = 0;
 
   virtual double density() const = 0;
   virtual double viscosity() const = 0;

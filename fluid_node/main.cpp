@@ -6,14 +6,16 @@
 #include "msgs/node_options.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"coflux fluid_node: advances the fluid on the coupling grid, in lockstep with the coupler"};
+  CLI::App app{
+      "coflux fluid_node: advances the fluid on the coupling grid, in lockstep with the coupler"};
   coflux::msgs::NodeOptions opt;
   coflux::msgs::add_node_options(app, opt, true);
   CLI11_PARSE(app, argc, argv);
   coflux::msgs::setup_logging("fluid_node", opt.log_level);
   coflux::msgs::install_interrupt_handlers();
-  return coflux::msgs::run_node(opt, coflux::msgs::Role::fluid, [&](coflux::msgs::Bus& bus, const coflux::scene::Scene& s) {
-    coflux::fluid::FluidNode node(bus, s);
-    node.run();
-  });
+  return coflux::msgs::run_node(opt, coflux::msgs::Role::fluid,
+                                [&](coflux::msgs::Bus& bus, const coflux::scene::Scene& s) {
+                                  coflux::fluid::FluidNode node(bus, s);
+                                  node.run();
+                                });
 }

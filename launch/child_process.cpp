@@ -27,8 +27,11 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const SpawnOpti
   if (opt.capture_stdout && ::pipe2(pipe_fds, O_CLOEXEC) != 0)
     throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   // Everything the child needs is prepared before fork: after it only async-signal-safe calls.
-  const int out = opt.capture_stdout ? pipe_fds[1] : (opt.stdout_file.empty() ? -1 : open_out(opt.stdout_file));
-  const int err = opt.stderr_file == "=stdout" ? out : (opt.stderr_file.empty() ? -1 : open_out(opt.stderr_file));
+  const int out =
+      opt.capture_stdout ? pipe_fds[1] : (opt.stdout_file.empty() ? -1 : open_out(opt.stdout_file));
+  const int err = opt.stderr_file == "=stdout"
+                      ? out
+                      : (opt.stderr_file.empty() ? -1 : open_out(opt.stderr_file));
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -107,7 +110,8 @@ std::optional<std::string> ChildProcess::read_line(std::chrono::milliseconds tim
       return line;
     }
     if (out_fd_ < 0) return std::nullopt;
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        end - std::chrono::steady_clock::now());
     if (left.count() <= 0) return std::nullopt;
     pollfd p{out_fd_, POLLIN, 0};
     const int r = ::poll(&p, 1, int(left.count()));

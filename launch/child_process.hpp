@@ -12,9 +12,9 @@
 namespace coflux::launch {
 
 struct SpawnOptions {
-  std::string stdout_file;  // empty: inherit (unless capture_stdout)
-  std::string stderr_file;  // empty: inherit; "=stdout" to share stdout's target
-  bool capture_stdout = false;  // stdout to a pipe readable with read_line()
+  std::string stdout_file;                 // empty: inherit (unless capture_stdout)
+  std::string stderr_file;                 // empty: inherit; "=stdout" to share stdout's target
+  bool capture_stdout = false;             // stdout to a pipe readable with read_line()
   std::map<std::string, std::string> env;  // added to (or replacing in) the inherited environment
 };
 

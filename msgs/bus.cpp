@@ -52,28 +52,37 @@ using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 template <class T>
 int32_t make_topic(Bus& bus) {
   using W = WireTraits<T>;
-  return check(dds_create_topic(bus.participant(), W::descriptor(), W::topic_name, nullptr, nullptr),
-               "dds_create_topic");
+  return check(
+      dds_create_topic(bus.participant(), W::descriptor(), W::topic_name, nullptr, nullptr),
+      "dds_create_topic");
 }
 
 }  // namespace
 
 const char* role_name(Role r) {
   switch (r) {
-    case Role::coupler: return "coupler";
-    case Role::fluid: return "fluid_node";
-    case Role::dem: return "dem_node";
+    case Role::coupler:
+      return "coupler";
+    case Role::fluid:
+      return "fluid_node";
+    case Role::dem:
+      return "dem_node";
   }
   return "unknown node";
 }
 
 const char* state_name(NodeState s) {
   switch (s) {
-    case NodeState::starting: return "starting";
-    case NodeState::ready: return "ready";
-    case NodeState::stepped: return "stepped";
-    case NodeState::done: return "done";
-    case NodeState::error: return "error";
+    case NodeState::starting:
+      return "starting";
+    case NodeState::ready:
+      return "ready";
+    case NodeState::stepped:
+      return "stepped";
+    case NodeState::done:
+      return "done";
+    case NodeState::error:
+      return "error";
   }
   return "unknown";
 }
@@ -100,7 +109,8 @@ template <class T>
 Publisher<T>::Publisher(Bus& bus) {
   topic_ = make_topic<T>(bus);
   QosPtr qos(make_qos(WireTraits<T>::profile, bus.run_id()));
-  writer_ = check(dds_create_writer(bus.participant(), topic_, qos.get(), nullptr), "dds_create_writer");
+  writer_ =
+      check(dds_create_writer(bus.participant(), topic_, qos.get(), nullptr), "dds_create_writer");
 }
 
 template <class T>
@@ -122,8 +132,10 @@ template <class T>
 Subscriber<T>::Subscriber(Bus& bus) {
   topic_ = make_topic<T>(bus);
   QosPtr qos(make_qos(WireTraits<T>::profile, bus.run_id()));
-  reader_ = check(dds_create_reader(bus.participant(), topic_, qos.get(), nullptr), "dds_create_reader");
-  read_condition_ = check(dds_create_readcondition(reader_, DDS_ANY_STATE), "dds_create_readcondition");
+  reader_ =
+      check(dds_create_reader(bus.participant(), topic_, qos.get(), nullptr), "dds_create_reader");
+  read_condition_ =
+      check(dds_create_readcondition(reader_, DDS_ANY_STATE), "dds_create_readcondition");
   check(dds_waitset_attach(bus.waitset(), read_condition_, read_condition_), "dds_waitset_attach");
   check(dds_set_status_mask(reader_, DDS_LIVELINESS_CHANGED_STATUS), "dds_set_status_mask");
   status_condition_ = reader_;
@@ -144,7 +156,8 @@ std::vector<Sample<T>> Subscriber<T>::take() {
       s.valid = info[i].valid_data;
       s.writer = info[i].publication_handle;
       s.instance = info[i].instance_handle;
-      if (s.valid) WireTraits<T>::from_wire(*static_cast<const typename WireTraits<T>::Wire*>(buf[i]), s.data);
+      if (s.valid)
+        WireTraits<T>::from_wire(*static_cast<const typename WireTraits<T>::Wire*>(buf[i]), s.data);
       out.push_back(std::move(s));
     }
     if (n > 0) dds_return_loan(reader_, buf, n);
@@ -170,7 +183,7 @@ uint32_t Subscriber<T>::alive_writers() const {
   return st.alive_count;
 }
 
-#define COFLUX_INSTANTIATE(T) \
+#define COFLUX_INSTANTIATE(T)  \
   template class Publisher<T>; \
   template class Subscriber<T>;
 COFLUX_INSTANTIATE(Scene)

@@ -21,14 +21,19 @@ void install_interrupt_handlers() {
 bool interrupted() { return g_interrupted != 0; }
 
 NodeLink::NodeLink(Bus& bus, Role role, uint64_t grid_hash, uint64_t scene_hash)
-    : bus_(bus), role_(role), grid_hash_(grid_hash), scene_hash_(scene_hash), status_(bus), commands_(bus) {}
+    : bus_(bus),
+      role_(role),
+      grid_hash_(grid_hash),
+      scene_hash_(scene_hash),
+      status_(bus),
+      commands_(bus) {}
 
 double NodeLink::wall_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-void NodeLink::announce(NodeState state, uint64_t step, const Vec3& impulse, const std::string& message,
-                        const std::string& report) {
+void NodeLink::announce(NodeState state, uint64_t step, const Vec3& impulse,
+                        const std::string& message, const std::string& report) {
   NodeStatus s;
   s.run_id = bus_.run_id();
   s.role = role_;
@@ -104,14 +109,16 @@ StepCommand NodeLink::next_command(uint64_t expected, std::chrono::milliseconds 
   return *found;
 }
 
-void NodeLink::wait(const std::function<bool()>& done, std::chrono::milliseconds timeout, const std::string& what) {
+void NodeLink::wait(const std::function<bool()>& done, std::chrono::milliseconds timeout,
+                    const std::string& what) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (!done()) {
     check_coupler();
     // A stop while waiting means the coupler has given up on this step (another node failed).
     for (auto& s : commands_.take())
       if (s.valid && s.data.header.run_id == bus_.run_id()) {
-        if (s.data.command == Command::stop) throw LinkError("the coupler stopped the run while this node waited for " + what);
+        if (s.data.command == Command::stop)
+          throw LinkError("the coupler stopped the run while this node waited for " + what);
         pending_.push_back(std::move(s.data));
       }
     if (std::chrono::steady_clock::now() > end)

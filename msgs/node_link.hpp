@@ -29,8 +29,8 @@ class NodeLink {
   NodeLink(Bus& bus, Role role, uint64_t grid_hash, uint64_t scene_hash);
 
   Bus& bus() { return bus_; }
-  void announce(NodeState state, uint64_t step, const Vec3& impulse = {}, const std::string& message = {},
-                const std::string& report = {});
+  void announce(NodeState state, uint64_t step, const Vec3& impulse = {},
+                const std::string& message = {}, const std::string& report = {});
 
   // Until the coupler and `ready()` (the node's own endpoint checks) are matched, then announces
   // ready. Throws LinkError after `timeout`.
@@ -41,7 +41,8 @@ class NodeLink {
 
   // Calls `done()` on every wake until it returns true; throws LinkError when the coupler dies,
   // sends stop, the user interrupts, or `timeout` passes (`what` says what was awaited).
-  void wait(const std::function<bool()>& done, std::chrono::milliseconds timeout, const std::string& what);
+  void wait(const std::function<bool()>& done, std::chrono::milliseconds timeout,
+            const std::string& what);
 
   double wall_s() const;
 

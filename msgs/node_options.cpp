@@ -1,9 +1,8 @@
 #include "msgs/node_options.hpp"
 
+#include <malloc.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
-
-#include <malloc.h>
 
 #include <cstdlib>
 #include <memory>
@@ -19,7 +18,8 @@ void add_node_options(CLI::App& app, NodeOptions& o, bool allow_scene_from_bus) 
                  "(default: $COFLUX_RUN_ID)")
       ->required(o.run_id.empty());
   app.add_option("--scene", o.scene_file, "Scene file (TOML); default: the embedded default scene");
-  app.add_option("--set", o.overrides, "Override a scene key: --set particles.diameter=3e-3 (repeatable)")
+  app.add_option("--set", o.overrides,
+                 "Override a scene key: --set particles.diameter=3e-3 (repeatable)")
       ->take_all();
   if (allow_scene_from_bus)
     app.add_flag("--scene-from-bus", o.scene_from_bus,
@@ -65,7 +65,8 @@ scene::Scene obtain_scene(Bus& bus, const NodeOptions& o) {
 
 namespace coflux::msgs {
 
-int run_node(const NodeOptions& o, Role role, const std::function<void(Bus&, const scene::Scene&)>& body) {
+int run_node(const NodeOptions& o, Role role,
+             const std::function<void(Bus&, const scene::Scene&)>& body) {
   std::unique_ptr<Bus> bus;
   int code = 1;
   std::string message;
@@ -86,7 +87,8 @@ int run_node(const NodeOptions& o, Role role, const std::function<void(Bus&, con
   if (bus) {
     try {
       Publisher<NodeStatus> status(*bus);
-      wait_until(*bus, std::chrono::milliseconds(1000), [&] { return status.matched_readers() > 0; });
+      wait_until(*bus, std::chrono::milliseconds(1000),
+                 [&] { return status.matched_readers() > 0; });
       NodeStatus st;
       st.run_id = bus->run_id();
       st.role = role;

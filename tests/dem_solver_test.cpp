@@ -1,5 +1,7 @@
 // The DEM library alone, no DDS: the paper's drag law against its formula, the cell sums equal
 // and opposite to the particle forces, and a bead that settles to the law's terminal velocity.
+#include "dem_node/dem_solver.hpp"
+
 #include <gtest/gtest.h>
 
 #include <numbers>
@@ -8,7 +10,6 @@
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
-#include "dem_node/dem_solver.hpp"
 #include "dem_node/drag_law.hpp"
 #include "tests/run_helpers.hpp"
 
@@ -25,10 +26,12 @@ TEST(PaperDrag, MatchesItsFormulaAtFivePoints) {
   const auto law = DragLawRegistry::instance().make("paper", s);
   const double d = 2e-3, rho = 1000, mu = 1e-3;
   // (Re, eps) spanning Stokes, transition, and above the Re = 1000 switch.
-  for (auto [re, eps] : {std::pair{0.1, 0.4}, {5.0, 0.6}, {50.0, 0.8}, {500.0, 0.95}, {3000.0, 0.99}}) {
+  for (auto [re, eps] :
+       {std::pair{0.1, 0.4}, {5.0, 0.6}, {50.0, 0.8}, {500.0, 0.95}, {3000.0, 0.99}}) {
     const double slip = re * mu / (eps * rho * d);
     const double cd = re < 1000 ? 24.0 / re * (1 + 0.15 * std::pow(re, 0.687)) : 0.44;
-    const double force = cd * std::numbers::pi * rho * d * d * slip * slip / 8.0 * std::pow(eps, -mn);
+    const double force =
+        cd * std::numbers::pi * rho * d * d * slip * slip / 8.0 * std::pow(eps, -mn);
     const double got = law->coefficient({d, slip, eps, rho, mu}) * slip;
     EXPECT_NEAR(got, force, 1e-12 * force) << "Re " << re << " eps " << eps;
   }
@@ -40,19 +43,22 @@ TEST(PaperDrag, UnknownLawListsTheKnownOnes) {
     DragLawRegistry::instance().make("stokes_please", s);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("known: beetstra, di_felice, gidaspow, paper, wen_yu"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("known: beetstra, di_felice, gidaspow, paper, wen_yu"),
+              std::string::npos)
         << e.what();
   }
 }
 
 TEST(DemSolver, CellSumsAreEqualAndOppositeToParticleForces) {
-  // Many beads in flowing water, at random places: sum over cells of F_pf = -sum of particle forces.
+  // Many beads in flowing water, at random places: sum over cells of F_pf = -sum of particle
+  // forces.
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> ux(0.001, 0.099), uz(0.05, 0.95);
   std::ostringstream pos;
   pos.precision(17);
   pos << "particles.positions=[";
-  for (int i = 0; i < 200; ++i) pos << (i ? "," : "") << "[" << ux(rng) << "," << ux(rng) << "," << uz(rng) << "]";
+  for (int i = 0; i < 200; ++i)
+    pos << (i ? "," : "") << "[" << ux(rng) << "," << ux(rng) << "," << uz(rng) << "]";
   pos << "]";
   const auto s = settling({pos.str()});
   const Grid g = grid_from_scene(s);
@@ -65,7 +71,9 @@ TEST(DemSolver, CellSumsAreEqualAndOppositeToParticleForces) {
   }
   const CellSums& sums = solver.couple({u.data(), gp.data(), 1000.0, 1e-3});
   Eigen::Vector3d on_fluid = Eigen::Vector3d::Zero();
-  for (size_t c = 0; c < g.cells(); ++c) on_fluid += Eigen::Vector3d(sums.force_on_fluid[3 * c], sums.force_on_fluid[3 * c + 1], sums.force_on_fluid[3 * c + 2]);
+  for (size_t c = 0; c < g.cells(); ++c)
+    on_fluid += Eigen::Vector3d(sums.force_on_fluid[3 * c], sums.force_on_fluid[3 * c + 1],
+                                sums.force_on_fluid[3 * c + 2]);
   EXPECT_LE((on_fluid + sums.force_on_particles).norm(), 1e-14 * sums.force_on_particles.norm());
   // Solid volume: the particles' volume, to round-off.
   const double vp = 200 * std::numbers::pi * 8e-9 / 6.0;

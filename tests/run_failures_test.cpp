@@ -31,35 +31,39 @@ TEST_P(MalformedScene, RefusedNamingFileLineAndKey) {
   const auto r = run({path}, out, seconds(20));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   const std::string where = path + ":" + std::to_string(b.line) + ": " + b.key + ":";
-  EXPECT_NE(r.output.find(where), std::string::npos) << "expected '" << where << "' in:\n" << r.output;
+  EXPECT_NE(r.output.find(where), std::string::npos) << "expected '" << where << "' in:\n"
+                                                     << r.output;
   EXPECT_EQ(r.summary.value("status", ""), "error");
   EXPECT_NE(r.summary.value("error", "").find(where), std::string::npos) << r.summary.dump(2);
   // Nothing was started: no node logs.
   EXPECT_FALSE(std::filesystem::exists(out + "/coupler.log"));
 }
 
-INSTANTIATE_TEST_SUITE_P(Fixtures, MalformedScene,
-                         ::testing::Values(BadScene{"syntax_error.toml", 19, "particles.diameter"},
-                                           BadScene{"unknown_key.toml", 17, "fluid.velocty"},
-                                           BadScene{"wrong_type.toml", 20, "particles.density"},
-                                           BadScene{"negative_diameter.toml", 19, "particles.diameter"},
-                                           BadScene{"restitution_above_one.toml", 25, "contacts.restitution"},
-                                           BadScene{"nan_value.toml", 16, "fluid.viscosity"}),
-                         [](const auto& info) {
-                           std::string n = info.param.file;
-                           return n.substr(0, n.find('.'));
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Fixtures, MalformedScene,
+    ::testing::Values(BadScene{"syntax_error.toml", 19, "particles.diameter"},
+                      BadScene{"unknown_key.toml", 17, "fluid.velocty"},
+                      BadScene{"wrong_type.toml", 20, "particles.density"},
+                      BadScene{"negative_diameter.toml", 19, "particles.diameter"},
+                      BadScene{"restitution_above_one.toml", 25, "contacts.restitution"},
+                      BadScene{"nan_value.toml", 16, "fluid.viscosity"}),
+    [](const auto& info) {
+      std::string n = info.param.file;
+      return n.substr(0, n.find('.'));
+    });
 
 TEST(RunFailures, OverrideOfUnknownKeyIsRefused) {
   const std::string out = fresh_dir("bad-override");
   const auto r = run({"--set", "fluid.densty=1000"}, out, seconds(20));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("--set fluid.densty=1000: unknown key 'fluid.densty'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--set fluid.densty=1000: unknown key 'fluid.densty'"), std::string::npos)
+      << r.output;
 }
 
 // A scene that runs long enough to be killed in the middle: no gravity, so the bead stays put.
 std::vector<std::string> long_run() {
-  return {source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=1000", "--set", "gravity.g=[0,0,0]"};
+  return {source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=1000", "--set",
+          "gravity.g=[0,0,0]"};
 }
 
 int wait_for_step(const std::string& out, int step, seconds timeout) {
@@ -98,7 +102,8 @@ TEST(RunFailures, KilledDemNodeIsNoticedWithinThreeSeconds) {
   ASSERT_TRUE(alive(coupler));
   const auto killed_at = steady_clock::now();
   ASSERT_EQ(::kill(dem, SIGKILL), 0);
-  while (alive(coupler) && steady_clock::now() - killed_at < seconds(10)) std::this_thread::sleep_for(milliseconds(10));
+  while (alive(coupler) && steady_clock::now() - killed_at < seconds(10))
+    std::this_thread::sleep_for(milliseconds(10));
   const double noticed_s = duration<double>(steady_clock::now() - killed_at).count();
   EXPECT_LT(noticed_s, 3.0) << "the coupler took " << noticed_s << " s to notice";
 
@@ -118,7 +123,8 @@ TEST(RunFailures, KilledFluidNodeIsNoticedAndNamed) {
   ASSERT_EQ(::kill(procs["fluid_node"].get<int>(), SIGKILL), 0);
   const auto r = finish_run(*launcher, out, seconds(30));
   EXPECT_EQ(r.summary.value("status", ""), "error");
-  EXPECT_NE(r.summary.value("error", "").find("fluid_node"), std::string::npos) << r.summary.dump(2);
+  EXPECT_NE(r.summary.value("error", "").find("fluid_node"), std::string::npos)
+      << r.summary.dump(2);
 }
 
 // Nodes started by hand with different scenes (as on different hosts): the coupler refuses to
@@ -131,11 +137,14 @@ TEST(RunFailures, DifferentScenesAreRefusedAtTheHandshake) {
   o.env = loopback_env();
   o.stdout_file = out + "/coupler.log";
   o.stderr_file = "=stdout";
-  launch::ChildProcess coupler({bin("coupler"), "--run-id", run_id, "--scene", scene, "--out", out}, o);
+  launch::ChildProcess coupler({bin("coupler"), "--run-id", run_id, "--scene", scene, "--out", out},
+                               o);
   o.stdout_file = out + "/fluid.log";
   launch::ChildProcess fluid({bin("fluid_node"), "--run-id", run_id, "--scene", scene}, o);
   o.stdout_file = out + "/dem.log";
-  launch::ChildProcess dem({bin("dem_node"), "--run-id", run_id, "--scene", scene, "--set", "particles.density=2500"}, o);
+  launch::ChildProcess dem(
+      {bin("dem_node"), "--run-id", run_id, "--scene", scene, "--set", "particles.density=2500"},
+      o);
   const auto code = coupler.wait_for(seconds(30));
   ASSERT_TRUE(code.has_value());
   EXPECT_NE(*code, 0);

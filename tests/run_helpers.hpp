@@ -4,22 +4,24 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "launch/child_process.hpp"
 
 namespace coflux::test {
 
 inline std::string bin(const std::string& prog) { return std::string(COFLUX_BIN_DIR) + "/" + prog; }
-inline std::string source(const std::string& rel) { return std::string(COFLUX_SOURCE_DIR) + "/" + rel; }
+inline std::string source(const std::string& rel) {
+  return std::string(COFLUX_SOURCE_DIR) + "/" + rel;
+}
 
 inline std::string fresh_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("coflux-test-" + name + "-" + std::to_string(::getpid()));
+  const auto d = std::filesystem::temp_directory_path() /
+                 ("coflux-test-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d.string();
@@ -44,12 +46,13 @@ inline std::map<std::string, std::string> loopback_env() {
 
 struct RunResult {
   int exit_code = -1;
-  std::string output;    // the launcher's stdout and stderr
+  std::string output;  // the launcher's stdout and stderr
   nlohmann::json summary;
 };
 
 // Starts `coflux run ARGS... --out DIR --quiet` without waiting.
-inline std::unique_ptr<launch::ChildProcess> start_run(const std::vector<std::string>& args, const std::string& out) {
+inline std::unique_ptr<launch::ChildProcess> start_run(const std::vector<std::string>& args,
+                                                       const std::string& out) {
   std::vector<std::string> argv{bin("coflux"), "run"};
   argv.insert(argv.end(), args.begin(), args.end());
   argv.insert(argv.end(), {"--out", out, "--quiet"});
@@ -60,7 +63,8 @@ inline std::unique_ptr<launch::ChildProcess> start_run(const std::vector<std::st
   return std::make_unique<launch::ChildProcess>(argv, o);
 }
 
-inline RunResult finish_run(launch::ChildProcess& p, const std::string& out, std::chrono::seconds timeout) {
+inline RunResult finish_run(launch::ChildProcess& p, const std::string& out,
+                            std::chrono::seconds timeout) {
   RunResult r;
   const auto code = p.wait_for(timeout);
   r.exit_code = code ? *code : -1;
@@ -78,12 +82,14 @@ inline RunResult run(const std::vector<std::string>& args, const std::string& ou
 // Terminal velocity of the paper's drag law, from its formula alone (REFERENCE.md), by bisection
 // on  C_D(Re) pi rho_f d^2 v^2 / 8 * eps^(-mn) = (rho_p - rho_f) g pi d^3 / 6,
 // Re = eps rho_f d v / mu. Written apart from the solver's code on purpose.
-inline double paper_terminal_velocity(double d, double rho_p, double rho_f, double mu, double g, double eps, double mn) {
+inline double paper_terminal_velocity(double d, double rho_p, double rho_f, double mu, double g,
+                                      double eps, double mn) {
   const double pi = std::numbers::pi;
   auto excess_drag = [&](double v) {
     const double re = eps * rho_f * d * v / mu;
     const double cd = re < 1000.0 ? 24.0 / re * (1.0 + 0.15 * std::pow(re, 0.687)) : 0.44;
-    return cd * pi * rho_f * d * d * v * v / 8.0 * std::pow(eps, -mn) - (rho_p - rho_f) * g * pi * d * d * d / 6.0;
+    return cd * pi * rho_f * d * d * v * v / 8.0 * std::pow(eps, -mn) -
+           (rho_p - rho_f) * g * pi * d * d * d / 6.0;
   };
   double lo = 1e-9, hi = 100.0;
   for (int i = 0; i < 200; ++i) {

@@ -21,9 +21,11 @@ class SettlingSphere : public ::testing::TestWithParam<Case> {};
 TEST_P(SettlingSphere, TerminalVelocityMatchesDragLaw) {
   const Case c = GetParam();
   const std::string out = fresh_dir(std::string("settling-") + c.name);
-  const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set", "particles.diameter=" + std::to_string(c.d),
-                      "--set", "particles.density=" + std::to_string(c.rho_p), "--set",
-                      "fluid.density=" + std::to_string(c.rho_f), "--set", "fluid.viscosity=" + std::to_string(c.mu)},
+  const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set",
+                      "particles.diameter=" + std::to_string(c.d), "--set",
+                      "particles.density=" + std::to_string(c.rho_p), "--set",
+                      "fluid.density=" + std::to_string(c.rho_f), "--set",
+                      "fluid.viscosity=" + std::to_string(c.mu)},
                      out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_EQ(r.summary.value("status", ""), "ok") << r.summary.dump(2);
@@ -37,7 +39,8 @@ TEST_P(SettlingSphere, TerminalVelocityMatchesDragLaw) {
   EXPECT_LE(r.summary["balance"]["max_rel_imbalance"].get<double>(), 1e-12);
   EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
   EXPECT_EQ(r.summary["steps"].get<int>(), 1000);
-  for (const char* node : {"coupler", "fluid", "dem", "total"}) EXPECT_GT(r.summary["wall_s"][node].get<double>(), 0.0) << node;
+  for (const char* node : {"coupler", "fluid", "dem", "total"})
+    EXPECT_GT(r.summary["wall_s"][node].get<double>(), 0.0) << node;
 }
 
 INSTANTIATE_TEST_SUITE_P(Combinations, SettlingSphere,

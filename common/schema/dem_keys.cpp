@@ -36,7 +36,8 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
           Key("particles.count", K::Int, "lattice: number of particles, lowest sites first")
               .ge(1)
               .le(100000000),
-          Key("particles.file", K::String, "file: CSV of x,y,z[,vx,vy,vz] per particle, relative to the scene"),
+          Key("particles.file", K::String,
+              "file: CSV of x,y,z[,vx,vy,vz] per particle, relative to the scene"),
           Key("particles.velocities", K::Vec3List,
               "initial particle velocities, one per position (at rest if absent)")
               .in("m/s"),

@@ -5,40 +5,49 @@ namespace coflux::scene::schema {
 
 void add_run_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys) {
   using K = Kind;
-  sections.insert(sections.end(), {
-                                      {"scene", true, "what the run is and how long it lasts"},
-                                      {"domain", true, "the fluid grid: box corners and cells"},
-                                      {"coupling", true, "how and how often fluid and DEM exchange data"},
-                                      {"gravity", false, "body acceleration"},
-                                  });
-  keys.insert(keys.end(), {
-      Key("scene.name", K::String, "name of the scene, used in run records").mandatory(),
-      Key("scene.duration", K::Double, "simulated time to run").gt(0).mandatory().in("s"),
-      Key("scene.description", K::String, "free text about the scene"),
+  sections.insert(sections.end(),
+                  {
+                      {"scene", true, "what the run is and how long it lasts"},
+                      {"domain", true, "the fluid grid: box corners and cells"},
+                      {"coupling", true, "how and how often fluid and DEM exchange data"},
+                      {"gravity", false, "body acceleration"},
+                  });
+  keys.insert(
+      keys.end(),
+      {
+          Key("scene.name", K::String, "name of the scene, used in run records").mandatory(),
+          Key("scene.duration", K::Double, "simulated time to run").gt(0).mandatory().in("s"),
+          Key("scene.description", K::String, "free text about the scene"),
 
-      Key("domain.lo", K::Vec3, "lower corner of the fluid domain").mandatory().in("m"),
-      Key("domain.hi", K::Vec3, "upper corner of the fluid domain").mandatory().in("m"),
-      Key("domain.cells", K::Int3, "number of fluid cells along x, y, z").ge(1).le(4096).mandatory(),
+          Key("domain.lo", K::Vec3, "lower corner of the fluid domain").mandatory().in("m"),
+          Key("domain.hi", K::Vec3, "upper corner of the fluid domain").mandatory().in("m"),
+          Key("domain.cells", K::Int3, "number of fluid cells along x, y, z")
+              .ge(1)
+              .le(4096)
+              .mandatory(),
 
-      Key("coupling.scheme", K::String, "coupling scheme between fluid and DEM")
-          .one_of({"explicit", "semi_implicit", "one_way"})
-          .or_default(R"("explicit")"),
-      Key("coupling.interval", K::Double, "simulated time between two data exchanges")
-          .gt(0)
-          .le(1)
-          .mandatory()
-          .in("s"),
-      Key("coupling.ready_timeout", K::Double, "how long the coupler waits for the nodes to come up")
-          .gt(0)
-          .or_default("30.0")
-          .in("s"),
-      Key("coupling.step_deadline", K::Double, "longest wall time one coupling step may take")
-          .gt(0)
-          .or_default("60.0")
-          .in("s"),
+          Key("coupling.scheme", K::String, "coupling scheme between fluid and DEM")
+              .one_of({"explicit", "semi_implicit", "one_way"})
+              .or_default(R"("explicit")"),
+          Key("coupling.interval", K::Double, "simulated time between two data exchanges")
+              .gt(0)
+              .le(1)
+              .mandatory()
+              .in("s"),
+          Key("coupling.ready_timeout", K::Double,
+              "how long the coupler waits for the nodes to come up")
+              .gt(0)
+              .or_default("30.0")
+              .in("s"),
+          Key("coupling.step_deadline", K::Double, "longest wall time one coupling step may take")
+              .gt(0)
+              .or_default("60.0")
+              .in("s"),
 
-      Key("gravity.g", K::Vec3, "gravitational acceleration").or_default("[0.0, 0.0, -9.81]").in("m/s^2"),
-  });
+          Key("gravity.g", K::Vec3, "gravitational acceleration")
+              .or_default("[0.0, 0.0, -9.81]")
+              .in("m/s^2"),
+      });
 }
 
 }  // namespace coflux::scene::schema

@@ -11,7 +11,8 @@ namespace {
 
 class Drag final : public Effect {
  public:
-  explicit Drag(const scene::Scene& s) : law_(DragLawRegistry::instance().make(s.get_string("drag.law"), s)) {}
+  explicit Drag(const scene::Scene& s)
+      : law_(DragLawRegistry::instance().make(s.get_string("drag.law"), s)) {}
   const char* name() const override { return "drag"; }
   unsigned hooks() const override { return kFluidForce; }
   unsigned needs() const override { return kNeedFluidVelocity | kNeedPorosity; }

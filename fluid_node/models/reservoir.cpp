@@ -23,7 +23,8 @@ class Reservoir final : public FluidModel {
   double density() const override { return rho_; }
   double viscosity() const override { return mu_; }
 
-  void fields(std::vector<double>& velocity, std::vector<double>& pressure_gradient) const override {
+  void fields(std::vector<double>& velocity,
+              std::vector<double>& pressure_gradient) const override {
     const size_t n = grid_.cells();
     velocity.resize(3 * n);
     pressure_gradient.resize(3 * n);
@@ -34,10 +35,13 @@ class Reservoir final : public FluidModel {
       }
   }
 
-  Eigen::Vector3d advance(double dt, const ParticleView& p, const Eigen::Vector3d& momentum_source) override {
+  Eigen::Vector3d advance(double dt, const ParticleView& p,
+                          const Eigen::Vector3d& momentum_source) override {
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
     const size_t n = grid_.cells();
-    for (size_t c = 0; c < n; ++c) f += Eigen::Vector3d(p.force_on_fluid[3 * c], p.force_on_fluid[3 * c + 1], p.force_on_fluid[3 * c + 2]);
+    for (size_t c = 0; c < n; ++c)
+      f += Eigen::Vector3d(p.force_on_fluid[3 * c], p.force_on_fluid[3 * c + 1],
+                           p.force_on_fluid[3 * c + 2]);
     received_ += f * dt;
     corrections_ += momentum_source;
     ++intervals_;

@@ -1,16 +1,17 @@
 // Initial states: a lattice fills the 42.3 mm column from the bottom up with non-overlapping beads
 // inside the wall and the domain; a CSV bed is read back exactly; bad input is refused naming the
 // key (and the file line).
+#include "dem_node/initial_state.hpp"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "dem_node/dem_solver.hpp"
-#include "dem_node/initial_state.hpp"
 
 namespace coflux::dem {
 namespace {
@@ -52,9 +53,10 @@ TEST(InitialState, LatticeFillsTheColumnBottomUpWithoutOverlap) {
   for (size_t i = 0; i < st.positions.size(); ++i) {
     const auto& x = st.positions[i];
     EXPECT_LE(std::hypot(x.x() - r, x.y() - r), r - 0.5 * d + 1e-15) << i;  // inside the wall
-    EXPECT_GE(x.z() - 0.5 * d, -1e-15) << i;                               // above the floor
+    EXPECT_GE(x.z() - 0.5 * d, -1e-15) << i;                                // above the floor
     zmax = std::max(zmax, x.z());
-    for (size_t j = 0; j < i; ++j) ASSERT_GE((x - st.positions[j]).norm(), d * (1 - 1e-12)) << i << " " << j;
+    for (size_t j = 0; j < i; ++j)
+      ASSERT_GE((x - st.positions[j]).norm(), d * (1 - 1e-12)) << i << " " << j;
   }
   // Bottom up: 2000 beads at a 2.1 mm pitch in a 42.3 mm circle (about 300 per layer) need about
   // seven layers, far below the 300 mm the box allows.
@@ -63,7 +65,9 @@ TEST(InitialState, LatticeFillsTheColumnBottomUpWithoutOverlap) {
 
 TEST(InitialState, LatticeRefusesMoreParticlesThanItHolds) {
   try {
-    const auto s = scene::Scene::load_text(kColumn, "column.toml", {"particles.count=2000", "particles.lattice_hi=[0.0423,0.0423,0.004]"});
+    const auto s = scene::Scene::load_text(
+        kColumn, "column.toml",
+        {"particles.count=2000", "particles.lattice_hi=[0.0423,0.0423,0.004]"});
     initial_state(s, grid_from_scene(s));
     FAIL() << "expected a refusal";
   } catch (const scene::SceneError& e) {
@@ -73,7 +77,8 @@ TEST(InitialState, LatticeRefusesMoreParticlesThanItHolds) {
 }
 
 TEST(InitialState, CsvBedIsReadBackExactly) {
-  const auto dir = std::filesystem::temp_directory_path() / ("coflux-init-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("coflux-init-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   {
     std::ofstream f(dir / "bed.csv");
@@ -102,7 +107,8 @@ TEST(InitialState, CsvBedIsReadBackExactly) {
     initial_state(s, g);
     FAIL() << "expected a refusal";
   } catch (const scene::SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("bed.csv:4: expected x,y,z"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bed.csv:4: expected x,y,z"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("particles.file"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
