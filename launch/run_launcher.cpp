@@ -60,8 +60,13 @@ std::string tail_of(const std::string& path, size_t lines) {
 }
 
 void write_json(const std::string& path, const json& j) {
-  std::ofstream f(path);
-  f << j.dump(2) << "\n";
+  // Written beside and renamed, so a reader (a test, a monitor) never sees half a file.
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << j.dump(2) << "\n";
+  }
+  fs::rename(tmp, path);
 }
 
 // Parses the coupler's "progress step K/N t=T s wall=W s eta=E s" line.

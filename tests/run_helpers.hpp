@@ -37,7 +37,9 @@ inline std::string read_file(const std::string& path) {
 inline nlohmann::json read_json(const std::string& path) {
   std::ifstream f(path);
   if (!f) return nlohmann::json();
-  return nlohmann::json::parse(f);
+  // A file being written (by a process that does not rename it into place) reads as absent.
+  auto j = nlohmann::json::parse(f, nullptr, /*allow_exceptions=*/false);
+  return j.is_discarded() ? nlohmann::json() : j;
 }
 
 inline std::map<std::string, std::string> loopback_env() {
