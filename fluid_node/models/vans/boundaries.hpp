@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "fluid_node/models/vans/mac_layout.hpp"
+
 namespace coflux::scene {
 class Scene;
 }
@@ -44,5 +46,22 @@ class Boundaries {
   double inlet_velocity_ = 0.0, outlet_pressure_ = 0.0;
   std::vector<double> table_t_, table_u_;
 };
+
+// Calls f(a, side, p) for every normal face p (face indices along axis a) on a pressure-outlet
+// side of the domain, walking only that boundary plane.
+template <class F>
+void for_each_outlet_face(const Boundaries& bc, const MacLayout& mac, F&& f) {
+  for (int a = 0; a < 3; ++a) {
+    if (bc.periodic(a)) continue;
+    for (int side = 0; side < 2; ++side) {
+      if (bc.face(a, side).kind != BoundaryKind::Outlet) continue;
+      const int b = (a + 1) % 3, c = (a + 2) % 3;
+      std::array<int, 3> p{};
+      p[a] = side == 0 ? 0 : mac.n[a];
+      for (p[c] = 0; p[c] < mac.n[c]; ++p[c])
+        for (p[b] = 0; p[b] < mac.n[b]; ++p[b]) f(a, side, p);
+    }
+  }
+}
 
 }  // namespace coflux::fluid::vans

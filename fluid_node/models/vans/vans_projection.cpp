@@ -88,26 +88,15 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
   divergence(div, nullptr);
   // Dirichlet outlets: q_b = dt p'_b / rho with p'_b the outlet pressure less its hydrostatic part.
   for (size_t c = 0; c < div.size(); ++c) rhs_[Eigen::Index(c)] = -div[c];
-  for (int a = 0; a < 3; ++a) {
-    if (bc_.periodic(a)) continue;
+  for_each_outlet_face(bc_, mac_, [&](int a, int side, std::array<int, 3> p) {
     const double ah = mac_.face_area(a) / mac_.h[a];
-    for (int side = 0; side < 2; ++side) {
-      if (bc_.face(a, side).kind != BoundaryKind::Outlet) continue;
-      const auto d = mac_.face_dims(a);
-      for (int k = 0; k < d[2]; ++k)
-        for (int j = 0; j < d[1]; ++j)
-          for (int i = 0; i < d[0]; ++i) {
-            std::array<int, 3> p{i, j, k};
-            if (p[a] != (side == 0 ? 0 : mac_.n[a])) continue;
-            Eigen::Vector3d x;
-            for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? p[b] : p[b] + 0.5) * mac_.h[b];
-            const double pb = bc_.outlet_pressure() - rho * g_hydro_.dot(x - lo_);
-            const double c = coefficient_[a][mac_.face(a, i, j, k)];
-            if (side == 1) --p[a];
-            rhs_[Eigen::Index(mac_.cell(p[0], p[1], p[2]))] += 2.0 * ah / c * dt * pb / rho;
-          }
-    }
-  }
+    Eigen::Vector3d x;
+    for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? p[b] : p[b] + 0.5) * mac_.h[b];
+    const double pb = bc_.outlet_pressure() - rho * g_hydro_.dot(x - lo_);
+    const double c = coefficient_[a][mac_.face(a, p[0], p[1], p[2])];
+    if (side == 1) --p[a];
+    rhs_[Eigen::Index(mac_.cell(p[0], p[1], p[2]))] += 2.0 * ah / c * dt * pb / rho;
+  });
   if (!bc_.has_outlet()) rhs_.array() -= rhs_.mean();
   for (size_t c = 0; c < pressure_.size(); ++c) q_[Eigen::Index(c)] = pressure_[c] * dt / rho;
   const SolveResult r = pressure_solver_->solve(rhs_, q_);

@@ -248,23 +248,12 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
   });
   // An outlet face moves with the face inside it, drag included, so that the pressure drop of a
   // bed reaches the outlet unchanged.
-  for (int a = 0; a < 3; ++a) {
-    if (bc_.periodic(a)) continue;
-    for (int side = 0; side < 2; ++side) {
-      if (bc_.face(a, side).kind != BoundaryKind::Outlet) continue;
-      const auto d = mac_.face_dims(a);
-      for (int k = 0; k < d[2]; ++k)
-        for (int j = 0; j < d[1]; ++j)
-          for (int i = 0; i < d[0]; ++i) {
-            std::array<int, 3> p{i, j, k};
-            if (p[a] != (side == 0 ? 0 : mac_.n[a])) continue;
-            auto q = p;
-            q[a] = side == 0 ? 1 : mac_.n[a] - 1;
-            coefficient_[a][mac_.face(a, i, j, k)] =
-                coefficient_[a][mac_.face(a, q[0], q[1], q[2])];
-          }
-    }
-  }
+  for_each_outlet_face(bc_, mac_, [&](int a, int side, const std::array<int, 3>& p) {
+    auto q = p;
+    q[a] = side == 0 ? 1 : mac_.n[a] - 1;
+    coefficient_[a][mac_.face(a, p[0], p[1], p[2])] =
+        coefficient_[a][mac_.face(a, q[0], q[1], q[2])];
+  });
   double cfl = 0.0;
   for (int a = 0; a < 3; ++a)
     if (mac_.n[a] > 1)
