@@ -38,15 +38,20 @@ bool Recording::has_particles() const {
   return file_.root().open_group("particles").has("position");
 }
 
-void Recording::fluid(uint64_t row, msgs::FluidFields& out) const {
+void Recording::read_step(uint64_t row, msgs::Header& h) const {
   const h5::Group steps = file_.root().open_group("steps");
-  const h5::Group f = file_.root().open_group("fields").open_group("fluid");
   std::vector<uint64_t> step;
-  std::vector<double> scalar;
+  std::vector<double> time;
   steps.open_dataset("step").read_row(row, step);
-  steps.open_dataset("time").read_row(row, scalar);
-  out.header.step = step.at(0);
-  out.header.time = scalar.at(0);
+  steps.open_dataset("time").read_row(row, time);
+  h.step = step.at(0);
+  h.time = time.at(0);
+}
+
+void Recording::fluid(uint64_t row, msgs::FluidFields& out) const {
+  const h5::Group f = file_.root().open_group("fields").open_group("fluid");
+  std::vector<double> scalar;
+  read_step(row, out.header);
   f.open_dataset("velocity").read_row(row, out.velocity);
   f.open_dataset("pressure_gradient").read_row(row, out.pressure_gradient);
   out.cells = uint32_t(out.velocity.size() / 3);
@@ -57,14 +62,10 @@ void Recording::fluid(uint64_t row, msgs::FluidFields& out) const {
 }
 
 void Recording::particle_fields(uint64_t row, msgs::ParticleFields& out) const {
-  const h5::Group steps = file_.root().open_group("steps");
   const h5::Group p = file_.root().open_group("fields").open_group("particles");
   std::vector<uint64_t> u;
   std::vector<double> v;
-  steps.open_dataset("step").read_row(row, u);
-  out.header.step = u.at(0);
-  steps.open_dataset("time").read_row(row, v);
-  out.header.time = v.at(0);
+  read_step(row, out.header);
   p.open_dataset("porosity").read_row(row, out.porosity);
   out.cells = uint32_t(out.porosity.size());
   p.open_dataset("solid_velocity").read_row(row, out.solid_velocity);
@@ -79,14 +80,8 @@ void Recording::particle_fields(uint64_t row, msgs::ParticleFields& out) const {
 }
 
 void Recording::snapshot(uint64_t row, msgs::ParticleSnapshot& out) const {
-  const h5::Group steps = file_.root().open_group("steps");
   const h5::Group p = file_.root().open_group("particles");
-  std::vector<uint64_t> u;
-  std::vector<double> v;
-  steps.open_dataset("step").read_row(row, u);
-  out.header.step = u.at(0);
-  steps.open_dataset("time").read_row(row, v);
-  out.header.time = v.at(0);
+  read_step(row, out.header);
   p.open_dataset("position").read_row(row, out.position);
   p.open_dataset("velocity").read_row(row, out.velocity);
   p.open_dataset("diameter").read_row(row, out.diameter);

@@ -37,6 +37,9 @@ class Recording {
   msgs::Vec3 impulse_particles(uint64_t step) const;
 
  private:
+  // Step and time of recorded row `row`, shared by every sample read back.
+  void read_step(uint64_t row, msgs::Header& h) const;
+
   std::string path_;
   h5::File file_;
 };
