@@ -8,6 +8,7 @@
 //   build/bin/fluid_step_bench            # both sizes, both solvers
 //   build/bin/fluid_step_bench --steps 5  # median over more steps
 #include <spdlog/spdlog.h>
+#include <time.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -51,8 +52,9 @@ int main(int argc, char** argv) {
   struct Case {
     int nx, ny, nz;
   };
-  std::printf("%10s %10s %12s %14s %12s\n", "cells", "solver", "step_s", "cells_per_s",
-              "iterations");
+  // Wall time and the thread's CPU time: on a shared machine the CPU time is what the step cost.
+  std::printf("%10s %10s %10s %10s %14s %10s %12s\n", "cells", "solver", "step_s", "cpu_s",
+              "cells_per_cpu_s", "press_cpu_s", "iterations");
   for (const Case c : {Case{40, 40, 32}, Case{80, 80, 64}}) {
     for (const std::string solver : {"cg", "multigrid"}) {
       coflux::fluid::vans::VansSolver s(box(c.nx, c.ny, c.nz, solver));
@@ -64,20 +66,32 @@ int main(int argc, char** argv) {
       });
       const double dt = 0.02;  // advective CFL ~ 0.3 on 2 mm cells
       s.step(dt);              // the first step also sets up the matrix and its preconditioner
-      std::vector<double> times;
-      uint64_t it0 = s.report()["counters"]["pressure_iterations"].get<uint64_t>();
+      std::vector<double> times, cpu;
+      auto thread_cpu = [] {
+        timespec t{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+        return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+      };
+      const auto c0 = s.report()["counters"];
+      const uint64_t it0 = c0["pressure_iterations"].get<uint64_t>();
+      const double p0 = c0["pressure_cpu_s"].get<double>();
       for (int i = 0; i < steps; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
+        const double k0 = thread_cpu();
         s.step(dt);
+        cpu.push_back(thread_cpu() - k0);
         times.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       }
-      const uint64_t it1 = s.report()["counters"]["pressure_iterations"].get<uint64_t>();
+      const auto c1 = s.report()["counters"];
+      const uint64_t it1 = c1["pressure_iterations"].get<uint64_t>();
+      const double p1 = c1["pressure_cpu_s"].get<double>();
       std::sort(times.begin(), times.end());
-      const double median = times[times.size() / 2];
+      std::sort(cpu.begin(), cpu.end());
+      const double median = times[times.size() / 2], median_cpu = cpu[cpu.size() / 2];
       const double cells = double(c.nx) * c.ny * c.nz;
-      std::printf("%10.0f %10s %12.4f %14.4g %12.1f\n", cells, solver.c_str(), median,
-                  cells / median, double(it1 - it0) / steps);
+      std::printf("%10.0f %10s %10.4f %10.4f %14.4g %10.4f %12.1f\n", cells, solver.c_str(), median,
+                  median_cpu, cells / median_cpu, (p1 - p0) / steps, double(it1 - it0) / steps);
     }
   }
 }

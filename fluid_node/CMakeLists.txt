@@ -11,11 +11,15 @@ add_library(coflux_fluid OBJECT
   models/vans/vans_projection.cpp
   models/vans/effects/advection.cpp
   models/vans/effects/gravity.cpp
+  models/vans/effects/immersed_sphere.cpp
   models/vans/effects/particle_coupling.cpp
+  models/vans/effects/smagorinsky.cpp
   models/vans/effects/viscosity.cpp
+  models/vans/vans_checkpoint.cpp
+  checkpoint.cpp
 )
 target_include_directories(coflux_fluid PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(coflux_fluid PUBLIC coflux_common nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX spdlog::spdlog)
+target_link_libraries(coflux_fluid PUBLIC coflux_common coflux_h5 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX spdlog::spdlog)
 
 add_executable(fluid_node main.cpp fluid_node.cpp)
 target_link_libraries(fluid_node PRIVATE coflux_fluid coflux_msgs)

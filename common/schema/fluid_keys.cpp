@@ -72,6 +72,35 @@ void add_fluid_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& ke
           Key("fluid.outlet_pressure", K::Double, "pressure at every outlet face")
               .or_default("0.0")
               .in("Pa"),
+
+          // immersed_sphere: a fixed solid sphere by volume penalisation.
+          Key("fluid.sphere_centre", K::Vec3,
+              "immersed_sphere: centre of the fixed sphere (on a slip face: a symmetry plane)")
+              .or_default("[0.0, 0.0, 0.0]")
+              .in("m"),
+          Key("fluid.sphere_diameter", K::Double, "immersed_sphere: diameter of the fixed sphere")
+              .gt(0)
+              .le(10)
+              .or_default("1.0e-3")
+              .in("m"),
+          Key("fluid.sphere_penalty_time", K::Double,
+              "immersed_sphere: relaxation time eta of the fluid inside the sphere (beta = rho / "
+              "eta); its Brinkman layer sqrt(nu eta) must be far thinner than a cell")
+              .gt(0)
+              .le(1.0)
+              .or_default("1.0e-7")
+              .in("s"),
+          Key("fluid.sphere_mask", K::String,
+              "immersed_sphere: which faces the penalty stops: control volume at least half "
+              "inside (inner), centre within R + h/2 (centred), or beta in proportion to the "
+              "covered fraction (smooth)")
+              .one_of({"inner", "centred", "smooth"})
+              .or_default(R"("inner")"),
+          // smagorinsky: the eddy viscosity (C_s Delta)^2 |S| of large-eddy simulation.
+          Key("fluid.smagorinsky_constant", K::Double, "smagorinsky: the model constant C_s")
+              .gt(0)
+              .le(1)
+              .or_default("0.17"),
       });
   for (const char* face : {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"}) {
     keys.push_back(

@@ -29,10 +29,13 @@ TEST(VansBoundaries, PeriodicOnOneSideOnlyIsRefusedNamingTheKey) {
 
 TEST(VansBoundaries, UnknownEffectIsRefusedListingTheKnownOnes) {
   test::VansScene sc;
-  sc.fluid = {"effects = [\"advection\", \"smagorinsky\"]"};
+  sc.fluid = {"effects = [\"advection\", \"k_epsilon\"]"};
   const std::string e = error_of(sc);
   EXPECT_NE(e.find("fluid.effects"), std::string::npos) << e;
-  EXPECT_NE(e.find("known: advection, gravity, particle_coupling, viscosity"), std::string::npos)
+  EXPECT_NE(
+      e.find(
+          "known: advection, gravity, immersed_sphere, particle_coupling, smagorinsky, viscosity"),
+      std::string::npos)
       << e;
 }
 

@@ -5,7 +5,10 @@
 // extrapolation through the wall velocity (wall) or through zero (inlet, no tangential inflow), a
 // mirror (slip, outlet), a wrap on a periodic axis.
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "fluid_node/models/vans/boundaries.hpp"
@@ -19,6 +22,16 @@ namespace coflux::fluid::vans {
 // and the fluid stress is tau.
 enum class VansModel { A, B };
 
+// A vertical cylindrical column (walls.cylinder_axis, walls.cylinder_radius: the keys the DEM's
+// cylinder wall reads, so that both sides see one column). A cell whose centre lies outside it is
+// solid; a face that touches a solid cell is closed (u = 0, no flux, not solved).
+struct ColumnMask {
+  bool active = false;
+  double cx = 0.0, cy = 0.0, radius = 0.0;
+  std::vector<uint8_t> solid;                  // per cell
+  std::array<std::vector<uint8_t>, 3> closed;  // per face
+};
+
 struct FlowState {
   explicit FlowState(const MacLayout& m, const Boundaries& b)
       : mac(m),
@@ -31,9 +44,36 @@ struct FlowState {
   const Boundaries& bc;
   double density = 1000.0, viscosity = 1e-3, time = 0.0;
   VansModel model = VansModel::B;
-  FaceField u;              // interstitial velocity, m/s
-  FaceField eps_face;       // porosity at the faces
-  std::vector<double> eps;  // porosity at the cells
+  FaceField u;                                   // interstitial velocity, m/s
+  FaceField eps_face;                            // porosity at the faces
+  std::vector<double> eps;                       // porosity at the cells
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero();  // domain corner, m
+  ColumnMask column;
+
+  bool solid_cell(size_t c) const { return column.active && column.solid[c]; }
+  bool closed_face(int a, size_t f) const { return column.active && column.closed[a][f]; }
+  bool closed_face(int a, const std::array<int, 3>& p) const {
+    if (!column.active) return false;
+    for (int b = 0; b < 3; ++b)
+      if (p[b] < 0 || p[b] >= mac.face_dims(a)[b]) return false;
+    return column.closed[a][mac.face(a, p[0], p[1], p[2])];
+  }
+  // Distance from the centre of open a-face p to the column wall along dir * e_b (b = x or y), in
+  // units of h_b, bounded below by 1/2: the linear ghost through the true wall,
+  //   u_g = u (1 - 1/delta),
+  // then never weighs more than a wall half a cell away, which keeps the explicit viscous bound of
+  // the uniform stencil (the diagonal is at most 2/h^2 per direction either way). Above by 1: a
+  // wall further than the next face (a face normal to b) leaves that face's u = 0 where it is.
+  double wall_fraction(int a, const std::array<int, 3>& p, int b, int dir) const {
+    double x[2];
+    for (int d = 0; d < 2; ++d) x[d] = lo[d] + (d == a ? p[d] : p[d] + 0.5) * mac.h[d];
+    const double px = x[0] - column.cx, py = x[1] - column.cy;
+    const double dx = b == 0 ? dir : 0.0, dy = b == 1 ? dir : 0.0;
+    // |p + t d| = R, t > 0; p is inside the column, so the root is real and positive.
+    const double pd = px * dx + py * dy, pp = px * px + py * py;
+    const double t = -pd + std::sqrt(std::max(0.0, pd * pd - pp + column.radius * column.radius));
+    return std::clamp(t / mac.h[b], 0.5, 1.0);
+  }
 
   // Interstitial velocity along axis a at face-grid index (i, j, k) where any index may lie up to
   // two layers outside the face grid. The first ghost layer past a wall or inlet is the quadratic
@@ -48,6 +88,10 @@ struct FlowState {
       if (x < 0 || x > nf) {
         if (bc.periodic(a)) {
           x = ((x % nf) + nf) % nf;
+        } else if (bc.face(a, x < 0 ? 0 : 1).kind == BoundaryKind::Slip) {
+          // A slip face is a mirror plane: the normal velocity beyond it is the odd image.
+          x = x < 0 ? -x : 2 * nf - x;
+          return -velocity(a, ijk);
         } else {
           x = x < 0 ? 0 : nf;  // the boundary face itself (only limiters read this far)
         }

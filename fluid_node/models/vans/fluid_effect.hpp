@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "common/registry.hpp"
 #include "fluid_node/fluid_model.hpp"
@@ -50,9 +51,19 @@ class FluidEffect {
   // this is the gravity effect).
   virtual Eigen::Vector3d hydrostatic_gravity() const { return Eigen::Vector3d::Zero(); }
 
-  nlohmann::json counters() const {
+  // An explicit diffusivity (m^2/s) beyond the fluid's own that the substep must stay stable
+  // with (an eddy viscosity); the largest over the domain, as of the last add_terms.
+  virtual double extra_diffusivity() const { return 0.0; }
+  // Figures of merit this effect can report (name -> value), for output.metrics.
+  virtual nlohmann::json metrics() const { return nlohmann::json::object(); }
+
+  virtual nlohmann::json counters() const {
     return {{"calls", calls_}, {"face_evaluations", face_evaluations_}};
   }
+  // Checkpoints (vans_checkpoint.cpp): the counters and, in an override, whatever the effect
+  // carries from one substep to the next (such as the eddy viscosity the next step size reads).
+  virtual void save_state(StateBlock& s, const std::string& prefix) const;
+  virtual void load_state(const StateBlock& s, const std::string& prefix);
 
  protected:
   uint64_t calls_ = 0, face_evaluations_ = 0;
@@ -60,7 +71,8 @@ class FluidEffect {
 
 using FluidEffectRegistry = Registry<FluidEffect, const scene::Scene&>;
 
-// Calls fn(a, i, j, k, face_index) for every face the momentum equation moves.
+// Calls fn(a, i, j, k, face_index) for every face the momentum equation moves (not the faces a
+// boundary prescribes, nor those the column mask closes).
 template <class Fn>
 inline void for_each_solved_face(const FlowState& s, Fn&& fn) {
   for (int a = 0; a < 3; ++a) {
@@ -70,7 +82,9 @@ inline void for_each_solved_face(const FlowState& s, Fn&& fn) {
         for (int i = 0; i < d[0]; ++i) {
           const int ia = a == 0 ? i : (a == 1 ? j : k);
           if (!s.solved_face(a, ia)) continue;
-          fn(a, i, j, k, s.mac.face(a, i, j, k));
+          const size_t f = s.mac.face(a, i, j, k);
+          if (s.closed_face(a, f)) continue;
+          fn(a, i, j, k, f);
         }
   }
 }

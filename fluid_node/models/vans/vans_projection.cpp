@@ -4,6 +4,7 @@
 // in every cell to the solver tolerance. Pressure outlets are Dirichlet faces half a cell from
 // the centre; without one the pressure is fixed by pinning one cell.
 #include <spdlog/spdlog.h>
+#include <time.h>
 
 #include <cmath>
 
@@ -23,6 +24,7 @@ void VansSolver::assemble(const FaceField& coefficient) {
         for (int i = 0; i < d[0]; ++i) {
           std::array<int, 3> r{i, j, k}, l{i, j, k};
           const size_t f = mac_.face(a, i, j, k);
+          if (state_.closed_face(a, f)) continue;
           if (state_.solved_face(a, r[a])) {
             if (--l[a] < 0) l[a] += mac_.n[a];
             const int cl = int(mac_.cell(l[0], l[1], l[2])), cr = int(mac_.cell(r[0], r[1], r[2]));
@@ -41,9 +43,17 @@ void VansSolver::assemble(const FaceField& coefficient) {
         }
   }
   // Without a pressure outlet the pressure is known up to a constant; fixing the diagonal of one
-  // cell makes the matrix definite, and the solution of the compatible system is unchanged up to
-  // that constant.
-  if (!bc_.has_outlet()) t.emplace_back(0, 0, mac_.face_area(0) / mac_.h[0]);
+  // (fluid) cell makes the matrix definite, and the solution of the compatible system is unchanged
+  // up to that constant. A solid cell of the column mask is cut off from every neighbour; a
+  // diagonal of the fluid cells' scale keeps the matrix definite (its q stays 0: its right-hand
+  // side is 0).
+  size_t pinned = 0;
+  for (size_t c = 0; c < n; ++c)
+    if (state_.solid_cell(c)) {
+      t.emplace_back(int(c), int(c), mac_.face_area(0) / mac_.h[0]);
+      if (pinned == c) ++pinned;
+    }
+  if (!bc_.has_outlet()) t.emplace_back(int(pinned), int(pinned), mac_.face_area(0) / mac_.h[0]);
   matrix_.resize(Eigen::Index(n), Eigen::Index(n));
   matrix_.setFromTriplets(t.begin(), t.end());
   pressure_solver_->set_matrix(matrix_);
@@ -53,7 +63,10 @@ void VansSolver::assemble(const FaceField& coefficient) {
 
 void VansSolver::project(double dt, const std::vector<double>& eps_start) {
   const double rho = state_.density, v = mac_.cell_volume();
-  if (!matrix_valid_ || semi_implicit_) assemble(coefficient_);
+  if (!matrix_valid_ || semi_implicit_) {
+    assemble(coefficient_);
+    assembled_dt_ = dt;
+  }
   // Outward flux sum of eps u and its scale, per cell.
   auto divergence = [&](std::vector<double>& div, std::vector<double>* scale) {
     for (size_t c = 0; c < div.size(); ++c) {
@@ -87,8 +100,10 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
   std::vector<double> div(mac_.cells());
   divergence(div, nullptr);
   // Dirichlet outlets: q_b = dt p'_b / rho with p'_b the outlet pressure less its hydrostatic part.
-  for (size_t c = 0; c < div.size(); ++c) rhs_[Eigen::Index(c)] = -div[c];
+  for (size_t c = 0; c < div.size(); ++c)
+    rhs_[Eigen::Index(c)] = state_.solid_cell(c) ? 0.0 : -div[c];
   for_each_outlet_face(bc_, mac_, [&](int a, int side, std::array<int, 3> p) {
+    if (state_.closed_face(a, p)) return;
     const double ah = mac_.face_area(a) / mac_.h[a];
     Eigen::Vector3d x;
     for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? p[b] : p[b] + 0.5) * mac_.h[b];
@@ -97,9 +112,22 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
     if (side == 1) --p[a];
     rhs_[Eigen::Index(mac_.cell(p[0], p[1], p[2]))] += 2.0 * ah / c * dt * pb / rho;
   });
-  if (!bc_.has_outlet()) rhs_.array() -= rhs_.mean();
+  if (!bc_.has_outlet()) {
+    // Compatibility of the closed system: a zero-mean right-hand side over the fluid cells.
+    double sum = 0.0;
+    size_t count = 0;
+    for (size_t c = 0; c < div.size(); ++c)
+      if (!state_.solid_cell(c)) sum += rhs_[Eigen::Index(c)], ++count;
+    for (size_t c = 0; c < div.size(); ++c)
+      if (!state_.solid_cell(c)) rhs_[Eigen::Index(c)] -= sum / double(count);
+  }
   for (size_t c = 0; c < pressure_.size(); ++c) q_[Eigen::Index(c)] = pressure_[c] * dt / rho;
+  timespec c0{}, c1{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
   const SolveResult r = pressure_solver_->solve(rhs_, q_);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
+  // CPU time, not wall time: on a shared machine it is what the solve itself cost.
+  pressure_cpu_s_ += double(c1.tv_sec - c0.tv_sec) + 1e-9 * double(c1.tv_nsec - c0.tv_nsec);
   pressure_iterations_ += uint64_t(r.iterations);
   if (!r.converged) {
     ++unconverged_;
@@ -117,6 +145,7 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
         for (int i = 0; i < d[0]; ++i) {
           std::array<int, 3> r{i, j, k}, l{i, j, k};
           const size_t f = mac_.face(a, i, j, k);
+          if (state_.closed_face(a, f)) continue;
           if (state_.solved_face(a, r[a])) {
             if (--l[a] < 0) l[a] += mac_.n[a];
             const double grad = (q_[Eigen::Index(mac_.cell(r[0], r[1], r[2]))] -

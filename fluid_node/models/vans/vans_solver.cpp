@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <set>
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
+#include "fluid_node/scene_check.hpp"
 
 namespace coflux::fluid::vans {
 
@@ -24,6 +26,8 @@ VansSolver::VansSolver(const scene::Scene& s)
   state_.density = s.get_double("fluid.density");
   state_.viscosity = s.get_double("fluid.viscosity");
   state_.model = s.get_string("fluid.vans_model") == "A" ? VansModel::A : VansModel::B;
+  state_.lo = lo_;
+  build_column(s);
   const auto& registry = FluidEffectRegistry::instance();
   for (const auto& name : s.get_strings("fluid.effects")) {
     if (!registry.has(name))
@@ -41,6 +45,28 @@ VansSolver::VansSolver(const scene::Scene& s)
   pressure_solver_ = make_pressure_solver(s.get_string("fluid.pressure_solver"),
                                           s.get_double("fluid.pressure_tolerance"),
                                           int(s.get_int("fluid.pressure_max_iterations")), mac_.n);
+  // The water starts still: p' uniform at the outlet's value, so the first FluidFields carry the
+  // hydrostatic gradient, not a jump from p' = 0 to the outlet's p' across the last half cell.
+  double outlet_sum = 0.0;
+  size_t outlet_faces = 0;
+  for_each_outlet_face(bc_, mac_, [&](int a, int, const std::array<int, 3>& p) {
+    Eigen::Vector3d x;
+    for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? p[b] : p[b] + 0.5) * mac_.h[b];
+    outlet_sum += bc_.outlet_pressure() - state_.density * g_hydro_.dot(x - lo_);
+    ++outlet_faces;
+  });
+  if (outlet_faces > 0)
+    std::fill(pressure_.begin(), pressure_.end(), outlet_sum / double(outlet_faces));
+  // The figures the scene asks of the fluid side come from the effect that computes them.
+  for (const auto& m : s.get_strings("output.metrics")) {
+    const auto fluid_metrics = metric_names();
+    if (std::find(fluid_metrics.begin(), fluid_metrics.end(), m) == fluid_metrics.end()) continue;
+    bool found = false;
+    for (const auto& e : effects_) found = found || e->metrics().contains(m);
+    if (!found)
+      s.fail("output.metrics", "metric '" + m + "' needs the immersed_sphere fluid effect");
+    metrics_.push_back(m);
+  }
   const Eigen::Vector3d u0 = s.get_vec3("fluid.velocity");
   for (int a = 0; a < 3; ++a) std::fill(state_.u[a].begin(), state_.u[a].end(), u0[a]);
   apply_boundary_velocities(state_.u, 0.0);
@@ -53,6 +79,64 @@ VansSolver::VansSolver(const scene::Scene& s)
 }
 
 VansSolver::~VansSolver() = default;
+
+void VansSolver::build_column(const scene::Scene& s) {
+  if (!s.has("walls.cylinder_radius")) return;
+  if (!s.has("walls.cylinder_axis"))
+    s.fail("walls.cylinder_radius", "needs walls.cylinder_axis = [x, y], the column's axis in m");
+  const auto axis = s.get_doubles("walls.cylinder_axis");
+  if (axis.size() != 2)
+    s.fail("walls.cylinder_axis", "must be [x, y], the position of the vertical axis in m");
+  ColumnMask& m = state_.column;
+  m.active = true;
+  m.cx = axis[0];
+  m.cy = axis[1];
+  m.radius = s.get_double("walls.cylinder_radius");
+  const Eigen::Vector3d hi = s.get_vec3("domain.hi");
+  if (m.cx - m.radius < lo_.x() || m.cx + m.radius > hi.x() || m.cy - m.radius < lo_.y() ||
+      m.cy + m.radius > hi.y())
+    s.fail("walls.cylinder_radius", "the column must fit inside the domain");
+  if (mac_.n[0] < 3 || mac_.n[1] < 3)
+    s.fail("walls.cylinder_radius", "a column needs at least 3 cells across x and y");
+  for (int a = 0; a < 2; ++a)
+    for (int side = 0; side < 2; ++side)
+      if (bc_.face(a, side).kind == BoundaryKind::Inlet)
+        s.fail(std::string("fluid.boundary_") + Boundaries::face_name(a, side),
+               "an inlet through the side of a vertical column: only z faces may be inlets");
+  m.solid.assign(mac_.cells(), 0);
+  size_t open = 0;
+  for (int k = 0; k < mac_.n[2]; ++k)
+    for (int j = 0; j < mac_.n[1]; ++j)
+      for (int i = 0; i < mac_.n[0]; ++i) {
+        const double x = lo_.x() + (i + 0.5) * mac_.h[0] - m.cx,
+                     y = lo_.y() + (j + 0.5) * mac_.h[1] - m.cy;
+        const bool solid = x * x + y * y >= m.radius * m.radius;
+        m.solid[mac_.cell(i, j, k)] = solid;
+        if (k == 0 && !solid) ++open;
+      }
+  for (int a = 0; a < 3; ++a) {
+    const auto d = mac_.face_dims(a);
+    m.closed[a].assign(mac_.faces(a), 0);
+    for (int k = 0; k < d[2]; ++k)
+      for (int j = 0; j < d[1]; ++j)
+        for (int i = 0; i < d[0]; ++i) {
+          std::array<int, 3> r{i, j, k}, l{i, j, k};
+          --l[a];
+          if (r[a] == mac_.n[a]) r[a] = bc_.periodic(a) ? 0 : mac_.n[a] - 1;
+          if (l[a] < 0) l[a] = bc_.periodic(a) ? mac_.n[a] - 1 : 0;
+          m.closed[a][mac_.face(a, i, j, k)] =
+              m.solid[mac_.cell(l[0], l[1], l[2])] || m.solid[mac_.cell(r[0], r[1], r[2])];
+        }
+  }
+  if (open == 0) s.fail("walls.cylinder_radius", "the column is narrower than one cell");
+  // The staircase's open area differs from the column's (by a few per cent at 16 cells across);
+  // the inlet faces carry U pi R^2 / (open area) so that the flow rate is U times the true area.
+  inlet_scale_ = std::numbers::pi * m.radius * m.radius / (double(open) * mac_.face_area(2));
+  size_t fluid = 0;
+  for (uint8_t v : m.solid) fluid += !v;
+  spdlog::info("vans: column of radius {} m at ({}, {}): {} fluid cells of {}, inlet scale {:.5f}",
+               m.radius, m.cx, m.cy, fluid, mac_.cells(), inlet_scale_);
+}
 
 std::vector<std::string> VansSolver::active_effects() const {
   std::vector<std::string> out;
@@ -77,7 +161,8 @@ void VansSolver::set_velocity(const std::function<Eigen::Vector3d(const Eigen::V
 
 double VansSolver::fluid_volume() const {
   double v = 0.0;
-  for (double e : state_.eps) v += e;
+  for (size_t c = 0; c < state_.eps.size(); ++c)
+    if (!state_.solid_cell(c)) v += state_.eps[c];
   return v * mac_.cell_volume();
 }
 
@@ -118,7 +203,7 @@ void VansSolver::apply_boundary_velocities(FaceField& u, double t) const {
                 u[a][f] = 0.0;
                 break;
               case BoundaryKind::Inlet:
-                u[a][f] = (side == 0 ? inlet : -inlet) / state_.eps_face[a][f];
+                u[a][f] = (side == 0 ? inlet : -inlet) * inlet_scale_ / state_.eps_face[a][f];
                 break;
               case BoundaryKind::Outlet: {
                 auto q = p;
@@ -137,6 +222,10 @@ void VansSolver::apply_boundary_velocities(FaceField& u, double t) const {
           }
     }
   }
+  if (state_.column.active)
+    for (int a = 0; a < 3; ++a)
+      for (size_t f = 0; f < u[a].size(); ++f)
+        if (state_.column.closed[a][f]) u[a][f] = 0.0;
 }
 
 double VansSolver::stable_dt() const {
@@ -151,9 +240,11 @@ double VansSolver::stable_dt() const {
       for (double v : state_.u[a]) umax = std::max(umax, std::abs(v));
       rate += umax / mac_.h[a];
     }
-  if (viscous) {
+  double extra = 0.0;
+  for (const auto& e : effects_) extra += e->extra_diffusivity();
+  if (viscous || extra > 0.0) {
     const double eps_min = *std::min_element(state_.eps.begin(), state_.eps.end());
-    const double nu = state_.viscosity / (state_.density * eps_min);
+    const double nu = (viscous ? state_.viscosity / (state_.density * eps_min) : 0.0) + extra;
     for (int a = 0; a < 3; ++a)
       if (mac_.n[a] > 1) rate += 2.0 * nu / (mac_.h[a] * mac_.h[a]);
   }
@@ -234,6 +325,7 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
   terms_.clear();
   for (auto& e : effects_) e->add_terms(state_, terms_);
   const double rho = state_.density;
+  bool has_beta = false;
   for_each_solved_face(state_, [&](int a, int, int, int, size_t f) {
     const double rho_eps = rho * state_.eps_face[a][f];
     double u = state_.u[a][f] +
@@ -245,6 +337,7 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
     }
     coefficient_[a][f] = c;
     state_.u[a][f] = u;
+    has_beta = has_beta || c != 1.0;
   });
   // An outlet face moves with the face inside it, drag included, so that the pressure drop of a
   // bed reaches the outlet unchanged.
@@ -261,6 +354,8 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
   max_cfl_ = std::max(max_cfl_, cfl);
   state_.time += dt;
   apply_boundary_velocities(state_.u, state_.time);
+  // An implicit beta (a penalised solid) puts dt in the pressure matrix: a new dt, a new matrix.
+  if (has_beta && dt != assembled_dt_) matrix_valid_ = false;
   project(dt, eps_start);
   if (semi_implicit_) {
     const double v = mac_.cell_volume();
@@ -281,6 +376,7 @@ void VansSolver::fields(std::vector<double>& velocity,
   // Gradient of p' on the a-face (i, j, k); at a wall or inlet, that of the next interior face.
   auto face_gradient = [&](int a, std::array<int, 3> r) {
     const double h = mac_.h[a];
+    if (r[a] == mac_.n[a] && bc_.periodic(a)) r[a] = 0;
     if (!state_.solved_face(a, r[a])) {
       const int side = r[a] == 0 ? 0 : 1;
       if (bc_.face(a, side).kind == BoundaryKind::Outlet) {
@@ -307,23 +403,37 @@ void VansSolver::fields(std::vector<double>& velocity,
           ++hi[a];
           velocity[3 * c + a] = 0.5 * (state_.u[a][mac_.face(a, lo[0], lo[1], lo[2])] +
                                        state_.u[a][mac_.face(a, hi[0], hi[1], hi[2])]);
-          const double dynamic =
-              mac_.n[a] == 1 ? 0.0 : 0.5 * (face_gradient(a, lo) + face_gradient(a, hi));
+          double dynamic = 0.0;
+          if (mac_.n[a] > 1 && !state_.solid_cell(c)) {
+            // Next to the column's wall the closed face has no pressure gradient to offer; the
+            // open one stands for the cell.
+            const bool lo_open = !state_.closed_face(a, lo), hi_open = !state_.closed_face(a, hi);
+            if (lo_open && hi_open)
+              dynamic = 0.5 * (face_gradient(a, lo) + face_gradient(a, hi));
+            else if (lo_open || hi_open)
+              dynamic = face_gradient(a, lo_open ? lo : hi);
+          }
           pressure_gradient[3 * c + a] = rho * g_hydro_[a] + dynamic;
         }
       }
 }
 
 nlohmann::json VansSolver::report() const {
-  nlohmann::json effects = nlohmann::json::object();
-  for (const auto& e : effects_) effects[e->name()] = e->counters();
-  return {{"metrics", nlohmann::json::object()},
+  nlohmann::json effects = nlohmann::json::object(), metrics = nlohmann::json::object();
+  for (const auto& e : effects_) {
+    effects[e->name()] = e->counters();
+    const auto m = e->metrics();
+    for (const auto& name : metrics_)
+      if (m.contains(name)) metrics[name] = m[name];
+  }
+  return {{"metrics", metrics},
           {"effects", effects},
           {"counters",
            {{"intervals", intervals_},
             {"substeps", substeps_},
             {"pressure_solver", pressure_solver_->name()},
             {"pressure_iterations", pressure_iterations_},
+            {"pressure_cpu_s", pressure_cpu_s_},
             {"pressure_assemblies", assemblies_},
             {"unconverged_pressure_solves", unconverged_},
             {"max_relative_divergence", max_divergence_},

@@ -46,6 +46,10 @@ class VansSolver final : public FluidModel {
   double density() const override { return state_.density; }
   double viscosity() const override { return state_.viscosity; }
   nlohmann::json report() const override;
+  // Checkpoints (vans_checkpoint.cpp): velocity, porosity, pressure (the next solve's first
+  // guess), the previous interval's porosity and the counters.
+  void save_state(StateBlock& s) const override;
+  void load_state(const StateBlock& s) override;
 
   // An initial condition: the interstitial velocity u(x) sampled at the face centres, then the
   // boundary values. For tests and benchmarks (a scene starts from fluid.velocity).
@@ -71,6 +75,7 @@ class VansSolver final : public FluidModel {
   void step(double dt);
 
  private:
+  void build_column(const scene::Scene& s);
   void set_porosity(const std::vector<double>& eps_new);
   double stable_dt() const;
   void substep(double dt, const std::vector<double>& eps_start, const std::vector<double>& eps_end);
@@ -87,6 +92,7 @@ class VansSolver final : public FluidModel {
   Eigen::Vector3d g_hydro_ = Eigen::Vector3d::Zero(), body_force_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d lo_;
   double cfl_ = 0.5;
+  double inlet_scale_ = 1.0;  // true inlet area over the open area of the column's staircase
   bool reads_particles_ = false, semi_implicit_ = false;
 
   std::vector<double> pressure_;        // p', cells
@@ -96,7 +102,8 @@ class VansSolver final : public FluidModel {
   bool matrix_valid_ = false;
   SparseMatrix matrix_;
   Eigen::VectorXd rhs_, q_;
-  double dt_last_ = 0.0;
+  double dt_last_ = 0.0, assembled_dt_ = -1.0, pressure_cpu_s_ = 0.0;
+  std::vector<std::string> metrics_;  // the fluid metrics output.metrics asks for
 
   Eigen::Vector3d received_ = Eigen::Vector3d::Zero(), corrections_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d interval_drag_impulse_ = Eigen::Vector3d::Zero();

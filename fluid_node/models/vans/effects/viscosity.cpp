@@ -3,6 +3,7 @@
 //   model B:  (1 / (rho eps)) div(mu grad u)
 //   model A:  (1 / (rho eps)) div(eps mu grad u)
 // discretised with the 7-point Laplacian on the MAC faces; wall ghosts give second order at walls.
+// Next to a column mask the ghost is linear through the true wall position.
 #include "common/scene.hpp"
 #include "fluid_node/models/vans/fluid_effect.hpp"
 
@@ -29,7 +30,13 @@ class Viscosity final : public FluidEffect {
         auto pm = p, pp = p;
         --pm[b];
         ++pp[b];
-        const double um = s.velocity(a, pm), up = s.velocity(a, pp);
+        double um = s.velocity(a, pm), up = s.velocity(a, pp);
+        // Next to the column's staircase the neighbour is a closed face; the ghost goes through
+        // the true (curved) wall instead, so the wall shear does not depend on the staircase.
+        if (b != 2 && s.column.active) {
+          if (s.closed_face(a, pm)) um = u0 * (1.0 - 1.0 / s.wall_fraction(a, p, b, -1));
+          if (s.closed_face(a, pp)) up = u0 * (1.0 - 1.0 / s.wall_fraction(a, p, b, +1));
+        }
         if (!model_a) {
           lap += (up - 2.0 * u0 + um) * inv_h2[b];
           continue;

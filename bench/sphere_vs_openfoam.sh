@@ -1,0 +1,101 @@
+#!/bin/sh
+# sphere_vs_openfoam.sh [OUT.csv]: the fixed sphere at Re 20 and 100, coflux against OpenFOAM 1912,
+# one CSV line per run to stdout and to OUT.csv (default bench-results/sphere_vs_openfoam.csv):
+#   code,variant,re,cd,rel_error,wall_s
+# rel_error is against the standard drag curve (REFERENCE.md, Clift, Grace & Weber: 24/Re (1 +
+# 0.1935 Re^0.6305) for 20 <= Re <= 260); wall_s is the wall time of the whole run (mesh included
+# for OpenFOAM; both stages of --coarse-first for coflux).
+#   coflux    build/bin/sphere_drag_bench on launch/scenes/sphere_drag.toml (the vans solver of
+#             `coflux run`, alone, stopped when C_D changes by less than 1e-3 over 2 d/U):
+#             moderate (8 cells per d) and fine (16 per d, started from its own 8-per-d flow);
+#   openfoam  bench/openfoam_sphere/make_case.sh: blockMesh + snappyHexMesh (searchableSphere,
+#             3 prism layers), simpleFoam to residuals 1e-5, moderate (~8 cells per d) and fine
+#             (~16).
+# Environment: COFLUX_BUILD (default build), VARIANTS (default "moderate fine"), RES (default
+# "20 100"), CODES (default "coflux openfoam"), NPROCS for OpenFOAM (default 1).
+# The Debian package openfoam (1912) is installed with apt-get when missing (needs root).
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+out=${1:-$root/bench-results/sphere_vs_openfoam.csv}
+build=${COFLUX_BUILD:-$root/build}
+variants=${VARIANTS:-moderate fine}
+res=${RES:-20 100}
+codes=${CODES:-coflux openfoam}
+nprocs=${NPROCS:-1}
+work=$(mktemp -d /tmp/sphere_vs_openfoam.XXXXXX)
+mkdir -p "$(dirname "$out")"
+echo "code,variant,re,cd,rel_error,wall_s" | tee "$out"
+
+standard() { awk -v re="$1" 'BEGIN { printf "%.6g", 24 / re * (1 + 0.1935 * re ^ 0.6305) }'; }
+line() { # code variant re cd wall
+  std=$(standard "$3")
+  err=$(awk -v cd="$4" -v s="$std" 'BEGIN { printf "%.4f", (cd - s) / s }')
+  echo "$1,$2,$3,$4,$err,$5" | tee -a "$out"
+}
+
+run_coflux() { # variant re
+  u=$(awk -v re="$2" 'BEGIN { printf "%.6g", re * 1e-3 }')
+  dt=$(awk -v re="$2" 'BEGIN { printf "%.3g", re > 50 ? 5e-4 : 1e-3 }')
+  set -- "$1" "$2" --set "fluid.inlet_velocity=$u" --set "fluid.velocity=[0.0,0.0,$u]" \
+    --set "coupling.interval=$dt" --set "scene.duration=$(awk -v u="$u" 'BEGIN { print 30e-3 / u }')"
+  variant=$1 re=$2
+  shift 2
+  if [ "$variant" = fine ]; then set -- "$@" --set "domain.cells=[64,64,192]" --coarse-first; fi
+  log=$work/coflux-$variant-$re.log
+  "$build/bin/sphere_drag_bench" "$root/launch/scenes/sphere_drag.toml" "$@" > "$log" 2>&1
+  r=$(grep '^result' "$log")
+  cd=$(echo "$r" | sed 's/.* cd=\([^ ]*\).*/\1/')
+  wall=$(echo "$r" | sed 's/.* wall_s=\([^ ]*\).*/\1/')
+  line coflux "$variant" "$re" "$cd" "$wall"
+}
+
+openfoam_env() {
+  if ! command -v simpleFoam > /dev/null 2>&1 && [ ! -d /usr/lib/openfoam/openfoam1912 ]; then
+    echo "installing the Debian package openfoam (1912)" >&2
+    if [ "$(id -u)" = 0 ]; then apt-get install -y openfoam >&2; else sudo apt-get install -y openfoam >&2; fi
+  fi
+  if ! command -v simpleFoam > /dev/null 2>&1; then
+    for rc in /usr/lib/openfoam/openfoam1912/etc/bashrc /usr/share/openfoam/etc/bashrc; do
+      # shellcheck disable=SC1090
+      if [ -f "$rc" ]; then set +eu; . "$rc"; set -eu; break; fi
+    done
+  fi
+  command -v simpleFoam > /dev/null 2>&1 || { echo "simpleFoam not found after install" >&2; exit 1; }
+}
+
+run_openfoam() { # variant re
+  case_dir=$work/openfoam-$1-$2
+  "$root/bench/openfoam_sphere/make_case.sh" "$case_dir" "$2" "$1"
+  t0=$(date +%s.%N)
+  (
+    cd "$case_dir"
+    blockMesh > log.blockMesh 2>&1
+    snappyHexMesh -overwrite > log.snappyHexMesh 2>&1
+    checkMesh > log.checkMesh 2>&1 || true
+    if [ "$nprocs" -gt 1 ]; then
+      sed -i "s/numberOfSubdomains 2/numberOfSubdomains $nprocs/" system/decomposeParDict
+      decomposePar > log.decomposePar 2>&1
+      mpirun -np "$nprocs" simpleFoam -parallel > log.simpleFoam 2>&1
+    else
+      simpleFoam > log.simpleFoam 2>&1
+    fi
+  )
+  t1=$(date +%s.%N)
+  dat=$(find "$case_dir/postProcessing" -name 'coefficient.dat' -o -name 'forceCoeffs.dat' | head -n 1)
+  # The column headed Cd, last line.
+  cd=$(awk '/^#/ { for (i = 2; i <= NF; ++i) if ($i == "Cd") col = i - 1 } !/^#/ { last = $col } END { print last }' "$dat")
+  line openfoam "$1" "$2" "$cd" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }')"
+  cells=$(grep -m1 'cells:' "$case_dir/log.checkMesh" | awk '{ print $2 }')
+  iters=$(grep -c '^Time = ' "$case_dir/log.simpleFoam" || true)
+  echo "openfoam $1 Re $2: $cells cells, $iters SIMPLE iterations (case in $case_dir)" >&2
+}
+
+for code in $codes; do
+  [ "$code" = openfoam ] && openfoam_env
+  for re in $res; do
+    for v in $variants; do
+      "run_$code" "$v" "$re"
+    done
+  done
+done
+echo "written: $out" >&2

@@ -1,0 +1,167 @@
+// A fixed solid sphere immersed in the fluid by Brinkman volume penalisation (Angot, Bruneau &
+// Fabrie 1999): on every face whose control volume the sphere covers by a fraction chi,
+//   rho eps Du/Dt = ... - beta (u - 0),   beta = rho chi / eta,
+// with eta (fluid.sphere_penalty_time) far below any flow time, so that the fluid inside stops
+// within eta. beta goes on the diagonal (implicit, like the particles' drag), so no step limit
+// follows from it, and the projection's variable coefficient 1 + dt beta / (rho eps) makes the
+// sphere all but impermeable to the pressure correction. The penalisation error is of order
+// sqrt(nu eta) (the Brinkman layer) plus the smearing of chi over one cell.
+//
+// The force of the fluid on the sphere is the reaction of the penalty, F = sum_f beta_f u_f V_f,
+// evaluated on the velocity each substep starts from; in a steady flow it is the pressure plus
+// viscous force on the surface, and the fluid's momentum inside the sphere stays zero. A slip face
+// through the sphere's centre is a mirror plane (symmetry): the sphere's other half, outside the
+// domain, feels the same, so the reported force counts each such plane twice.
+//
+// Metrics: drag_force (N, along the inflow, +z for an inlet on z_lo), drag_coefficient
+// F / (rho U^2 pi d^2 / 8) and reynolds rho U d / mu, U = fluid.inlet_velocity (the free stream).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "common/scene.hpp"
+#include "fluid_node/models/vans/fluid_effect.hpp"
+
+namespace coflux::fluid::vans {
+namespace {
+
+class ImmersedSphere final : public FluidEffect {
+ public:
+  explicit ImmersedSphere(const scene::Scene& s)
+      : centre_(s.get_vec3("fluid.sphere_centre")),
+        d_(s.get_double("fluid.sphere_diameter")),
+        eta_(s.get_double("fluid.sphere_penalty_time")),
+        rho_(s.get_double("fluid.density")),
+        mu_(s.get_double("fluid.viscosity")),
+        u_inf_(s.get_double("fluid.inlet_velocity")),
+        lo_(s.get_vec3("domain.lo")),
+        hi_(s.get_vec3("domain.hi")),
+        mask_(s.get_string("fluid.sphere_mask")) {
+    for (int a = 0; a < 3; ++a) {
+      const bool lo_plane = std::abs(centre_[a] - lo_[a]) <= 1e-9 * d_;
+      const bool hi_plane = std::abs(centre_[a] - hi_[a]) <= 1e-9 * d_;
+      const std::string lo_kind = s.get_string(std::string("fluid.boundary_") + "xyz"[a] + "_lo");
+      const std::string hi_kind = s.get_string(std::string("fluid.boundary_") + "xyz"[a] + "_hi");
+      if ((lo_plane && lo_kind != "slip") || (hi_plane && hi_kind != "slip"))
+        s.fail("fluid.sphere_centre",
+               "a sphere centred on a domain face needs that face to be a slip (symmetry) plane");
+      if (lo_plane || hi_plane) mirror_ *= 2.0;
+      if (centre_[a] < lo_[a] || centre_[a] > hi_[a])
+        s.fail("fluid.sphere_centre", "must lie inside the domain (or on a slip face)");
+    }
+    for (int a = 0; a < 3; ++a)
+      if (s.get_string(std::string("fluid.boundary_") + "xyz"[a] + "_lo") == "inlet")
+        flow_axis_ = a;
+  }
+  const char* name() const override { return "immersed_sphere"; }
+
+  void add_terms(const FlowState& s, MomentumTerms& t) override {
+    if (!ready_) build(s);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    const double v = s.mac.cell_volume();
+    for (const auto& p : faces_) {
+      t.beta[p.axis][p.face] += p.beta;
+      f[p.axis] += p.beta * s.u[p.axis][p.face] * v;
+    }
+    force_ = mirror_ * f;
+    face_evaluations_ += faces_.size();
+    ++calls_;
+  }
+
+  nlohmann::json metrics() const override {
+    const double fd = flow_axis_ >= 0 ? force_[flow_axis_] : force_.norm();
+    const double area = std::numbers::pi * d_ * d_ / 4;
+    nlohmann::json m;
+    m["drag_force"] = fd;
+    m["drag_coefficient"] = u_inf_ > 0 ? fd / (0.5 * rho_ * u_inf_ * u_inf_ * area) : 0.0;
+    m["reynolds"] = rho_ * u_inf_ * d_ / mu_;
+    return m;
+  }
+
+  nlohmann::json counters() const override {
+    auto c = FluidEffect::counters();
+    c["penalised_faces"] = faces_.size();
+    c["force"] = {force_.x(), force_.y(), force_.z()};
+    c["mirror_factor"] = mirror_;
+    return c;
+  }
+
+ private:
+  struct PenalisedFace {
+    int axis;
+    size_t face;
+    double beta;
+  };
+
+  // Which faces the penalty stops. On the MAC grid a stopped face holds u = 0 at its centre and
+  // the viscous stencil of its fluid neighbour puts the wall there, so the discrete sphere's
+  // surface lies on the outermost stopped faces:
+  //   inner    stop a face whose control volume (a cell-sized box centred on it) is at least half
+  //            inside (default): the stopped volume is the sphere's to O(h^2/d^2); along the
+  //            normal the outermost stopped face lies in [R - h, R];
+  //   centred  stop a face whose centre is within R + h/2 of the sphere's centre: the outermost
+  //            stopped face is spread over [R - h/2, R + h/2], no mean offset along the normal;
+  //            measured, it drags more than inner by about as much as inner drags less than the
+  //            true sphere (docs/sphere-drag.md): the staircase's extra wetted area counts too;
+  //   smooth   beta in proportion to the covered fraction chi of the control volume (8^3 sample
+  //            points); with eta this small any chi > 0 stops a face almost fully, so the sphere
+  //            grows by about h/2.
+  void build(const FlowState& s) {
+    const MacLayout& m = s.mac;
+    const double r = 0.5 * d_;
+    constexpr int kSub = 8;
+    const double h_min = std::min({m.h[0], m.h[1], m.h[2]});
+    for (int a = 0; a < 3; ++a) {
+      const auto dims = m.face_dims(a);
+      for (int k = 0; k < dims[2]; ++k)
+        for (int j = 0; j < dims[1]; ++j)
+          for (int i = 0; i < dims[0]; ++i) {
+            const std::array<int, 3> p{i, j, k};
+            if (!s.solved_face(a, p[a])) continue;
+            Eigen::Vector3d x;
+            for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? p[b] : p[b] + 0.5) * m.h[b];
+            const Eigen::Vector3d half(0.5 * m.h[0], 0.5 * m.h[1], 0.5 * m.h[2]);
+            if ((x - centre_).norm() > r + half.norm()) continue;
+            double chi = 0.0;
+            if (mask_ == "centred") {
+              chi = (x - centre_).norm() < r + 0.5 * h_min ? 1.0 : 0.0;
+            } else {
+              int inside = 0;
+              for (int sk = 0; sk < kSub; ++sk)
+                for (int sj = 0; sj < kSub; ++sj)
+                  for (int si = 0; si < kSub; ++si) {
+                    const Eigen::Vector3d y =
+                        x - half +
+                        Eigen::Vector3d((si + 0.5) * m.h[0], (sj + 0.5) * m.h[1],
+                                        (sk + 0.5) * m.h[2]) /
+                            kSub;
+                    inside += (y - centre_).squaredNorm() < r * r;
+                  }
+              chi = double(inside) / (kSub * kSub * kSub);
+              if (mask_ == "inner") chi = chi >= 0.5 ? 1.0 : 0.0;
+            }
+            if (chi == 0.0) continue;
+            faces_.push_back({a, m.face(a, i, j, k), rho_ * chi / eta_});
+          }
+    }
+    ready_ = true;
+  }
+
+  Eigen::Vector3d centre_;
+  double d_, eta_, rho_, mu_, u_inf_;
+  Eigen::Vector3d lo_, hi_;
+  double mirror_ = 1.0;
+  int flow_axis_ = -1;
+  std::string mask_;
+  bool ready_ = false;
+  std::vector<PenalisedFace> faces_;
+  Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace
+}  // namespace coflux::fluid::vans
+
+COFLUX_REGISTER(coflux::fluid::vans::FluidEffectRegistry, "immersed_sphere",
+                coflux::fluid::vans::ImmersedSphere)
