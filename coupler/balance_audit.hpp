@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <algorithm>
 
+#include "common/state_block.hpp"
+
 namespace coflux::coupler {
 
 class BalanceAudit {
@@ -39,6 +41,27 @@ class BalanceAudit {
   const Eigen::Vector3d& last_fluid() const { return last_fluid_; }
   const Eigen::Vector3d& cum_particles() const { return cum_particles_; }
   const Eigen::Vector3d& cum_fluid() const { return cum_fluid_; }
+
+  // The checkpoint of the audit (coupler/checkpoint.hpp): the cumulative figures and the pending
+  // source, so a resumed run hands the fluid the same correction and reports the same balance.
+  void save_state(StateBlock& s) const {
+    s.put_vec3("audit.last_particles", last_particles_);
+    s.put_vec3("audit.last_fluid", last_fluid_);
+    s.put_vec3("audit.cum_particles", cum_particles_);
+    s.put_vec3("audit.cum_fluid", cum_fluid_);
+    s.put_vec3("audit.pending_source", pending_source_);
+    s.put("audit.rel", std::vector<double>{last_rel_, max_rel_});
+  }
+  void load_state(const StateBlock& s) {
+    last_particles_ = s.vec3("audit.last_particles");
+    last_fluid_ = s.vec3("audit.last_fluid");
+    cum_particles_ = s.vec3("audit.cum_particles");
+    cum_fluid_ = s.vec3("audit.cum_fluid");
+    pending_source_ = s.vec3("audit.pending_source");
+    const auto& r = s.reals_of("audit.rel", 2);
+    last_rel_ = r[0], max_rel_ = r[1];
+  }
+  const Eigen::Vector3d& pending_source() const { return pending_source_; }
 
   // |a + b| relative to the larger of the two; zero when nothing was exchanged.
   static double relative(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {

@@ -4,10 +4,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 
 #include "common/scene_grid.hpp"
+#include "coupler/checkpoint.hpp"
 #include "msgs/node_link.hpp"
 #include "msgs/validate.hpp"
 
@@ -37,9 +39,27 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
       status_in_(bus),
       scheme_(scene.get_string("coupling.scheme")),
       audit_(scheme_ != "one_way") {
+  checkpoint_every_ = uint64_t(scene.get_int("output.checkpoint_every"));
+  checkpoint_dir_ = !opt_.checkpoint_dir.empty() ? opt_.checkpoint_dir
+                    : opt_.out_dir.empty()       ? std::string()
+                                                 : opt_.out_dir + "/checkpoints";
+  if (checkpoint_every_ > 0 && checkpoint_dir_.empty())
+    throw RunFailure(
+        "output.checkpoint_every = " + std::to_string(checkpoint_every_) +
+        " asks for checkpoints but the coupler has neither --out nor --checkpoint-dir");
+  if (!opt_.resume.empty()) {
+    resumed_ = read_checkpoint(opt_.resume, scene, grid_hash_);
+    audit_.load_state(resumed_->state);
+    first_step_ = steps_done_ = resumed_->header.step;
+    sim_time_ = resumed_->header.time;
+    if (resumed_->state.count("record.present") == 0 && !opt_.out_dir.empty() &&
+        scene.get_int("output.record_every") > 0)
+      throw RunFailure(opt_.resume +
+                       ": the run was not recorded, so it cannot continue its record");
+  }
   if (!opt_.out_dir.empty() && scene.get_int("output.record_every") > 0) {
-    recorder_ =
-        std::make_unique<Recorder>(opt_.out_dir, scene, grid_from_scene(scene), bus.run_id());
+    recorder_ = std::make_unique<Recorder>(opt_.out_dir, scene, grid_from_scene(scene),
+                                           bus.run_id(), resumed_ ? &resumed_->state : nullptr);
     // Before the Scene goes out: the nodes wait for these readers before they announce ready.
     fluid_in_ = std::make_unique<msgs::Subscriber<msgs::FluidFields>>(bus);
     particles_in_ = std::make_unique<msgs::Subscriber<msgs::ParticleFields>>(bus);
@@ -110,13 +130,14 @@ void Coupler::record(uint64_t k, const msgs::Balance& b) {
 
 std::vector<msgs::NodeStatus> Coupler::take_status() {
   std::vector<msgs::NodeStatus> out;
+  const auto now = steady_clock::now();
   for (auto& s : status_in_.take()) {
     if (!s.valid) {
-      // The instance lost its last writer: the node's process is gone.
+      // The instance lost its last writer: the node's process is gone, or starved of CPU past
+      // its lease; only a lapse that lasts (below) is taken as its death.
       auto it = instance_role_.find(s.instance);
       if (it != instance_role_.end() && !reports_.count(it->second))
-        throw RunFailure(std::string(msgs::role_name(it->second)) +
-                         " died: its DDS liveliness lapsed (process killed or crashed?)");
+        lapsed_since_.emplace(it->second, now);
       continue;
     }
     if (s.data.run_id != bus_.run_id()) {
@@ -131,6 +152,15 @@ std::vector<msgs::NodeStatus> Coupler::take_status() {
     if (s.data.state == NodeState::error)
       throw RunFailure(std::string(msgs::role_name(s.data.role)) + " failed: " + s.data.message);
     out.push_back(std::move(s.data));
+  }
+  if (!lapsed_since_.empty()) {
+    // Every node's writer alive again: the lapse was a stall, not a death.
+    if (status_in_.alive_writers() >= instance_role_.size()) lapsed_since_.clear();
+    for (const auto& [role, since] : lapsed_since_)
+      if (now - since > kNodeGrace && !reports_.count(role))
+        throw RunFailure(std::string(msgs::role_name(role)) +
+                         " died: its DDS liveliness lapsed and did not come back (process killed "
+                         "or crashed?)");
   }
   if (msgs::interrupted()) throw RunFailure("interrupted by the user");
   return out;
@@ -153,6 +183,11 @@ void Coupler::handshake() {
         throw RunFailure(
             fmt::format("refusing to start: {} has grid {:016x} but the coupler has {:016x}", who,
                         st.grid_hash, grid_hash_));
+      if (st.step != first_step_)
+        throw RunFailure(fmt::format(
+            "refusing to start: {} would start at step {} but the coupler at step {} (resumed "
+            "from different checkpoints, or one process without --resume?)",
+            who, st.step, first_step_));
       ready.insert(st.role);
     }
     return ready.size() == 2 && commands_.matched_readers() >= 2;
@@ -170,16 +205,19 @@ void Coupler::handshake() {
                scene_.hash());
 }
 
-void Coupler::step(uint64_t k, double t, double dt, const Eigen::Vector3d& source,
-                   Eigen::Vector3d& on_particles, Eigen::Vector3d& on_fluid) {
+void Coupler::release(uint64_t k, double t, double dt, const Eigen::Vector3d& source,
+                      bool checkpoint) {
   msgs::StepCommand cmd;
   cmd.header = {bus_.run_id(), k, t, grid_hash_, scene_.hash()};
   cmd.dt = dt;
-  cmd.command = msgs::Command::advance;
+  cmd.command = checkpoint ? msgs::Command::checkpoint : msgs::Command::advance;
   cmd.momentum_source = {source.x(), source.y(), source.z()};
   commands_.write(cmd);
+}
 
+void Coupler::await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& on_fluid) {
   std::set<Role> stepped;
+  std::map<Role, double> step_solver_s;
   const auto deadline = seconds_key(scene_, "coupling.step_deadline");
   const bool ok = msgs::wait_until(bus_, deadline, [&] {
     for (const auto& st : take_status()) {
@@ -187,6 +225,8 @@ void Coupler::step(uint64_t k, double t, double dt, const Eigen::Vector3d& sourc
       const Eigen::Vector3d imp(st.impulse[0], st.impulse[1], st.impulse[2]);
       (st.role == Role::dem ? on_particles : on_fluid) = imp;
       stepped.insert(st.role);
+      step_solver_s[st.role] = st.solver_s - timing_.solver_s[st.role];
+      timing_.solver_s[st.role] = st.solver_s;
     }
     take_fields(k);
     return stepped.size() == 2 && have_fields(k);
@@ -203,6 +243,20 @@ void Coupler::step(uint64_t k, double t, double dt, const Eigen::Vector3d& sourc
         "{} s (coupling.step_deadline)",
         k, deadline.count() / 1000.0));
   }
+  const double f = step_solver_s[Role::fluid], d = step_solver_s[Role::dem];
+  timing_.solver_critical_s += scheme_ == "semi_implicit" ? f + d : std::max(f, d);
+}
+
+void Coupler::write_checkpoint_file(uint64_t k, double t) {
+  // Both nodes reported step k, which they announce only once their checkpoint file is in place;
+  // the audit and the record are still as they were before step k.
+  const std::string dir =
+      (std::filesystem::path(checkpoint_dir_) / checkpoint::step_dir_name(k)).string();
+  write_checkpoint(
+      dir, {"coupler", k, t, scene_.hash(), grid_hash_, scene_.canonical_text(), bus_.run_id()},
+      audit_, recorder_.get());
+  ++checkpoints_written_;
+  spdlog::info("checkpoint of step {} in {}", k, dir);
 }
 
 void Coupler::stop_nodes(uint64_t k) {
@@ -252,13 +306,27 @@ int Coupler::run() {
     const double duration = scene_.get_double("scene.duration");
     const auto n = uint64_t(std::llround(duration / dt));
     if (n == 0) scene_.fail("scene.duration", "is shorter than one coupling interval");
+    if (first_step_ >= n)
+      throw RunFailure(
+          fmt::format("the checkpoint is of step {}, the scene's last step is {}", first_step_, n));
     start_ = steady_clock::now();
-    Eigen::Vector3d source = Eigen::Vector3d::Zero();
-    for (uint64_t k = 0; k < n; ++k) {
+    auto checkpoint_at = [&](uint64_t k) {
+      return checkpoint_every_ > 0 && k > first_step_ && k % checkpoint_every_ == 0;
+    };
+    // A resumed run hands the fluid the correction the checkpointed audit still owed it.
+    release(first_step_, double(first_step_) * dt, dt, audit_.pending_source(),
+            checkpoint_at(first_step_));
+    auto t0 = steady_clock::now();
+    for (uint64_t k = first_step_; k < n; ++k) {
       const double t = double(k) * dt;
       Eigen::Vector3d on_p, on_f;
-      step(k, t, dt, source, on_p, on_f);
-      source = audit_.add(on_p, on_f);
+      await(k, on_p, on_f);
+      const auto t1 = steady_clock::now();
+      // Before the audit takes step k: the checkpoint holds the state at t_k, and record(k - 1)
+      // is done (the record's length is that of steps < k).
+      if (checkpoint_at(k)) write_checkpoint_file(k, t);
+      const auto t2 = steady_clock::now();
+      const Eigen::Vector3d source = audit_.add(on_p, on_f);
       steps_done_ = k + 1;
       sim_time_ = double(k + 1) * dt;
 
@@ -273,9 +341,20 @@ int Coupler::run() {
                              audit_.cum_fluid().z()};
       b.cum_rel_imbalance = audit_.cumulative_rel();
       balance_out_.write(b);
+      // The next step goes out before step k is recorded: the nodes compute while the coupler
+      // compresses and writes, so the record costs wall time only when it outlasts a step.
+      if (k + 1 < n) release(k + 1, double(k + 1) * dt, dt, source, checkpoint_at(k + 1));
+      const auto t3 = steady_clock::now();
       record(k, b);
+      const auto t4 = steady_clock::now();
+      timing_.wait_s += std::chrono::duration<double>(t1 - t0).count();
+      timing_.checkpoint_s += std::chrono::duration<double>(t2 - t1).count();
+      timing_.record_s += std::chrono::duration<double>(t4 - t3).count();
       progress(k + 1, n, sim_time_, k + 1 == n);
+      t0 = steady_clock::now();
     }
+    // From the first release to the last record, what the split above shares out.
+    timing_.loop_s = std::chrono::duration<double>(steady_clock::now() - start_).count();
     finish();
     if (recorder_) recorder_->write_xdmf();
     write_result("ok", "");
@@ -322,6 +401,21 @@ void Coupler::write_result(const std::string& status, const std::string& error) 
       {"cum_impulse_fluid",
        {audit_.cum_fluid().x(), audit_.cum_fluid().y(), audit_.cum_fluid().z()}}};
   if (recorder_) j["record"] = {{"file", recorder_->path()}, {"every", recorder_->every()}};
+  j["checkpoints"] = {{"every", checkpoint_every_},
+                      {"dir", checkpoint_dir_},
+                      {"written", checkpoints_written_},
+                      {"resumed_from", resumed_ ? nlohmann::json(opt_.resume) : nlohmann::json()},
+                      {"first_step", first_step_}};
+  // The coupled loop's wall time split; "overhead" is what the solvers' critical path does not
+  // explain: the exchange over DDS, waiting, recording and checkpoints.
+  const double overhead = timing_.loop_s - timing_.solver_critical_s;
+  j["timing"] = {{"loop_s", timing_.loop_s},
+                 {"wait_s", timing_.wait_s},
+                 {"record_s", timing_.record_s},
+                 {"checkpoint_s", timing_.checkpoint_s},
+                 {"solver_critical_s", timing_.solver_critical_s},
+                 {"overhead_s", overhead},
+                 {"overhead_share", timing_.loop_s > 0 ? overhead / timing_.loop_s : 0.0}};
   nlohmann::json metrics = nlohmann::json::object(), effects = nlohmann::json::object();
   for (auto& [role, rep] : reports_) {
     const std::string side = role == Role::fluid ? "fluid" : "dem";

@@ -5,8 +5,10 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
+#include "common/h5/checkpoint_file.hpp"
 #include "common/scene.hpp"
 #include "coupler/balance_audit.hpp"
 #include "coupler/recorder.hpp"
@@ -17,6 +19,8 @@ namespace coflux::coupler {
 struct CouplerOptions {
   std::string out_dir;    // where coupler.json and the record (run.h5, run.xdmf) go; empty: nowhere
   bool progress = false;  // progress lines on stdout for the launcher
+  std::string checkpoint_dir;  // empty: OUT_DIR/checkpoints
+  std::string resume;          // a checkpoint folder (.../step_<K>) to continue from
 };
 
 class RunFailure : public std::runtime_error {
@@ -32,8 +36,11 @@ class Coupler {
 
  private:
   void handshake();
-  void step(uint64_t k, double t, double dt, const Eigen::Vector3d& source,
-            Eigen::Vector3d& on_particles, Eigen::Vector3d& on_fluid);
+  // Sends step k's command (checkpoint: asking both nodes for a checkpoint first).
+  void release(uint64_t k, double t, double dt, const Eigen::Vector3d& source, bool checkpoint);
+  // Until both nodes have reported step k and its fields for the record are in.
+  void await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& on_fluid);
+  void write_checkpoint_file(uint64_t k, double t);
   // Takes the exchanged samples the record needs, validated like the nodes do.
   void take_fields(uint64_t k);
   bool have_fields(uint64_t k) const;
@@ -55,6 +62,11 @@ class Coupler {
   msgs::Publisher<msgs::Balance> balance_out_;
   msgs::Subscriber<msgs::NodeStatus> status_in_;
   std::map<uint64_t, msgs::Role> instance_role_;
+  // A node on a loaded machine can miss its 0.5 s DDS lease and come back. Its lapse counts as a
+  // death once it has lasted kNodeGrace: a killed node is still named within lease + grace, about
+  // 1.3 s, inside the 2 s the issue allows; a node that reported an error says why instead.
+  static constexpr std::chrono::milliseconds kNodeGrace{800};
+  std::map<msgs::Role, std::chrono::steady_clock::time_point> lapsed_since_;
   std::map<msgs::Role, nlohmann::json> reports_;
   std::map<msgs::Role, double> node_wall_;
   std::string scheme_;
@@ -69,6 +81,19 @@ class Coupler {
   std::map<uint64_t, msgs::ParticleSnapshot> snapshot_by_step_;
   uint64_t steps_done_ = 0;
   double sim_time_ = 0.0;
+  // Checkpoints: the folder, every how many steps (0: never), the step this run starts at (not 0
+  // when resumed) and the checkpoint it was resumed from.
+  std::string checkpoint_dir_;
+  uint64_t checkpoint_every_ = 0, first_step_ = 0;
+  std::optional<checkpoint::Contents> resumed_;
+  uint64_t checkpoints_written_ = 0;
+  // Where the coupled loop's wall time goes (bench/coupling_overhead): waiting for the nodes'
+  // step, recording, checkpointing, and the nodes' solver time on the step's critical path (the
+  // longer of the two when they advance at once, their sum in the semi-implicit scheme).
+  struct Timing {
+    double loop_s = 0, wait_s = 0, record_s = 0, checkpoint_s = 0, solver_critical_s = 0;
+    std::map<msgs::Role, double> solver_s;  // the nodes' cumulative solver time, last reported
+  } timing_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_progress_{};
 };

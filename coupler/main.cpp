@@ -17,7 +17,11 @@ int main(int argc, char** argv) {
   app.add_option("--out", copt.out_dir,
                  "Folder for coupler.json and the record run.h5 + run.xdmf (created if missing)");
   app.add_flag("--progress", copt.progress, "Print machine-readable progress lines on stdout");
+  coflux::msgs::CheckpointOptions ck;
+  coflux::msgs::add_checkpoint_options(app, ck);
   CLI11_PARSE(app, argc, argv);
+  copt.checkpoint_dir = ck.dir;
+  copt.resume = ck.resume;
   coflux::msgs::setup_logging("coupler", opt.log_level);
   coflux::msgs::install_interrupt_handlers();
   if (!copt.out_dir.empty()) std::filesystem::create_directories(copt.out_dir);

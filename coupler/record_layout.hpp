@@ -23,6 +23,9 @@
 //   /balance/impulse_particles, impulse_fluid, cum_impulse_particles, cum_impulse_fluid [K, 3] (N
 //   s) /balance/rel_imbalance, cum_rel_imbalance [K]
 //
+// A resumed run (coflux run --resume) cuts every dataset back to its length at the checkpoint and
+// appends from there; the root attribute `resumed` gets a line per resume ("step K by run ID").
+//
 // Row k of /fields holds the fields exchanged at t_k. /steps/step is extended last in every step
 // and the file is flushed after it, so a reader that trusts /steps/step's length (and
 // /balance/step's) reads only complete steps, even from a run that was killed.

@@ -1,5 +1,6 @@
 #include "coupler/recorder.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "coupler/record_layout.hpp"
@@ -11,13 +12,22 @@ namespace {
 std::vector<double> v3(const msgs::Vec3& a) { return {a[0], a[1], a[2]}; }
 }  // namespace
 
+namespace {
+const char* const kParticleSets[] = {"/particles/position", "/particles/velocity",
+                                     "/particles/diameter"};
+}  // namespace
+
 Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const Grid& grid,
-                   const std::string& run_id)
+                   const std::string& run_id, const StateBlock* resume)
     : out_dir_(out_dir),
       path_((std::filesystem::path(out_dir) / "run.h5").string()),
       grid_(grid),
       every_(uint64_t(scene.get_int("output.record_every"))),
-      file_(h5::File::create(path_)) {
+      file_(resume ? h5::File::open_write(path_) : h5::File::create(path_)) {
+  if (resume) {
+    reopen(scene, run_id, *resume);
+    return;
+  }
   h5::Group& root = file_.root();
   root.set_attribute("format", std::string(record::kFormat));
   root.set_attribute("run_id", run_id);
@@ -71,6 +81,50 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
   file_.flush();
 }
 
+void Recorder::reopen(const scene::Scene& scene, const std::string& run_id,
+                      const StateBlock& resume) {
+  h5::Group& root = file_.root();
+  if (root.string_attribute("format") != record::kFormat)
+    throw h5::Error(path_ + ": not a coflux run record (" + record::kFormat + ")");
+  if (root.open_group("scene").u64_attribute("hash").at(0) != scene.hash())
+    throw h5::Error(path_ + ": recorded for another scene than the checkpoint's");
+  // Every dataset the checkpoint counted, cut back to that length (rows written after the
+  // checkpoint by the run that stopped are written again by this one).
+  const std::string prefix = "record.rows.";
+  for (const auto& [key, rows] : resume.counts) {
+    if (key.rfind(prefix, 0) != 0) continue;
+    std::string path = key.substr(prefix.size() - 1);  // ".fields:fluid:velocity"
+    path[0] = '/';
+    std::replace(path.begin(), path.end(), ':', '/');
+    h5::Dataset d = root.open_dataset(path.substr(1));  // HDF5 follows the relative path
+    if (d.rows() < rows.at(0))
+      throw h5::Error(path_ + ": " + path + " has " + std::to_string(d.rows()) +
+                      " rows, fewer than the checkpoint's " + std::to_string(rows.at(0)));
+    d.truncate(rows.at(0));
+    sets_.emplace(path, std::move(d));
+  }
+  if (!sets_.count("/steps/step") || !sets_.count("/balance/step"))
+    throw h5::Error(path_ + ": the checkpoint does not describe this record");
+  particles_recorded_ = sets_.count(kParticleSets[0]) > 0;
+  if (particles_recorded_) particle_count_ = sets_.at(kParticleSets[0]).row_shape().at(0);
+  recorded_times_ = sets_.at("/steps/time").read_all_double();
+  std::string resumed = root.has_attribute("resumed") ? root.string_attribute("resumed") : "";
+  resumed +=
+      "step " + std::to_string(sets_.at("/balance/step").rows()) + " by run " + run_id + "\n";
+  root.set_attribute("resumed", resumed);
+  file_.flush();
+}
+
+void Recorder::save_state(StateBlock& s) const {
+  // A checkpoint's array names are HDF5 dataset names, so no '/':
+  // "record.rows.fields:fluid:velocity".
+  for (const auto& [path, d] : sets_) {
+    std::string name = path.substr(1);
+    std::replace(name.begin(), name.end(), '/', ':');
+    s.put_count("record.rows." + name, d.rows());
+  }
+}
+
 h5::Dataset& Recorder::set(const std::string& path) {
   auto it = sets_.find(path);
   if (it == sets_.end()) throw h5::Error(path_ + ": no dataset " + path + " in the record");
@@ -79,9 +133,9 @@ h5::Dataset& Recorder::set(const std::string& path) {
 
 void Recorder::create_particle_sets(uint64_t n) {
   h5::Group p = file_.root().open_group("particles");
-  sets_.emplace("/particles/position", p.create_rows_double("position", {n, 3}));
-  sets_.emplace("/particles/velocity", p.create_rows_double("velocity", {n, 3}));
-  sets_.emplace("/particles/diameter", p.create_rows_double("diameter", {n}));
+  sets_.emplace(kParticleSets[0], p.create_rows_double("position", {n, 3}));
+  sets_.emplace(kParticleSets[1], p.create_rows_double("velocity", {n, 3}));
+  sets_.emplace(kParticleSets[2], p.create_rows_double("diameter", {n}));
   particle_count_ = n;
 }
 

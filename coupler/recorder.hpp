@@ -13,15 +13,21 @@
 #include "common/h5/dataset.hpp"
 #include "common/h5/file.hpp"
 #include "common/scene.hpp"
+#include "common/state_block.hpp"
 #include "msgs/messages.hpp"
 
 namespace coflux::coupler {
 
 class Recorder {
  public:
-  // Creates DIR/run.h5 (truncating an old one) and writes the scene and the grid.
+  // Creates DIR/run.h5 (truncating an old one) and writes the scene and the grid. With `resume`
+  // (a coupler checkpoint's state), opens the existing DIR/run.h5 instead and cuts every dataset
+  // back to its length at the checkpoint, so the resumed run appends where the checkpoint was.
   Recorder(const std::string& out_dir, const scene::Scene& scene, const Grid& grid,
-           const std::string& run_id);
+           const std::string& run_id, const StateBlock* resume = nullptr);
+
+  // The length of every dataset, for a checkpoint taken before the next step is recorded.
+  void save_state(StateBlock& s) const;
 
   uint64_t every() const { return every_; }
   bool records(uint64_t step) const { return every_ > 0 && step % every_ == 0; }
@@ -42,6 +48,7 @@ class Recorder {
   // when the particle count is known.
   h5::Dataset& set(const std::string& path);
   void create_particle_sets(uint64_t particles);
+  void reopen(const scene::Scene& scene, const std::string& run_id, const StateBlock& resume);
 
   std::string out_dir_, path_;
   Grid grid_;

@@ -13,6 +13,9 @@
 namespace coflux::scene {
 class Scene;
 }
+namespace coflux {
+struct StateBlock;
+}
 
 namespace coflux::fluid {
 
@@ -42,6 +45,11 @@ class FluidModel {
   virtual double density() const = 0;
   virtual double viscosity() const = 0;
   virtual nlohmann::json report() const = 0;
+
+  // Checkpoints (fluid_node/checkpoint.cpp): everything the model needs to continue bit for bit,
+  // between two coupling intervals. The defaults refuse, naming the model.
+  virtual void save_state(StateBlock& s) const;
+  virtual void load_state(const StateBlock& s);
 };
 
 using FluidModelRegistry = Registry<FluidModel, const scene::Scene&>;

@@ -2,18 +2,23 @@
 
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
+
+#include "common/h5/checkpoint_file.hpp"
 #include "common/scene_grid.hpp"
+#include "fluid_node/checkpoint.hpp"
 #include "msgs/validate.hpp"
 
 namespace coflux::fluid {
 
 using namespace std::chrono;
 
-FluidNode::FluidNode(msgs::Bus& bus, const scene::Scene& scene)
+FluidNode::FluidNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOptions checkpoints)
     : scene_(scene),
       grid_(grid_from_scene(scene)),
       model_(make_fluid_model(scene)),
       link_(bus, msgs::Role::fluid, grid_.hash(), scene.hash()),
+      checkpoints_(std::move(checkpoints)),
       fields_out_(bus),
       particles_in_(bus) {
   spdlog::info("fluid model '{}' on {}x{}x{} cells, {} coupling", model_->name(), grid_.n[0],
@@ -28,9 +33,18 @@ void FluidNode::run() {
   // The coupler reads the fields too when it records; volatile samples written before its reader
   // matched would be lost.
   const uint32_t readers = 1 + (scene_.get_int("output.record_every") > 0 ? 1 : 0);
-  link_.handshake(ready_timeout, [&] {
-    return fields_out_.matched_readers() >= readers && particles_in_.matched_writers() >= 1;
-  });
+  checkpoints_.check(scene_, "fluid_node");
+  uint64_t first = 0;
+  if (!checkpoints_.resume.empty()) {
+    first = restore_checkpoint(checkpoints_.resume, scene_, grid_, *model_);
+    spdlog::info("resumed from {} at step {}", checkpoints_.resume, first);
+  }
+  link_.handshake(
+      ready_timeout,
+      [&] {
+        return fields_out_.matched_readers() >= readers && particles_in_.matched_writers() >= 1;
+      },
+      first);
 
   msgs::FluidFields out;
   out.header.run_id = link_.bus().run_id();
@@ -56,14 +70,20 @@ void FluidNode::run() {
     fields_out_.write(out);
   };
 
-  for (uint64_t k = 0;; ++k) {
+  for (uint64_t k = first;; ++k) {
     const msgs::StepCommand cmd = link_.next_command(k, deadline);
     if (cmd.command == msgs::Command::stop) break;
+    if (cmd.command == msgs::Command::checkpoint)
+      write_checkpoint(
+          (std::filesystem::path(checkpoints_.dir) / checkpoint::step_dir_name(k)).string(), scene_,
+          grid_, link_.bus().run_id(), k, cmd.header.time, *model_);
 
-    // explicit and one_way: u_f(t_k) goes out first. semi_implicit: u_f(t_k) went out at the end
-    // of the previous step (or here, for the first one), and u_f(t_k + dt) goes out after the
-    // advance, with the step number k + 1 it starts.
-    if (scheme != "semi_implicit" || k == 0) publish(k, cmd.header.time);
+    // u_f(t_k) went out at the end of the previous step (or goes out here, for the first one, also
+    // of a resumed run), and u_f(t_k + dt) goes out after the advance, with the step number k + 1
+    // it starts: semi_implicit needs it within step k, and in the other schemes the DEM finds it
+    // waiting when step k + 1 is released instead of waiting for the fluid to hear of that step
+    // (the state it is computed from is the same either way).
+    if (k == first) publish(k, cmd.header.time);
 
     const msgs::Expected expect{link_.bus().run_id(), k, grid_.hash(), uint32_t(grid_.cells())};
     bool got = false;
@@ -91,7 +111,10 @@ void FluidNode::run() {
                              cmd.momentum_source[2]);
     const Eigen::Vector3d impulse = model_->advance(cmd.dt, view, ms);
     solver_s += duration<double>(steady_clock::now() - t0).count();
-    if (scheme == "semi_implicit") publish(k + 1, cmd.header.time + cmd.dt);
+    // t_{k+1} as the coupler computes it, (k + 1) dt, so the record's times do not depend on
+    // which step published the fields.
+    publish(k + 1, double(k + 1) * cmd.dt);
+    link_.set_solver_s(solver_s);
     link_.announce(msgs::NodeState::stepped, k, {impulse.x(), impulse.y(), impulse.z()});
   }
   auto report = model_->report();

@@ -8,12 +8,13 @@
 #include "fluid_node/fluid_model.hpp"
 #include "msgs/bus.hpp"
 #include "msgs/node_link.hpp"
+#include "msgs/node_options.hpp"
 
 namespace coflux::fluid {
 
 class FluidNode {
  public:
-  FluidNode(msgs::Bus& bus, const scene::Scene& scene);
+  FluidNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOptions checkpoints = {});
   // Runs until the coupler says stop; throws msgs::LinkError or std::exception on failure.
   void run();
   msgs::NodeLink& link() { return link_; }
@@ -23,6 +24,7 @@ class FluidNode {
   Grid grid_;
   std::unique_ptr<FluidModel> model_;
   msgs::NodeLink link_;
+  msgs::CheckpointOptions checkpoints_;
   msgs::Publisher<msgs::FluidFields> fields_out_;
   msgs::Subscriber<msgs::ParticleFields> particles_in_;
 };

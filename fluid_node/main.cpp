@@ -10,12 +10,14 @@ int main(int argc, char** argv) {
       "coflux fluid_node: advances the fluid on the coupling grid, in lockstep with the coupler"};
   coflux::msgs::NodeOptions opt;
   coflux::msgs::add_node_options(app, opt, true);
+  coflux::msgs::CheckpointOptions ck;
+  coflux::msgs::add_checkpoint_options(app, ck);
   CLI11_PARSE(app, argc, argv);
   coflux::msgs::setup_logging("fluid_node", opt.log_level);
   coflux::msgs::install_interrupt_handlers();
   return coflux::msgs::run_node(opt, coflux::msgs::Role::fluid,
                                 [&](coflux::msgs::Bus& bus, const coflux::scene::Scene& s) {
-                                  coflux::fluid::FluidNode node(bus, s);
+                                  coflux::fluid::FluidNode node(bus, s, ck);
                                   node.run();
                                 });
 }

@@ -41,6 +41,17 @@ int replay_run(const ReplayRequest& req) {
   std::string scene_file;
   try {
     const Recording rec(req.recording);
+    // Refused here, before any process starts. In the semi_implicit scheme the two sides take
+    // turns within a step (the fluid publishes u_f(t_k + dt) during step k, the DEM refreshes its
+    // forces from it), and replay_node speaks only the simultaneous exchange of explicit and
+    // one_way; the record also ends without the u_f(t_n) the last step's DEM took.
+    if (rec.scheme() == "semi_implicit")
+      throw std::runtime_error(
+          req.recording +
+          ": a semi_implicit recording cannot be replayed (replay stands in for a side of the "
+          "explicit and one_way schemes only: in semi_implicit the sides take turns within a "
+          "step, and the record lacks the last step's u_f(t_n)); record the run with "
+          "coupling.scheme = \"explicit\" or \"one_way\" to replay it");
     fs::create_directories(out);
     if (fs::exists(fs::path(out) / "run.h5") &&
         fs::equivalent(fs::path(out) / "run.h5", req.recording))

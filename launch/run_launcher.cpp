@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/h5/checkpoint_file.hpp"
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "dem_node/scene_check.hpp"
@@ -102,6 +103,46 @@ void check_metric_names(const scene::Scene& s) {
 
 }  // namespace
 
+int resume_run(const std::string& run_dir, RunRequest req) {
+  std::string step_dir;
+  uint64_t step = 0;
+  try {
+    if (!req.scene_file.empty() || !req.overrides.empty())
+      throw std::runtime_error(
+          "--resume continues with the scene stored in the checkpoint; a scene file or --set "
+          "would make it another run (start a new one instead)");
+    const auto found =
+        checkpoint::complete_checkpoints((fs::path(run_dir) / "checkpoints").string());
+    if (found.empty())
+      throw std::runtime_error("no complete checkpoint in " + run_dir +
+                               "/checkpoints (did the run set output.checkpoint_every, and reach "
+                               "its first checkpoint?)");
+    step = found.back().first;
+    step_dir = found.back().second;
+    const auto c = checkpoint::read(checkpoint::file_in(step_dir, "coupler"));
+    // The checkpoint's own scene, as the coupler resolved it: every process of the resumed run
+    // reads this file.
+    const std::string scene_file = (fs::path(step_dir) / "scene.toml").string();
+    std::ofstream(scene_file) << c.header.scene_text;
+    const auto sc = scene::Scene::load_file(scene_file);
+    if (sc.hash() != c.header.scene_hash)
+      throw std::runtime_error(step_dir + ": the stored scene does not reproduce its hash");
+    req.scene_file = scene_file;
+    // Keep the logs of the run that stopped beside the new ones.
+    for (const char* log : {"coupler.log", "fluid_node.log", "dem_node.log"}) {
+      const fs::path p = fs::path(run_dir) / log;
+      if (fs::exists(p)) fs::rename(p, p.string() + ".before-step-" + std::to_string(step));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "coflux: cannot resume " << run_dir << ": " << e.what() << "\n";
+    return 2;
+  }
+  if (!req.quiet) std::cerr << "coflux: resuming " << run_dir << " from step " << step << "\n";
+  req.out_dir = run_dir;
+  req.resume_step_dir = step_dir;
+  return run_scene(req);
+}
+
 std::string default_dds_config() {
   for (const fs::path& p :
        {fs::path(COFLUX_SOURCE_DIR) / "launch" / "cyclonedds-loopback.xml",
@@ -167,6 +208,12 @@ int run_scene(const RunRequest& req) {
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   };
+  // Every process writes its checkpoints into the run folder and, resumed, starts from one.
+  std::vector<std::string> checkpoint_args{"--checkpoint-dir",
+                                           fs::absolute(fs::path(out) / "checkpoints").string()};
+  if (!req.resume_step_dir.empty())
+    checkpoint_args.insert(checkpoint_args.end(),
+                           {"--resume", fs::absolute(req.resume_step_dir).string()});
 
   struct sigaction sa {};
   sa.sa_handler = on_interrupt;
@@ -186,9 +233,11 @@ int run_scene(const RunRequest& req) {
   dopt.stderr_file = "=stdout";
   fs::remove(out + "/coupler.json");
 
-  ChildProcess coupler(argv_of("coupler", {"--out", out, "--progress"}), copt);
+  std::vector<std::string> coupler_args{"--out", out, "--progress"};
+  coupler_args.insert(coupler_args.end(), checkpoint_args.begin(), checkpoint_args.end());
+  ChildProcess coupler(argv_of("coupler", coupler_args), copt);
   auto node_argv = [&](const std::string& node, SpawnOptions& o) {
-    if (!req.stand_in || req.stand_in->node != node) return argv_of(node, {});
+    if (!req.stand_in || req.stand_in->node != node) return argv_of(node, checkpoint_args);
     o.stdout_file = out + "/" + req.stand_in->program + ".log";
     return argv_of(req.stand_in->program, req.stand_in->args);
   };

@@ -25,10 +25,19 @@ struct RunRequest {
   std::string bin_dir;     // where coupler, fluid_node and dem_node are
   bool quiet = false;
   std::optional<StandIn> stand_in;
+  // A checkpoint folder (RUN_DIR/checkpoints/step_<K>) every process starts from; set by
+  // resume_run.
+  std::string resume_step_dir;
 };
 
 // Returns the launcher's exit code: 0 when the run finished with status ok.
 int run_scene(const RunRequest& req);
+
+// `coflux run --resume RUN_DIR`: continues the run in RUN_DIR from its latest complete checkpoint,
+// with the scene stored in it, into the same folder (run.h5 is cut back to the checkpoint and
+// appended to; the logs of the run that stopped are kept as *.log.before-step-<K>). `req` gives the
+// DDS configuration, bin folder and quiet flag; a scene file or --set is refused.
+int resume_run(const std::string& run_dir, RunRequest req);
 
 // The Cyclone DDS configuration a run uses unless told otherwise (loopback only).
 std::string default_dds_config();

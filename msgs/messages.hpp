@@ -12,6 +12,8 @@ using Vec3 = std::array<double, 3>;
 
 enum class Role : int32_t { coupler = 0, fluid = 1, dem = 2 };
 enum class NodeState : int32_t { starting = 0, ready = 1, stepped = 2, done = 3, error = 4 };
+// checkpoint: write the state at t_k to the checkpoint folder step_<k>
+// (common/h5/checkpoint_file.hpp) before anything else, then go on as with advance.
 enum class Command : int32_t { advance = 0, checkpoint = 1, stop = 2 };
 
 const char* role_name(Role r);  // "coupler", "fluid_node", "dem_node"

@@ -43,12 +43,14 @@ void NodeLink::announce(NodeState state, uint64_t step, const Vec3& impulse,
   s.scene_hash = scene_hash_;
   s.impulse = impulse;
   s.wall_s = wall_s();
+  s.solver_s = solver_s_;
   s.message = message;
   s.report = report;
   status_.write(s);
 }
 
-void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<bool()>& ready) {
+void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<bool()>& ready,
+                         uint64_t first_step) {
   const bool ok = wait_until(bus_, timeout, [&] {
     if (interrupted()) throw LinkError("interrupted before the run started");
     return status_.matched_readers() >= 1 && commands_.matched_writers() >= 1 && ready();
@@ -57,7 +59,7 @@ void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<
     throw LinkError("no coupler or peer found within " + std::to_string(timeout.count() / 1000.0) +
                     " s (is the coupler running with the same run id and DDS configuration?)");
   coupler_seen_ = true;
-  announce(NodeState::ready, 0);
+  announce(NodeState::ready, first_step);
 }
 
 void NodeLink::check_coupler() {

@@ -33,8 +33,10 @@ class NodeLink {
                 const std::string& message = {}, const std::string& report = {});
 
   // Until the coupler and `ready()` (the node's own endpoint checks) are matched, then announces
-  // ready. Throws LinkError after `timeout`.
-  void handshake(std::chrono::milliseconds timeout, const std::function<bool()>& ready);
+  // ready with the step it will run first (not 0 when resumed from a checkpoint, so the coupler
+  // can refuse nodes restored from different checkpoints). Throws LinkError after `timeout`.
+  void handshake(std::chrono::milliseconds timeout, const std::function<bool()>& ready,
+                 uint64_t first_step = 0);
 
   // The coupler's command for step `expected` (stale or foreign ones are dropped with a warning).
   StepCommand next_command(uint64_t expected, std::chrono::milliseconds timeout);
@@ -45,6 +47,9 @@ class NodeLink {
             const std::string& what);
 
   double wall_s() const;
+  // The node's cumulative time inside its solver, sent with every status from now on (the coupler
+  // splits its loop's wall time with it).
+  void set_solver_s(double s) { solver_s_ = s; }
 
  private:
   void check_coupler();
@@ -56,6 +61,7 @@ class NodeLink {
   Subscriber<StepCommand> commands_;
   std::vector<StepCommand> pending_;
   bool coupler_seen_ = false;
+  double solver_s_ = 0.0;
   static constexpr std::chrono::milliseconds kCouplerGrace{2000};
   std::optional<std::chrono::steady_clock::time_point> coupler_lapsed_since_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

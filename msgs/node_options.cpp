@@ -30,6 +30,23 @@ void add_node_options(CLI::App& app, NodeOptions& o, bool allow_scene_from_bus) 
       ->check(CLI::PositiveNumber);
 }
 
+void add_checkpoint_options(CLI::App& app, CheckpointOptions& o) {
+  app.add_option("--checkpoint-dir", o.dir,
+                 "Folder for checkpoints (DIR/step_<K>/<side>.h5) when the scene asks for them "
+                 "(output.checkpoint_every)");
+  app.add_option("--resume", o.resume,
+                 "Continue from this checkpoint folder (RUN_DIR/checkpoints/step_<K>) instead of "
+                 "the scene's initial state")
+      ->check(CLI::ExistingDirectory);
+}
+
+void CheckpointOptions::check(const scene::Scene& s, const char* process) const {
+  if (s.get_int("output.checkpoint_every") > 0 && dir.empty())
+    throw std::runtime_error(std::string(process) + ": output.checkpoint_every = " +
+                             std::to_string(s.get_int("output.checkpoint_every")) +
+                             " asks for checkpoints but no --checkpoint-dir was given");
+}
+
 void tune_allocator_for_large_samples() {
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);

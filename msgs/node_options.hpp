@@ -21,6 +21,18 @@ struct NodeOptions {
 
 void add_node_options(CLI::App& app, NodeOptions& o, bool allow_scene_from_bus);
 
+// Checkpoints and resume (README "Checkpoints and resume"): where this process writes its
+// checkpoint files when the coupler asks (output.checkpoint_every), and the checkpoint folder
+// (RUN_DIR/checkpoints/step_<K>) it starts from instead of the scene's initial state.
+struct CheckpointOptions {
+  std::string dir;
+  std::string resume;
+  // Throws when the scene asks for checkpoints and no folder was given, so the process fails at
+  // start rather than at its first checkpoint.
+  void check(const scene::Scene& s, const char* process) const;
+};
+void add_checkpoint_options(CLI::App& app, CheckpointOptions& o);
+
 // Large field samples: keep glibc from handing out fresh pages for every DDS buffer and from
 // returning them between steps (DDS-NOTES.md: first-touch page faults dominated 32 MiB round
 // trips). Call before the first Bus.

@@ -46,6 +46,16 @@ void Dataset::append_raw(const void* values, uint64_t n, hid_t mem_type) {
   ++rows_;
 }
 
+void Dataset::truncate(uint64_t rows) {
+  if (rows > rows_)
+    throw Error(path_ + ": cannot truncate " + std::to_string(rows_) + " rows to " +
+                std::to_string(rows));
+  std::vector<hsize_t> dims{rows};
+  for (auto d : row_shape_) dims.push_back(d);
+  check(H5Dset_extent(id_.get(), dims.data()), path_ + ": H5Dset_extent");
+  rows_ = rows;
+}
+
 Id Dataset::select_rows(uint64_t first, uint64_t count_rows) const {
   if (first + count_rows > rows_)
     throw Error(path_ + ": row " + std::to_string(first + count_rows - 1) +

@@ -29,6 +29,10 @@ class Dataset {
   void append(double v) { append(&v, 1); }
   void append(uint64_t v) { append(&v, 1); }
 
+  // Drops every row from `rows` on (rows <= rows()): a resumed run continues its record from the
+  // checkpoint's last row.
+  void truncate(uint64_t rows);
+
   // Replaces an existing row (row < rows()).
   void write_row(uint64_t row, const std::vector<double>& values);
 

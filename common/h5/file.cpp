@@ -147,6 +147,54 @@ Dataset Group::open_dataset(const std::string& name) const {
                  full);
 }
 
+namespace {
+
+template <class T>
+void write_fixed(hid_t parent, const std::string& full, const std::string& name,
+                 const std::vector<T>& v, hid_t file_type, hid_t mem_type) {
+  const hsize_t dims[1] = {hsize_t(v.size())};
+  Id space(H5Screate_simple(1, dims, nullptr), H5Sclose, full + ": H5Screate_simple");
+  Id ds(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                   H5P_DEFAULT),
+        H5Dclose, full + ": H5Dcreate2");
+  if (!v.empty())
+    check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
+          full + ": H5Dwrite");
+}
+
+template <class T>
+std::vector<T> read_fixed(hid_t parent, const std::string& full, const std::string& name,
+                          hid_t mem_type) {
+  Id ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, full + ": H5Dopen2");
+  Id space(H5Dget_space(ds.get()), H5Sclose, full + ": H5Dget_space");
+  const auto n =
+      check(H5Sget_simple_extent_npoints(space.get()), full + ": H5Sget_simple_extent_npoints");
+  std::vector<T> v(static_cast<size_t>(n));
+  if (n > 0)
+    check(H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), full + ": H5Dread");
+  return v;
+}
+
+}  // namespace
+
+void Group::write_array(const std::string& name, const std::vector<double>& v) {
+  write_fixed(id(), join(path_, name), name, v, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+}
+
+void Group::write_array(const std::string& name, const std::vector<uint64_t>& v) {
+  write_fixed(id(), join(path_, name), name, v, H5T_STD_U64LE, H5T_NATIVE_UINT64);
+}
+
+std::vector<double> Group::read_array_double(const std::string& name) const {
+  if (!has(name)) throw Error(join(path_, name) + ": no such dataset in the file");
+  return read_fixed<double>(id(), join(path_, name), name, H5T_NATIVE_DOUBLE);
+}
+
+std::vector<uint64_t> Group::read_array_u64(const std::string& name) const {
+  if (!has(name)) throw Error(join(path_, name) + ": no such dataset in the file");
+  return read_fixed<uint64_t>(id(), join(path_, name), name, H5T_NATIVE_UINT64);
+}
+
 void Group::set_attribute(const std::string& name, const std::string& value) {
   const std::string what = path_ + "@" + name;
   replace_attribute(id(), name, what);
@@ -167,6 +215,10 @@ void Group::set_attribute(const std::string& name, const std::vector<double>& va
 
 void Group::set_attribute(const std::string& name, const std::vector<uint64_t>& value) {
   set_numeric(id(), path_ + "@" + name, name, value, H5T_NATIVE_UINT64);
+}
+
+bool Group::has_attribute(const std::string& name) const {
+  return check(H5Aexists(id(), name.c_str()), path_ + "@" + name + ": H5Aexists") > 0;
 }
 
 std::string Group::string_attribute(const std::string& name) const {

@@ -60,9 +60,17 @@ class Group {
   Dataset create_rows_u64(const std::string& name, const std::vector<uint64_t>& row_shape);
   Dataset open_dataset(const std::string& name) const;
 
+  // A fixed one-dimensional array of any length, zero included (checkpoints: one value per
+  // particle, face or pair); contiguous, so writing one costs no compression time.
+  void write_array(const std::string& name, const std::vector<double>& v);
+  void write_array(const std::string& name, const std::vector<uint64_t>& v);
+  std::vector<double> read_array_double(const std::string& name) const;
+  std::vector<uint64_t> read_array_u64(const std::string& name) const;
+
   void set_attribute(const std::string& name, const std::string& value);
   void set_attribute(const std::string& name, const std::vector<double>& value);
   void set_attribute(const std::string& name, const std::vector<uint64_t>& value);
+  bool has_attribute(const std::string& name) const;
   std::string string_attribute(const std::string& name) const;
   std::vector<double> double_attribute(const std::string& name) const;
   std::vector<uint64_t> u64_attribute(const std::string& name) const;

@@ -23,6 +23,13 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
               "coupling steps between two recorded steps in run.h5 (0: no record)")
               .ge(0)
               .or_default("1"),
+          // Each side writes its whole state (RUN_DIR/checkpoints/step_<K>/{fluid,dem,coupler}.h5)
+          // before step K, K a multiple of this; `coflux run --resume RUN_DIR` continues from the
+          // latest complete one.
+          Key("output.checkpoint_every", K::Int,
+              "coupling steps between two checkpoints (0: no checkpoints)")
+              .ge(0)
+              .or_default("0"),
           Key("output.progress_every", K::Int, "coupling steps between progress reports")
               .ge(1)
               .or_default("1"),

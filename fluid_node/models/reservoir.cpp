@@ -5,6 +5,7 @@
 // model for one-way coupling and for a particle in a large tank.
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
+#include "common/state_block.hpp"
 #include "fluid_node/fluid_model.hpp"
 
 namespace coflux::fluid {
@@ -46,6 +47,18 @@ class Reservoir final : public FluidModel {
     corrections_ += momentum_source;
     ++intervals_;
     return f * dt;
+  }
+
+  // Prescribed flow: only the counters of what it received carry over.
+  void save_state(StateBlock& s) const override {
+    s.put_vec3("reservoir.received", received_);
+    s.put_vec3("reservoir.corrections", corrections_);
+    s.put_count("reservoir.intervals", intervals_);
+  }
+  void load_state(const StateBlock& s) override {
+    received_ = s.vec3("reservoir.received");
+    corrections_ = s.vec3("reservoir.corrections");
+    intervals_ = s.count("reservoir.intervals");
   }
 
   nlohmann::json report() const override {

@@ -10,12 +10,18 @@ target_link_libraries(semi_implicit_solver_test PRIVATE coflux_dem GTest::gtest_
 gtest_discover_tests(semi_implicit_solver_test)
 
 
+# The solvers' checkpoint state: save, restore, continue bit for bit (no DDS).
+add_executable(checkpoint_state_test checkpoint_state_test.cpp)
+target_link_libraries(checkpoint_state_test PRIVATE coflux_dem coflux_fluid GTest::gtest_main)
+target_compile_definitions(checkpoint_state_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
+gtest_discover_tests(checkpoint_state_test)
+
 # bus_injector: a small program that joins a run's bus and publishes malformed samples (faults_test).
 add_executable(bus_injector bus_injector.cpp)
 target_link_libraries(bus_injector PRIVATE coflux_msgs coflux_common CLI11::CLI11)
 
 # Integration tests: the real launcher, coupler, nodes and replay_node over DDS on loopback.
-foreach(t record_test replay_test schemes_test faults_test scene_from_bus_test netns_test)
+foreach(t record_test replay_test schemes_test faults_test scene_from_bus_test netns_test resume_test)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"

@@ -139,5 +139,23 @@ TEST_F(ReplayTest, ThinnedRecordingIsRefusedWithAReason) {
       << p.summary.dump(2);
 }
 
+TEST_F(ReplayTest, SemiImplicitRecordingIsRefusedBeforeAnyProcessStarts) {
+  const std::string src = fresh_dir("replay-semi-source");
+  const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.02",
+                      "--set", "coupling.scheme=semi_implicit"},
+                     src);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* as : {"fluid", "dem"}) {
+    const std::string out = fresh_dir(std::string("replay-semi-") + as);
+    const auto p = replay(src + "/run.h5", as, out);
+    EXPECT_EQ(p.exit_code, 2) << p.output;
+    EXPECT_NE(p.output.find("a semi_implicit recording cannot be replayed"), std::string::npos)
+        << p.output;
+    // Refused by the launcher itself: no node was started, no record written.
+    EXPECT_FALSE(std::filesystem::exists(out + "/coupler.log"));
+    EXPECT_FALSE(std::filesystem::exists(out + "/run.h5"));
+  }
+}
+
 }  // namespace
 }  // namespace coflux::test

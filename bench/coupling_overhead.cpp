@@ -1,0 +1,74 @@
+// coupling_overhead: the share of a coupled run's wall time spent outside the two solvers (the
+// exchange over DDS, waiting, recording, checkpoints), issue 5's target being under 5% for the
+// 20,000-bead, 8,000-cell two-way run (bench/scenes/two_way_20k.toml).
+//
+// It runs `coflux run` (the real launcher, three processes on loopback DDS) and reads the split the
+// coupler writes into summary.json["timing"]: per step, the wall time from releasing the step to
+// having recorded it, less the solvers' time on that step's critical path (the longer of the two
+// nodes' solver times when they advance at once, explicit and one_way; their sum in the
+// semi_implicit scheme, where they take turns). The nodes time their solvers themselves
+// (NodeStatus.solver_s), so the figure needs no guess about what a solver costs.
+//
+//   build/bin/coupling_overhead [--scene FILE] [--set key=value]... [--out DIR]
+// (the launcher it runs puts every process on launch/cyclonedds-loopback.xml)
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "launch/child_process.hpp"
+
+namespace fs = std::filesystem;
+
+int main(int argc, char** argv) {
+  CLI::App app{"Coupling overhead of a coflux run: the share of wall time outside the solvers"};
+  std::string scene = std::string(COFLUX_SOURCE_DIR) + "/bench/scenes/two_way_20k.toml";
+  std::vector<std::string> sets;
+  std::string out = (fs::temp_directory_path() / "coflux-coupling-overhead").string();
+  double target = 0.05;
+  app.add_option("--scene", scene, "Scene to run")->check(CLI::ExistingFile);
+  app.add_option("--set", sets, "Scene overrides, as for coflux run")->take_all();
+  app.add_option("--out", out, "Run folder (replaced)");
+  app.add_option("--target", target, "Share to compare against");
+  CLI11_PARSE(app, argc, argv);
+
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string bin = fs::read_symlink("/proc/self/exe").parent_path().string();
+  std::vector<std::string> args{bin + "/coflux", "run", scene, "--out", out, "--quiet"};
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+  coflux::launch::SpawnOptions o;
+  o.stdout_file = out + "/launcher.out";
+  o.stderr_file = "=stdout";
+  coflux::launch::ChildProcess run(args, o);
+  const auto rc = run.wait_for(std::chrono::hours(2));
+  std::ifstream f(out + "/summary.json");
+  const auto s = nlohmann::json::parse(f, nullptr, false);
+  if (!rc || *rc != 0 || s.is_discarded() || s.value("status", "") != "ok") {
+    std::fprintf(stderr, "coupling_overhead: the run failed (%s); see %s\n",
+                 s.is_discarded() ? "no summary" : s.value("error", std::string()).c_str(),
+                 out.c_str());
+    return 1;
+  }
+  const auto& t = s["timing"];
+  const double loop = t["loop_s"], overhead = t["overhead_s"], share = t["overhead_share"];
+  const double fluid = s["solver_s"].value("fluid", 0.0), dem = s["solver_s"].value("dem", 0.0);
+  std::printf(
+      "scene %s (%s), scheme %s, %llu steps, OMP_NUM_THREADS %s\n",
+      s.value("scene", std::string()).c_str(), scene.c_str(),
+      s.value("scheme", std::string()).c_str(),
+      static_cast<unsigned long long>(s.value("steps", uint64_t(0))),
+      std::getenv("OMP_NUM_THREADS") ? std::getenv("OMP_NUM_THREADS") : "(launcher: cores/2)");
+  std::printf("  %s particles, fluid counters %s\n",
+              s["counters"]["dem"].value("particles", nlohmann::json(0)).dump().c_str(),
+              s["counters"]["fluid"].dump().c_str());
+  std::printf("  coupled loop        %8.3f s\n", loop);
+  std::printf("  solver fluid        %8.3f s   dem %8.3f s   (critical path %8.3f s)\n", fluid, dem,
+              double(t["solver_critical_s"]));
+  std::printf("  waiting on a step   %8.3f s   recording %8.3f s   checkpoints %8.3f s\n",
+              double(t["wait_s"]), double(t["record_s"]), double(t["checkpoint_s"]));
+  std::printf("  outside the solvers %8.3f s = %.2f %% of the loop (target < %.1f %%: %s)\n",
+              overhead, 100 * share, 100 * target, share < target ? "met" : "NOT met");
+  return 0;
+}
