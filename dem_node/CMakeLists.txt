@@ -5,6 +5,7 @@ add_library(coflux_dem OBJECT
   coupling_weights.cpp
   scene_check.cpp
   initial_state.cpp
+  bed_file.cpp
   effects/gravity.cpp
   effects/pressure_gradient.cpp
   effects/drag.cpp
@@ -22,9 +23,10 @@ add_library(coflux_dem OBJECT
   nscd.cpp
   contact_models/linear_spring_dashpot.cpp
   contact_models/hertz_mindlin.cpp
+  checkpoint.cpp
 )
 target_include_directories(coflux_dem PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(coflux_dem PUBLIC coflux_common nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+target_link_libraries(coflux_dem PUBLIC coflux_common coflux_h5 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 add_executable(dem_node main.cpp dem_node.cpp)
 target_link_libraries(dem_node PRIVATE coflux_dem coflux_msgs)

@@ -6,8 +6,11 @@
 // so for it r_eff = r and m_eff = m.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
+#include <cstdint>
 
 #include "common/registry.hpp"
+#include "dem_node/particles.hpp"
 
 namespace coflux::scene {
 class Scene;
@@ -28,6 +31,17 @@ struct ContactGeometry {
 // particle-particle and particle-wall pairs.
 enum class Pair { kParticle = 0, kWall = 1 };
 
+// The listed pairs (i = first[k] < j = second[k]) of one pass and, per pair, where the results go:
+// the force F on i (-F on j) and the moment arm product n x F_t, which times r_i (r_j) is the
+// torque on i (on j). A pair that does not touch gets zeros and forgets its tangential spring.
+struct PairPass {
+  const uint32_t* first;
+  const uint32_t* second;
+  Eigen::Vector3d* shear;  // per pair, the tangential spring history, m
+  double *fx, *fy, *fz;
+  double *mx, *my, *mz;
+};
+
 class ContactModel {
  public:
   static constexpr const char* kind = "contact model";
@@ -43,6 +57,54 @@ class ContactModel {
   // Duration of a head-on collision at normal impact speed `speed`, s: the explicit step must be
   // a small fraction of the shortest one (see contacts.cpp).
   virtual double contact_time(double r_eff, double m_eff, double speed, Pair pair) const = 0;
+
+  // Particle-particle forces of pairs [begin, end) of the pass for a substep h; returns how many
+  // touch. One call per pass and thread, so the per-pair force is inlined, not a virtual call.
+  virtual uint64_t pair_forces(const Particles& p, const PairPass& pass, size_t begin, size_t end,
+                               double h) const = 0;
+};
+
+// The models derive from this with their force as a non-virtual force_of(), which the pair pass
+// inlines (the hot loop of a packed bed).
+template <class Model>
+class ContactModelBase : public ContactModel {
+ public:
+  Eigen::Vector3d force(const ContactGeometry& c, Pair pair, Eigen::Vector3d& shear,
+                        double h) const final {
+    return static_cast<const Model&>(*this).force_of(c, pair, shear, h);
+  }
+
+  uint64_t pair_forces(const Particles& p, const PairPass& q, size_t begin, size_t end,
+                       double h) const final {
+    const Model& model = static_cast<const Model&>(*this);
+    uint64_t touching = 0;
+    for (size_t k = begin; k < end; ++k) {
+      const uint32_t i = q.first[k], j = q.second[k];
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      const double ri = 0.5 * p.diameter[i], rj = 0.5 * p.diameter[j], reach = ri + rj;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      // Most listed pairs of a bed are near but apart: those cost no square root.
+      if (d2 >= reach * reach || d2 == 0) {
+        q.fx[k] = q.fy[k] = q.fz[k] = q.mx[k] = q.my[k] = q.mz[k] = 0.0;
+        q.shear[k].setZero();  // a pair that parts forgets its tangential spring
+        continue;
+      }
+      const double dist = std::sqrt(d2), inv = 1.0 / dist;
+      const Eigen::Vector3d nrm(dx * inv, dy * inv, dz * inv);
+      const Eigen::Vector3d wi(p.wx[i], p.wy[i], p.wz[i]), wj(p.wx[j], p.wy[j], p.wz[j]);
+      const Eigen::Vector3d v_rel =
+          Eigen::Vector3d(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]) +
+          (ri * wi + rj * wj).cross(nrm);
+      const ContactGeometry c{reach - dist, nrm, v_rel, ri * rj / reach,
+                              p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])};
+      const Eigen::Vector3d f = model.force_of(c, Pair::kParticle, q.shear[k], h);
+      const Eigen::Vector3d m = nrm.cross(f - f.dot(nrm) * nrm);
+      q.fx[k] = f.x(), q.fy[k] = f.y(), q.fz[k] = f.z();
+      q.mx[k] = m.x(), q.my[k] = m.y(), q.mz[k] = m.z();
+      ++touching;
+    }
+    return touching;
+  }
 };
 
 using ContactModelRegistry = Registry<ContactModel, const scene::Scene&>;

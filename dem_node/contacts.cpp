@@ -5,6 +5,8 @@
 // on j (F_t the tangential part of F). A wall is a body at rest of infinite mass and radius.
 #include "dem_node/contacts.hpp"
 
+#include <omp.h>
+
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -29,94 +31,94 @@ Contacts::Contacts(const scene::Scene& s, const Grid& g)
       walls_(walls_from_scene(s, g)),
       list_(s.get_double("contacts.neighbour_skin")) {}
 
+void Contacts::index_pairs(size_t n) {
+  const size_t np = list_.pairs();
+  const auto& first = list_.first();
+  const auto& second = list_.second();
+  incident_start_.assign(n + 1, 0);
+  for (size_t k = 0; k < np; ++k) ++incident_start_[first[k] + 1], ++incident_start_[second[k] + 1];
+  for (size_t i = 0; i < n; ++i) incident_start_[i + 1] += incident_start_[i];
+  incident_.resize(2 * np);
+  // Filled in ascending k, so each particle's pairs come in the list's order.
+  std::vector<uint32_t> fill(incident_start_.begin(), incident_start_.end() - 1);
+  for (size_t k = 0; k < np; ++k) {
+    incident_[fill[first[k]]++] = uint32_t(k << 1);
+    incident_[fill[second[k]]++] = uint32_t(k << 1 | 1);
+  }
+  indexed_rebuild_ = list_.rebuilds();
+}
+
 void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
   const size_t n = p.size();
   list_.update(p);
   const size_t np = list_.pairs();
-  pair_force_.resize(np);
-  pair_moment_.resize(np);
-  pair_touching_.resize(np);
-  const auto& first = list_.first();
-  const auto& second = list_.second();
-  auto& shear = list_.shear();
+  if (indexed_rebuild_ != list_.rebuilds() || incident_start_.size() != n + 1 ||
+      incident_.size() != 2 * np) {
+    index_pairs(n);
+    for (auto* v : {&pfx_, &pfy_, &pfz_, &pmx_, &pmy_, &pmz_}) v->resize(np);
+  }
   const ContactModel& model = *model_;
+  const PairPass pass{list_.first().data(), list_.second().data(), list_.shear().data(),
+                      pfx_.data(),          pfy_.data(),           pfz_.data(),
+                      pmx_.data(),          pmy_.data(),           pmz_.data()};
 
-  auto pair_force = [&](size_t k) {
-    const uint32_t i = first[k], j = second[k];
-    const Eigen::Vector3d d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
-    const double dist = d.norm(), ri = 0.5 * p.diameter[i], rj = 0.5 * p.diameter[j];
-    const double overlap = ri + rj - dist;
-    if (overlap <= 0 || dist == 0) {
-      pair_touching_[k] = 0;
-      shear[k].setZero();  // a pair that parts forgets its tangential spring
-      return;
-    }
-    const Eigen::Vector3d nrm = d / dist;
-    const Eigen::Vector3d wi(p.wx[i], p.wy[i], p.wz[i]), wj(p.wx[j], p.wy[j], p.wz[j]);
-    const Eigen::Vector3d v_rel =
-        Eigen::Vector3d(p.vx[i] - p.vx[j], p.vy[i] - p.vy[j], p.vz[i] - p.vz[j]) +
-        (ri * wi + rj * wj).cross(nrm);
-    const ContactGeometry c{overlap, nrm, v_rel, ri * rj / (ri + rj),
-                            p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])};
-    const Eigen::Vector3d force = model.force(c, Pair::kParticle, shear[k], h);
-    pair_force_[k] = force;
-    pair_moment_[k] = nrm.cross(force - force.dot(nrm) * nrm);
-    pair_touching_[k] = 1;
-  };
+  uint64_t touching = 0;
   // A parallel region costs more than a small system's whole pass: only large ones fork.
   if (np > kParallelFrom) {
-#pragma omp parallel for schedule(static)
-    for (size_t k = 0; k < np; ++k) pair_force(k);
+#pragma omp parallel reduction(+ : touching)
+    {
+      const size_t t = size_t(omp_get_thread_num()), nt = size_t(omp_get_num_threads());
+      touching += model.pair_forces(p, pass, np * t / nt, np * (t + 1) / nt, h);
+    }
   } else {
-    for (size_t k = 0; k < np; ++k) pair_force(k);
-  }
-  uint64_t touching = 0;
-  for (size_t k = 0; k < np; ++k) {
-    if (!pair_touching_[k]) continue;
-    ++touching;
-    const uint32_t i = first[k], j = second[k];
-    const Eigen::Vector3d& F = pair_force_[k];
-    const Eigen::Vector3d& M = pair_moment_[k];
-    const double ri = 0.5 * p.diameter[i], rj = 0.5 * p.diameter[j];
-    f.fx[i] += F.x(), f.fy[i] += F.y(), f.fz[i] += F.z();
-    f.fx[j] -= F.x(), f.fy[j] -= F.y(), f.fz[j] -= F.z();
-    f.tx[i] += ri * M.x(), f.ty[i] += ri * M.y(), f.tz[i] += ri * M.z();
-    f.tx[j] += rj * M.x(), f.ty[j] += rj * M.y(), f.tz[j] += rj * M.z();
+    touching = model.pair_forces(p, pass, 0, np, h);
   }
 
+  // Each particle sums its own pairs, then its walls: one pass over the particles, no races.
   const size_t nw = walls_.size();
-  uint64_t wall_touching = 0;
-  if (nw > 0) {
-    wall_shear_.resize(n * nw, Eigen::Vector3d::Zero());
-    auto wall_force = [&](size_t i) {
-      uint64_t touching_here = 0;
-      const double r = 0.5 * p.diameter[i];
-      for (size_t w = 0; w < nw; ++w) {
-        Eigen::Vector3d nrm;
-        const double overlap = walls_[w].overlap(p.x[i], p.y[i], p.z[i], r, nrm);
-        Eigen::Vector3d& sh = wall_shear_[i * nw + w];
-        if (overlap <= 0) {
-          sh.setZero();
-          continue;
-        }
-        ++touching_here;
-        const Eigen::Vector3d wi(p.wx[i], p.wy[i], p.wz[i]);
-        const Eigen::Vector3d v_rel =
-            Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) + r * wi.cross(nrm);
-        const Eigen::Vector3d F =
-            model.force({overlap, nrm, v_rel, r, p.mass[i]}, Pair::kWall, sh, h);
-        const Eigen::Vector3d M = r * nrm.cross(F - F.dot(nrm) * nrm);
-        f.fx[i] += F.x(), f.fy[i] += F.y(), f.fz[i] += F.z();
-        f.tx[i] += M.x(), f.ty[i] += M.y(), f.tz[i] += M.z();
+  if (nw > 0) wall_shear_.resize(n * nw, Eigen::Vector3d::Zero());
+  const uint32_t* inc = incident_.data();
+  const uint32_t* inc_start = incident_start_.data();
+  auto gather = [&](size_t i) {
+    const double r = 0.5 * p.diameter[i];
+    double fx = f.fx[i], fy = f.fy[i], fz = f.fz[i], tx = f.tx[i], ty = f.ty[i], tz = f.tz[i];
+    for (uint32_t e = inc_start[i]; e < inc_start[i + 1]; ++e) {
+      const uint32_t k = inc[e] >> 1;
+      if (inc[e] & 1) {  // the pair's second: the opposite force
+        fx -= pfx_[k], fy -= pfy_[k], fz -= pfz_[k];
+      } else {
+        fx += pfx_[k], fy += pfy_[k], fz += pfz_[k];
       }
-      return touching_here;
-    };
-    if (n > kParallelFrom) {
-#pragma omp parallel for schedule(static) reduction(+ : wall_touching)
-      for (size_t i = 0; i < n; ++i) wall_touching += wall_force(i);
-    } else {
-      for (size_t i = 0; i < n; ++i) wall_touching += wall_force(i);
+      tx += r * pmx_[k], ty += r * pmy_[k], tz += r * pmz_[k];
     }
+    uint64_t touching_here = 0;
+    for (size_t w = 0; w < nw; ++w) {
+      Eigen::Vector3d nrm;
+      const double overlap = walls_[w].overlap(p.x[i], p.y[i], p.z[i], r, nrm);
+      Eigen::Vector3d& sh = wall_shear_[i * nw + w];
+      if (overlap <= 0) {
+        sh.setZero();
+        continue;
+      }
+      ++touching_here;
+      const Eigen::Vector3d wi(p.wx[i], p.wy[i], p.wz[i]);
+      const Eigen::Vector3d v_rel = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) + r * wi.cross(nrm);
+      const Eigen::Vector3d F =
+          model.force({overlap, nrm, v_rel, r, p.mass[i]}, Pair::kWall, sh, h);
+      const Eigen::Vector3d M = r * nrm.cross(F - F.dot(nrm) * nrm);
+      fx += F.x(), fy += F.y(), fz += F.z();
+      tx += M.x(), ty += M.y(), tz += M.z();
+    }
+    f.fx[i] = fx, f.fy[i] = fy, f.fz[i] = fz;
+    f.tx[i] = tx, f.ty[i] = ty, f.tz[i] = tz;
+    return touching_here;
+  };
+  uint64_t wall_touching = 0;
+  if (n > kParallelFrom / 4) {  // a particle's gather visits its half-dozen pairs
+#pragma omp parallel for schedule(static) reduction(+ : wall_touching)
+    for (size_t i = 0; i < n; ++i) wall_touching += gather(i);
+  } else {
+    for (size_t i = 0; i < n; ++i) wall_touching += gather(i);
   }
   ++counters_.calls;
   counters_.particle_evaluations += n;

@@ -35,16 +35,24 @@ class Contacts final : public Effect {
   uint64_t neighbour_rebuilds() const { return list_.rebuilds(); }
   uint64_t touching_pairs() const { return contacts_now_; }       // at the last substep
   uint64_t touching_walls() const { return wall_contacts_now_; }  // at the last substep
+  void save_state(StateBlock& s, const std::string& prefix) const override;
+  void load_state(const StateBlock& s, const std::string& prefix) override;
 
  private:
   std::unique_ptr<ContactModel> model_;
   std::vector<Wall> walls_;
   NeighbourList list_;
+  // Rebuilt with the list: for each particle, its pairs (k << 1 | 1 if it is the pair's second),
+  // ascending in k.
+  void index_pairs(size_t n);
+
   std::vector<Eigen::Vector3d> wall_shear_;  // particle i, wall w at i * walls + w
-  // Per-pair results of the parallel pass, summed into the particles serially (no races, and the
-  // sum order, hence the result, does not depend on the thread count).
-  std::vector<Eigen::Vector3d> pair_force_, pair_moment_;
-  std::vector<uint8_t> pair_touching_;
+  // Per-pair results of the parallel pair pass (force on first, n x F_t), then gathered per
+  // particle over its own pairs in ascending order: no races, and the sum order, hence the result,
+  // does not depend on the thread count.
+  std::vector<double> pfx_, pfy_, pfz_, pmx_, pmy_, pmz_;
+  std::vector<uint32_t> incident_start_, incident_;
+  uint64_t indexed_rebuild_ = 0;
   uint64_t contacts_found_ = 0, wall_contacts_found_ = 0, pairs_checked_ = 0;
   uint64_t contacts_now_ = 0, wall_contacts_now_ = 0;
 };

@@ -2,18 +2,24 @@
 
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
+
+#include "common/h5/checkpoint_file.hpp"
 #include "common/scene_grid.hpp"
+#include "dem_node/bed_file.hpp"
+#include "dem_node/checkpoint.hpp"
 #include "msgs/validate.hpp"
 
 namespace coflux::dem {
 
 using namespace std::chrono;
 
-DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene)
+DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOptions checkpoints)
     : scene_(scene),
       grid_(grid_from_scene(scene)),
       solver_(scene, grid_),
       link_(bus, msgs::Role::dem, grid_.hash(), scene.hash()),
+      checkpoints_(std::move(checkpoints)),
       fields_out_(bus),
       snapshot_out_(bus),
       fluid_in_(bus) {
@@ -73,10 +79,19 @@ void DemNode::run() {
   // The coupler reads ParticleFields and the snapshots too when it records; volatile samples
   // written before its reader matched would be lost.
   const uint32_t readers = 1 + (record_every > 0 ? 1 : 0);
-  link_.handshake(ready_timeout, [&] {
-    return fields_out_.matched_readers() >= readers && fluid_in_.matched_writers() >= 1 &&
-           (record_every == 0 || snapshot_out_.matched_readers() >= 1);
-  });
+  checkpoints_.check(scene_, "dem_node");
+  uint64_t first = 0;
+  if (!checkpoints_.resume.empty()) {
+    first = restore_checkpoint(checkpoints_.resume, scene_, grid_, solver_);
+    spdlog::info("resumed from {} at step {}", checkpoints_.resume, first);
+  }
+  link_.handshake(
+      ready_timeout,
+      [&] {
+        return fields_out_.matched_readers() >= readers && fluid_in_.matched_writers() >= 1 &&
+               (record_every == 0 || snapshot_out_.matched_readers() >= 1);
+      },
+      first);
 
   msgs::ParticleFields out;
   out.header.run_id = link_.bus().run_id();
@@ -87,9 +102,13 @@ void DemNode::run() {
   bool have_next = false;  // semi_implicit: u_f(t_k) arrived in the previous step
   double solver_s = 0;
 
-  for (uint64_t k = 0;; ++k) {
+  for (uint64_t k = first;; ++k) {
     const msgs::StepCommand cmd = link_.next_command(k, deadline);
     if (cmd.command == msgs::Command::stop) break;
+    if (cmd.command == msgs::Command::checkpoint)
+      write_checkpoint(
+          (std::filesystem::path(checkpoints_.dir) / checkpoint::step_dir_name(k)).string(), scene_,
+          grid_, link_.bus().run_id(), k, cmd.header.time, solver_);
 
     if (!have_next) receive_fluid(k, deadline, in);
     auto t0 = steady_clock::now();
@@ -124,8 +143,11 @@ void DemNode::run() {
     t0 = steady_clock::now();
     const Eigen::Vector3d impulse = solver_.advance(cmd.dt);
     solver_s += duration<double>(steady_clock::now() - t0).count();
+    link_.set_solver_s(solver_s);
     link_.announce(msgs::NodeState::stepped, k, {impulse.x(), impulse.y(), impulse.z()});
   }
+  if (const auto saved = save_bed_if_asked(scene_, solver_.particles()); !saved.empty())
+    spdlog::info("wrote the final bed to {}", saved);
   auto report = solver_.report();
   report["solver_s"] = solver_s;
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());

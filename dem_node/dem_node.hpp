@@ -6,12 +6,13 @@
 #include "dem_node/dem_solver.hpp"
 #include "msgs/bus.hpp"
 #include "msgs/node_link.hpp"
+#include "msgs/node_options.hpp"
 
 namespace coflux::dem {
 
 class DemNode {
  public:
-  DemNode(msgs::Bus& bus, const scene::Scene& scene);
+  DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOptions checkpoints = {});
   void run();
 
  private:
@@ -19,6 +20,7 @@ class DemNode {
   Grid grid_;
   DemSolver solver_;
   msgs::NodeLink link_;
+  msgs::CheckpointOptions checkpoints_;
   // The FluidFields of step `step`, checked; throws msgs::LinkError past the deadline.
   void receive_fluid(uint64_t step, std::chrono::milliseconds deadline, msgs::FluidFields& in);
   void publish_snapshot(uint64_t step, double time);

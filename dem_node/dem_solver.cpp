@@ -15,13 +15,14 @@ namespace coflux::dem {
 
 DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid) {
   check_scene_names(s);
-  const double d = s.get_double("particles.diameter");
+  const double d_scene = s.get_double("particles.diameter");
   const double rho = s.get_double("particles.density");
   const InitialState init = initial_state(s, grid_);
   const auto& pos = init.positions;
   p_.resize(pos.size());
-  const double vol = std::numbers::pi * d * d * d / 6.0;
   for (size_t i = 0; i < pos.size(); ++i) {
+    const double d = init.diameters.empty() ? d_scene : init.diameters[i];
+    const double vol = std::numbers::pi * d * d * d / 6.0;
     if (!grid_.contains(pos[i]))
       s.fail(s.get_string("particles.init") == "file" ? "particles.file" : "particles.positions",
              "particle " + std::to_string(i) + " starts outside the domain");
@@ -197,25 +198,49 @@ void DemSolver::substep_forces(double h) {
   for (Effect* e : contact_effects_) e->add_contact_force(p_, substep_force_, h);
 }
 
+// Below this many particles the integration loops run on one thread (a fork costs more than the
+// loop); a packed bed of the paper's column (20,000) forks.
+constexpr size_t kParallelParticles = 8192;
+
 void DemSolver::kick(double h) {
   const size_t n = p_.size();
-  for (size_t i = 0; i < n; ++i) {
+  auto kick_one = [&](size_t i) {
     const double inv_m = h / p_.mass[i];
     p_.vx[i] += inv_m * (fluid_force_.fx[i] + substep_force_.fx[i]);
     p_.vy[i] += inv_m * (fluid_force_.fy[i] + substep_force_.fy[i]);
     p_.vz[i] += inv_m * (fluid_force_.fz[i] + substep_force_.fz[i]);
-  }
-  if (contact_effects_.empty()) return;  // only contacts exert torques
-  for (size_t i = 0; i < n; ++i) {
+    if (contact_effects_.empty()) return;  // only contacts exert torques
     const double inv_i = h / p_.inertia[i];
     p_.wx[i] += inv_i * substep_force_.tx[i];
     p_.wy[i] += inv_i * substep_force_.ty[i];
     p_.wz[i] += inv_i * substep_force_.tz[i];
+  };
+  // An OpenMP if() clause still builds a team of one each time, which costs more than a small
+  // system's whole loop: branch instead.
+  if (n > kParallelParticles) {
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < n; ++i) kick_one(i);
+  } else {
+    for (size_t i = 0; i < n; ++i) kick_one(i);
+  }
+}
+
+void DemSolver::drift(double h) {
+  const size_t n = p_.size();
+  auto drift_one = [&](size_t i) {
+    p_.x[i] += h * p_.vx[i];
+    p_.y[i] += h * p_.vy[i];
+    p_.z[i] += h * p_.vz[i];
+  };
+  if (n > kParallelParticles) {
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < n; ++i) drift_one(i);
+  } else {
+    for (size_t i = 0; i < n; ++i) drift_one(i);
   }
 }
 
 Eigen::Vector3d DemSolver::advance(double dt) {
-  const size_t n = p_.size();
   const double h = dt / substeps_;
   // Symplectic Euler, read as leapfrog: the stored velocity is the one at the half step, so the
   // scheme is second order and time-reversible for conservative forces (an elastic collision gives
@@ -225,11 +250,7 @@ Eigen::Vector3d DemSolver::advance(double dt) {
     substep_forces(h);
     kick(h);
     for (Effect* e : impulse_effects_) e->apply_impulses(p_, h);
-    for (size_t i = 0; i < n; ++i) {
-      p_.x[i] += h * p_.vx[i];
-      p_.y[i] += h * p_.vy[i];
-      p_.z[i] += h * p_.vz[i];
-    }
+    drift(h);
     ++substeps_done_;
   }
   t_ += dt;

@@ -21,6 +21,9 @@
 namespace coflux::scene {
 class Scene;
 }
+namespace coflux {
+struct StateBlock;
+}
 
 namespace coflux::dem {
 
@@ -75,6 +78,10 @@ class DemSolver {
   std::vector<std::string> active_effects() const;
   // Metrics the scene asked for (output.metrics), effect counters, step counters.
   nlohmann::json report() const;
+  // Checkpoints (dem_node/checkpoint.cpp): everything a resumed run needs to continue bit for bit,
+  // between two coupling intervals.
+  void save_state(StateBlock& s) const;
+  void load_state(const StateBlock& s);
 
  private:
   void interpolate_fluid(const FluidView& fluid);
@@ -82,6 +89,8 @@ class DemSolver {
   void substep_forces(double h);
   // Velocity (and spin) update by h under the frozen fluid force and the substep forces.
   void kick(double h);
+  // Position update by h at the current velocities.
+  void drift(double h);
   // The fluid forces of the particles at the interpolated fluid, and their cell sums (Scheme 3).
   void fluid_forces_and_sums();
   bool coupled_ = false;  // couple() ran since the last advance()

@@ -13,6 +13,9 @@
 namespace coflux::scene {
 class Scene;
 }
+namespace coflux {
+struct StateBlock;
+}
 
 namespace coflux::dem {
 
@@ -57,6 +60,11 @@ class Effect {
   virtual void apply_impulses(Particles&, double /*h*/) {}
 
   const EffectCounters& counters() const { return counters_; }
+
+  // Checkpoints (dem_node/checkpoint.cpp): the counters, plus in an override whatever state the
+  // effect carries from one substep to the next (contact springs, neighbour lists).
+  virtual void save_state(StateBlock& s, const std::string& prefix) const;
+  virtual void load_state(const StateBlock& s, const std::string& prefix);
 
  protected:
   EffectCounters counters_;

@@ -7,9 +7,14 @@
 // handed over from the previous list at each rebuild.
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "dem_node/particles.hpp"
+
+namespace coflux {
+struct StateBlock;
+}
 
 namespace coflux::dem {
 
@@ -27,6 +32,10 @@ class NeighbourList {
   const std::vector<uint32_t>& second() const { return second_; }
   std::vector<Eigen::Vector3d>& shear() { return shear_; }
   uint64_t rebuilds() const { return rebuilds_; }
+  // Checkpoints (dem_node/checkpoint.cpp): the listed pairs, their springs and the build positions,
+  // so a resumed run rebuilds when the uninterrupted one would.
+  void save_state(StateBlock& s, const std::string& prefix) const;
+  void load_state(const StateBlock& s, const std::string& prefix);
 
  private:
   void rebuild(const Particles& p);

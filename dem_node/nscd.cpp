@@ -65,8 +65,14 @@ void Nscd::gather(const Particles& p, double h) {
     Eigen::Vector3d slip;
     relative_motion(p, c, a, slip);
     const uint64_t key = uint64_t(c.i) << 32 | c.j;
-    const bool lasting = std::binary_search(loaded_before_.begin(), loaded_before_.end(), key);
+    const auto it = std::lower_bound(loaded_before_.begin(), loaded_before_.end(), key);
+    const bool lasting = it != loaded_before_.end() && *it == key;
     c.target = !lasting && a > 0 && gap - h * a <= 0 ? -c.e * a : gap / h;
+    if (lasting && loaded_pn_.size() == loaded_before_.size()) {
+      const size_t o = size_t(it - loaded_before_.begin());
+      c.pn = loaded_pn_[o];
+      c.pt = loaded_pt_[o] - loaded_pt_[o].dot(c.n) * c.n;  // into the pair's new tangent plane
+    }
     contacts_.push_back(c);
   };
   for (size_t k = 0; k < list_.pairs(); ++k) {
@@ -114,8 +120,12 @@ void Nscd::apply_impulses(Particles& p, double h) {
   counters_.particle_evaluations += p.size();
   if (contacts_.empty()) {
     loaded_before_.clear();
+    loaded_pn_.clear();
+    loaded_pt_.clear();
     return;
   }
+  for (const Contact& c : contacts_)
+    if (c.pn > 0) apply(p, c, c.pn, c.pt);  // the warm start
   for (int sweep = 1; sweep <= max_sweeps_; ++sweep) {
     double change = 0, largest = 0;
     for (Contact& c : contacts_) {
@@ -142,11 +152,23 @@ void Nscd::apply_impulses(Particles& p, double h) {
     if (residual_last_ <= tolerance_) break;
   }
   sweeps_total_ += uint64_t(sweeps_last_);
-  loaded_now_.clear();
-  for (const Contact& c : contacts_)
-    if (c.pn > 0) loaded_now_.push_back(uint64_t(c.i) << 32 | c.j);
-  std::sort(loaded_now_.begin(), loaded_now_.end());
+  order_.clear();
+  for (uint32_t k = 0; k < contacts_.size(); ++k)
+    if (contacts_[k].pn > 0) order_.push_back(k);
+  auto key_of = [&](uint32_t k) { return uint64_t(contacts_[k].i) << 32 | contacts_[k].j; };
+  std::sort(order_.begin(), order_.end(),
+            [&](uint32_t a, uint32_t b) { return key_of(a) < key_of(b); });
+  loaded_now_.resize(order_.size());
+  pn_now_.resize(order_.size());
+  pt_now_.resize(order_.size());
+  for (size_t o = 0; o < order_.size(); ++o) {
+    loaded_now_[o] = key_of(order_[o]);
+    pn_now_[o] = contacts_[order_[o]].pn;
+    pt_now_[o] = contacts_[order_[o]].pt;
+  }
   loaded_before_.swap(loaded_now_);
+  loaded_pn_.swap(pn_now_);
+  loaded_pt_.swap(pt_now_);
   if (residual_last_ > tolerance_) ++unconverged_;
 }
 

@@ -12,6 +12,7 @@
 //   (so lasting contacts, as in a bed at rest, do not bounce, and a push from a neighbour cannot
 //   drive a pair into overlap);
 //   Coulomb's dry friction:             |P_t| <= mu P_n,  s^+ = 0 or P_t = -mu P_n s^+/|s^+|.
+// The sweeps start from the impulses the same contacts carried in the previous step (warm start).
 // One sweep visits each contact and solves its own two laws exactly with the others frozen (for
 // spheres the local Delassus operator is diagonal: 1/m_eff along n, 1/m_t across, with
 // 1/m_t = 1/m_i + r_i^2/I_i + 1/m_j + r_j^2/I_j); sweeps repeat until the largest change of any
@@ -41,6 +42,8 @@ class Nscd final : public Effect {
   uint64_t touching() const { return contacts_now_; }  // active contacts at the last substep
   int last_sweeps() const { return sweeps_last_; }
   double last_residual() const { return residual_last_; }
+  void save_state(StateBlock& s, const std::string& prefix) const override;
+  void load_state(const StateBlock& s, const std::string& prefix) override;
 
  private:
   struct Contact {
@@ -68,7 +71,13 @@ class Nscd final : public Effect {
   int max_sweeps_;
   std::vector<Contact> contacts_;
   // Contacts (i << 32 | j) that carried an impulse in the last step, ascending: those are lasting.
+  // Their impulses start the next step's sweeps (warm start): a bed at rest carries the same
+  // impulses step after step, so the sweeps then only correct them instead of rebuilding the
+  // weight of the bed from zero, layer by layer.
   std::vector<uint64_t> loaded_before_, loaded_now_;
+  std::vector<double> loaded_pn_, pn_now_;
+  std::vector<Eigen::Vector3d> loaded_pt_, pt_now_;
+  std::vector<uint32_t> order_;
   uint64_t contacts_now_ = 0, contacts_found_ = 0, sweeps_total_ = 0, unconverged_ = 0;
   int sweeps_last_ = 0;
   double residual_last_ = 0;

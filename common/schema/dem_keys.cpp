@@ -25,7 +25,7 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .mandatory()
               .in("kg/m^3"),
           Key("particles.init", K::String, "how the particles start (dem_node/initial_state.hpp)")
-              .one_of({"list", "lattice", "file"})
+              .one_of({"list", "lattice", "pour", "file"})
               .or_default(R"("list")"),
           Key("particles.positions", K::Vec3List, "list: initial particle centres").in("m"),
           Key("particles.lattice_lo", K::Vec3, "lattice: lower corner of the box to fill").in("m"),
@@ -33,11 +33,25 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
           Key("particles.lattice_spacing", K::Double, "lattice: pitch (default 1.05 diameters)")
               .gt(0)
               .in("m"),
-          Key("particles.count", K::Int, "lattice: number of particles, lowest sites first")
+          Key("particles.pour_lo", K::Vec3,
+              "pour: lower corner of the box the beads are dropped in (default domain.lo)")
+              .in("m"),
+          Key("particles.pour_hi", K::Vec3,
+              "pour: upper corner of the box the beads are dropped in (default domain.hi)")
+              .in("m"),
+          Key("particles.pour_seed", K::Int, "pour: seed of the random positions")
+              .ge(0)
+              .or_default("1"),
+          Key("particles.count", K::Int,
+              "lattice: number of particles, lowest sites first; pour: number of beads")
               .ge(1)
               .le(100000000),
           Key("particles.file", K::String,
-              "file: CSV of x,y,z[,vx,vy,vz] per particle, relative to the scene"),
+              "file: CSV of x,y,z[,vx,vy,vz] per particle, or an .h5 bed (particles.save_file), "
+              "relative to the scene"),
+          Key("particles.save_file", K::String,
+              "HDF5 file (.h5, relative to the scene) dem_node writes the particles to at the end "
+              "of the run, for particles.init = \"file\""),
           Key("particles.velocities", K::Vec3List,
               "initial particle velocities, one per position (at rest if absent)")
               .in("m/s"),
@@ -54,7 +68,7 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
           // The porosity model names are checked against their registry (dem_node/scene_check.cpp).
           Key("dem.porosity_model", K::String,
               "how particle volume is spread over the cells (name of a porosity model)")
-              .or_default(R"("centre")"),
+              .or_default(R"("divided")"),
           Key("dem.min_porosity", K::Double,
               "lowest void fraction passed to the fluid and the drag (each clamp is counted)")
               .gt(0)

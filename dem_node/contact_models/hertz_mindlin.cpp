@@ -17,7 +17,7 @@
 namespace coflux::dem {
 namespace {
 
-class HertzMindlin final : public ContactModel {
+class HertzMindlin final : public ContactModelBase<HertzMindlin> {
  public:
   explicit HertzMindlin(const scene::Scene& s)
       : beta_{restitution_beta(s.get_double("contacts.restitution")),
@@ -27,25 +27,31 @@ class HertzMindlin final : public ContactModel {
                  nu = s.get_double("contacts.poisson_ratio");
     e_star_ = e / (2.0 * (1.0 - nu * nu));
     g_star_ = e / (4.0 * (2.0 - nu) * (1.0 + nu));
+    // gamma = -2 sqrt(5/6) beta sqrt(s m_eff) with s = 2 E* a (8 G* a): sqrt(a m_eff) is the only
+    // per-contact root.
+    for (int p = 0; p < 2; ++p) {
+      damp_n_[p] = -2.0 * std::sqrt(5.0 / 6.0) * beta_[p] * std::sqrt(2.0 * e_star_);
+      damp_t_[p] = -2.0 * std::sqrt(5.0 / 6.0) * beta_[p] * std::sqrt(8.0 * g_star_);
+    }
   }
   const char* name() const override { return "hertz_mindlin"; }
 
-  Eigen::Vector3d force(const ContactGeometry& c, Pair pair, Eigen::Vector3d& shear,
-                        double h) const override {
+  Eigen::Vector3d force_of(const ContactGeometry& c, Pair pair, Eigen::Vector3d& shear,
+                           double h) const {
     const int p = int(pair);
     const double a = std::sqrt(c.r_eff * c.overlap);
     const double sn = 2.0 * e_star_ * a, st = 8.0 * g_star_ * a;
-    const double damp = -2.0 * std::sqrt(5.0 / 6.0) * beta_[p];
-    const double gn = damp * std::sqrt(sn * c.m_eff), gt = damp * std::sqrt(st * c.m_eff);
+    const double root = std::sqrt(a * c.m_eff);
+    const double gn = damp_n_[p] * root, gt = damp_t_[p] * root;
     const double vn = c.v_rel.dot(c.normal);
     const double fn = 2.0 / 3.0 * sn * c.overlap + gn * vn;
     const Eigen::Vector3d vt = c.v_rel - vn * c.normal;
     shear -= shear.dot(c.normal) * c.normal;
     shear += vt * h;
     Eigen::Vector3d ft = -st * shear - gt * vt;
-    const double limit = mu_[p] * std::max(fn, 0.0), ft_norm = ft.norm();
-    if (ft_norm > limit) {
-      ft *= limit / ft_norm;
+    const double limit = mu_[p] * std::max(fn, 0.0), ft2 = ft.squaredNorm();
+    if (ft2 > limit * limit) {  // sliding (rare in a bed at rest): only then a root
+      ft *= limit / std::sqrt(ft2);
       shear = -(ft + gt * vt) / st;
     }
     return -fn * c.normal + ft;
@@ -61,6 +67,7 @@ class HertzMindlin final : public ContactModel {
  private:
   double beta_[2], mu_[2];
   double e_star_ = 0, g_star_ = 0;
+  double damp_n_[2], damp_t_[2];
 };
 
 }  // namespace

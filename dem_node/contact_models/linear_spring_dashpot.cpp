@@ -17,7 +17,7 @@
 namespace coflux::dem {
 namespace {
 
-class LinearSpringDashpot final : public ContactModel {
+class LinearSpringDashpot final : public ContactModelBase<LinearSpringDashpot> {
  public:
   explicit LinearSpringDashpot(const scene::Scene& s)
       : kn_(s.get_double("contacts.stiffness")),
@@ -27,8 +27,8 @@ class LinearSpringDashpot final : public ContactModel {
         mu_{s.get_double("contacts.friction"), s.get_double("contacts.wall_friction")} {}
   const char* name() const override { return "linear_spring_dashpot"; }
 
-  Eigen::Vector3d force(const ContactGeometry& c, Pair pair, Eigen::Vector3d& shear,
-                        double h) const override {
+  Eigen::Vector3d force_of(const ContactGeometry& c, Pair pair, Eigen::Vector3d& shear,
+                           double h) const {
     const int p = int(pair);
     const double vn = c.v_rel.dot(c.normal);
     const double fn = kn_ * c.overlap - 2.0 * beta_[p] * std::sqrt(c.m_eff * kn_) * vn;
@@ -36,9 +36,9 @@ class LinearSpringDashpot final : public ContactModel {
     shear -= shear.dot(c.normal) * c.normal;  // the tangent plane turns with the pair
     shear += vt * h;
     Eigen::Vector3d ft = -kt_ * shear;
-    const double limit = mu_[p] * std::max(fn, 0.0), ft_norm = ft.norm();
-    if (ft_norm > limit) {
-      ft *= limit / ft_norm;
+    const double limit = mu_[p] * std::max(fn, 0.0), ft2 = ft.squaredNorm();
+    if (ft2 > limit * limit) {
+      ft *= limit / std::sqrt(ft2);
       shear = -ft / kt_;
     }
     return -fn * c.normal + ft;

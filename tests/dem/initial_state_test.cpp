@@ -1,6 +1,7 @@
-// Initial states: a lattice fills the 42.3 mm column from the bottom up with non-overlapping beads
-// inside the wall and the domain; a CSV bed is read back exactly; bad input is refused naming the
-// key (and the file line).
+// Initial states: a random pour places non-overlapping beads in the column, bottom layers first;
+// a bed saved to HDF5 by particles.save_file starts the next run bit for bit; a lattice fills
+// the 42.3 mm column from the bottom up with non-overlapping beads inside the wall and the domain;
+// a CSV bed is read back exactly; bad input is refused naming the key (and the file line).
 #include "dem_node/initial_state.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
+#include "dem_node/bed_file.hpp"
 #include "dem_node/dem_solver.hpp"
 
 namespace coflux::dem {
@@ -124,6 +126,77 @@ TEST(InitialState, ListWithoutPositionsIsRefused) {
   } catch (const scene::SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("particles.positions"), std::string::npos) << e.what();
   }
+}
+
+TEST(InitialState, PourPlacesBeadsApartInsideTheColumnBottomUp) {
+  std::string text = kColumn;
+  text.replace(text.find("init = \"lattice\""), 16,
+               "init = \"pour\"\npour_lo = [0.0, 0.0, 0.01]\npour_hi = [0.0423, 0.0423, 0.05]");
+  const auto s = scene::Scene::load_text(text, "column.toml", {"particles.count=3000"});
+  const auto st = initial_state(s, grid_from_scene(s));
+  ASSERT_EQ(st.positions.size(), 3000u);
+  const double d = 2e-3, r = 0.02115;
+  for (size_t i = 0; i < st.positions.size(); ++i) {
+    const auto& x = st.positions[i];
+    EXPECT_LE(std::hypot(x.x() - r, x.y() - r), r - 0.5 * d + 1e-15) << i;
+    EXPECT_GE(x.z(), 0.01 + 0.5 * d - 1e-15) << i;
+    EXPECT_LE(x.z(), 0.05 - 0.5 * d + 1e-15) << i;
+    if (i > 0) {  // bottom layers first
+      EXPECT_GE(std::floor((x.z() - 0.011) / d), std::floor((st.positions[i - 1].z() - 0.011) / d))
+          << i;
+    }
+    for (size_t j = 0; j < i; ++j) ASSERT_GE((x - st.positions[j]).norm(), d) << i << " " << j;
+  }
+  // 3000 beads in 40 mm of the column is a solid fraction of 0.22, which random addition reaches;
+  // 12,000 (0.89) is beyond its jamming limit (0.38), and the refusal says so.
+  try {
+    initial_state(scene::Scene::load_text(text, "column.toml", {"particles.count=12000"}),
+                  grid_from_scene(s));
+    FAIL() << "expected a refusal";
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("particles.count"), std::string::npos) << e.what();
+  }
+}
+
+TEST(InitialState, Hdf5BedSavedByOneRunStartsTheNextExactly) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("coflux-h5bed-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string scene_path = (dir / "scene.toml").string();
+  {
+    std::ofstream f(scene_path);
+    f << kColumn;
+  }
+  const auto first = scene::Scene::load_file(
+      scene_path,
+      {"particles.count=500", "particles.save_file=\"bed.h5\"", "dem.effects=[\"gravity\"]"});
+  DemSolver a(first, grid_from_scene(first));
+  a.advance(1e-4);  // moving beads: the velocities are saved too
+  EXPECT_EQ(save_bed_if_asked(first, a.particles()), (dir / "bed.h5").string());
+
+  const auto second =
+      scene::Scene::load_file(scene_path, {"particles.init=\"file\"", "particles.file=\"bed.h5\""});
+  DemSolver b(second, grid_from_scene(second));
+  const auto& p = a.particles();
+  const auto& q = b.particles();
+  ASSERT_EQ(q.size(), 500u);
+  for (size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(q.x[i], p.x[i]) << i;
+    ASSERT_EQ(q.z[i], p.z[i]) << i;
+    ASSERT_EQ(q.vz[i], p.vz[i]) << i;
+    ASSERT_EQ(q.mass[i], p.mass[i]) << i;
+  }
+  EXPECT_NE(p.vz[0], 0.0);
+
+  try {
+    initial_state(scene::Scene::load_file(
+                      scene_path, {"particles.init=\"file\"", "particles.file=\"missing.h5\""}),
+                  grid_from_scene(second));
+    FAIL() << "expected a refusal";
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("particles.file"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
