@@ -1,6 +1,8 @@
 // coflux: the launcher. `coflux run [SCENE] [--out DIR] [--set key=value]...` runs a
 // co-simulation as three processes over DDS (see run_launcher.hpp); `coflux replay RUN.h5 --as
-// fluid|dem [--out DIR] [--verify]` replays one side of a recorded run (replay_launcher.hpp). The
+// fluid|dem [--out DIR] [--verify]` replays one side of a recorded run (replay_launcher.hpp);
+// `coflux plot RUN_DIR` draws a run (plot_command.hpp); `coflux study SCENE --vary ...` measures
+// what accuracy costs in time (study.hpp). The
 // shell script beside this file (launch/coflux) installs what is missing and builds before it calls
 // this program.
 #include <CLI/CLI.hpp>
@@ -8,8 +10,10 @@
 #include <iostream>
 
 #include "common/scene_schema.hpp"
+#include "launch/plot_command.hpp"
 #include "launch/replay_launcher.hpp"
 #include "launch/run_launcher.hpp"
+#include "launch/study_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"coflux: CFD-DEM co-simulation over Cyclone DDS"};
@@ -30,6 +34,12 @@ int main(int argc, char** argv) {
        "Cyclone DDS configuration (default: launch/cyclonedds-loopback.xml, loopback only)")
       ->check(CLI::ExistingFile);
   r->add_flag("--quiet", run.quiet, "No progress or summary on the terminal");
+  std::string resume_dir;
+  r->add_option("--resume", resume_dir,
+                "Continue the run in this folder from its latest complete checkpoint (same folder; "
+                "run.h5 is continued)")
+      ->check(CLI::ExistingDirectory)
+      ->excludes("--out");
 
   coflux::launch::ReplayRequest replay;
   replay.bin_dir = run.bin_dir;
@@ -53,7 +63,16 @@ int main(int argc, char** argv) {
   auto* keys = app.add_subcommand("scene-keys",
                                   "List every scene key with its type, default, range and unit");
 
+  coflux::launch::PlotRequest plot;
+  auto* pl = coflux::launch::add_plot_command(app, plot);
+  coflux::launch::StudyRequest study;
+  study.bin_dir = run.bin_dir;
+  auto* st = coflux::launch::add_study_command(app, study);
+
   CLI11_PARSE(app, argc, argv);
+  if (*pl) return coflux::launch::plot_run(plot);
+  if (*st) return coflux::launch::run_study(study);
+  if (*r && !resume_dir.empty()) return coflux::launch::resume_run(resume_dir, run);
   if (*r) return coflux::launch::run_scene(run);
   if (*rp) return coflux::launch::replay_run(replay);
   if (*keys) {

@@ -1,0 +1,549 @@
+#!/usr/bin/python3
+"""coflux plot RUN_DIR: the plots of one run, from RUN_DIR/run.h5 and RUN_DIR/summary.json.
+
+Writes PNGs into RUN_DIR/plots/ (or --out) and prints the path of each:
+  bed_and_pressure.png   bed height and pressure drop over time
+  balance.png            per-step and cumulative relative momentum imbalance
+  kinetic_energy.png     translational kinetic energy of the particles over time
+and, when the scene's inlet velocity follows a time table (fluid.inlet_table):
+  dp_vs_u.png            pressure drop against superficial velocity, fluidization and
+                         defluidization branches (plateau averages), v_mf
+  height_vs_u.png        bed height against superficial velocity, with Richardson-Zaki
+                         (Garside & Al-Dibouni's n) and the 1-D homogeneous-bed balance of the
+                         scene's drag law
+
+--csv FILE writes the time series it plots (step, t, pressure drop, bed height).
+
+The reference formulas (drag laws, correlations) are written here from REFERENCE.md on purpose,
+apart from the solver's C++: a plot that reused the solver's code could not show it wrong.
+Debian's python3-h5py, python3-matplotlib and python3-numpy; run with /usr/bin/python3.
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import tomllib
+
+import numpy as np
+
+try:
+    import h5py
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only: no display on a build machine
+    import matplotlib.pyplot as plt
+except ImportError as e:  # pragma: no cover - a missing Debian package
+    sys.exit(f"coflux plot: {e}; install python3-h5py and python3-matplotlib "
+             "(launch/setup.sh) and run with /usr/bin/python3")
+
+
+class PlotError(Exception):
+    """A run folder that cannot be plotted, with a message for the user."""
+
+
+# ----------------------------------------------------------------------------------------------
+# Reading a run
+
+
+def dataset(f, path, rows):
+    """The first `rows` rows of a dataset (a killed run may hold a row more in some datasets than
+    /steps/step says is complete), or None when the run did not record it."""
+    if path not in f:
+        return None
+    return np.asarray(f[path][:rows])
+
+
+class Run:
+    def __init__(self, run_dir):
+        self.dir = run_dir
+        summary_path = os.path.join(run_dir, "summary.json")
+        h5_path = os.path.join(run_dir, "run.h5")
+        if not os.path.isdir(run_dir):
+            raise PlotError(f"{run_dir}: no such folder")
+        self.summary = {}
+        if os.path.exists(summary_path):
+            with open(summary_path) as fh:
+                self.summary = json.load(fh)
+        if not os.path.exists(h5_path):
+            if not self.summary:
+                raise PlotError(f"{run_dir}: neither run.h5 nor summary.json; is this a coflux "
+                                "run folder?")
+            if "record" in self.summary:
+                raise PlotError(f"{run_dir}: the run recorded {self.summary['record'].get('file')}"
+                                ", which is not in the folder (moved or deleted?)")
+            if self.summary.get("steps", 0) > 0 or self.summary.get("status") == "ok":
+                # The coupler reports "record" in its summary whenever it records.
+                raise PlotError(f"{run_dir}: the run was not recorded (output.record_every = 0); "
+                                "run it again with output.record_every >= 1 to plot it")
+            raise PlotError(f"{run_dir}: no run.h5: the run stopped before recording "
+                            f"({self.summary.get('error', 'no error given')})")
+        with h5py.File(h5_path, "r") as f:
+            self.scene = tomllib.loads(f["scene"].attrs["canonical"].decode()
+                                       if isinstance(f["scene"].attrs["canonical"], bytes)
+                                       else f["scene"].attrs["canonical"])
+            if self.scene.get("output", {}).get("record_every", 1) == 0:
+                raise PlotError(f"{run_dir}: the run was not recorded (output.record_every = 0)")
+            g = f["grid"].attrs
+            self.lo = np.asarray(g["lo"], float)
+            self.hi = np.asarray(g["hi"], float)
+            self.cells = [int(c) for c in g["cells"]]
+            # /steps/step is extended last in every step: its length counts the complete rows.
+            self.steps = np.asarray(f["steps/step"][:])
+            s = len(self.steps)
+            if s == 0:
+                raise PlotError(f"{run_dir}: run.h5 holds no recorded step yet")
+            self.time = dataset(f, "/steps/time", s)
+            self.rho_f = dataset(f, "/fields/fluid/density", s)
+            if self.rho_f is None:
+                self.rho_f = np.full(s, float(self.key("fluid.density")))
+            self.solid_volume = dataset(f, "/fields/particles/solid_volume", s)
+            self._reduce_rows(f, s)
+            k = len(f["balance/step"]) if "balance/step" in f else 0
+            self.bal_time = dataset(f, "/balance/time", k)
+            self.bal_rel = dataset(f, "/balance/rel_imbalance", k)
+            self.bal_cum = dataset(f, "/balance/cum_rel_imbalance", k)
+        self.name = self.scene.get("scene", {}).get("name", os.path.basename(run_dir))
+
+    def _reduce_rows(self, f, s, rows_per_read=32):
+        """Reads the fields and particles a few rows at a time and keeps only what is plotted: a
+        20,000-bead bed recorded at every step is gigabytes, its series kilobytes.
+          column_excess [S, ny, nx]: sum over k of (dp/dz - rho_f g_z) (Pa/m), per column
+          z_top [S]: 99th percentile of the particle centre heights (m); r_max [S] (m)
+          kinetic [S]: sum of m v^2 / 2 (J); first_diameters [N] (m)"""
+        nx, ny, nz = self.cells
+        self.column_excess = self.z_top = self.r_max = self.kinetic = self.first_diameters = None
+        if "fields/fluid/pressure_gradient" in f:
+            ds = f["fields/fluid/pressure_gradient"]
+            out = np.empty((s, ny, nx))
+            for a in range(0, s, rows_per_read):
+                b = min(s, a + rows_per_read)
+                dpdz = ds[a:b, :, 2].reshape(b - a, nz, ny, nx)  # cells are i + nx (j + ny k)
+                out[a:b] = (dpdz - (self.rho_f[a:b] * self.g_z)[:, None, None, None]).sum(axis=1)
+            self.column_excess = out
+        if "particles/position" in f and f["particles/position"].shape[1] > 0:
+            pos, dia = f["particles/position"], f["particles/diameter"]
+            vel = f["particles/velocity"] if "particles/velocity" in f else None
+            rho_p = float(self.key("particles.density"))
+            self.z_top, self.r_max, self.kinetic = np.empty(s), np.empty(s), np.empty(s)
+            self.first_diameters = np.asarray(dia[0])
+            for a in range(0, s, rows_per_read):
+                b = min(s, a + rows_per_read)
+                z, d = pos[a:b, :, 2], dia[a:b]
+                # A removed particle may be recorded as NaN: nan* ignore it.
+                self.z_top[a:b] = np.nanpercentile(z, 99.0, axis=1)
+                self.r_max[a:b] = 0.5 * np.nanmax(d, axis=1)
+                if vel is not None:
+                    v2 = np.sum(np.asarray(vel[a:b]) ** 2, axis=2)
+                    self.kinetic[a:b] = np.nansum(0.5 * rho_p * math.pi * d ** 3 / 6.0 * v2, axis=1)
+                else:
+                    self.kinetic[a:b] = np.nan
+
+    def key(self, dotted, default=None):
+        node = self.scene
+        for part in dotted.split("."):
+            if not isinstance(node, dict) or part not in node:
+                return default
+            node = node[part]
+        return node
+
+    @property
+    def g_z(self):
+        return float(self.key("gravity.g", [0.0, 0.0, -9.81])[2])
+
+    @property
+    def spacing(self):
+        return (self.hi - self.lo) / np.asarray(self.cells, float)
+
+    def column_mask(self):
+        """[ny, nx] True for the columns of fluid cells: all of them in a box, those whose centre
+        lies inside the cylinder when the scene has one (the cells vans makes solid are outside)."""
+        nx, ny, _ = self.cells
+        h = self.spacing
+        x = self.lo[0] + (np.arange(nx) + 0.5) * h[0]
+        y = self.lo[1] + (np.arange(ny) + 0.5) * h[1]
+        r = self.key("walls.cylinder_radius")
+        axis = self.key("walls.cylinder_axis")
+        if r is None or axis is None:
+            return np.ones((ny, nx), bool)
+        xx, yy = np.meshgrid(x - axis[0], y - axis[1])
+        return xx * xx + yy * yy < r * r
+
+    def cross_section(self):
+        r = self.key("walls.cylinder_radius")
+        if r is not None and self.key("walls.cylinder_axis") is not None:
+            return math.pi * r * r
+        return float((self.hi[0] - self.lo[0]) * (self.hi[1] - self.lo[1]))
+
+
+# ----------------------------------------------------------------------------------------------
+# What is plotted
+
+
+def pressure_drop(run):
+    """Delta P(t) = -integral over z of (dp/dz - rho_f g_z) dz, the pressure drop beyond the
+    hydrostatic one over the whole height of the domain (the clear water above a bed adds next to
+    nothing), for every column of fluid cells, averaged over those columns. g_z is the scene's
+    (negative, -9.81 m/s^2, for gravity along -z), so in still water dp/dz = rho_f g_z and
+    Delta P = 0. Pa, one value per recorded step."""
+    if run.column_excess is None:
+        return None
+    per_column = -run.column_excess * run.spacing[2]  # [S, ny, nx]
+    return per_column[:, run.column_mask()].mean(axis=1)
+
+
+def bed_height(run):
+    """Bed height: the height above the domain floor below which 99% of the particle centres lie,
+    plus one particle radius (the largest, for a polydisperse bed). The 99th percentile keeps a
+    few particles thrown up by a burst from setting it. m, one value per recorded step; None
+    without particles."""
+    if run.z_top is None:
+        return None
+    return run.z_top + run.r_max - run.lo[2]
+
+
+def kinetic_energy(run):
+    """Translational kinetic energy of the particles, sum of m v^2 / 2 with m = rho_p pi d^3 / 6
+    (J). The spins are not recorded, so the rotational part (in metrics.kinetic_energy) is not in
+    it."""
+    return run.kinetic
+
+
+# ----------------------------------------------------------------------------------------------
+# Reference curves (REFERENCE.md), written from the formulas
+
+
+def cd_schiller_naumann(re):
+    re = np.maximum(re, 1e-300)
+    return np.where(re < 1000.0, 24.0 / re * (1.0 + 0.15 * re ** 0.687), 0.44)
+
+
+def drag_force(law, eps, slip, d, rho_f, mu, mn):
+    """Drag on a particle at rest in a uniform bed of porosity eps, the fluid's interstitial
+    velocity `slip` (N); each law's formula as its paper gives it (REFERENCE.md)."""
+    re = eps * rho_f * d * slip / mu  # particle Reynolds number of the superficial slip
+    if law == "paper":
+        return cd_schiller_naumann(re) * math.pi * rho_f * d * d * slip * slip / 8.0 * eps ** (-mn)
+    if law == "wen_yu":
+        return cd_schiller_naumann(re) * math.pi * rho_f * d * d * slip * slip / 8.0 * eps ** (-1.65)
+    if law == "di_felice":
+        cd = (0.63 + 4.8 / math.sqrt(max(re, 1e-300))) ** 2  # Dallavalle
+        chi = 3.7 - 0.65 * math.exp(-0.5 * (1.5 - math.log10(max(re, 1e-300))) ** 2)
+        return cd * math.pi * rho_f * d * d * (eps * slip) ** 2 / 8.0 * eps ** (-chi)
+    if law == "gidaspow":
+        if eps >= 0.8:
+            return drag_force("wen_yu", eps, slip, d, rho_f, mu, mn)
+        # Ergun per unit mixture volume: beta = 150 (1-eps)^2 mu/(eps d^2) + 1.75 (1-eps) rho |s|/d
+        beta = 150.0 * (1 - eps) ** 2 * mu / (eps * d * d) + 1.75 * (1 - eps) * rho_f * slip / d
+        return beta * (math.pi * d ** 3 / 6.0) / (1 - eps) * slip
+    if law == "beetstra":
+        phi = 1.0 - eps
+        f0 = 10.0 * phi / (1 - phi) ** 2 + (1 - phi) ** 2 * (1 + 1.5 * math.sqrt(phi))
+        f1 = 0.0
+        if re > 0:
+            f1 = (0.413 * re / (24.0 * (1 - phi) ** 2)
+                  * (1.0 / (1 - phi) + 3 * phi * (1 - phi) + 8.4 * re ** -0.343)
+                  / (1.0 + 10.0 ** (3 * phi) * re ** (-(1 + 4 * phi) / 2.0)))
+        return 3.0 * math.pi * mu * d * eps * (f0 + f1) * slip
+    return None
+
+
+def bisect(f, lo, hi, n=200):
+    flo = f(lo)
+    if flo * f(hi) > 0:
+        return None
+    for _ in range(n):
+        mid = 0.5 * (lo + hi)
+        if (f(mid) > 0) == (flo > 0):
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def homogeneous_bed_porosity(law, u, d, rho_p, rho_f, mu, g, mn):
+    """1-D homogeneous-bed balance: the porosity at which a particle at rest in a uniform bed at
+    superficial velocity u (interstitial slip u/eps) feels a drag equal to its buoyant weight.
+    None when u is too small for any eps < 1 (a packed bed) or the law is unknown."""
+    weight = (rho_p - rho_f) * g * math.pi * d ** 3 / 6.0
+    if drag_force(law, 0.5, 1.0, d, rho_f, mu, mn) is None:
+        return None
+    return bisect(lambda e: drag_force(law, e, u / e, d, rho_f, mu, mn) - weight, 0.2, 0.999999)
+
+
+def terminal_velocity(d, rho_p, rho_f, mu, g):
+    """Schiller-Naumann terminal velocity: C_D(Re) pi rho_f d^2 v^2 / 8 = (rho_p - rho_f) g pi d^3 / 6."""
+    weight = (rho_p - rho_f) * g * math.pi * d ** 3 / 6.0
+    return bisect(lambda v: float(cd_schiller_naumann(rho_f * d * v / mu)) * math.pi * rho_f * d * d
+                  * v * v / 8.0 - weight, 1e-9, 100.0)
+
+
+def garside_al_dibouni_n(re_t):
+    """(5.1 - n)/(n - 2.7) = 0.1 Re_t^0.9 solved for n."""
+    a = 0.1 * re_t ** 0.9
+    return (5.1 + 2.7 * a) / (1.0 + a)
+
+
+# ----------------------------------------------------------------------------------------------
+# The inlet table's plateaus
+
+
+def plateaus(table, duration):
+    """(t_start, t_end, U) of every interval over which the inlet table holds U constant (linear
+    between points, held before the first and after the last)."""
+    ts, us = table[0::2], table[1::2]
+    out = []
+    if ts[0] > 0:
+        out.append((0.0, ts[0], us[0]))
+    for i in range(len(ts) - 1):
+        if ts[i + 1] > ts[i] and abs(us[i + 1] - us[i]) <= 1e-12 * max(1.0, abs(us[i])):
+            out.append((ts[i], ts[i + 1], us[i]))
+    if duration > ts[-1]:
+        out.append((ts[-1], duration, us[-1]))
+    # Merge neighbours at one velocity (a hold written as several points).
+    merged = []
+    for p in out:
+        if merged and abs(merged[-1][2] - p[2]) <= 1e-12 and abs(merged[-1][1] - p[0]) <= 1e-12:
+            merged[-1] = (merged[-1][0], p[1], p[2])
+        else:
+            merged.append(p)
+    return merged
+
+
+def plateau_averages(run, dp, height):
+    """Per plateau: U, mean Delta P and bed height over its second half (the bed settles in the
+    first), and its branch: fluidization while U rises to its largest plateau (which ends the
+    branch), defluidization after it (starting from that same plateau)."""
+    table = run.key("fluid.inlet_table")
+    rows = []
+    for t0, t1, u in plateaus(table, float(run.key("scene.duration"))):
+        sel = (run.time >= t0 + 0.5 * (t1 - t0)) & (run.time <= t1)
+        if not sel.any():
+            continue
+        rows.append({"u": u, "t0": t0, "t1": t1,
+                     "dp": float(np.mean(dp[sel])) if dp is not None else float("nan"),
+                     "h": float(np.mean(height[sel])) if height is not None else float("nan")})
+    if not rows:
+        return [], []
+    top = int(np.argmax([r["u"] for r in rows]))
+    return rows[:top + 1], rows[top:]
+
+
+def minimum_fluidization(points, level):
+    """v_mf: where the packed-bed branch (a U + b U^2 through the origin, Ergun's form, fitted to
+    the plateaus whose Delta P is below 85% of the fluidized level) meets the fluidized level."""
+    packed = [(p["u"], p["dp"]) for p in points if p["dp"] < 0.85 * level and p["u"] > 0]
+    if not packed:
+        return None, None
+    u = np.array([p[0] for p in packed])
+    y = np.array([p[1] for p in packed])
+    if len(packed) >= 3:
+        a, b = np.linalg.lstsq(np.column_stack([u, u * u]), y, rcond=None)[0]
+    else:
+        a, b = float(np.sum(u * y) / np.sum(u * u)), 0.0
+    if b == 0.0 or abs(b) < 1e-12 * abs(a):
+        vmf = level / a if a > 0 else None
+    else:
+        disc = a * a + 4.0 * b * level
+        vmf = (-a + math.sqrt(disc)) / (2.0 * b) if disc >= 0 else None
+    return vmf, (a, b)
+
+
+# ----------------------------------------------------------------------------------------------
+# Figures
+
+
+def finish(fig, ax, path, written, legend=True):
+    if legend and ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    written.append(path)
+
+
+def plot_time_series(run, dp, height, out, written):
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
+    if height is not None:
+        a1.plot(run.time, height * 1e3, color="tab:blue", label="bed height (99% of centres + radius)")
+    else:
+        a1.text(0.5, 0.5, "no particles recorded", transform=a1.transAxes, ha="center")
+    a1.set_ylabel("bed height (mm)")
+    a1.set_title(f"{run.name}: bed height and pressure drop")
+    a1.grid(True, alpha=0.3)
+    if a1.get_legend_handles_labels()[0]:
+        a1.legend(fontsize=8)
+    if dp is not None:
+        a2.plot(run.time, dp, color="tab:red", label="ΔP = −∫(∂p/∂z − ρ_f g_z) dz, column mean")
+        sv = run.solid_volume
+        if sv is not None and run.key("particles.density") is not None and np.nanmax(sv) > 0:
+            w = (float(run.key("particles.density")) - run.rho_f) * abs(run.g_z) * sv / run.cross_section()
+            a2.plot(run.time, w, "k--", lw=1, label="buoyant bed weight per area")
+    a2.set_xlabel("time (s)")
+    a2.set_ylabel("pressure drop (Pa)")
+    finish(fig, a2, os.path.join(out, "bed_and_pressure.png"), written)
+
+
+def plot_balance(run, out, written):
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    if run.bal_rel is None or len(run.bal_rel) == 0:
+        ax.text(0.5, 0.5, "no balance recorded", transform=ax.transAxes, ha="center")
+    else:
+        floor = 1e-18  # exact zeros (a balance to the last bit) drawn on this line of a log axis
+        for v, label, style in ((run.bal_rel, "per step |I_p + I_f| / max(|I_p|, |I_f|)", "-"),
+                                (run.bal_cum, "cumulative", "--")):
+            ax.semilogy(run.bal_time, np.maximum(np.abs(v), floor), style, label=label)
+        zeros = int(np.sum(run.bal_rel == 0))
+        if zeros:
+            ax.text(0.01, 0.02, f"{zeros} of {len(run.bal_rel)} steps balance exactly "
+                    f"(drawn at {floor:g})", transform=ax.transAxes, fontsize=8)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("relative imbalance (1)")
+    ax.set_title(f"{run.name}: momentum exchanged, particles vs fluid (Newton's third law)")
+    finish(fig, ax, os.path.join(out, "balance.png"), written)
+
+
+def plot_kinetic_energy(run, ke, out, written):
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    if ke is None:
+        ax.text(0.5, 0.5, "no particles recorded", transform=ax.transAxes, ha="center")
+    else:
+        ax.plot(run.time, ke, label="translational, Σ m v²/2")
+        if np.nanmax(ke) > 0 and np.nanmin(ke[ke > 0]) < 1e-3 * np.nanmax(ke):
+            ax.set_yscale("log")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("kinetic energy (J)")
+    ax.set_title(f"{run.name}: particle kinetic energy")
+    finish(fig, ax, os.path.join(out, "kinetic_energy.png"), written)
+
+
+def bed_initial_state(run, fluid_branch, height):
+    """Packed-bed height H0 (the first plateau's, else the first snapshot's) and porosity
+    eps0 = 1 - V_solid / (A H0)."""
+    h0 = fluid_branch[0]["h"] if fluid_branch else float(height[0])
+    vs = float(run.solid_volume[0]) if run.solid_volume is not None else \
+        float(np.sum(math.pi * run.first_diameters ** 3 / 6.0))
+    return h0, 1.0 - vs / (run.cross_section() * h0), vs
+
+
+def plot_sweep(run, dp, height, out, written):
+    up, down = plateau_averages(run, dp, height)
+    if not up:
+        print("coflux plot: the inlet table has no plateau with a recorded sample; no ΔP-U plots",
+              file=sys.stderr)
+        return
+    d = float(run.key("particles.diameter"))
+    rho_p = float(run.key("particles.density"))
+    rho_f = float(run.key("fluid.density"))
+    mu = float(run.key("fluid.viscosity"))
+    g = abs(run.g_z)
+    law = run.key("drag.law", "paper")
+    mn = float(run.key("drag.mn", 4.7))
+    h0, eps0, vs = bed_initial_state(run, up, height)
+    weight = (rho_p - rho_f) * g * vs / run.cross_section()
+    umax = max(p["u"] for p in up)
+    uu = np.linspace(0.0, 1.15 * umax, 200)
+
+    # Delta P vs U
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.plot([p["u"] for p in up], [p["dp"] for p in up], "o-", color="tab:red", label="fluidization (U rising)")
+    ax.plot([p["u"] for p in down], [p["dp"] for p in down], "s--", color="tab:blue", mfc="none",
+            label="defluidization (U falling)")
+    ax.axhline(weight, color="k", lw=1, ls=":", label=f"buoyant bed weight per area, {weight:.0f} Pa")
+    ergun = h0 * (150 * mu * (1 - eps0) ** 2 * uu / (eps0 ** 3 * d * d)
+                  + 1.75 * rho_f * (1 - eps0) * uu * uu / (eps0 ** 3 * d))
+    keep = ergun <= 1.5 * weight  # the packed-bed law only up to where the bed would lift
+    ax.plot(uu[keep], ergun[keep], color="gray", lw=1,
+            label=f"Ergun, packed bed (ε0 = {eps0:.3f}, H0 = {h0 * 1e3:.1f} mm)")
+    level = float(np.mean([p["dp"] for p in up + down if p["u"] == umax]))
+    # The top plateau sets the fluidized level only if the bed carried its weight there.
+    vmf, fit = minimum_fluidization(up + down, level) if level >= 0.9 * weight else (None, None)
+    if vmf is None:
+        ax.text(0.02, 0.95, "no v_mf: ΔP at the largest U is below 90% of the bed weight"
+                if level < 0.9 * weight else "no v_mf: no plateau on the packed branch",
+                transform=ax.transAxes, fontsize=8, va="top")
+    else:
+        a, b = fit
+        uf = np.linspace(0, vmf, 50)
+        ax.plot(uf, a * uf + b * uf * uf, color="tab:green", lw=1, label="packed branch, fit")
+        ax.axvline(vmf, color="tab:green", lw=1, ls="--", label=f"v_mf = {vmf * 1e3:.2f} mm/s (intersection)")
+    reported = run.summary.get("metrics", {}).get("v_mf")
+    if isinstance(reported, (int, float)):
+        ax.axvline(reported, color="tab:purple", lw=1, ls="-.", label=f"metrics.v_mf = {reported * 1e3:.2f} mm/s")
+    ax.set_xlabel("superficial velocity U (m/s)")
+    ax.set_ylabel("pressure drop ΔP (Pa)")
+    ax.set_title(f"{run.name}: pressure drop vs superficial velocity (plateau means)")
+    ax.set_ylim(bottom=0)
+    finish(fig, ax, os.path.join(out, "dp_vs_u.png"), written)
+
+    # Bed height vs U
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.plot([p["u"] for p in up], [p["h"] * 1e3 for p in up], "o-", color="tab:red", label="fluidization (U rising)")
+    ax.plot([p["u"] for p in down], [p["h"] * 1e3 for p in down], "s--", color="tab:blue", mfc="none",
+            label="defluidization (U falling)")
+    vt = terminal_velocity(d, rho_p, rho_f, mu, g)
+    re_t = rho_f * d * vt / mu
+    n = garside_al_dibouni_n(re_t)
+    r = run.key("walls.cylinder_radius")
+    wall = d / (2 * r) if r is not None else 0.0  # no wall effect without a column
+    vi = 10 ** (math.log10(vt) - wall)
+    eps = np.linspace(eps0, 0.95, 200)
+    ax.plot(vi * eps ** n, h0 * (1 - eps0) / (1 - eps) * 1e3, color="gray",
+            label=f"Richardson–Zaki, n = {n:.2f} (Garside & Al-Dibouni), v_i = {vi:.3f} m/s")
+    hb = []
+    for u in uu:
+        e = homogeneous_bed_porosity(law, u, d, rho_p, rho_f, mu, g, mn) if u > 0 else None
+        hb.append(h0 * (1 - eps0) / (1 - max(e, eps0)) * 1e3 if e is not None else h0 * 1e3)
+    if homogeneous_bed_porosity(law, umax, d, rho_p, rho_f, mu, g, mn) is not None or law in (
+            "paper", "wen_yu", "di_felice", "gidaspow", "beetstra"):
+        ax.plot(uu, hb, color="k", lw=1, ls=":", label=f"1-D homogeneous bed, drag '{law}'"
+                + (f" (m·n = {mn:g})" if law == "paper" else ""))
+    ax.set_xlim(0, 1.15 * umax)
+    ax.set_ylim(0.9 * h0 * 1e3, max([p["h"] for p in up + down] + [h0]) * 1e3 * 1.3)
+    ax.set_xlabel("superficial velocity U (m/s)")
+    ax.set_ylabel("bed height H (mm)")
+    ax.set_title(f"{run.name}: bed height vs superficial velocity (plateau means)")
+    finish(fig, ax, os.path.join(out, "height_vs_u.png"), written)
+
+
+def write_csv(path, run, dp, height):
+    with open(path, "w") as fh:
+        fh.write("step,time_s,pressure_drop_Pa,bed_height_m\n")
+        for i, step in enumerate(run.steps):
+            p = dp[i] if dp is not None else float("nan")
+            h = height[i] if height is not None else float("nan")
+            fh.write(f"{int(step)},{run.time[i]!r},{float(p)!r},{float(h)!r}\n")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="coflux plot", description=__doc__.split("\n")[0])
+    ap.add_argument("run_dir", help="a run folder (holding run.h5 and summary.json)")
+    ap.add_argument("--out", help="where the PNGs go (default RUN_DIR/plots)")
+    ap.add_argument("--csv", help="also write the pressure-drop and bed-height time series here")
+    args = ap.parse_args(argv)
+    try:
+        run = Run(args.run_dir)
+    except PlotError as e:
+        print(f"coflux plot: {e}", file=sys.stderr)
+        return 2
+    out = args.out or os.path.join(args.run_dir, "plots")
+    os.makedirs(out, exist_ok=True)
+    dp, height, ke = pressure_drop(run), bed_height(run), kinetic_energy(run)
+    written = []
+    plot_time_series(run, dp, height, out, written)
+    plot_balance(run, out, written)
+    plot_kinetic_energy(run, ke, out, written)
+    if run.key("fluid.inlet_table"):
+        plot_sweep(run, dp, height, out, written)
+    if args.csv:
+        write_csv(args.csv, run, dp, height)
+        written.append(args.csv)
+    for p in written:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

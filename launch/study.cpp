@@ -1,0 +1,402 @@
+#include "launch/study.hpp"
+
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <stdexcept>
+
+#include "launch/child_process.hpp"
+#include "launch/pareto.hpp"
+#include "launch/python_helper.hpp"
+
+namespace coflux::launch {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+volatile sig_atomic_t g_study_interrupts = 0;
+void on_study_interrupt(int) { g_study_interrupts = g_study_interrupts + 1; }
+
+double parse_number(const std::string& text, const std::string& what) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v))
+    throw std::invalid_argument(what + ": '" + text + "' is not a number");
+  return v;
+}
+
+// "1e-3" and "0.001" name the same variant.
+bool same_value(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  try {
+    size_t ua = 0, ub = 0;
+    const double x = std::stod(a, &ua), y = std::stod(b, &ub);
+    return ua == a.size() && ub == b.size() && x == y;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+std::string short_num(double v, int digits = 4) {
+  if (!std::isfinite(v)) return "-";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string md_cell(std::string s) {
+  for (size_t i = 0; (i = s.find('|', i)) != std::string::npos; i += 2) s.replace(i, 1, "\\|");
+  for (auto& c : s)
+    if (c == '\n') c = ' ';
+  return s;
+}
+
+std::string default_study_dir(const std::string& scene_file) {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return "runs/study-" + fs::path(scene_file).stem().string() + "-" + buf;
+}
+
+std::string variant_name(size_t i) {
+  char b[32];
+  std::snprintf(b, sizeof b, "variant_%02zu", i);
+  return b;
+}
+
+}  // namespace
+
+Reference parse_reference(const std::vector<std::string>& references,
+                          const std::vector<std::string>& finest,
+                          std::vector<std::string>& metrics) {
+  Reference ref;
+  if (references.empty())
+    throw std::invalid_argument("--reference is required: 'finest' or NAME=VALUE for each metric");
+  for (const auto& r : references) {
+    if (r == "finest") {
+      ref.finest = true;
+      continue;
+    }
+    const auto eq = r.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw std::invalid_argument("--reference '" + r + "': expected 'finest' or NAME=VALUE");
+    const std::string name = r.substr(0, eq);
+    const double v = parse_number(r.substr(eq + 1), "--reference " + name);
+    if (v == 0)
+      throw std::invalid_argument("--reference " + name +
+                                  "=0: the error is relative, |m - ref| / |ref|, so ref must not "
+                                  "be 0");
+    ref.values[name] = v;
+  }
+  if (ref.finest && !ref.values.empty())
+    throw std::invalid_argument("--reference finest and --reference NAME=VALUE exclude each other");
+  if (!finest.empty() && !ref.finest)
+    throw std::invalid_argument("--finest names the reference variant of --reference finest");
+  for (const auto& f : finest) {
+    const auto eq = f.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw std::invalid_argument("--finest '" + f + "': expected KEY=VALUE");
+    ref.finest_variant.emplace_back(f.substr(0, eq), f.substr(eq + 1));
+  }
+  if (metrics.empty())
+    for (const auto& [name, v] : ref.values) metrics.push_back(name);
+  if (metrics.empty())
+    throw std::invalid_argument(
+        "name the figures of merit with --metric NAME (summary.json "
+        "metrics.NAME)");
+  if (!ref.finest)
+    for (const auto& m : metrics)
+      if (!ref.values.count(m))
+        throw std::invalid_argument("--metric " + m + " has no --reference " + m + "=VALUE");
+  return ref;
+}
+
+VariantResult read_variant(const Variant& v, const std::string& dir,
+                           const std::vector<std::string>& metrics, int launcher_exit_code) {
+  VariantResult r;
+  r.settings = v;
+  r.dir = dir;
+  std::ifstream f(dir + "/summary.json");
+  json s = f ? json::parse(f, nullptr, false) : json();
+  if (s.is_discarded() || !s.is_object()) {
+    r.message = "no summary.json (launcher exit code " + std::to_string(launcher_exit_code) +
+                "; see " + dir + "/launcher.out)";
+    return r;
+  }
+  r.wall_s = s.contains("wall_s") ? s["wall_s"].value("total", kNaN) : kNaN;
+  if (s.value("status", "") != "ok") {
+    r.message = s.value("error", std::string("status ") + s.value("status", "missing"));
+    return r;
+  }
+  for (const auto& m : metrics) {
+    const auto& ms = s.contains("metrics") ? s["metrics"] : json::object();
+    if (!ms.contains(m) || !ms[m].is_number()) {
+      r.message = "summary.json has no number metrics." + m +
+                  " (does the scene list it in output.metrics? --set output.metrics=[...])";
+      return r;
+    }
+    r.metric[m] = ms[m].get<double>();
+  }
+  r.ok = true;
+  return r;
+}
+
+std::string evaluate(std::vector<VariantResult>& results, const std::vector<std::string>& metrics,
+                     const Reference& ref) {
+  std::string problem;
+  const VariantResult* base = nullptr;
+  if (ref.finest && !results.empty()) {
+    size_t idx = results.size() - 1;
+    if (!ref.finest_variant.empty()) {
+      idx = results.size();
+      for (size_t i = 0; i < results.size() && idx == results.size(); ++i) {
+        bool all = true;
+        for (const auto& [k, want] : ref.finest_variant) {
+          bool hit = false;
+          for (const auto& [key, val] : results[i].settings)
+            hit = hit || (key == k && same_value(val, want));
+          all = all && hit;
+        }
+        if (all) idx = i;
+      }
+      if (idx == results.size())
+        problem = "no variant matches --finest " + describe(ref.finest_variant);
+    }
+    if (idx < results.size()) {
+      results[idx].is_reference = true;
+      if (results[idx].ok)
+        base = &results[idx];
+      else
+        problem = "the reference variant (" + describe(results[idx].settings) +
+                  ") failed: " + results[idx].message;
+    }
+  }
+  for (auto& r : results) {
+    r.max_error = kNaN;
+    r.reference.clear();
+    r.error.clear();
+    if (!r.ok) continue;
+    double worst = 0;
+    bool have_all = true;
+    for (const auto& m : metrics) {
+      double rv = kNaN;
+      if (ref.finest) {
+        if (base) rv = base->metric.at(m);
+      } else {
+        rv = ref.values.at(m);
+      }
+      r.reference[m] = rv;
+      const double e = std::fabs(r.metric.at(m) - rv) / std::fabs(rv);  // NaN when rv is 0 or NaN
+      r.error[m] = e;
+      if (std::isfinite(e))
+        worst = std::max(worst, e);
+      else
+        have_all = false;
+    }
+    r.max_error = have_all ? worst : kNaN;
+  }
+  std::vector<CostPoint> pts;
+  for (const auto& r : results) pts.push_back({r.wall_s, r.max_error, r.ok && !r.is_reference});
+  const auto front = pareto_front(pts);
+  for (size_t i = 0; i < results.size(); ++i) results[i].on_front = front[i];
+  return problem;
+}
+
+void write_csv(const std::string& path, const std::vector<VariantResult>& results,
+               const std::vector<std::string>& keys, const std::vector<std::string>& metrics) {
+  std::ofstream f(path);
+  f << "variant";
+  for (const auto& k : keys) f << "," << csv_field(k);
+  f << ",status,wall_s";
+  for (const auto& m : metrics) f << "," << m << "," << m << "_reference," << m << "_rel_error";
+  f << ",max_rel_error,on_front,is_reference,run_dir,message\n";
+  for (size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
+    f << variant_name(i);
+    for (const auto& [k, v] : r.settings) f << "," << csv_field(v);
+    f << "," << (r.ok ? "ok" : "failed") << "," << num(r.wall_s);
+    for (const auto& m : metrics) {
+      auto get = [&](const std::map<std::string, double>& mp) {
+        return mp.count(m) ? num(mp.at(m)) : std::string();
+      };
+      f << "," << get(r.metric) << "," << get(r.reference) << "," << get(r.error);
+    }
+    f << "," << num(r.max_error) << "," << (r.on_front ? 1 : 0) << "," << (r.is_reference ? 1 : 0)
+      << "," << csv_field(r.dir) << "," << csv_field(r.message) << "\n";
+  }
+}
+
+void write_markdown(const std::string& path, const std::string& scene,
+                    const std::vector<VariantResult>& results, const std::vector<std::string>& keys,
+                    const std::vector<std::string>& metrics, const std::string& reference_text) {
+  std::ofstream f(path);
+  f << "Study of `" << scene << "`; errors are |m − ref| / |ref| against " << reference_text
+    << "; ★ marks the Pareto front (no other variant is both faster and more accurate).\n\n";
+  f << "| variant";
+  for (const auto& k : keys) f << " | `" << k << "`";
+  for (const auto& m : metrics) f << " | " << m << " | error";
+  f << " | wall (s) | front |\n|---";
+  for (size_t i = 0; i < keys.size() + 2 * metrics.size() + 2; ++i) f << "|---";
+  f << "|\n";
+  for (size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
+    f << "| " << i;
+    for (const auto& [k, v] : r.settings) f << " | " << md_cell(v);
+    for (const auto& m : metrics) {
+      if (!r.ok) {
+        f << " | - | -";
+        continue;
+      }
+      f << " | " << short_num(r.metric.at(m), 7) << " | "
+        << (r.is_reference ? std::string("reference") : short_num(r.error.at(m), 3));
+    }
+    f << " | " << (r.ok ? short_num(r.wall_s, 3) : "-") << " | "
+      << (r.ok ? (r.on_front ? "★" : "") : "failed: " + md_cell(r.message)) << " |\n";
+  }
+}
+
+int run_study(const StudyRequest& req) {
+  std::vector<Vary> varies;
+  std::vector<Variant> variants;
+  Reference ref;
+  std::vector<std::string> metrics = req.metrics;
+  std::vector<std::string> keys;
+  try {
+    if (req.varies.empty()) throw std::invalid_argument("give at least one --vary KEY=V1,V2,...");
+    for (const auto& v : req.varies) varies.push_back(parse_vary(v));
+    variants = expand_variants(varies);
+    ref = parse_reference(req.references, req.finest, metrics);
+    for (const auto& v : varies) keys.push_back(v.key);
+  } catch (const std::exception& e) {
+    std::cerr << "coflux study: " << e.what() << "\n";
+    return 2;
+  }
+  const std::string out = req.out_dir.empty() ? default_study_dir(req.scene_file) : req.out_dir;
+  fs::create_directories(out);
+  const std::string self = (fs::path(req.bin_dir) / "coflux").string();
+
+  struct sigaction sa = {};
+  struct sigaction old_int = {};
+  struct sigaction old_term = {};
+  sa.sa_handler = on_study_interrupt;
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+
+  std::cerr << "coflux study: " << variants.size() << " variants of " << req.scene_file << " into "
+            << out << "\n";
+  std::vector<VariantResult> results;
+  for (size_t i = 0; i < variants.size(); ++i) {
+    const std::string dir = (fs::path(out) / variant_name(i)).string();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::cerr << "  [" << i + 1 << "/" << variants.size() << "] " << variant_name(i) << "  "
+              << describe(variants[i]) << "\n";
+    std::vector<std::string> argv{self, "run", req.scene_file, "--out", dir, "--quiet"};
+    for (const auto& o : req.overrides) argv.insert(argv.end(), {"--set", o});
+    for (const auto& [k, v] : variants[i]) argv.insert(argv.end(), {"--set", k + "=" + v});
+    if (!req.dds_config.empty()) argv.insert(argv.end(), {"--dds-config", req.dds_config});
+    SpawnOptions o;
+    o.stdout_file = dir + "/launcher.out";
+    o.stderr_file = "=stdout";
+    int code = -1;
+    {
+      ChildProcess run(argv, o);
+      int forwarded = 0;
+      for (;;) {
+        if (auto c = run.wait_for(std::chrono::milliseconds(200))) {
+          code = *c;
+          break;
+        }
+        // The run is in its own process group: Ctrl-C reaches it only through here (its launcher
+        // then stops the nodes cleanly; a second Ctrl-C makes it kill them).
+        if (g_study_interrupts > forwarded) run.signal(SIGINT), forwarded = g_study_interrupts;
+      }
+    }
+    results.push_back(read_variant(variants[i], dir, metrics, code));
+    const auto& r = results.back();
+    if (r.ok) {
+      std::string ms;
+      for (const auto& m : metrics) ms += "  " + m + " = " + short_num(r.metric.at(m));
+      std::cerr << "      ok in " << short_num(r.wall_s) << " s" << ms << "\n";
+    } else {
+      std::cerr << "      failed: " << r.message << "\n";
+    }
+    if (g_study_interrupts) {
+      std::cerr << "coflux study: interrupted after " << results.size() << " of " << variants.size()
+                << " variants; writing what ran\n";
+      break;
+    }
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+
+  const std::string problem = evaluate(results, metrics, ref);
+  std::string ref_text;
+  if (ref.finest) {
+    ref_text = "the finest variant";
+    for (const auto& r : results)
+      if (r.is_reference) ref_text += " (" + describe(r.settings) + ")";
+  } else {
+    for (const auto& [k, v] : ref.values)
+      ref_text += (ref_text.empty() ? "" : ", ") + k + " = " + short_num(v, 8);
+  }
+  write_csv(out + "/study.csv", results, keys, metrics);
+  write_markdown(out + "/study.md", fs::path(req.scene_file).filename().string(), results, keys,
+                 metrics, ref_text);
+  std::cerr << "coflux study: errors against " << ref_text << "\n";
+  for (size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
+    std::cerr << "  " << variant_name(i) << "  " << describe(r.settings) << "  "
+              << (r.ok
+                      ? "wall " + short_num(r.wall_s) + " s  error " +
+                            (r.is_reference ? std::string("(reference)") : short_num(r.max_error)) +
+                            (r.on_front ? "  on the front" : "")
+                      : std::string("failed"))
+              << "\n";
+  }
+  if (!problem.empty()) std::cerr << "coflux study: " << problem << "\n";
+  int plot_code = 0;
+  if (!req.no_plot) {
+    plot_code =
+        run_python(plot_script("study_plot.py"), {out + "/study.csv", out + "/study.png", "--title",
+                                                  fs::path(req.scene_file).stem().string()});
+    if (plot_code != 0) std::cerr << "coflux study: the plot failed (exit " << plot_code << ")\n";
+  }
+  std::cerr << "coflux study: " << out << "/study.csv, " << out << "/study.md"
+            << (req.no_plot || plot_code != 0 ? "" : ", " + out + "/study.png") << "\n";
+  bool all_ok = results.size() == variants.size();
+  for (const auto& r : results) all_ok = all_ok && r.ok;
+  return all_ok && problem.empty() && plot_code == 0 ? 0 : 1;
+}
+
+}  // namespace coflux::launch
