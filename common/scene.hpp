@@ -31,7 +31,7 @@ class Scene {
   static Scene load_file(const std::string& path, const std::vector<std::string>& overrides = {});
   static Scene load_text(std::string_view text, std::string_view source_name,
                          const std::vector<std::string>& overrides = {});
-  // The scene compiled into the binary (launch/scenes/settling_sphere.toml at configure time);
+  // The scene compiled into the binary (launch/scenes/fluidized_bed_small.toml at configure time);
   // source name "<default scene>".
   static Scene embedded_default(const std::vector<std::string>& overrides = {});
 

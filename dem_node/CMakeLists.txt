@@ -2,6 +2,7 @@
 # is an OBJECT library so that every self-registered effect and drag law is linked.
 add_library(coflux_dem OBJECT
   dem_solver.cpp
+  bed_figures.cpp
   coupling_weights.cpp
   scene_check.cpp
   initial_state.cpp

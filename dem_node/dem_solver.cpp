@@ -13,7 +13,7 @@
 
 namespace coflux::dem {
 
-DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid) {
+DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed_(s) {
   check_scene_names(s);
   const double d = s.get_double("particles.diameter");
   const double rho = s.get_double("particles.density");
@@ -234,6 +234,7 @@ Eigen::Vector3d DemSolver::advance(double dt) {
   }
   t_ += dt;
   ++intervals_;
+  bed_.sample(t_, p_);
   coupled_ = false;  // the next refresh_fluid_forces() needs a couple() first
   return sums_.force_on_particles * dt;
 }
@@ -264,6 +265,7 @@ nlohmann::json DemSolver::report() const {
       m[name] = kinetic_energy();
     }
   }
+  bed_.report(m);
   auto& eff = r["effects"] = nlohmann::json::object();
   for (const auto& e : effects_)
     eff[e->name()] = {{"calls", e->counters().calls},

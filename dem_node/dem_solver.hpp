@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/grid.hpp"
+#include "dem_node/bed_figures.hpp"
 #include "dem_node/coupling_weights.hpp"
 #include "dem_node/effect.hpp"
 #include "dem_node/particles.hpp"
@@ -108,6 +109,7 @@ class DemSolver {
   double t_ = 0.0;
   uint64_t intervals_ = 0, substeps_done_ = 0;
   std::vector<std::string> metrics_;
+  BedFigures bed_;
 };
 
 }  // namespace coflux::dem

@@ -2,6 +2,7 @@
 # library so that every self-registered model is linked.
 add_library(coflux_fluid OBJECT
   fluid_model.cpp
+  pressure_drop_probe.cpp
   scene_check.cpp
   models/reservoir.cpp
   models/vans/boundaries.cpp

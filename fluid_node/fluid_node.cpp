@@ -15,7 +15,8 @@ FluidNode::FluidNode(msgs::Bus& bus, const scene::Scene& scene)
       model_(make_fluid_model(scene)),
       link_(bus, msgs::Role::fluid, grid_.hash(), scene.hash()),
       fields_out_(bus),
-      particles_in_(bus) {
+      particles_in_(bus),
+      pressure_drop_(scene) {
   spdlog::info("fluid model '{}' on {}x{}x{} cells, {} coupling", model_->name(), grid_.n[0],
                grid_.n[1], grid_.n[2], scene.get_string("coupling.scheme"));
 }
@@ -53,6 +54,7 @@ void FluidNode::run() {
     out.header.step = step;
     out.header.time = time;
     model_->fields(out.velocity, out.pressure_gradient);
+    pressure_drop_.sample(time, out.pressure_gradient);
     fields_out_.write(out);
   };
 
@@ -95,6 +97,7 @@ void FluidNode::run() {
     link_.announce(msgs::NodeState::stepped, k, {impulse.x(), impulse.y(), impulse.z()});
   }
   auto report = model_->report();
+  pressure_drop_.report(report["metrics"]);
   report["solver_s"] = solver_s;
   report["model"] = model_->name();
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());

@@ -6,6 +6,7 @@
 #include "common/grid.hpp"
 #include "common/scene.hpp"
 #include "fluid_node/fluid_model.hpp"
+#include "fluid_node/pressure_drop_probe.hpp"
 #include "msgs/bus.hpp"
 #include "msgs/node_link.hpp"
 
@@ -25,6 +26,7 @@ class FluidNode {
   msgs::NodeLink link_;
   msgs::Publisher<msgs::FluidFields> fields_out_;
   msgs::Subscriber<msgs::ParticleFields> particles_in_;
+  PressureDropProbe pressure_drop_;
 };
 
 }  // namespace coflux::fluid

@@ -20,6 +20,7 @@
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "dem_node/scene_check.hpp"
+#include "fluid_node/pressure_drop_probe.hpp"
 #include "fluid_node/scene_check.hpp"
 #include "launch/child_process.hpp"
 
@@ -92,6 +93,7 @@ bool render_progress(const std::string& line, bool tty) {
 void check_metric_names(const scene::Scene& s) {
   auto known = dem::metric_names();
   for (const auto& m : fluid::metric_names()) known.push_back(m);
+  for (const auto& m : fluid::PressureDropProbe::metric_names()) known.push_back(m);
   for (const auto& m : s.get_strings("output.metrics"))
     if (std::find(known.begin(), known.end(), m) == known.end()) {
       std::string list;
@@ -265,6 +267,9 @@ int run_scene(const RunRequest& req) {
       }
     }
     std::cerr << "coflux: summary in " << out << "/summary.json\n";
+    if (std::filesystem::exists(out + "/run.xdmf"))
+      std::cerr << "coflux: open " << out << "/run.xdmf in ParaView (fields and particles over "
+                << "time); draw the plots with: ./launch/coflux plot " << out << "\n";
   }
   return ok ? 0 : 1;
 }

@@ -119,13 +119,14 @@ TEST(SettlingSphere, FillsDefaultsAndLeavesOptionalKeysUnset) {
   EXPECT_NE(e.find("particles.velocities: not set and has no default"), std::string::npos) << e;
 }
 
-TEST(SettlingSphere, EmbeddedDefaultIsTheShippedFile) {
-  const Scene file = Scene::load_file(kSettlingSphere);
+TEST(DefaultScene, EmbeddedDefaultIsTheShippedFile) {
+  const std::string shipped = kSourceDir + "/launch/scenes/fluidized_bed_small.toml";
+  const Scene file = Scene::load_file(shipped);
   const Scene embedded = Scene::embedded_default();
   EXPECT_EQ(embedded.source_name(), "<default scene>");
-  EXPECT_EQ(embedded.original_text(), read_file(kSettlingSphere));
+  EXPECT_EQ(embedded.original_text(), read_file(shipped));
   EXPECT_EQ(embedded.hash(), file.hash());
-  EXPECT_EQ(embedded.get_string("scene.name"), "settling_sphere");
+  EXPECT_EQ(embedded.get_string("scene.name"), "fluidized_bed_small");
   const Scene changed = Scene::embedded_default({"particles.density=7800"});
   EXPECT_DOUBLE_EQ(changed.get_double("particles.density"), 7800.0);
   EXPECT_NE(changed.hash(), embedded.hash());

@@ -50,9 +50,9 @@ INSTANTIATE_TEST_SUITE_P(Combinations, SettlingSphere,
                                            Case{"glass_in_viscous_brine", 2e-3, 2442, 1100, 1e-2}),
                          [](const auto& info) { return std::string(info.param.name); });
 
-TEST(SettlingSphere, DefaultSceneIsTheSettlingSphere) {
-  const std::string out = fresh_dir("settling-default");
-  const auto r = run({}, out);
+TEST(SettlingSphere, ShippedSceneAsItIs) {
+  const std::string out = fresh_dir("settling-shipped");
+  const auto r = run({source("launch/scenes/settling_sphere.toml")}, out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const double eps = 1.0 - std::numbers::pi * 8e-9 / 6.0 / 8e-6;
   const double expected = paper_terminal_velocity(2e-3, 2442, 1000, 1e-3, 9.81, eps, 4.7);

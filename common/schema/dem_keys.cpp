@@ -54,7 +54,7 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
           // The porosity model names are checked against their registry (dem_node/scene_check.cpp).
           Key("dem.porosity_model", K::String,
               "how particle volume is spread over the cells (name of a porosity model)")
-              .or_default(R"("centre")"),
+              .or_default(R"("divided")"),
           Key("dem.min_porosity", K::Double,
               "lowest void fraction passed to the fluid and the drag (each clamp is counted)")
               .gt(0)

@@ -23,6 +23,12 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
               "coupling steps between two recorded steps in run.h5 (0: no record)")
               .ge(0)
               .or_default("1"),
+          Key("output.average_from", K::Double,
+              "time from which steady figures (pressure drop, bed height) are averaged; default "
+              "half of scene.duration; a fluid.inlet_table sweep averages each plateau's second "
+              "half instead")
+              .ge(0)
+              .in("s"),
           Key("output.progress_every", K::Int, "coupling steps between progress reports")
               .ge(1)
               .or_default("1"),

@@ -7,6 +7,7 @@ gtest_discover_tests(h5_wrapper_test)
 
 add_executable(semi_implicit_solver_test semi_implicit_solver_test.cpp)
 target_link_libraries(semi_implicit_solver_test PRIVATE coflux_dem GTest::gtest_main)
+target_compile_definitions(semi_implicit_solver_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
 gtest_discover_tests(semi_implicit_solver_test)
 
 

@@ -40,7 +40,8 @@ Eigen::Vector3d cell_sum(const std::vector<double>& f) {
 
 TEST(SemiImplicitForces, RefreshUsesTheNewVelocityWithTheSameWeights) {
   // Three beads in different cells, falling at different speeds, so the drag differs per bead.
-  const auto s = scene::Scene::embedded_default(
+  const auto s = scene::Scene::load_file(
+      COFLUX_SOURCE_DIR "/launch/scenes/settling_sphere.toml",
       {"particles.positions=[[0.05, 0.05, 0.9], [0.03, 0.07, 0.5], [0.09, 0.01, 0.2]]",
        "particles.velocities=[[0.0, 0.0, -0.1], [0.01, 0.0, -0.2], [0.0, 0.0, 0.0]]"});
   const Grid g = grid_from_scene(s);
@@ -68,7 +69,7 @@ TEST(SemiImplicitForces, RefreshUsesTheNewVelocityWithTheSameWeights) {
 }
 
 TEST(SemiImplicitForces, RefreshBeforeCoupleIsRefused) {
-  const auto s = scene::Scene::embedded_default();
+  const auto s = scene::Scene::load_file(COFLUX_SOURCE_DIR "/launch/scenes/settling_sphere.toml");
   const Grid g = grid_from_scene(s);
   DemSolver solver(s, g);
   const Fluid f = uniform(g, 0.0, 1000.0);

@@ -41,6 +41,18 @@ VansSolver::VansSolver(const scene::Scene& s)
   pressure_solver_ = make_pressure_solver(s.get_string("fluid.pressure_solver"),
                                           s.get_double("fluid.pressure_tolerance"),
                                           int(s.get_int("fluid.pressure_max_iterations")), mac_.n);
+  // The water starts still: p' uniform at the outlet's value, so the first FluidFields carry the
+  // hydrostatic gradient, not a jump from p' = 0 to the outlet's p' across the last half cell.
+  double outlet_sum = 0.0;
+  size_t outlet_faces = 0;
+  for_each_outlet_face(bc_, mac_, [&](int a, int, const std::array<int, 3>& p) {
+    Eigen::Vector3d x;
+    for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? p[b] : p[b] + 0.5) * mac_.h[b];
+    outlet_sum += bc_.outlet_pressure() - state_.density * g_hydro_.dot(x - lo_);
+    ++outlet_faces;
+  });
+  if (outlet_faces > 0)
+    std::fill(pressure_.begin(), pressure_.end(), outlet_sum / double(outlet_faces));
   const Eigen::Vector3d u0 = s.get_vec3("fluid.velocity");
   for (int a = 0; a < 3; ++a) std::fill(state_.u[a].begin(), state_.u[a].end(), u0[a]);
   apply_boundary_velocities(state_.u, 0.0);

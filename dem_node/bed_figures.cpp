@@ -1,0 +1,77 @@
+#include "dem_node/bed_figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace coflux::dem {
+
+std::vector<std::string> BedFigures::metric_names() { return {"bed_height", "bed_porosity"}; }
+
+BedFigures::BedFigures(const scene::Scene& s) {
+  const auto names = metric_names();
+  for (const auto& m : s.get_strings("output.metrics"))
+    if (std::find(names.begin(), names.end(), m) != names.end()) wanted_.push_back(m);
+  active_ = !wanted_.empty();
+  if (!active_) return;
+  const Eigen::Vector3d lo = s.get_vec3("domain.lo"), hi = s.get_vec3("domain.hi");
+  floor_ = lo.z();
+  area_ = s.has("walls.cylinder_radius")
+              ? std::numbers::pi * std::pow(s.get_double("walls.cylinder_radius"), 2)
+              : (hi.x() - lo.x()) * (hi.y() - lo.y());
+  plateaus_ = plateaus_from_scene(s);
+  const auto intervals =
+      size_t(s.get_double("scene.duration") / s.get_double("coupling.interval")) + 2;
+  height_.reserve(intervals);
+  porosity_.reserve(intervals);
+}
+
+double BedFigures::bed_height(const Particles& p) {
+  const size_t n = p.size();
+  if (n == 0) return 0.0;
+  scratch_.assign(p.z.begin(), p.z.end());
+  const size_t q = std::min(n - 1, size_t(std::ceil(0.99 * double(n))) - 1);
+  std::nth_element(scratch_.begin(), scratch_.begin() + std::ptrdiff_t(q), scratch_.end());
+  double radius = 0.0;
+  for (double d : p.diameter) radius = std::max(radius, 0.5 * d);
+  return scratch_[q] + radius - floor_;
+}
+
+double BedFigures::bed_porosity(const Particles& p, double height) const {
+  double solid = 0.0;
+  for (double v : p.volume) solid += v;
+  return height > 0.0 ? 1.0 - solid / (area_ * height) : 1.0;
+}
+
+void BedFigures::sample(double time, const Particles& p) {
+  if (!active_) return;
+  const double h = bed_height(p);
+  height_.add(time, h);
+  porosity_.add(time, bed_porosity(p, h));
+}
+
+void BedFigures::report(nlohmann::json& m) const {
+  if (!active_ || height_.empty()) return;
+  auto wanted = [&](const char* n) { return std::count(wanted_.begin(), wanted_.end(), n) > 0; };
+  if (!is_sweep(plateaus_)) {
+    const auto& p = plateaus_[0];
+    if (wanted("bed_height")) m["bed_height"] = height_.over(p.begin, p.end).mean;
+    if (wanted("bed_porosity")) m["bed_porosity"] = porosity_.over(p.begin, p.end).mean;
+    return;
+  }
+  for (const char* name : {"bed_height", "bed_porosity"}) {
+    if (!wanted(name)) continue;
+    const FigureHistory& h = std::string(name) == "bed_height" ? height_ : porosity_;
+    nlohmann::json table = nlohmann::json::array();
+    for (const Plateau& p : plateaus_) {
+      const WindowStats w = h.over(p.begin, p.end);
+      table.push_back({{"velocity", p.velocity},
+                       {"branch", p.rising ? "fluidization" : "defluidization"},
+                       {name, w.mean},
+                       {"fluctuation", w.std_dev}});
+    }
+    m[name] = table;
+  }
+}
+
+}  // namespace coflux::dem

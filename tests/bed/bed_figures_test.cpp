@@ -1,0 +1,151 @@
+// The figures a fluidized-bed run reports, checked on inputs whose answer is known exactly:
+// v_mf from a pressure-drop curve made of two lines, the plateaus of an inlet sweep, the pressure
+// drop summed from a pressure gradient of known integral, and the height and porosity of a
+// lattice bed counted by hand.
+#include "dem_node/bed_figures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "common/min_fluidization.hpp"
+#include "common/plateaus.hpp"
+#include "common/scene.hpp"
+#include "fluid_node/pressure_drop_probe.hpp"
+
+namespace coflux {
+namespace {
+
+scene::Scene bed_scene(const std::vector<std::string>& sets) {
+  const char* text = R"(
+[scene]
+name = "bed"
+duration = 10.0
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [0.02, 0.02, 0.1]
+cells = [4, 4, 20]
+[coupling]
+interval = 1.0e-3
+[fluid]
+model = "vans"
+density = 1000.0
+viscosity = 1.0e-3
+inlet_velocity = 0.05
+boundary_z_lo = "inlet"
+boundary_z_hi = "outlet"
+[gravity]
+g = [0.0, 0.0, -9.81]
+[particles]
+diameter = 2.0e-3
+density = 2442.0
+positions = [[0.01, 0.01, 0.01]]
+[output]
+metrics = ["pressure_drop", "bed_height", "bed_porosity"]
+)";
+  return scene::Scene::load_text(text, "bed.toml", sets);
+}
+
+TEST(MinFluidization, TwoLinesCrossWhereTheyShould) {
+  // dp = 20000 U below 0.025 m/s, 500 Pa above: v_mf = 0.025 exactly.
+  std::vector<CurvePoint> c;
+  for (double u : {0.005, 0.01, 0.015, 0.02, 0.03, 0.04, 0.05})
+    c.push_back({u, std::min(20000.0 * u, 500.0)});
+  const auto f = min_fluidization(c);
+  ASSERT_TRUE(f);
+  EXPECT_NEAR(f->v_mf, 0.025, 1e-12);
+  EXPECT_NEAR(f->dp_fluidized, 500.0, 1e-9);
+  EXPECT_EQ(f->packed_points, 4u);
+}
+
+TEST(MinFluidization, NoisyCurveStaysClose) {
+  // 1% alternating noise on both lines moves the crossing by about as much.
+  std::vector<CurvePoint> c;
+  int i = 0;
+  for (double u : {0.004, 0.008, 0.012, 0.016, 0.02, 0.03, 0.035, 0.04, 0.045})
+    c.push_back({u, std::min(25000.0 * u, 600.0) * (1.0 + ((i++ % 2) ? 0.01 : -0.01))});
+  const auto f = min_fluidization(c);
+  ASSERT_TRUE(f);
+  EXPECT_NEAR(f->v_mf, 0.024, 0.024 * 0.03);
+}
+
+TEST(MinFluidization, RefusesACurveWithoutAPackedBranch) {
+  EXPECT_FALSE(min_fluidization({{0.03, 500.0}, {0.04, 500.0}}));
+}
+
+TEST(Plateaus, SteadyRunAveragesItsSecondHalf) {
+  const auto p = plateaus_from_scene(bed_scene({}));
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_DOUBLE_EQ(p[0].begin, 5.0);
+  EXPECT_DOUBLE_EQ(p[0].end, 10.0);
+  EXPECT_DOUBLE_EQ(p[0].velocity, 0.05);
+  EXPECT_DOUBLE_EQ(plateaus_from_scene(bed_scene({"output.average_from=2.0"}))[0].begin, 2.0);
+  EXPECT_THROW(plateaus_from_scene(bed_scene({"output.average_from=12.0"})), scene::SceneError);
+}
+
+TEST(Plateaus, SweepUpAndDown) {
+  // Up 0.01 -> 0.03 and down again, each held 2 s with 0.5 s ramps between.
+  const auto p = plateaus_from_scene(bed_scene(
+      {"fluid.inlet_table=[0.0, 0.01, 2.0, 0.01, 2.5, 0.03, 4.5, 0.03, 5.0, 0.01, 7.0, 0.01]"}));
+  ASSERT_EQ(p.size(), 4u);  // the last velocity is held to t = 10 s: a fourth plateau
+  EXPECT_DOUBLE_EQ(p[0].begin, 1.0);
+  EXPECT_TRUE(p[0].rising);
+  EXPECT_DOUBLE_EQ(p[1].velocity, 0.03);
+  EXPECT_TRUE(p[1].rising);
+  EXPECT_DOUBLE_EQ(p[1].begin, 3.5);
+  EXPECT_FALSE(p[2].rising);
+  EXPECT_DOUBLE_EQ(p[2].velocity, 0.01);
+  EXPECT_DOUBLE_EQ(p[3].begin, 8.5);
+  EXPECT_DOUBLE_EQ(p[3].end, 10.0);
+}
+
+TEST(PressureDropProbe, IntegratesTheDynamicGradient) {
+  // dp/dz = rho g_z - G inside 0 < z < 0.05 (a bed), rho g_z above: dP = G * 0.05 exactly, as
+  // the cells split the bed at a face.
+  const auto s = bed_scene({});
+  fluid::PressureDropProbe probe(s);
+  ASSERT_TRUE(probe.active());
+  const double G = 6000.0, rho_g = 1000.0 * -9.81;
+  std::vector<double> gp(3 * 4 * 4 * 20, 0.0);
+  for (int k = 0; k < 20; ++k)
+    for (int c = 0; c < 16; ++c) gp[3 * (c + 16 * k) + 2] = rho_g - (k < 10 ? G : 0.0);
+  EXPECT_NEAR(probe.pressure_drop(gp), G * 0.05, 1e-9 * G);
+}
+
+TEST(PressureDropProbe, ColumnAveragesOnlyOpenCells) {
+  // With a column of radius 8 mm the corner cells are outside; whatever the gradient there,
+  // it does not count.
+  const auto s = bed_scene({"walls.cylinder_radius=0.008", "walls.cylinder_axis=[0.01, 0.01]"});
+  fluid::PressureDropProbe probe(s);
+  std::vector<double> gp(3 * 4 * 4 * 20, 1000.0 * -9.81);
+  for (int k = 0; k < 20; ++k)
+    for (int c : {0, 3, 12, 15}) gp[3 * (c + 16 * k) + 2] = -1e9;
+  EXPECT_NEAR(probe.pressure_drop(gp), 0.0, 1e-9);
+}
+
+TEST(BedFigures, LatticeHeightAndPorosity) {
+  // 10 x 10 beads per layer on a 2 mm pitch, 10 layers: 99% of the centres lie at or below the
+  // top layer's, z = 0.019, so H = 0.019 + 0.001 = 0.02 m; eps = 1 - 1000 V_p / (A H).
+  const auto s = bed_scene({});
+  dem::BedFigures bed(s);
+  dem::Particles p;
+  p.resize(1000);
+  const double d = 2e-3, vp = std::numbers::pi * d * d * d / 6;
+  for (int k = 0, i = 0; k < 10; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int l = 0; l < 10; ++l, ++i) {
+        p.x[size_t(i)] = 1e-3 + 2e-3 * l;
+        p.y[size_t(i)] = 1e-3 + 2e-3 * j;
+        p.z[size_t(i)] = 1e-3 + 2e-3 * k;
+        p.diameter[size_t(i)] = d;
+        p.volume[size_t(i)] = vp;
+      }
+  const double h = bed.bed_height(p);
+  EXPECT_NEAR(h, 0.02, 1e-15);
+  EXPECT_NEAR(bed.bed_porosity(p, h), 1.0 - 1000 * vp / (0.02 * 0.02 * 0.02),
+              1e-13);  // a sum of 1000
+}
+
+}  // namespace
+}  // namespace coflux

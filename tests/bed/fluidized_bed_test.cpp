@@ -1,0 +1,49 @@
+// The default scene end to end (real launcher, coupler, vans fluid_node and dem_node over DDS on
+// loopback): a two-way fluidized bed of 2,000 beads. Whatever the drag law, a fluidized bed's
+// pressure drop carries the buoyant weight of its particles per unit area (momentum conservation,
+// REFERENCE.md); the run's time-averaged pressure drop must land within 2% of it. The bed must
+// also have expanded beyond its packed height and stayed bounded, and the exchanged momentum
+// must balance to round-off.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "tests/run_helpers.hpp"
+
+namespace coflux::test {
+namespace {
+
+// `coflux run` with no scene: the README's first command.
+TEST(FluidizedBed, DefaultScenePressureDropCarriesTheBuoyantWeight) {
+  const std::string out = fresh_dir("fluidized-bed");
+  const auto r = run({}, out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.summary.value("status", ""), "ok") << r.summary.dump(2);
+  ASSERT_EQ(r.summary.value("scene", ""), "fluidized_bed_small");
+  const auto& m = r.summary["metrics"];
+
+  // The scene: 2000 beads of 2 mm, 2442 kg/m^3, in water, over a 20 mm x 20 mm section.
+  const double n = 2000, d = 2e-3, rho_p = 2442, rho_f = 1000, g = 9.81, area = 0.02 * 0.02;
+  ASSERT_EQ(m["particle_count"].get<double>(), n);
+  const double weight = n * std::numbers::pi * d * d * d / 6 * (rho_p - rho_f) * g / area;
+  const double dp = m["pressure_drop"].get<double>();
+  EXPECT_NEAR(dp, weight, 0.02 * weight) << "buoyant weight per area " << weight << " Pa";
+
+  // Packed at about 0.6 the bed would stand N V_p / (0.6 A) ~ 35 mm; fluidized it is taller, and
+  // it stays well inside the 120 mm column.
+  const double packed = n * std::numbers::pi * d * d * d / 6 / (0.6 * area);
+  const double height = m["bed_height"].get<double>();
+  EXPECT_GT(height, 1.1 * packed);
+  EXPECT_LT(height, 0.1);
+  const double eps = m["bed_porosity"].get<double>();
+  EXPECT_GT(eps, 0.4);
+  EXPECT_LT(eps, 0.9);
+  // Numerically quiet: a porosity that jumps as particles cross cells would make the fluid's
+  // continuity source, hence the pressure drop, swing by far more than the weight every interval
+  // (the divided model does: +-1000 Pa here); the smooth kernel keeps it within a few per cent.
+  EXPECT_LT(m["pressure_drop_fluctuation"].get<double>(), 0.1 * weight);
+  EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
+}
+
+}  // namespace
+}  // namespace coflux::test
