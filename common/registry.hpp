@@ -3,6 +3,7 @@
 // metrics), in the manner of LAMMPS styles. A style registers itself from its own file with
 // COFLUX_REGISTER, so adding one is one file plus one line in its CMakeLists; the libraries that
 // hold styles are CMake OBJECT libraries so the linker never drops a registration.
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -42,11 +43,23 @@ class Registry {
     if (it == factories_.end())
       throw std::invalid_argument("unknown " + std::string(Base::kind) + " '" + name +
                                   "' (known: " + names_joined() + ")");
+    ++built_[name];
     return it->second(std::forward<Args>(args)...);
+  }
+  // How many objects of each registered style this process built, zeros included: a style a
+  // scene left out shows 0, the proof that it did no work (summary.json counters.*.built).
+  std::map<std::string, uint64_t> built() const {
+    std::map<std::string, uint64_t> out;
+    for (const auto& [k, v] : factories_) {
+      const auto it = built_.find(k);
+      out[k] = it == built_.end() ? 0 : it->second;
+    }
+    return out;
   }
 
  private:
   std::map<std::string, Factory> factories_;
+  mutable std::map<std::string, uint64_t> built_;
 };
 
 }  // namespace coflux

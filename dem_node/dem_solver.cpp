@@ -5,7 +5,9 @@
 #include <stdexcept>
 
 #include "common/scene.hpp"
+#include "dem_node/contact_model.hpp"
 #include "dem_node/contacts.hpp"
+#include "dem_node/drag_law.hpp"
 #include "dem_node/initial_state.hpp"
 #include "dem_node/nscd.hpp"
 #include "dem_node/porosity_model.hpp"
@@ -287,6 +289,10 @@ nlohmann::json DemSolver::report() const {
                                 : nscd_   ? nscd_->touching()
                                           : 0},
                    {"wall_contacts", contacts_ ? contacts["wall_contacts"].get<uint64_t>() : 0}};
+  r["counters"]["built"] = {{"effect", EffectRegistry::instance().built()},
+                            {"drag_law", DragLawRegistry::instance().built()},
+                            {"contact_model", ContactModelRegistry::instance().built()},
+                            {"porosity_model", PorosityModelRegistry::instance().built()}};
   return r;
 }
 

@@ -17,3 +17,13 @@ add_executable(porosity_feedback_test porosity_feedback_test.cpp)
 target_link_libraries(porosity_feedback_test PRIVATE coflux_dem GTest::gtest_main)
 target_compile_definitions(porosity_feedback_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
 gtest_discover_tests(porosity_feedback_test)
+
+add_executable(effects_called_test effects_called_test.cpp)
+target_link_libraries(effects_called_test PRIVATE coflux_process nlohmann_json::nlohmann_json
+                                                  GTest::gtest_main)
+target_compile_definitions(effects_called_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
+                                                       COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(effects_called_test coflux coupler fluid_node dem_node)
+gtest_discover_tests(effects_called_test
+  PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+             DISCOVERY_TIMEOUT 30)

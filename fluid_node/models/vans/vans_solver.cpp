@@ -329,19 +329,23 @@ void VansSolver::fields(std::vector<double>& velocity,
 nlohmann::json VansSolver::report() const {
   nlohmann::json effects = nlohmann::json::object();
   for (const auto& e : effects_) effects[e->name()] = e->counters();
-  return {{"metrics", nlohmann::json::object()},
-          {"effects", effects},
-          {"counters",
-           {{"intervals", intervals_},
-            {"substeps", substeps_},
-            {"pressure_solver", pressure_solver_->name()},
-            {"pressure_iterations", pressure_iterations_},
-            {"pressure_assemblies", assemblies_},
-            {"unconverged_pressure_solves", unconverged_},
-            {"max_relative_divergence", max_divergence_},
-            {"max_cfl", max_cfl_},
-            {"impulse_received", {received_.x(), received_.y(), received_.z()}},
-            {"momentum_source_total", {corrections_.x(), corrections_.y(), corrections_.z()}}}}};
+  nlohmann::json r = {
+      {"metrics", nlohmann::json::object()},
+      {"effects", effects},
+      {"counters",
+       {{"intervals", intervals_},
+        {"substeps", substeps_},
+        {"pressure_solver", pressure_solver_->name()},
+        {"pressure_iterations", pressure_iterations_},
+        {"pressure_assemblies", assemblies_},
+        {"unconverged_pressure_solves", unconverged_},
+        {"max_relative_divergence", max_divergence_},
+        {"max_cfl", max_cfl_},
+        {"impulse_received", {received_.x(), received_.y(), received_.z()}},
+        {"momentum_source_total", {corrections_.x(), corrections_.y(), corrections_.z()}}}}};
+  r["counters"]["built"] = {{"fluid_effect", FluidEffectRegistry::instance().built()},
+                            {"fluid_model", FluidModelRegistry::instance().built()}};
+  return r;
 }
 
 }  // namespace coflux::fluid::vans
