@@ -27,3 +27,13 @@ add_dependencies(effects_called_test coflux coupler fluid_node dem_node)
 gtest_discover_tests(effects_called_test
   PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
              DISCOVERY_TIMEOUT 30)
+
+add_executable(hard_cases_test hard_cases_test.cpp)
+target_link_libraries(hard_cases_test PRIVATE coflux_process nlohmann_json::nlohmann_json
+                                              GTest::gtest_main)
+target_compile_definitions(hard_cases_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
+                                                   COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(hard_cases_test coflux coupler fluid_node dem_node)
+gtest_discover_tests(hard_cases_test
+  PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+             DISCOVERY_TIMEOUT 30 TIMEOUT 300)
