@@ -62,6 +62,7 @@ void Contacts::load_state(const StateBlock& s, const std::string& p) {
   if (f.size() != 5) throw StateError("checkpoint: " + p + "found has the wrong length");
   contacts_found_ = f[0], wall_contacts_found_ = f[1], pairs_checked_ = f[2], contacts_now_ = f[3],
   wall_contacts_now_ = f[4];
+  indexed_rebuild_ = ~uint64_t{0};  // the loaded list is new: index its pairs before the next use
 }
 
 void Nscd::save_state(StateBlock& s, const std::string& p) const {

@@ -5,7 +5,9 @@
 #include <stdexcept>
 
 #include "common/scene.hpp"
+#include "dem_node/contact_model.hpp"
 #include "dem_node/contacts.hpp"
+#include "dem_node/drag_law.hpp"
 #include "dem_node/initial_state.hpp"
 #include "dem_node/nscd.hpp"
 #include "dem_node/porosity_model.hpp"
@@ -13,7 +15,7 @@
 
 namespace coflux::dem {
 
-DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid) {
+DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed_(s) {
   check_scene_names(s);
   const double d_scene = s.get_double("particles.diameter");
   const double rho = s.get_double("particles.density");
@@ -255,6 +257,7 @@ Eigen::Vector3d DemSolver::advance(double dt) {
   }
   t_ += dt;
   ++intervals_;
+  bed_.sample(t_, p_);
   coupled_ = false;  // the next refresh_fluid_forces() needs a couple() first
   return sums_.force_on_particles * dt;
 }
@@ -285,6 +288,7 @@ nlohmann::json DemSolver::report() const {
       m[name] = kinetic_energy();
     }
   }
+  bed_.report(m);
   auto& eff = r["effects"] = nlohmann::json::object();
   for (const auto& e : effects_)
     eff[e->name()] = {{"calls", e->counters().calls},
@@ -306,6 +310,10 @@ nlohmann::json DemSolver::report() const {
                                 : nscd_   ? nscd_->touching()
                                           : 0},
                    {"wall_contacts", contacts_ ? contacts["wall_contacts"].get<uint64_t>() : 0}};
+  r["counters"]["built"] = {{"effect", EffectRegistry::instance().built()},
+                            {"drag_law", DragLawRegistry::instance().built()},
+                            {"contact_model", ContactModelRegistry::instance().built()},
+                            {"porosity_model", PorosityModelRegistry::instance().built()}};
   return r;
 }
 

@@ -426,20 +426,24 @@ nlohmann::json VansSolver::report() const {
     for (const auto& name : metrics_)
       if (m.contains(name)) metrics[name] = m[name];
   }
-  return {{"metrics", metrics},
-          {"effects", effects},
-          {"counters",
-           {{"intervals", intervals_},
-            {"substeps", substeps_},
-            {"pressure_solver", pressure_solver_->name()},
-            {"pressure_iterations", pressure_iterations_},
-            {"pressure_cpu_s", pressure_cpu_s_},
-            {"pressure_assemblies", assemblies_},
-            {"unconverged_pressure_solves", unconverged_},
-            {"max_relative_divergence", max_divergence_},
-            {"max_cfl", max_cfl_},
-            {"impulse_received", {received_.x(), received_.y(), received_.z()}},
-            {"momentum_source_total", {corrections_.x(), corrections_.y(), corrections_.z()}}}}};
+  nlohmann::json r = {
+      {"metrics", metrics},
+      {"effects", effects},
+      {"counters",
+       {{"intervals", intervals_},
+        {"substeps", substeps_},
+        {"pressure_solver", pressure_solver_->name()},
+        {"pressure_iterations", pressure_iterations_},
+        {"pressure_cpu_s", pressure_cpu_s_},
+        {"pressure_assemblies", assemblies_},
+        {"unconverged_pressure_solves", unconverged_},
+        {"max_relative_divergence", max_divergence_},
+        {"max_cfl", max_cfl_},
+        {"impulse_received", {received_.x(), received_.y(), received_.z()}},
+        {"momentum_source_total", {corrections_.x(), corrections_.y(), corrections_.z()}}}}};
+  r["counters"]["built"] = {{"fluid_effect", FluidEffectRegistry::instance().built()},
+                            {"fluid_model", FluidModelRegistry::instance().built()}};
+  return r;
 }
 
 }  // namespace coflux::fluid::vans

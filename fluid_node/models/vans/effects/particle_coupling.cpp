@@ -9,6 +9,10 @@
 // (beta on the diagonal, beta_face the mean of the two cells); the solver hands this effect F_pf
 // less the drag the DEM summed at u_f(t_k), beta V (u_f(t_k) - u_s), so that the drag is applied
 // once. With one_way the fluid ignores the particles.
+// A face the grid does not solve (a wall, an inlet, a face closed by the column mask) carries no
+// velocity to accelerate: the half of a cell's force that would act there is taken by that
+// boundary, as the boundary takes the pressure; the fluid's pressure drop over the bed is read
+// with the same half-cell rule (fluid_node/pressure_drop_probe.hpp).
 #include "common/scene.hpp"
 #include "fluid_node/models/vans/fluid_effect.hpp"
 
