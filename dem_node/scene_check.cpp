@@ -52,28 +52,6 @@ static void check_porosity_feedback(const scene::Scene& s) {
              "'kernel' (smooth) or 'divided' (or coupling.scheme = \"one_way\")");
 }
 
-// The centre model puts a particle's whole volume in the cell of its centre, so eps jumps by
-// V_p / V_cell the instant a centre crosses a face (a whole lattice plane at once when the plane
-// sits on a face). A two-way fluid turns that jump into a continuity source V dEps / dt and an
-// interstitial velocity spike of about dEps h / (eps dt); the drag of the spike kicks the
-// particles back by an amount independent of the interval, so shrinking the interval does not
-// help. One-way coupling never feeds eps back and keeps the paper's centre model.
-static void check_porosity_feedback(const scene::Scene& s) {
-  if (s.get_string("dem.porosity_model") != "centre") return;
-  if (s.get_string("fluid.model") == "reservoir" || s.get_string("coupling.scheme") == "one_way")
-    return;
-  const auto effects = s.get_strings("fluid.effects");
-  if (std::find(effects.begin(), effects.end(), "particle_coupling") == effects.end()) return;
-  const Grid g = grid_from_scene(s);
-  const double d = s.get_double("particles.diameter");
-  const double jump = M_PI / 6.0 * d * d * d / g.cell_volume();
-  s.fail("dem.porosity_model",
-         "'centre' cannot feed a two-way fluid: eps jumps by V_p/V_cell = " + fmt_jump(jump) +
-             " each time a particle centre crosses a cell face, and the fluid's continuity turns "
-             "that into a velocity spike whose drag kick does not shrink with the interval; use "
-             "'divided' or 'kernel' (or coupling.scheme = \"one_way\")");
-}
-
 void check_scene_names(const scene::Scene& s) {
   if (!s.has("particles.diameter")) return;  // no particles: no DEM
   const auto& effects = EffectRegistry::instance();
