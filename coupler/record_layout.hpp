@@ -26,9 +26,10 @@
 // A resumed run (coflux run --resume) cuts every dataset back to its length at the checkpoint and
 // appends from there; the root attribute `resumed` gets a line per resume ("step K by run ID").
 //
-// Row k of /fields holds the fields exchanged at t_k. /steps/step is extended last in every step
-// and the file is flushed after it, so a reader that trusts /steps/step's length (and
-// /balance/step's) reads only complete steps, even from a run that was killed.
+// Row k of /fields holds the fields exchanged at t_k. After each step is flushed, the root
+// attribute `complete_rows` = [rows of /steps, rows of /balance] is written and flushed in turn:
+// a reader of a killed run reads that many rows and no more. The datasets' own lengths may run
+// ahead of their data, since HDF5 can write a grown extent before the chunk it grew into.
 namespace coflux::record {
 
 inline constexpr const char* kFormat = "coflux-run 1";

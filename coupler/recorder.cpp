@@ -180,6 +180,12 @@ void Recorder::add_balance(const msgs::Balance& b) {
   set("/balance/cum_rel_imbalance").append(b.cum_rel_imbalance);
   set("/balance/step").append(uint64_t(b.header.step));
   file_.flush();
+  // Everything above is in the file now. A reader of a killed run trusts these counts, not the
+  // datasets' extents: HDF5 may write an extent (metadata) before the chunk it grew into.
+  file_.root().set_attribute("complete_rows",
+                             std::vector<uint64_t>{uint64_t(set("/steps/step").rows()),
+                                                   uint64_t(set("/balance/step").rows())});
+  file_.flush();
 }
 
 void Recorder::write_xdmf() const {

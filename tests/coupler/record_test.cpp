@@ -60,7 +60,12 @@ TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
   EXPECT_EQ(grid.u64_attribute("cells"), (std::vector<uint64_t>{5, 5, 50}));
   EXPECT_EQ(grid.double_attribute("hi"), (std::vector<double>{0.1, 0.1, 1.0}));
 
-  const auto steps = dataset(f, "/steps/step").read_all_u64();
+  // complete_rows: the steps and balance rows flushed whole before the kill.
+  ASSERT_TRUE(f.root().has_attribute("complete_rows"));
+  auto steps = dataset(f, "/steps/step").read_all_u64();
+  const auto complete = f.root().u64_attribute("complete_rows");
+  ASSERT_LE(complete.at(0), steps.size());
+  steps.resize(complete.at(0));
   const auto times = dataset(f, "/steps/time").read_all_double();
   ASSERT_EQ(steps.size(), kSteps);
   ASSERT_EQ(dataset(f, "/balance/step").rows(), kSteps);
