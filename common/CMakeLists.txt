@@ -48,6 +48,7 @@ add_library(coflux_common STATIC
   schema/output_keys.cpp
   plateaus.cpp
   min_fluidization.cpp
+  column_cells.cpp
 )
 target_include_directories(coflux_common
   PUBLIC ${COFLUX_REPO_DIR}

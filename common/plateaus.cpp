@@ -28,20 +28,31 @@ std::vector<Plateau> plateaus_from_scene(const scene::Scene& s) {
   }
   // The last velocity is held after the table ends: a plateau up to the end of the run.
   const double t_last = v[v.size() - 2], u_last = v.back();
+  double last_start = out.empty() ? 0.0 : 2.0 * out.back().begin - out.back().end;
   if (t_last < duration &&
       (out.empty() || out.back().end < t_last + 1e-12 || out.back().velocity != u_last)) {
     out.push_back({t_last + 0.5 * (duration - t_last), duration, u_last,
                    previous < 0.0 || u_last >= previous});
+    last_start = t_last;
   } else if (!out.empty() && out.back().velocity == u_last && out.back().end < duration) {
     // The last plateau of the table continues to the end of the run: average its second half.
-    const double start = 2.0 * out.back().begin - out.back().end;
-    out.back().begin = start + 0.5 * (duration - start);
+    out.back().begin = last_start + 0.5 * (duration - last_start);
     out.back().end = duration;
   }
   if (out.empty())
     s.fail("fluid.inlet_table",
            "has no plateau (two equal consecutive velocities) before scene.duration to average "
            "the figures over");
+  // output.average_from moves the start of the final velocity's window (a shortened run, or a
+  // bed that takes longer than half the plateau to settle).
+  if (s.has("output.average_from")) {
+    const double from = s.get_double("output.average_from");
+    if (from < last_start - 1e-12 || from >= out.back().end)
+      s.fail("output.average_from", "must lie in the final plateau of fluid.inlet_table (" +
+                                        std::to_string(last_start) + " to " +
+                                        std::to_string(out.back().end) + " s)");
+    out.back().begin = from;
+  }
   return out;
 }
 

@@ -31,4 +31,27 @@ void centre_weights(const Particles& p, const Grid& g, CouplingWeights& w) {
   w.offset[n] = uint32_t(n);
 }
 
+void spill_into_column(const ColumnCells& column, const CouplingWeights& in, CouplingWeights& out) {
+  const size_t n = in.offset.empty() ? 0 : in.offset.size() - 1;
+  out.offset.resize(in.offset.size());
+  out.cell.clear();
+  out.weight.clear();
+  for (size_t i = 0; i < n; ++i) {
+    out.offset[i] = uint32_t(out.cell.size());
+    for (uint32_t e = in.offset[i]; e < in.offset[i + 1]; ++e) {
+      const size_t c = in.cell[e];
+      if (column.open(c)) {
+        out.cell.push_back(uint32_t(c));
+        out.weight.push_back(in.weight[e]);
+      } else {
+        column.for_each_spill(c, [&](size_t to, double fraction) {
+          out.cell.push_back(uint32_t(to));
+          out.weight.push_back(in.weight[e] * fraction);
+        });
+      }
+    }
+  }
+  if (n > 0) out.offset[n] = uint32_t(out.cell.size());
+}
+
 }  // namespace coflux::dem

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/column_cells.hpp"
 #include "common/grid.hpp"
 #include "dem_node/particles.hpp"
 
@@ -20,5 +21,10 @@ struct CouplingWeights {
 // `centre`: the whole particle in the cell that holds its centre. Throws std::runtime_error
 // naming the particle when one has left the domain.
 void centre_weights(const Particles& p, const Grid& g, CouplingWeights& w);
+
+// The weights with every entry in a cell the column masks spilled into the open cells that
+// took its sliver (common/column_cells.hpp): a particle's weights still sum to 1, and the fluid
+// sees all of its volume and force. `out` keeps its capacity from call to call.
+void spill_into_column(const ColumnCells& column, const CouplingWeights& in, CouplingWeights& out);
 
 }  // namespace coflux::dem

@@ -47,6 +47,9 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
   substeps_ = int(s.get_int("dem.substeps"));
   porosity_model_ = PorosityModelRegistry::instance().make(s.get_string("dem.porosity_model"), s);
   min_porosity_ = s.get_double("dem.min_porosity");
+  // The fluid's cut of the column, so the beads' porosity is of the volume open to them; a
+  // coupling grid too coarse to cut (a DEM-only scene) has no fluid that would read it.
+  if (grid_.n[0] >= 3 && grid_.n[1] >= 3) column_ = ColumnCells::from_scene(s, grid_);
   metrics_ = s.get_strings("output.metrics");
 
   for (const auto& name : s.get_strings("dem.effects")) {
@@ -124,6 +127,10 @@ const CellSums& DemSolver::couple(const FluidView& fluid) {
   const size_t n = p_.size(), nc = grid_.cells();
   const double vcell = grid_.cell_volume();
   porosity_model_->weights(p_, grid_, weights_);
+  if (column_) {
+    spill_into_column(*column_, weights_, spilled_);
+    std::swap(weights_, spilled_);
+  }
 
   // Porosity and solid velocity from the particle volumes.
   std::fill(sums_.solid_velocity.begin(), sums_.solid_velocity.end(), 0.0);
@@ -145,7 +152,10 @@ const CellSums& DemSolver::couple(const FluidView& fluid) {
     cell_solid_[c] = solid[c];
     if (solid[c] > 0)
       for (int a = 0; a < 3; ++a) sums_.solid_velocity[3 * c + a] /= solid[c];
-    solid[c] = 1.0 - solid[c] / vcell;
+    // Relative to the volume open to the beads: a cut cell of the column holds less than V_cell;
+    // a masked one is empty after the spill.
+    const double open_volume = column_ ? column_->open_share(c) * vcell : vcell;
+    solid[c] = open_volume > 0.0 ? 1.0 - solid[c] / open_volume : 1.0;
     if (solid[c] < min_porosity_) {  // a cell packed beyond what the drag laws can take
       solid[c] = min_porosity_;
       ++porosity_clamps_last_;

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,7 +103,8 @@ class DemSolver {
   Forces substep_force_;  // body + contact; carries torques only when contacts are active
   FluidAtParticles at_;
   std::vector<double> drag_coefficient_;
-  CouplingWeights weights_;
+  CouplingWeights weights_, spilled_;
+  std::optional<ColumnCells> column_;  // the fluid's cut of the column wall, when there is one
   std::unique_ptr<PorosityModel> porosity_model_;
   double min_porosity_ = 0.0;
   std::vector<double> cell_solid_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "common/column_cells.hpp"
 #include "common/min_fluidization.hpp"
 #include "common/scene_grid.hpp"
 
@@ -24,20 +25,15 @@ PressureDropProbe::PressureDropProbe(const scene::Scene& s) : grid_(grid_from_sc
       s.fail("output.metrics", std::string("metric '") + m +
                                    "' needs a fluidization sweep: a fluid.inlet_table with "
                                    "several velocity plateaus");
-  const bool column = s.has("walls.cylinder_radius") && s.has("walls.cylinder_axis");
-  double cx = 0, cy = 0, r = 0;
-  if (column) {
-    const auto axis = s.get_doubles("walls.cylinder_axis");
-    cx = axis.at(0);
-    cy = axis.at(1);
-    r = s.get_double("walls.cylinder_radius");
-  }
-  // The same rule as the fluid's column mask: a cell is open when its centre is inside.
+  // The column's cut (common/column_cells.hpp): each open column of cells weighs by its share.
+  const auto cut = ColumnCells::from_scene(s, grid_);
   for (int j = 0; j < grid_.n[1]; ++j)
     for (int i = 0; i < grid_.n[0]; ++i) {
-      const Eigen::Vector3d c = grid_.centre(i, j, 0);
-      const double dx = c.x() - cx, dy = c.y() - cy;
-      if (!column || dx * dx + dy * dy < r * r) open_columns_.push_back(grid_.index(i, j, 0));
+      const size_t c = grid_.index(i, j, 0);
+      if (!cut)
+        open_columns_.push_back({c, 1.0});
+      else if (cut->open(c))
+        open_columns_.push_back({c, cut->open_share(c)});
     }
   history_.reserve(size_t(s.get_double("scene.duration") / s.get_double("coupling.interval")) + 2);
 }
@@ -45,13 +41,14 @@ PressureDropProbe::PressureDropProbe(const scene::Scene& s) : grid_(grid_from_sc
 double PressureDropProbe::pressure_drop(const std::vector<double>& gp) const {
   const size_t layer = size_t(grid_.n[0]) * size_t(grid_.n[1]);
   const double h = grid_.spacing().z();
-  double total = 0.0;
-  for (size_t c0 : open_columns_) {
+  double total = 0.0, weight = 0.0;
+  for (const auto& [c0, share] : open_columns_) {
     double column = 0.0;
     for (int k = 0; k < grid_.n[2]; ++k) column += gp[3 * (c0 + size_t(k) * layer) + 2] - rho_g_z_;
-    total -= column * h;
+    total -= share * column * h;
+    weight += share;
   }
-  return open_columns_.empty() ? 0.0 : total / double(open_columns_.size());
+  return weight > 0.0 ? total / weight : 0.0;
 }
 
 void PressureDropProbe::sample(double time, const std::vector<double>& gp) {

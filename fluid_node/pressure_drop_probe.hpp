@@ -13,6 +13,7 @@
 // curve (common/min_fluidization.hpp).
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/figure_history.hpp"
@@ -37,7 +38,8 @@ class PressureDropProbe {
  private:
   Grid grid_;
   double rho_g_z_ = 0.0;
-  std::vector<size_t> open_columns_;  // cell index of the bottom cell of each open column
+  // The bottom cell of each open column of cells and its open share (1 without a column wall).
+  std::vector<std::pair<size_t, double>> open_columns_;
   std::vector<Plateau> plateaus_;
   std::vector<std::string> wanted_;
   bool active_ = false;

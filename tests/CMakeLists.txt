@@ -6,6 +6,10 @@ target_link_libraries(scene_test PRIVATE coflux_common GTest::gtest_main)
 target_compile_definitions(scene_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
 gtest_discover_tests(scene_test)
 
+add_executable(column_cells_test column_cells_test.cpp)
+target_link_libraries(column_cells_test PRIVATE coflux_common GTest::gtest_main)
+gtest_discover_tests(column_cells_test)
+
 add_executable(sample_validation_test sample_validation_test.cpp)
 target_link_libraries(sample_validation_test PRIVATE coflux_msgs GTest::gtest_main)
 gtest_discover_tests(sample_validation_test)

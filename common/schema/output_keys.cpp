@@ -32,8 +32,8 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
               .or_default("0"),
           Key("output.average_from", K::Double,
               "time from which steady figures (pressure drop, bed height) are averaged; default "
-              "half of scene.duration; a fluid.inlet_table sweep averages each plateau's second "
-              "half instead")
+              "half of scene.duration; with a fluid.inlet_table each plateau's second half is "
+              "averaged, and this moves the start of the final plateau's window")
               .ge(0)
               .in("s"),
           Key("output.progress_every", K::Int, "coupling steps between progress reports")

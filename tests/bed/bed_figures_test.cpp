@@ -100,6 +100,21 @@ TEST(Plateaus, SweepUpAndDown) {
   EXPECT_DOUBLE_EQ(p[3].end, 10.0);
 }
 
+TEST(Plateaus, AverageFromMovesTheFinalPlateausWindow) {
+  // Settle, ramp to 0.05 m/s by 0.5 s and hold to the end (10 s): by default 5.25 .. 10 s.
+  const std::string table = "fluid.inlet_table=[0.0, 0.0, 0.4, 0.0, 0.5, 0.05]";
+  EXPECT_DOUBLE_EQ(plateaus_from_scene(bed_scene({table})).back().begin, 5.25);
+  const auto p = plateaus_from_scene(bed_scene({table, "output.average_from=0.6"}));
+  EXPECT_DOUBLE_EQ(p.back().begin, 0.6);
+  EXPECT_DOUBLE_EQ(p.back().velocity, 0.05);
+  EXPECT_DOUBLE_EQ(p.front().begin, 0.2);  // the settling plateau keeps its second half
+  // Before the final plateau starts, or past the end: refused naming the key.
+  EXPECT_THROW(plateaus_from_scene(bed_scene({table, "output.average_from=0.3"})),
+               scene::SceneError);
+  EXPECT_THROW(plateaus_from_scene(bed_scene({table, "output.average_from=10.0"})),
+               scene::SceneError);
+}
+
 TEST(PressureDropProbe, IntegratesTheDynamicGradient) {
   // dp/dz = rho g_z - G inside 0 < z < 0.05 (a bed), rho g_z above: dP = G * 0.05 exactly, as
   // the cells split the bed at a face.

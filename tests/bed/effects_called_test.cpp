@@ -58,11 +58,13 @@ TEST_P(EffectsCalled, OnlyTheSceneEffectsAreBuiltAndCounted) {
       "contact model");
   // The per-interval fluid forces evaluate every particle once per interval, no more.
   const uint64_t particles = dem["particles"], intervals = dem["intervals"];
-  for (const auto& e : {"drag", "pressure_gradient"})
-    if (c.dem_effects.count(e))
+  for (const auto& e : {"drag", "pressure_gradient"}) {
+    if (c.dem_effects.count(e)) {
       EXPECT_EQ(s["effects"]["dem"][e]["particle_evaluations"].get<uint64_t>(),
                 particles * intervals)
           << e;
+    }
+  }
   if (!c.fluid_effects.empty()) {
     EXPECT_EQ(keys(s["effects"]["fluid"]), c.fluid_effects);
     expect_built_only(s["counters"]["fluid"]["built"]["fluid_effect"], c.fluid_effects,

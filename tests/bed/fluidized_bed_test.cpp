@@ -45,5 +45,32 @@ TEST(FluidizedBed, DefaultScenePressureDropCarriesTheBuoyantWeight) {
   EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
 }
 
+// The paper's 42.3 mm column (launch/scenes/fluidized_bed_42mm.toml, 20,100 beads) at reduced
+// duration: settled for 0.4 s, the inlet ramped to 0.05 m/s by 0.5 s, the pressure drop averaged
+// over 0.6 to 0.8 s, once the bed is lifted. On 9 cells across, the staircase of whole cells has
+// 8.5% more area than the column; the pressure drop is the buoyant weight over the true area
+// pi R^2 only because the cut cells carry their open share (common/column_cells.hpp).
+TEST(FluidizedBed, Column42mmPressureDropCarriesTheBuoyantWeightOverTheTrueArea) {
+  const std::string out = fresh_dir("fluidized-bed-42mm");
+  const auto r = run({source("launch/scenes/fluidized_bed_42mm.toml"), "--set",
+                      "scene.duration=0.8", "--set", "output.average_from=0.6"},
+                     out, std::chrono::seconds(900));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.summary.value("status", ""), "ok") << r.summary.dump(2);
+  const auto& m = r.summary["metrics"];
+  const double n = 20100, d = 2e-3, rho_p = 2442, rho_f = 1000, g = 9.81, radius = 0.02115;
+  ASSERT_EQ(m["particle_count"].get<double>(), n);
+  const double weight = n * std::numbers::pi * d * d * d / 6 * (rho_p - rho_f) * g /
+                        (std::numbers::pi * radius * radius);
+  // The inlet table has a settling plateau and the fluidized one; the figure is the last's.
+  const auto& dp = m["pressure_drop"].back();
+  ASSERT_DOUBLE_EQ(dp["velocity"].get<double>(), 0.05);
+  EXPECT_NEAR(dp["pressure_drop"].get<double>(), weight, 0.02 * weight)
+      << "buoyant weight per true area " << weight << " Pa";
+  // Bounded: the bed stays in the 300 mm column, and the exchange balances to round-off.
+  EXPECT_LT(m["bed_height"].back()["bed_height"].get<double>(), 0.3);
+  EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
+}
+
 }  // namespace
 }  // namespace coflux::test

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <random>
 
+#include "common/column_cells.hpp"
 #include "dem_node/dem_solver.hpp"
 #include "tests/dem/dem_test_scene.hpp"
 
@@ -77,6 +78,59 @@ TEST(PorosityModels, ConserveSolidVolumeForRandomStraddlingParticles) {
       EXPECT_NEAR(sum, 1.0, 1e-14) << model << " particle " << i;
     }
     // Scheme 3 stays equal and opposite whatever the spreading.
+    V on_fluid = V::Zero();
+    for (size_t c = 0; c < g.cells(); ++c)
+      on_fluid += V(sums.force_on_fluid[3 * c], sums.force_on_fluid[3 * c + 1],
+                    sums.force_on_fluid[3 * c + 2]);
+    EXPECT_LE((on_fluid + sums.force_on_particles).norm(), 1e-14 * sums.force_on_particles.norm())
+        << model;
+  }
+}
+
+// In the paper's column on 9 x 9 cells across (the scenes' cut), particles against the wall put
+// part of their volume in cells the fluid masks. After the spill every bit of it sits in open
+// cells, where the porosity is of the volume open to the beads: (1 - eps) * share * V_cell summed
+// is the particles' volume, and the force on the fluid stays equal and opposite.
+TEST(PorosityModels, ColumnCutKeepsEverySolidVolumeInOpenCells) {
+  const double R = 0.02115, cx = 0.02115;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ur(0.0, 1.0), uz(0.002, 0.028);
+  std::vector<V> pos;
+  for (int i = 0; i < 60; ++i) {
+    // Most of them within a diameter of the wall.
+    const double r = R - kR - (i % 3 == 0 ? ur(rng) * (R - kR) : ur(rng) * 2 * kR),
+                 a = 2 * std::numbers::pi * ur(rng);
+    pos.emplace_back(cx + r * std::cos(a), cx + r * std::sin(a), uz(rng));
+  }
+  const std::vector<V> vel(pos.size(), V(0.0, 0.0, 0.01));
+  for (const auto& model : kModels) {
+    const auto s = test::bead_scene(
+        pos, vel,
+        {"domain.hi=[0.0423, 0.0423, 0.03]", "domain.cells=[9, 9, 6]",
+         "dem.porosity_model=" + model, "dem.min_porosity=1e-6",
+         "dem.effects=[\"drag\", \"pressure_gradient\"]", "contacts.model=hertz_mindlin",
+         "walls.planes=[\"z_lo\", \"z_hi\"]", "walls.cylinder_axis=[0.02115, 0.02115]",
+         "walls.cylinder_radius=0.02115"});
+    const Grid g = grid_from_scene(s);
+    const auto cut = ColumnCells::from_scene(s, g);
+    ASSERT_TRUE(cut.has_value());
+    DemSolver solver(s, g);
+    const CellSums& sums = couple_in_flow(solver, g);
+    const double total = double(pos.size()) * kVolume;
+    double in_open = 0, from_eps = 0, in_masked = 0;
+    for (size_t c = 0; c < g.cells(); ++c) {
+      if (!cut->open(c)) {
+        in_masked += solver.cell_solid_volume()[c];
+        EXPECT_EQ(sums.porosity[c], 1.0);
+        continue;
+      }
+      in_open += solver.cell_solid_volume()[c];
+      from_eps += (1 - sums.porosity[c]) * cut->open_share(c) * g.cell_volume();
+    }
+    EXPECT_EQ(in_masked, 0.0) << model;
+    EXPECT_NEAR(in_open, total, 1e-12 * total) << model;
+    ASSERT_EQ(solver.report()["counters"]["porosity_clamps"].get<uint64_t>(), 0u) << model;
+    EXPECT_NEAR(from_eps, total, 1e-12 * total) << model;
     V on_fluid = V::Zero();
     for (size_t c = 0; c < g.cells(); ++c)
       on_fluid += V(sums.force_on_fluid[3 * c], sums.force_on_fluid[3 * c + 1],

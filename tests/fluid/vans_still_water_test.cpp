@@ -65,5 +65,33 @@ TEST(VansStillWater, PorousBedWithBuoyancyReactionStaysAtRestToRoundOff) {
   expect_at_rest_with_hydrostatic_gradient(solver, 1e-12, 1e-12);
 }
 
+// The paper's 42.3 mm column on 9 x 9 cells across, coupled (so the porosity carries each cut
+// cell's open share, from 0.52 to 1): with no particles in it and the inlet closed, the water
+// must stay at rest. A share that the hydrostatic balance or the projection took differently
+// from the middle cells would drive a circulation up the cut cells.
+TEST(VansStillWater, ColumnWithOpenSharesStaysAtRest) {
+  test::VansScene sc;
+  sc.hi = "[0.0423, 0.0423, 0.05]";
+  sc.cells = "[9, 9, 10]";
+  sc.interval = 2e-4;
+  sc.fluid = {"effects = [\"advection\", \"viscosity\", \"gravity\", \"particle_coupling\"]",
+              "boundary_z_lo = \"inlet\"",
+              "boundary_z_hi = \"outlet\"",
+              "inlet_velocity = 0.0",
+              "pressure_tolerance = 1e-12",
+              "[walls]\ncylinder_axis = [0.02115, 0.02115]\ncylinder_radius = 0.02115"};
+  VansSolver solver(sc.build("column_still"));
+  const size_t n = 9 * 9 * 10;
+  std::vector<double> eps(n, 1.0), us(3 * n, 0.0), force(3 * n, 0.0), beta(n, 0.0);
+  const ParticleView view{eps.data(), us.data(), force.data(), beta.data()};
+  for (int i = 0; i < 200; ++i) solver.advance(sc.interval, view, Eigen::Vector3d::Zero());
+  std::vector<double> u, gp;
+  solver.fields(u, gp);
+  double worst = 0.0;
+  for (double v : u) worst = std::max(worst, std::abs(v));
+  // The pressure solve's 1e-12 relative residual on a 1e3 Pa/m gradient leaves ~1e-12 m/s.
+  EXPECT_LT(worst, 1e-9) << "spurious current in the still column";
+}
+
 }  // namespace
 }  // namespace coflux::fluid::vans

@@ -23,12 +23,14 @@ namespace coflux::fluid::vans {
 enum class VansModel { A, B };
 
 // A vertical cylindrical column (walls.cylinder_axis, walls.cylinder_radius: the keys the DEM's
-// cylinder wall reads, so that both sides see one column). A cell whose centre lies outside it is
-// solid; a face that touches a solid cell is closed (u = 0, no flux, not solved).
+// cylinder wall reads, so that both sides see one column), cut as common/column_cells.hpp says:
+// a masked cell is solid; a face that touches a solid cell is closed (u = 0, no flux, not solved);
+// an open cell's porosity is at most its open share.
 struct ColumnMask {
   bool active = false;
   double cx = 0.0, cy = 0.0, radius = 0.0;
   std::vector<uint8_t> solid;                  // per cell
+  std::vector<double> share;                   // per cell: open share of V_cell (1 when solid)
   std::array<std::vector<uint8_t>, 3> closed;  // per face
 };
 
@@ -38,14 +40,19 @@ struct FlowState {
         bc(b),
         u(make_face_field(m)),
         eps_face(make_face_field(m, 1.0)),
+        share_face(make_face_field(m, 1.0)),
         eps(m.cells(), 1.0) {}
 
   MacLayout mac;
   const Boundaries& bc;
   double density = 1000.0, viscosity = 1e-3, time = 0.0;
   VansModel model = VansModel::B;
-  FaceField u;                                   // interstitial velocity, m/s
-  FaceField eps_face;                            // porosity at the faces
+  FaceField u;         // interstitial velocity, m/s
+  FaceField eps_face;  // porosity at the faces
+  // The column's open share at the faces where it applies (a column and particles), else 1: the
+  // fluid in a cut cell feels share * grad p and its weight less share * rho g; the wall takes
+  // the rest, as the particles take theirs through the coupling force.
+  FaceField share_face;
   std::vector<double> eps;                       // porosity at the cells
   Eigen::Vector3d lo = Eigen::Vector3d::Zero();  // domain corner, m
   ColumnMask column;

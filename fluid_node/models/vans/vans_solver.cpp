@@ -7,6 +7,7 @@
 #include <numbers>
 #include <set>
 
+#include "common/column_cells.hpp"
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "fluid_node/scene_check.hpp"
@@ -41,6 +42,13 @@ VansSolver::VansSolver(const scene::Scene& s)
   reads_particles_ =
       scheme != "one_way" && std::count(active.begin(), active.end(), "particle_coupling") > 0;
   semi_implicit_ = scheme == "semi_implicit";
+  if (state_.column.active && reads_particles_) {
+    column_shares_ = true;
+    inlet_scale_ = share_inlet_scale_;
+    set_porosity(state_.column.share);
+    eps_prev_ = state_.column.share;
+    face_average(state_.column.share, state_.share_face);
+  }
   body_force_ = s.get_vec3("fluid.body_force");
   pressure_solver_ = make_pressure_solver(s.get_string("fluid.pressure_solver"),
                                           s.get_double("fluid.pressure_tolerance"),
@@ -81,39 +89,25 @@ VansSolver::VansSolver(const scene::Scene& s)
 VansSolver::~VansSolver() = default;
 
 void VansSolver::build_column(const scene::Scene& s) {
-  if (!s.has("walls.cylinder_radius")) return;
-  if (!s.has("walls.cylinder_axis"))
-    s.fail("walls.cylinder_radius", "needs walls.cylinder_axis = [x, y], the column's axis in m");
-  const auto axis = s.get_doubles("walls.cylinder_axis");
-  if (axis.size() != 2)
-    s.fail("walls.cylinder_axis", "must be [x, y], the position of the vertical axis in m");
+  const auto cells = ColumnCells::from_scene(s, grid_from_scene(s));
+  if (!cells) return;
   ColumnMask& m = state_.column;
   m.active = true;
+  const auto axis = s.get_doubles("walls.cylinder_axis");
   m.cx = axis[0];
   m.cy = axis[1];
-  m.radius = s.get_double("walls.cylinder_radius");
-  const Eigen::Vector3d hi = s.get_vec3("domain.hi");
-  if (m.cx - m.radius < lo_.x() || m.cx + m.radius > hi.x() || m.cy - m.radius < lo_.y() ||
-      m.cy + m.radius > hi.y())
-    s.fail("walls.cylinder_radius", "the column must fit inside the domain");
-  if (mac_.n[0] < 3 || mac_.n[1] < 3)
-    s.fail("walls.cylinder_radius", "a column needs at least 3 cells across x and y");
+  m.radius = cells->radius();
   for (int a = 0; a < 2; ++a)
     for (int side = 0; side < 2; ++side)
       if (bc_.face(a, side).kind == BoundaryKind::Inlet)
         s.fail(std::string("fluid.boundary_") + Boundaries::face_name(a, side),
                "an inlet through the side of a vertical column: only z faces may be inlets");
   m.solid.assign(mac_.cells(), 0);
-  size_t open = 0;
-  for (int k = 0; k < mac_.n[2]; ++k)
-    for (int j = 0; j < mac_.n[1]; ++j)
-      for (int i = 0; i < mac_.n[0]; ++i) {
-        const double x = lo_.x() + (i + 0.5) * mac_.h[0] - m.cx,
-                     y = lo_.y() + (j + 0.5) * mac_.h[1] - m.cy;
-        const bool solid = x * x + y * y >= m.radius * m.radius;
-        m.solid[mac_.cell(i, j, k)] = solid;
-        if (k == 0 && !solid) ++open;
-      }
+  m.share.assign(mac_.cells(), 0.0);
+  for (size_t c = 0; c < mac_.cells(); ++c) {
+    m.solid[c] = !cells->open(c);
+    m.share[c] = cells->open(c) ? cells->open_share(c) : 1.0;
+  }
   for (int a = 0; a < 3; ++a) {
     const auto d = mac_.face_dims(a);
     m.closed[a].assign(mac_.faces(a), 0);
@@ -128,14 +122,33 @@ void VansSolver::build_column(const scene::Scene& s) {
               m.solid[mac_.cell(l[0], l[1], l[2])] || m.solid[mac_.cell(r[0], r[1], r[2])];
         }
   }
-  if (open == 0) s.fail("walls.cylinder_radius", "the column is narrower than one cell");
-  // The staircase's open area differs from the column's (by a few per cent at 16 cells across);
-  // the inlet faces carry U pi R^2 / (open area) so that the flow rate is U times the true area.
-  inlet_scale_ = std::numbers::pi * m.radius * m.radius / (double(open) * mac_.face_area(2));
+  // Two cuts of one column. Without particles, the staircase with the wall-distance ghosts of
+  // the viscous term: its inlet faces carry U pi R^2 / (staircase area) so that the flow rate is
+  // U times the true area (Hagen-Poiseuille's centreline within 1.3 % at 16 cells across; taking
+  // the shares instead puts it 5 % low). With particles, the open shares: a bed's pressure drop is
+  // its weight over the area the fluid has, which the staircase gets wrong by up to 8 % (9 cells
+  // across), and the beads' porosity is of the volume open to them. The inlet then carries
+  // U * share / eps_face, scaled by pi R^2 over the shares' area.
+  size_t open_faces = 0;
+  for (int j = 0; j < mac_.n[1]; ++j)
+    for (int i = 0; i < mac_.n[0]; ++i) open_faces += !m.solid[mac_.cell(i, j, 0)];
+  staircase_inlet_scale_ =
+      std::numbers::pi * m.radius * m.radius / (double(open_faces) * mac_.face_area(2));
+  share_inlet_scale_ = std::numbers::pi * m.radius * m.radius / cells->open_area();
+  inlet_scale_ = staircase_inlet_scale_;
+  if (cells->unplaced_area() > 0.0)
+    spdlog::warn(
+        "vans: the column's staircase has no room near the wall for {:.3g} % of its area; "
+        "with particles a bed's pressure drop comes out that much high (finer cells "
+        "across the column, or a cell centre on its axis, change the staircase)",
+        100.0 * cells->unplaced_area() / (std::numbers::pi * m.radius * m.radius));
   size_t fluid = 0;
   for (uint8_t v : m.solid) fluid += !v;
-  spdlog::info("vans: column of radius {} m at ({}, {}): {} fluid cells of {}, inlet scale {:.5f}",
-               m.radius, m.cx, m.cy, fluid, mac_.cells(), inlet_scale_);
+  spdlog::info(
+      "vans: column of radius {} m at ({}, {}): {} fluid cells of {}, open area {:.6g} "
+      "m^2 (pi R^2 = {:.6g})",
+      m.radius, m.cx, m.cy, fluid, mac_.cells(), cells->open_area(),
+      std::numbers::pi * m.radius * m.radius);
 }
 
 std::vector<std::string> VansSolver::active_effects() const {
@@ -168,6 +181,10 @@ double VansSolver::fluid_volume() const {
 
 void VansSolver::set_porosity(const std::vector<double>& eps) {
   state_.eps = eps;
+  face_average(eps, state_.eps_face);
+}
+
+void VansSolver::face_average(const std::vector<double>& cell, FaceField& face) const {
   for (int a = 0; a < 3; ++a) {
     const auto d = mac_.face_dims(a);
     for (int k = 0; k < d[2]; ++k)
@@ -177,8 +194,8 @@ void VansSolver::set_porosity(const std::vector<double>& eps) {
           --l[a];
           if (r[a] == mac_.n[a]) r[a] = bc_.periodic(a) ? 0 : mac_.n[a] - 1;
           if (l[a] < 0) l[a] = bc_.periodic(a) ? mac_.n[a] - 1 : 0;
-          state_.eps_face[a][mac_.face(a, i, j, k)] =
-              0.5 * (eps[mac_.cell(l[0], l[1], l[2])] + eps[mac_.cell(r[0], r[1], r[2])]);
+          face[a][mac_.face(a, i, j, k)] =
+              0.5 * (cell[mac_.cell(l[0], l[1], l[2])] + cell[mac_.cell(r[0], r[1], r[2])]);
         }
   }
 }
@@ -203,7 +220,8 @@ void VansSolver::apply_boundary_velocities(FaceField& u, double t) const {
                 u[a][f] = 0.0;
                 break;
               case BoundaryKind::Inlet:
-                u[a][f] = (side == 0 ? inlet : -inlet) * inlet_scale_ / state_.eps_face[a][f];
+                u[a][f] = (side == 0 ? inlet : -inlet) * inlet_scale_ * inlet_share(a, i, j, k) /
+                          state_.eps_face[a][f];
                 break;
               case BoundaryKind::Outlet: {
                 auto q = p;
@@ -276,6 +294,11 @@ Eigen::Vector3d VansSolver::advance(double interval, const ParticleView& given,
                                    std::to_string(c) + " is outside (0, 1]");
         eps_new[c] = p.porosity[c];
       }
+  }
+  // The DEM's porosity is the void share of a cell's open volume; the fluid's is of the cell.
+  if (column_shares_)
+    for (size_t c = 0; c < eps_new.size(); ++c) eps_new[c] *= state_.column.share[c];
+  if (reads_particles_) {
     if (p.force_on_fluid != nullptr)
       for (size_t c = 0; c < eps_new.size(); ++c)
         explicit_impulse +=
@@ -335,7 +358,8 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
       c = 1.0 + dt * terms_.beta[a][f] / rho_eps;
       u = (u + dt * terms_.beta_us[a][f] / rho_eps) / c;
     }
-    coefficient_[a][f] = c;
+    // The fluid in a cut cell of the column takes share * grad p; the wall carries the rest.
+    coefficient_[a][f] = c / state_.share_face[a][f];
     state_.u[a][f] = u;
     has_beta = has_beta || c != 1.0;
   });

@@ -76,6 +76,8 @@ class VansSolver final : public FluidModel {
 
  private:
   void build_column(const scene::Scene& s);
+  // Each face the mean of its two cells (the boundary's cell on a boundary face).
+  void face_average(const std::vector<double>& cell, FaceField& face) const;
   void set_porosity(const std::vector<double>& eps_new);
   double stable_dt() const;
   void substep(double dt, const std::vector<double>& eps_start, const std::vector<double>& eps_end);
@@ -92,7 +94,16 @@ class VansSolver final : public FluidModel {
   Eigen::Vector3d g_hydro_ = Eigen::Vector3d::Zero(), body_force_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d lo_;
   double cfl_ = 0.5;
-  double inlet_scale_ = 1.0;  // true inlet area over the open area of the column's staircase
+  // pi R^2 over the inlet's open area: the staircase's, or the column shares' when they apply.
+  double inlet_scale_ = 1.0, staircase_inlet_scale_ = 1.0, share_inlet_scale_ = 1.0;
+  bool column_shares_ = false;  // a column and particles: porosity times the cells' open shares
+  // The open share of the cell behind boundary face (i, j, k) normal to a, when the shares apply.
+  double inlet_share(int a, int i, int j, int k) const {
+    if (!column_shares_) return 1.0;
+    std::array<int, 3> p{i, j, k};
+    p[a] = std::min(p[a], mac_.n[a] - 1);
+    return state_.column.share[mac_.cell(p[0], p[1], p[2])];
+  }
   bool reads_particles_ = false, semi_implicit_ = false;
 
   std::vector<double> pressure_;        // p', cells

@@ -3,7 +3,8 @@
 //   rho eps Du/Dt = -grad p' + rho (eps - 1) g + f,
 // so still clear water (eps = 1, f = 0) has p' = 0 and u = 0 exactly, and grad p = rho_f g at
 // every cell centre to round-off; in a porous cell the term rho (eps - 1) g is what the
-// particles' buoyancy reaction (1 - eps) rho g (in f) cancels.
+// particles' buoyancy reaction (1 - eps) rho g (in f) cancels. In a cut cell of the column the
+// fluid takes share * grad p (FlowState::share_face), so the term is rho (eps - share) g.
 #include "common/scene.hpp"
 #include "fluid_node/models/vans/fluid_effect.hpp"
 
@@ -22,7 +23,8 @@ class Gravity final : public FluidEffect {
       const double rho_g = s.density * g_[a];
       auto& force = t.force[a];
       const auto& eps = s.eps_face[a];
-      for (size_t f = 0; f < force.size(); ++f) force[f] += (eps[f] - 1.0) * rho_g;
+      const auto& share = s.share_face[a];
+      for (size_t f = 0; f < force.size(); ++f) force[f] += (eps[f] - share[f]) * rho_g;
       face_evaluations_ += force.size();
     }
     ++calls_;
