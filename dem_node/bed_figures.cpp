@@ -6,7 +6,9 @@
 
 namespace coflux::dem {
 
-std::vector<std::string> BedFigures::metric_names() { return {"bed_height", "bed_porosity"}; }
+std::vector<std::string> BedFigures::metric_names() {
+  return {"bed_height", "bed_porosity", "bed_height_uniform"};
+}
 
 BedFigures::BedFigures(const scene::Scene& s) {
   const auto names = metric_names();
@@ -24,6 +26,7 @@ BedFigures::BedFigures(const scene::Scene& s) {
       size_t(s.get_double("scene.duration") / s.get_double("coupling.interval")) + 2;
   height_.reserve(intervals);
   porosity_.reserve(intervals);
+  uniform_.reserve(intervals);
 }
 
 double BedFigures::bed_height(const Particles& p) {
@@ -43,11 +46,19 @@ double BedFigures::bed_porosity(const Particles& p, double height) const {
   return height > 0.0 ? 1.0 - solid / (area_ * height) : 1.0;
 }
 
+double BedFigures::uniform_height(const Particles& p) const {
+  if (p.size() == 0) return 0.0;
+  double sum = 0.0;
+  for (double z : p.z) sum += z - floor_;
+  return 2.0 * sum / double(p.size());
+}
+
 void BedFigures::sample(double time, const Particles& p) {
   if (!active_) return;
   const double h = bed_height(p);
   height_.add(time, h);
   porosity_.add(time, bed_porosity(p, h));
+  uniform_.add(time, uniform_height(p));
 }
 
 void BedFigures::report(nlohmann::json& m) const {
@@ -57,11 +68,15 @@ void BedFigures::report(nlohmann::json& m) const {
     const auto& p = plateaus_[0];
     if (wanted("bed_height")) m["bed_height"] = height_.over(p.begin, p.end).mean;
     if (wanted("bed_porosity")) m["bed_porosity"] = porosity_.over(p.begin, p.end).mean;
+    if (wanted("bed_height_uniform")) m["bed_height_uniform"] = uniform_.over(p.begin, p.end).mean;
     return;
   }
-  for (const char* name : {"bed_height", "bed_porosity"}) {
+  for (const char* name : {"bed_height", "bed_porosity", "bed_height_uniform"}) {
     if (!wanted(name)) continue;
-    const FigureHistory& h = std::string(name) == "bed_height" ? height_ : porosity_;
+    const std::string n(name);
+    const FigureHistory& h = n == "bed_height"     ? height_
+                             : n == "bed_porosity" ? porosity_
+                                                   : uniform_;
     nlohmann::json table = nlohmann::json::array();
     for (const Plateau& p : plateaus_) {
       const WindowStats w = h.over(p.begin, p.end);

@@ -6,6 +6,10 @@
 //     bed of a few thousand beads or more.
 //   bed_porosity: 1 - N V_p / (A H), over the bed's cross-section A (the column's pi R^2, or the
 //     domain's x-y area) and height H: the eps of H = H0 (1 - eps0) / (1 - eps).
+//   bed_height_uniform: twice the particles' mean height above the floor: the height of the
+//     uniform bed with the same centre of mass (a uniform bed from 0 to H has its centres' mean at
+//     H / 2). Unlike the quantile it does not count the loose top layer, so it is the figure to
+//     hold against the 1-D balance of a homogeneous bed (REFERENCE.md).
 // Sampled once per coupling interval, averaged like the fluid's pressure drop
 // (common/plateaus.hpp): over the second half of a steady run, or of each plateau of a sweep.
 #include <nlohmann/json.hpp>
@@ -27,6 +31,7 @@ class BedFigures {
   bool active() const { return active_; }
   double bed_height(const Particles& p);  // m; reuses a scratch buffer, no allocation once sized
   double bed_porosity(const Particles& p, double height) const;
+  double uniform_height(const Particles& p) const;  // m
   void sample(double time, const Particles& p);
   void report(nlohmann::json& metrics) const;
 
@@ -36,7 +41,7 @@ class BedFigures {
   std::vector<std::string> wanted_;
   bool active_ = false;
   std::vector<double> scratch_;
-  FigureHistory height_, porosity_;
+  FigureHistory height_, porosity_, uniform_;
 };
 
 }  // namespace coflux::dem

@@ -11,6 +11,7 @@
 
 #include "common/registry.hpp"
 #include "dem_node/particles.hpp"
+#include "dem_node/periodic_box.hpp"
 
 namespace coflux::scene {
 class Scene;
@@ -40,6 +41,7 @@ struct PairPass {
   Eigen::Vector3d* shear;  // per pair, the tangential spring history, m
   double *fx, *fy, *fz;
   double *mx, *my, *mz;
+  const PeriodicBox* periodic = nullptr;  // set when some axis is periodic: nearest images
 };
 
 class ContactModel {
@@ -80,7 +82,8 @@ class ContactModelBase : public ContactModel {
     uint64_t touching = 0;
     for (size_t k = begin; k < end; ++k) {
       const uint32_t i = q.first[k], j = q.second[k];
-      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+      if (q.periodic) q.periodic->nearest_image(dx, dy, dz);
       const double ri = 0.5 * p.diameter[i], rj = 0.5 * p.diameter[j], reach = ri + rj;
       const double d2 = dx * dx + dy * dy + dz * dz;
       // Most listed pairs of a bed are near but apart: those cost no square root.

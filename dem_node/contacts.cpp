@@ -29,7 +29,8 @@ double restitution_beta(double e) {
 Contacts::Contacts(const scene::Scene& s, const Grid& g)
     : model_(ContactModelRegistry::instance().make(s.get_string("contacts.model"), s)),
       walls_(walls_from_scene(s, g)),
-      list_(s.get_double("contacts.neighbour_skin")) {}
+      box_(PeriodicBox::from_scene(s, g)),
+      list_(s.get_double("contacts.neighbour_skin"), 0.5, box_) {}
 
 void Contacts::index_pairs(size_t n) {
   const size_t np = list_.pairs();
@@ -58,9 +59,11 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
     for (auto* v : {&pfx_, &pfy_, &pfz_, &pmx_, &pmy_, &pmz_}) v->resize(np);
   }
   const ContactModel& model = *model_;
-  const PairPass pass{list_.first().data(), list_.second().data(), list_.shear().data(),
-                      pfx_.data(),          pfy_.data(),           pfz_.data(),
-                      pmx_.data(),          pmy_.data(),           pmz_.data()};
+  const PairPass pass{list_.first().data(), list_.second().data(),
+                      list_.shear().data(), pfx_.data(),
+                      pfy_.data(),          pfz_.data(),
+                      pmx_.data(),          pmy_.data(),
+                      pmz_.data(),          box_.any() ? &box_ : nullptr};
 
   uint64_t touching = 0;
   // A parallel region costs more than a small system's whole pass: only large ones fork.

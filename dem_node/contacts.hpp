@@ -41,6 +41,7 @@ class Contacts final : public Effect {
  private:
   std::unique_ptr<ContactModel> model_;
   std::vector<Wall> walls_;
+  PeriodicBox box_;
   NeighbourList list_;
   // Rebuilt with the list: for each particle, its pairs (k << 1 | 1 if it is the pair's second),
   // ascending in k.

@@ -47,6 +47,7 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
   substeps_ = int(s.get_int("dem.substeps"));
   porosity_model_ = PorosityModelRegistry::instance().make(s.get_string("dem.porosity_model"), s);
   min_porosity_ = s.get_double("dem.min_porosity");
+  box_ = PeriodicBox::from_scene(s, grid_);
   // The fluid's cut of the column, so the beads' porosity is of the volume open to them; a
   // coupling grid too coarse to cut (a DEM-only scene) has no fluid that would read it.
   if (grid_.n[0] >= 3 && grid_.n[1] >= 3) column_ = ColumnCells::from_scene(s, grid_);
@@ -239,10 +240,16 @@ void DemSolver::kick(double h) {
 
 void DemSolver::drift(double h) {
   const size_t n = p_.size();
+  const bool periodic = box_.any();
   auto drift_one = [&](size_t i) {
     p_.x[i] += h * p_.vx[i];
     p_.y[i] += h * p_.vy[i];
     p_.z[i] += h * p_.vz[i];
+    if (periodic) {
+      p_.x[i] = box_.wrap(p_.x[i], 0);
+      p_.y[i] = box_.wrap(p_.y[i], 1);
+      p_.z[i] = box_.wrap(p_.z[i], 2);
+    }
   };
   if (n > kParallelParticles) {
 #pragma omp parallel for schedule(static)

@@ -4,10 +4,12 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace coflux::dem {
 
-NeighbourList::NeighbourList(double skin, double trigger) : skin_(skin), trigger_(trigger) {
+NeighbourList::NeighbourList(double skin, double trigger, PeriodicBox box)
+    : skin_(skin), trigger_(trigger), box_(box) {
   if (!(skin > 0)) throw std::invalid_argument("NeighbourList: the skin must be > 0");
   if (!(trigger > 0 && trigger <= 0.5))
     throw std::invalid_argument("NeighbourList: the trigger must be in (0, 0.5]");
@@ -43,12 +45,26 @@ void NeighbourList::rebuild(const Particles& p) {
       hi = hi.cwiseMax(x);
     }
     double cell = dmax + skin_;
+    // Along a periodic axis the bins tile the period exactly; three at least, or a bin's two
+    // neighbours would be one and the same.
+    for (int a = 0; a < 3; ++a)
+      if (box_.periodic(a)) {
+        lo[a] = box_.lo[a];
+        hi[a] = box_.lo[a] + box_.length[a];
+        if (box_.length[a] < 3 * cell)
+          throw std::runtime_error(
+              "NeighbourList: the periodic length along " + std::string(1, char('x' + a)) +
+              " is under three pair reaches (" + std::to_string(3 * cell) + " m)");
+      }
     // A sparse cloud in a big box would make more bins than particles; widen the cells instead.
     std::array<int, 3> nb{};
+    std::array<double, 3> width{};
     for (;;) {
       size_t total = 1;
       for (int a = 0; a < 3; ++a) {
         nb[a] = std::max(1, int(std::floor((hi[a] - lo[a]) / cell)));
+        if (box_.periodic(a)) nb[a] = std::max(3, nb[a]);
+        width[a] = box_.periodic(a) ? box_.length[a] / nb[a] : cell;
         total *= size_t(nb[a]);
       }
       if (total <= 8 * n + 64) break;
@@ -57,7 +73,7 @@ void NeighbourList::rebuild(const Particles& p) {
     const size_t bins = size_t(nb[0]) * nb[1] * nb[2];
     auto bin_coord = [&](size_t i, int a) {
       const double x = a == 0 ? p.x[i] : a == 1 ? p.y[i] : p.z[i];
-      return std::min(nb[a] - 1, int((x - lo[a]) / cell));
+      return std::clamp(int((x - lo[a]) / width[a]), 0, nb[a] - 1);
     };
     // Counting sort of the particles by bin.
     bin_of_.resize(n);
@@ -73,16 +89,30 @@ void NeighbourList::rebuild(const Particles& p) {
       std::vector<uint32_t> fill(bin_start_.begin(), bin_start_.end() - 1);
       for (size_t i = 0; i < n; ++i) sorted_[fill[bin_of_[i]]++] = uint32_t(i);
     }
+    // The neighbour bins of bin b along axis a: clipped at a bounded face, wrapped at a periodic.
+    auto range = [&](int b, int a, int& from, int& to) {
+      if (box_.periodic(a)) {
+        from = b - 1, to = b + 1;
+      } else {
+        from = std::max(0, b - 1), to = std::min(nb[a] - 1, b + 1);
+      }
+    };
+    auto wrap_bin = [&](int b, int a) { return b < 0 ? b + nb[a] : b >= nb[a] ? b - nb[a] : b; };
+    const bool periodic = box_.any();
     for (size_t i = 0; i < n; ++i) {
-      const int bx = bin_coord(i, 0), by = bin_coord(i, 1), bz = bin_coord(i, 2);
-      for (int cz = std::max(0, bz - 1); cz <= std::min(nb[2] - 1, bz + 1); ++cz)
-        for (int cy = std::max(0, by - 1); cy <= std::min(nb[1] - 1, by + 1); ++cy)
-          for (int cx = std::max(0, bx - 1); cx <= std::min(nb[0] - 1, bx + 1); ++cx) {
-            const size_t b = cx + nb[0] * (cy + size_t(nb[1]) * cz);
+      const int bc[3] = {bin_coord(i, 0), bin_coord(i, 1), bin_coord(i, 2)};
+      int from[3], to[3];
+      for (int a = 0; a < 3; ++a) range(bc[a], a, from[a], to[a]);
+      for (int cz = from[2]; cz <= to[2]; ++cz)
+        for (int cy = from[1]; cy <= to[1]; ++cy)
+          for (int cx = from[0]; cx <= to[0]; ++cx) {
+            const size_t b =
+                wrap_bin(cx, 0) + nb[0] * (wrap_bin(cy, 1) + size_t(nb[1]) * wrap_bin(cz, 2));
             for (uint32_t e = bin_start_[b]; e < bin_start_[b + 1]; ++e) {
               const uint32_t j = sorted_[e];
               if (j <= i) continue;
-              const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+              double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+              if (periodic) box_.nearest_image(dx, dy, dz);
               const double reach = 0.5 * (p.diameter[i] + p.diameter[j]) + skin_;
               if (dx * dx + dy * dy + dz * dz < reach * reach)
                 new_keys_.push_back(uint64_t(i) << 32 | j);

@@ -4,13 +4,15 @@
 // skin since the last build (then no unlisted pair can have closed the gap). Building bins the
 // particles in cells no smaller than the widest pair's reach, so each particle is compared only
 // with the 27 cells around its own: O(N). Each listed pair carries its tangential spring history,
-// handed over from the previous list at each rebuild.
+// handed over from the previous list at each rebuild. Along a periodic axis the bins tile the
+// period and wrap, and distances are the nearest image's (the period must hold three bins).
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "dem_node/particles.hpp"
+#include "dem_node/periodic_box.hpp"
 
 namespace coflux {
 struct StateBlock;
@@ -22,7 +24,7 @@ class NeighbourList {
  public:
   // skin > 0, m. The list is rebuilt when a particle has moved more than trigger * skin (at most
   // 0.5): then every pair whose gap is below (1 - 2 trigger) skin is listed.
-  explicit NeighbourList(double skin, double trigger = 0.5);
+  explicit NeighbourList(double skin, double trigger = 0.5, PeriodicBox box = {});
 
   // Rebuilds when needed (always on the first call). Returns true when it rebuilt.
   bool update(const Particles& p);
@@ -41,6 +43,7 @@ class NeighbourList {
   void rebuild(const Particles& p);
 
   double skin_, trigger_;
+  PeriodicBox box_;  // pairs across a periodic face are found through their nearest image
   uint64_t rebuilds_ = 0;
   std::vector<double> x0_, y0_, z0_;  // positions at the last build
   std::vector<uint32_t> first_, second_;

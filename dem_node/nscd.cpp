@@ -13,7 +13,8 @@ Nscd::Nscd(const scene::Scene& s, const Grid& g)
     : walls_(walls_from_scene(s, g)),
       // Rebuilt at a quarter of the skin, so pairs up to half the skin apart are always listed:
       // enough, with check_nscd_step, for every pair that can close within a substep.
-      list_(s.get_double("contacts.neighbour_skin"), 0.25),
+      box_(PeriodicBox::from_scene(s, g)),
+      list_(s.get_double("contacts.neighbour_skin"), 0.25, box_),
       list_skin_(s.get_double("contacts.neighbour_skin")),
       e_{s.get_double("contacts.restitution"), s.get_double("contacts.wall_restitution")},
       mu_{s.get_double("contacts.friction"), s.get_double("contacts.wall_friction")},
@@ -77,7 +78,8 @@ void Nscd::gather(const Particles& p, double h) {
   };
   for (size_t k = 0; k < list_.pairs(); ++k) {
     const uint32_t i = list_.first()[k], j = list_.second()[k];
-    const Eigen::Vector3d d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
+    Eigen::Vector3d d(p.x[j] - p.x[i], p.y[j] - p.y[i], p.z[j] - p.z[i]);
+    box_.nearest_image(d.x(), d.y(), d.z());
     const double dist = d.norm(), ri = 0.5 * p.diameter[i], rj = 0.5 * p.diameter[j];
     if (dist == 0) continue;
     Contact c{i,

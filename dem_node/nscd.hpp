@@ -64,6 +64,7 @@ class Nscd final : public Effect {
   void apply(Particles& p, const Contact& c, double dpn, const Eigen::Vector3d& dpt) const;
 
   std::vector<Wall> walls_;
+  PeriodicBox box_;
   NeighbourList list_;
   double list_skin_;
   double e_[2], mu_[2];

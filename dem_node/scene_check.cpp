@@ -12,6 +12,7 @@
 #include "dem_node/drag_law.hpp"
 #include "dem_node/effect.hpp"
 #include "dem_node/nscd.hpp"
+#include "dem_node/periodic_box.hpp"
 #include "dem_node/porosity_model.hpp"
 #include "dem_node/walls.hpp"
 
@@ -52,8 +53,30 @@ static void check_porosity_feedback(const scene::Scene& s) {
              "'kernel' (smooth) or 'divided' (or coupling.scheme = \"one_way\")");
 }
 
+// A periodic axis (the fluid's fluid.boundary_<a>_lo = "periodic") has no walls, no column across
+// it, and room for three neighbour bins of a pair's reach.
+static void check_periodic(const scene::Scene& s) {
+  const PeriodicBox box = PeriodicBox::from_scene(s, grid_from_scene(s));
+  if (!box.any()) return;
+  for (const auto& plane : s.get_strings("walls.planes"))
+    if (plane.size() > 1 && box.periodic(plane[0] - 'x'))
+      s.fail("walls.planes", "wall '" + plane + "' stands on a periodic axis (fluid.boundary_" +
+                                 plane.substr(0, 1) + "_lo = \"periodic\"); drop it");
+  if (s.has("walls.cylinder_radius") && (box.periodic(0) || box.periodic(1)))
+    s.fail("walls.cylinder_radius", "a column cannot stand in a bed with periodic sides");
+  const double reach =
+      s.get_double("particles.diameter") +
+      (s.get_string("contacts.model") == "none" ? 0.0 : s.get_double("contacts.neighbour_skin"));
+  for (int a = 0; a < 3; ++a)
+    if (box.periodic(a) && box.length[a] < 3 * reach)
+      s.fail("domain.hi", std::string("the periodic length along ") + char('x' + a) + " (" +
+                              fmt_jump(box.length[a]) + " m) is under three pair reaches, 3 (d + " +
+                              "skin) = " + fmt_jump(3 * reach) + " m");
+}
+
 void check_scene_names(const scene::Scene& s) {
   if (!s.has("particles.diameter")) return;  // no particles: no DEM
+  check_periodic(s);
   const auto& effects = EffectRegistry::instance();
   for (const auto& name : s.get_strings("dem.effects"))
     if (!effects.has(name))

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "common/scene.hpp"
+#include "common/scene_grid.hpp"
+#include "dem_node/periodic_box.hpp"
 #include "dem_node/porosity_model.hpp"
 
 namespace coflux::dem {
@@ -18,7 +20,8 @@ constexpr int kLattice = 6;
 
 class DividedPorosity final : public PorosityModel {
  public:
-  explicit DividedPorosity(const scene::Scene&) {
+  explicit DividedPorosity(const scene::Scene& s)
+      : box_(PeriodicBox::from_scene(s, grid_from_scene(s))) {
     for (int a = 0; a < kLattice; ++a)
       for (int b = 0; b < kLattice; ++b)
         for (int c = 0; c < kLattice; ++c) {
@@ -41,9 +44,11 @@ class DividedPorosity final : public PorosityModel {
       w.offset[i] = uint32_t(w.cell.size());
       const double r = 0.5 * p.diameter[i];
       for (const auto& q : points_) {
-        const Eigen::Vector3d x(reflect_into(p.x[i] + r * q.x(), g.lo.x(), g.hi.x()),
-                                reflect_into(p.y[i] + r * q.y(), g.lo.y(), g.hi.y()),
-                                reflect_into(p.z[i] + r * q.z(), g.lo.z(), g.hi.z()));
+        // Past a bounded face a point is mirrored back in; past a periodic one it wraps.
+        const double xs[3] = {p.x[i] + r * q.x(), p.y[i] + r * q.y(), p.z[i] + r * q.z()};
+        Eigen::Vector3d x;
+        for (int a = 0; a < 3; ++a)
+          x[a] = box_.periodic(a) ? box_.wrap(xs[a], a) : reflect_into(xs[a], g.lo[a], g.hi[a]);
         const uint32_t c = uint32_t(g.cell_of(x));
         // A particle touches few cells: merge by a short linear search over its own entries.
         size_t e = w.offset[i];
@@ -59,6 +64,7 @@ class DividedPorosity final : public PorosityModel {
   }
 
  private:
+  PeriodicBox box_;
   std::vector<Eigen::Vector3d> points_;  // in units of the radius
   double share_ = 0;
 };

@@ -6,7 +6,8 @@
 // plus the same for the mirror images of the particle in the two faces of the domain (so what
 // spills beyond a face is folded back in). b_a = max(dem.kernel_width, cell spacing along a),
 // the particle's diameter when dem.kernel_width is absent; b_a must not exceed the domain's length
-// along a (checked), so one reflection per face folds everything back and sum W_a = 1.
+// along a (checked), so one reflection per face folds everything back and sum W_a = 1. Along a
+// periodic axis there are no mirrors: the part past a face lands in the cells across it.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,6 +15,7 @@
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
+#include "dem_node/periodic_box.hpp"
 #include "dem_node/porosity_model.hpp"
 
 namespace coflux::dem {
@@ -31,6 +33,7 @@ class KernelPorosity final : public PorosityModel {
  public:
   explicit KernelPorosity(const scene::Scene& s) {
     const Grid g = grid_from_scene(s);
+    box_ = PeriodicBox::from_scene(s, g);
     const double width = s.has("dem.kernel_width") ? s.get_double("dem.kernel_width")
                                                    : s.get_double("particles.diameter");
     const auto h = g.spacing();
@@ -67,6 +70,16 @@ class KernelPorosity final : public PorosityModel {
           first[a] = 0, count[a] = 1, wa[a][0] = 1.0;
           continue;
         }
+        if (box_.periodic(a)) {
+          // Periodic: the hat over the unbounded row of cells, each folded onto its image.
+          first[a] = int(std::floor((x - b - lo) / h[a]));
+          count[a] = std::min(kMaxSpan, int(std::floor((x + b - lo) / h[a])) - first[a] + 1);
+          for (int c = 0; c < count[a]; ++c) {
+            const double c_lo = lo + (first[a] + c) * h[a];
+            wa[a][c] = hat_cdf(c_lo + h[a] - x, b) - hat_cdf(c_lo - x, b);
+          }
+          continue;
+        }
         const double mirror_lo = 2 * lo - x, mirror_hi = 2 * g.hi[a] - x;
         first[a] = std::max(0, int(std::floor((x - b - lo) / h[a])));
         const int last = std::min(g.n[a] - 1, int(std::floor((x + b - lo) / h[a])));
@@ -84,7 +97,9 @@ class KernelPorosity final : public PorosityModel {
           for (int c = 0; c < count[0]; ++c) {
             const double v = wa[0][c] * wa[1][j] * wa[2][k];
             if (v <= 0) continue;
-            w.cell.push_back(uint32_t(g.index(first[0] + c, first[1] + j, first[2] + k)));
+            w.cell.push_back(
+                uint32_t(g.index(fold(first[0] + c, g.n[0]), fold(first[1] + j, g.n[1]),
+                                 fold(first[2] + k, g.n[2]))));
             w.weight.push_back(v);
           }
     }
@@ -94,7 +109,10 @@ class KernelPorosity final : public PorosityModel {
  private:
   // A hat of half-width b covers at most 2 b / h + 2 cells along an axis (checked at start).
   static constexpr int kMaxSpan = 130;
+  // A cell index of the unbounded row onto the grid (only a periodic axis leaves [0, n)).
+  static int fold(int c, int n) { return ((c % n) + n) % n; }
   std::array<double, 3> b_{};
+  PeriodicBox box_;
 };
 
 }  // namespace

@@ -160,6 +160,13 @@ TEST(BedFigures, LatticeHeightAndPorosity) {
   EXPECT_NEAR(h, 0.02, 1e-15);
   EXPECT_NEAR(bed.bed_porosity(p, h), 1.0 - 1000 * vp / (0.02 * 0.02 * 0.02),
               1e-13);  // a sum of 1000
+  // The centres' mean is 0.01 m, so the uniform bed of the same centre of mass is 0.02 m tall:
+  // a packed lattice's two heights agree.
+  EXPECT_NEAR(bed.uniform_height(p), 0.02, 1e-15);
+  // Throw the top layer (a tenth of the beads) up by 10 cm: the mean rises by 0.1 / 10, so the
+  // uniform height by 2 * 0.01 = 0.02 m.
+  for (size_t i = 900; i < 1000; ++i) p.z[i] += 0.1;
+  EXPECT_NEAR(bed.uniform_height(p), 0.04, 1e-14);
 }
 
 }  // namespace

@@ -46,6 +46,16 @@ const CellSums& couple_in_flow(DemSolver& solver, const Grid& g) {
   return solver.couple({u.data(), gp.data(), 1000.0, 1e-3});
 }
 
+// The cell sums of the force on the fluid are minus the particles' fluid forces, to round-off.
+void expect_equal_and_opposite(const CellSums& sums, const Grid& g, const std::string& model) {
+  V on_fluid = V::Zero();
+  for (size_t c = 0; c < g.cells(); ++c)
+    on_fluid += V(sums.force_on_fluid[3 * c], sums.force_on_fluid[3 * c + 1],
+                  sums.force_on_fluid[3 * c + 2]);
+  EXPECT_LE((on_fluid + sums.force_on_particles).norm(), 1e-14 * sums.force_on_particles.norm())
+      << model;
+}
+
 TEST(PorosityModels, ConserveSolidVolumeForRandomStraddlingParticles) {
   std::mt19937 rng(3);
   // Centres anywhere in the box, so about half the particles cross a cell face and a third poke
@@ -78,12 +88,7 @@ TEST(PorosityModels, ConserveSolidVolumeForRandomStraddlingParticles) {
       EXPECT_NEAR(sum, 1.0, 1e-14) << model << " particle " << i;
     }
     // Scheme 3 stays equal and opposite whatever the spreading.
-    V on_fluid = V::Zero();
-    for (size_t c = 0; c < g.cells(); ++c)
-      on_fluid += V(sums.force_on_fluid[3 * c], sums.force_on_fluid[3 * c + 1],
-                    sums.force_on_fluid[3 * c + 2]);
-    EXPECT_LE((on_fluid + sums.force_on_particles).norm(), 1e-14 * sums.force_on_particles.norm())
-        << model;
+    expect_equal_and_opposite(sums, g, model);
   }
 }
 
@@ -131,12 +136,7 @@ TEST(PorosityModels, ColumnCutKeepsEverySolidVolumeInOpenCells) {
     EXPECT_NEAR(in_open, total, 1e-12 * total) << model;
     ASSERT_EQ(solver.report()["counters"]["porosity_clamps"].get<uint64_t>(), 0u) << model;
     EXPECT_NEAR(from_eps, total, 1e-12 * total) << model;
-    V on_fluid = V::Zero();
-    for (size_t c = 0; c < g.cells(); ++c)
-      on_fluid += V(sums.force_on_fluid[3 * c], sums.force_on_fluid[3 * c + 1],
-                    sums.force_on_fluid[3 * c + 2]);
-    EXPECT_LE((on_fluid + sums.force_on_particles).norm(), 1e-14 * sums.force_on_particles.norm())
-        << model;
+    expect_equal_and_opposite(sums, g, model);
   }
 }
 
