@@ -45,6 +45,10 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
     }
   }
   substeps_ = int(s.get_int("dem.substeps"));
+  fixed_ = s.get_bool("dem.fixed");
+  if (fixed_)  // held: at rest, whatever velocities the scene gave
+    for (auto* v : {&p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz})
+      std::fill(v->begin(), v->end(), 0.0);
   porosity_model_ = PorosityModelRegistry::instance().make(s.get_string("dem.porosity_model"), s);
   min_porosity_ = s.get_double("dem.min_porosity");
   box_ = PeriodicBox::from_scene(s, grid_);
@@ -261,11 +265,14 @@ void DemSolver::drift(double h) {
 
 Eigen::Vector3d DemSolver::advance(double dt) {
   const double h = dt / substeps_;
+  // A held bed: the fluid forces of this interval were computed and exchanged in couple(); its
+  // support takes them, and nothing moves.
+  if (fixed_) substeps_done_ += uint64_t(substeps_);
   // Symplectic Euler, read as leapfrog: the stored velocity is the one at the half step, so the
   // scheme is second order and time-reversible for conservative forces (an elastic collision gives
   // its energy back) with one force evaluation per substep. The fluid force is frozen over the
   // interval (Scheme 3); body and contact forces are evaluated every substep.
-  for (int s = 0; s < substeps_; ++s) {
+  for (int s = 0; s < substeps_ && !fixed_; ++s) {
     substep_forces(h);
     kick(h);
     for (Effect* e : impulse_effects_) e->apply_impulses(p_, h);

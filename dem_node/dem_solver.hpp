@@ -120,6 +120,7 @@ class DemSolver {
   Nscd* nscd_ = nullptr;
   unsigned needs_ = 0;
   int substeps_ = 1;
+  bool fixed_ = false;  // dem.fixed: the particles are held where they start
   double t_ = 0.0;
   uint64_t intervals_ = 0, substeps_done_ = 0;
   std::vector<std::string> metrics_;

@@ -101,10 +101,13 @@ void check_scene_names(const scene::Scene& s) {
     for (const Wall& w : walls_from_scene(s, grid_from_scene(s)))
       if (w.shape == Wall::Shape::kCylinder && w.radius <= s.get_double("particles.diameter"))
         s.fail("walls.cylinder_radius", "must be larger than a particle's diameter");
-    if (model == "nscd")
-      check_nscd_step(s);
-    else
-      check_contact_step(s);
+    // Held beads never step, so no contact step can be unstable.
+    if (!s.get_bool("dem.fixed")) {
+      if (model == "nscd")
+        check_nscd_step(s);
+      else
+        check_contact_step(s);
+    }
   } else if (!s.get_strings("walls.planes").empty() || s.has("walls.cylinder_radius")) {
     s.fail(s.get_strings("walls.planes").empty() ? "walls.cylinder_radius" : "walls.planes",
            "walls need a contact model, and contacts.model is none (known: nscd, " +

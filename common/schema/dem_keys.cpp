@@ -56,6 +56,10 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               "initial particle velocities, one per position (at rest if absent)")
               .in("m/s"),
 
+          Key("dem.fixed", K::Bool,
+              "hold every particle where it starts: the fluid forces are computed and exchanged, "
+              "nothing moves (a packed bed held by its support)")
+              .or_default("false"),
           Key("dem.substeps", K::Int, "DEM steps per coupling interval")
               .ge(1)
               .le(100000)
