@@ -108,20 +108,9 @@ void VansSolver::build_column(const scene::Scene& s) {
     m.solid[c] = !cells->open(c);
     m.share[c] = cells->open(c) ? cells->open_share(c) : 1.0;
   }
-  for (int a = 0; a < 3; ++a) {
-    const auto d = mac_.face_dims(a);
-    m.closed[a].assign(mac_.faces(a), 0);
-    for (int k = 0; k < d[2]; ++k)
-      for (int j = 0; j < d[1]; ++j)
-        for (int i = 0; i < d[0]; ++i) {
-          std::array<int, 3> r{i, j, k}, l{i, j, k};
-          --l[a];
-          if (r[a] == mac_.n[a]) r[a] = bc_.periodic(a) ? 0 : mac_.n[a] - 1;
-          if (l[a] < 0) l[a] = bc_.periodic(a) ? mac_.n[a] - 1 : 0;
-          m.closed[a][mac_.face(a, i, j, k)] =
-              m.solid[mac_.cell(l[0], l[1], l[2])] || m.solid[mac_.cell(r[0], r[1], r[2])];
-        }
-  }
+  for (int a = 0; a < 3; ++a) m.closed[a].assign(mac_.faces(a), 0);
+  for_each_face_cells(
+      [&](int a, size_t f, size_t l, size_t r) { m.closed[a][f] = m.solid[l] || m.solid[r]; });
   // Two cuts of one column. Without particles, the staircase with the wall-distance ghosts of
   // the viscous term: its inlet faces carry U pi R^2 / (staircase area) so that the flow rate is
   // U times the true area (Hagen-Poiseuille's centreline within 1.3 % at 16 cells across; taking
@@ -185,19 +174,8 @@ void VansSolver::set_porosity(const std::vector<double>& eps) {
 }
 
 void VansSolver::face_average(const std::vector<double>& cell, FaceField& face) const {
-  for (int a = 0; a < 3; ++a) {
-    const auto d = mac_.face_dims(a);
-    for (int k = 0; k < d[2]; ++k)
-      for (int j = 0; j < d[1]; ++j)
-        for (int i = 0; i < d[0]; ++i) {
-          std::array<int, 3> r{i, j, k}, l{i, j, k};
-          --l[a];
-          if (r[a] == mac_.n[a]) r[a] = bc_.periodic(a) ? 0 : mac_.n[a] - 1;
-          if (l[a] < 0) l[a] = bc_.periodic(a) ? mac_.n[a] - 1 : 0;
-          face[a][mac_.face(a, i, j, k)] =
-              0.5 * (cell[mac_.cell(l[0], l[1], l[2])] + cell[mac_.cell(r[0], r[1], r[2])]);
-        }
-  }
+  for_each_face_cells(
+      [&](int a, size_t f, size_t l, size_t r) { face[a][f] = 0.5 * (cell[l] + cell[r]); });
 }
 
 void VansSolver::apply_boundary_velocities(FaceField& u, double t) const {

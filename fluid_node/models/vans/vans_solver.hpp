@@ -78,6 +78,23 @@ class VansSolver final : public FluidModel {
   void build_column(const scene::Scene& s);
   // Each face the mean of its two cells (the boundary's cell on a boundary face).
   void face_average(const std::vector<double>& cell, FaceField& face) const;
+  // f(axis, face, left cell, right cell) for every face; a boundary face's two cells are the one
+  // inside, or the two across a periodic wrap.
+  template <class F>
+  void for_each_face_cells(F&& f) const {
+    for (int a = 0; a < 3; ++a) {
+      const auto d = mac_.face_dims(a);
+      for (int k = 0; k < d[2]; ++k)
+        for (int j = 0; j < d[1]; ++j)
+          for (int i = 0; i < d[0]; ++i) {
+            std::array<int, 3> r{i, j, k}, l{i, j, k};
+            --l[a];
+            if (r[a] == mac_.n[a]) r[a] = bc_.periodic(a) ? 0 : mac_.n[a] - 1;
+            if (l[a] < 0) l[a] = bc_.periodic(a) ? mac_.n[a] - 1 : 0;
+            f(a, mac_.face(a, i, j, k), mac_.cell(l[0], l[1], l[2]), mac_.cell(r[0], r[1], r[2]));
+          }
+    }
+  }
   void set_porosity(const std::vector<double>& eps_new);
   double stable_dt() const;
   void substep(double dt, const std::vector<double>& eps_start, const std::vector<double>& eps_end);
