@@ -121,7 +121,12 @@ TEST(Faults, StoppedNodeIsNoticedAndNamed) {
   while (!std::filesystem::exists(out + "/processes.json") &&
          steady_clock::now() - t0 < seconds(20))
     std::this_thread::sleep_for(milliseconds(10));
-  std::this_thread::sleep_for(milliseconds(1500));
+  // Stopped before its ready status was seen, the node would only meet the ready timeout: wait
+  // until the coupler has both nodes ready and is stepping.
+  while (read_file(out + "/coupler.log").find("dem_node ready") == std::string::npos &&
+         steady_clock::now() - t0 < seconds(40))
+    std::this_thread::sleep_for(milliseconds(20));
+  std::this_thread::sleep_for(milliseconds(500));
   const auto procs = read_json(out + "/processes.json");
   const pid_t dem = procs["dem_node"].get<int>();
   ASSERT_EQ(::kill(dem, SIGSTOP), 0);
