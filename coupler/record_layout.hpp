@@ -18,7 +18,9 @@
 //   /fields/particles/force_on_fluid [S, C, 3]  (N per cell)
 //   /fields/particles/beta           [S, C]     (kg/(m^3 s))
 //   /fields/particles/force_on_particles [S, 3] (N), particle_count [S] u64, solid_volume [S] (m^3)
-//   /particles/position  [S, N, 3] (m), velocity [S, N, 3] (m/s), diameter [S, N] (m)
+//   /particles/position  [S, N, 3] (m), velocity [S, N, 3] (m/s), diameter [S, N] (m),
+//                        count [S, 1] u64: N is the first snapshot's count; particles removed at an
+//                        outlet shorten later rows, which hold count particles first and NaN after
 //   /balance/step        [K] u64, time [K] (s), one row per coupling step, recorded or not:
 //   /balance/impulse_particles, impulse_fluid, cum_impulse_particles, cum_impulse_fluid [K, 3] (N
 //   s) /balance/rel_imbalance, cum_rel_imbalance [K]

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 
 #include "coupler/record_layout.hpp"
 #include "coupler/xdmf_writer.hpp"
@@ -14,7 +15,7 @@ std::vector<double> v3(const msgs::Vec3& a) { return {a[0], a[1], a[2]}; }
 
 namespace {
 const char* const kParticleSets[] = {"/particles/position", "/particles/velocity",
-                                     "/particles/diameter"};
+                                     "/particles/diameter", "/particles/count"};
 }  // namespace
 
 Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const Grid& grid,
@@ -106,7 +107,10 @@ void Recorder::reopen(const scene::Scene& scene, const std::string& run_id,
   if (!sets_.count("/steps/step") || !sets_.count("/balance/step"))
     throw h5::Error(path_ + ": the checkpoint does not describe this record");
   particles_recorded_ = sets_.count(kParticleSets[0]) > 0;
-  if (particles_recorded_) particle_count_ = sets_.at(kParticleSets[0]).row_shape().at(0);
+  if (particles_recorded_) {
+    particle_count_ = sets_.at(kParticleSets[0]).row_shape().at(0);
+    recorded_counts_ = sets_.at("/particles/count").read_all_u64();
+  }
   recorded_times_ = sets_.at("/steps/time").read_all_double();
   std::string resumed = root.has_attribute("resumed") ? root.string_attribute("resumed") : "";
   resumed +=
@@ -136,6 +140,7 @@ void Recorder::create_particle_sets(uint64_t n) {
   sets_.emplace(kParticleSets[0], p.create_rows_double("position", {n, 3}));
   sets_.emplace(kParticleSets[1], p.create_rows_double("velocity", {n, 3}));
   sets_.emplace(kParticleSets[2], p.create_rows_double("diameter", {n}));
+  sets_.emplace(kParticleSets[3], p.create_rows_u64("count", {1}));
   particle_count_ = n;
 }
 
@@ -153,16 +158,24 @@ void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields
   set("/fields/particles/particle_count").append(uint64_t(p.particle_count));
   set("/fields/particles/solid_volume").append(p.solid_volume);
   if (snap && snap->count > 0) {
-    // The record holds one particle count; a DEM whose count changes would need one group per
-    // count (not needed while particles are neither inserted nor removed).
+    // Rows are as wide as the first snapshot: particles are removed at outlets, never inserted.
+    // A row of fewer particles holds them first and NaN after; /particles/count says how many.
     if (!particles_recorded_) create_particle_sets(snap->count);
-    if (snap->count != particle_count_)
-      throw h5::Error(path_ + ": the particle count changed from " +
-                      std::to_string(particle_count_) + " to " + std::to_string(snap->count) +
-                      "; the record holds one count");
-    set("/particles/position").append(snap->position);
-    set("/particles/velocity").append(snap->velocity);
-    set("/particles/diameter").append(snap->diameter);
+    if (snap->count > particle_count_)
+      throw h5::Error(path_ + ": the particle count grew from " + std::to_string(particle_count_) +
+                      " to " + std::to_string(snap->count) + "; the record's rows hold " +
+                      std::to_string(particle_count_));
+    auto padded = [&](const std::vector<double>& v, size_t per) -> const std::vector<double>& {
+      if (snap->count == particle_count_) return v;
+      pad_ = v;
+      pad_.resize(per * particle_count_, std::numeric_limits<double>::quiet_NaN());
+      return pad_;
+    };
+    set("/particles/position").append(padded(snap->position, 3));
+    set("/particles/velocity").append(padded(snap->velocity, 3));
+    set("/particles/diameter").append(padded(snap->diameter, 1));
+    set("/particles/count").append(uint64_t(snap->count));
+    recorded_counts_.push_back(snap->count);
     particles_recorded_ = true;
   }
   set("/steps/time").append(f.header.time);
@@ -194,6 +207,7 @@ void Recorder::write_xdmf() const {
   r.grid = grid_;
   r.times = recorded_times_;
   r.particles = particles_recorded_ ? particle_count_ : 0;
+  r.particle_counts = recorded_counts_;
   write_xdmf_file((std::filesystem::path(out_dir_) / "run.xdmf").string(), r);
 }
 

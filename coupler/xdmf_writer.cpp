@@ -12,19 +12,22 @@ namespace {
 
 // Row `row` of the dataset `path` of shape [rows, tail...], shown as `shown` (the row reshaped,
 // e.g. nz ny nx 3 for a vector field on the grid).
+// `width`, when set, is the row's shape in the file where it differs from `tail` (a row of
+// particles holds `tail[0]` of them and NaN after).
 std::string row_of(const XdmfRecord& r, const std::string& path, size_t row,
-                   const std::vector<uint64_t>& tail, const std::string& shown) {
+                   const std::vector<uint64_t>& tail, const std::string& shown,
+                   const std::vector<uint64_t>& width = {}) {
   const size_t rows = r.times.size();
   std::ostringstream start, stride, count, dims;
   start << row;
   stride << 1;
   count << 1;
   dims << rows;
-  for (auto d : tail) {
+  for (size_t k = 0; k < tail.size(); ++k) {
     start << " 0";
     stride << " 1";
-    count << " " << d;
-    dims << " " << d;
+    count << " " << tail[k];
+    dims << " " << (width.empty() ? tail[k] : width[k]);
   }
   std::ostringstream s;
   s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << shown << "\" Type=\"HyperSlab\">"
@@ -82,19 +85,22 @@ std::string xdmf_text(const XdmfRecord& r) {
   x << "</Grid>\n";
 
   if (r.particles > 0) {
-    const std::string n = std::to_string(r.particles);
     x << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (size_t s = 0; s < r.times.size(); ++s) {
+      const uint64_t here = s < r.particle_counts.size() ? r.particle_counts[s] : r.particles;
+      const std::string n = std::to_string(here);
       x << "<Grid Name=\"particles_" << s << "\" GridType=\"Uniform\">\n<Time Value=\""
         << r.times[s] << "\"/>\n"
         << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
         << "\" NodesPerElement=\"1\"/>\n"
         << "<Geometry GeometryType=\"XYZ\">"
-        << row_of(r, "/particles/position", s, {r.particles, 3}, n + " 3") << "</Geometry>\n"
+        << row_of(r, "/particles/position", s, {here, 3}, n + " 3", {r.particles, 3})
+        << "</Geometry>\n"
         << "<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">"
-        << row_of(r, "/particles/velocity", s, {r.particles, 3}, n + " 3") << "</Attribute>\n"
+        << row_of(r, "/particles/velocity", s, {here, 3}, n + " 3", {r.particles, 3})
+        << "</Attribute>\n"
         << "<Attribute Name=\"diameter\" AttributeType=\"Scalar\" Center=\"Node\">"
-        << row_of(r, "/particles/diameter", s, {r.particles}, n) << "</Attribute>\n"
+        << row_of(r, "/particles/diameter", s, {here}, n, {r.particles}) << "</Attribute>\n"
         << "</Grid>\n";
     }
     x << "</Grid>\n";

@@ -15,7 +15,8 @@ struct XdmfRecord {
   std::string h5_name;  // run.h5, relative to the .xdmf file
   Grid grid;
   std::vector<double> times;  // t_k of each recorded row
-  uint64_t particles = 0;     // 0: the record has no particle snapshots
+  uint64_t particles = 0;     // 0: the record has no particle snapshots; else a row's width
+  std::vector<uint64_t> particle_counts;  // particles in each row (the first ones of the row)
 };
 
 std::string xdmf_text(const XdmfRecord& r);

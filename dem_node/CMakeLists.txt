@@ -10,6 +10,7 @@ add_library(coflux_dem OBJECT
   effects/gravity.cpp
   effects/pressure_gradient.cpp
   effects/drag.cpp
+  effects/virtual_mass.cpp
   drag_laws/paper.cpp
   drag_laws/di_felice.cpp
   drag_laws/wen_yu.cpp

@@ -113,6 +113,13 @@ auto particle_arrays(P& p) {
 void DemSolver::save_state(StateBlock& s) const {
   for (const auto& [name, v] : particle_arrays(p_)) s.put(std::string("particles.") + name, *v);
   s.put_real("solver.time", t_);
+  s.put_count("solver.removed", removed_);
+  s.put_real("solver.removed_volume", removed_volume_);
+  if (!vm_rx_.empty()) {
+    s.put("solver.vm_reaction_x", vm_rx_);
+    s.put("solver.vm_reaction_y", vm_ry_);
+    s.put("solver.vm_reaction_z", vm_rz_);
+  }
   s.put("solver.counters",
         std::vector<uint64_t>{intervals_, substeps_done_, porosity_clamps_, porosity_clamps_last_});
   // Effects by position and name: the scene (same hash) builds the same list in the same order.
@@ -121,9 +128,22 @@ void DemSolver::save_state(StateBlock& s) const {
 }
 
 void DemSolver::load_state(const StateBlock& s) {
-  // get_into refuses a checkpoint of another particle count.
+  // The scene's particles less those removed at the outlets before the checkpoint; get_into
+  // refuses a checkpoint of another count.
+  removed_ = s.counts_of("solver.removed").at(0);
+  removed_volume_ = s.real("solver.removed_volume");
+  if (removed_ > initial_count_)
+    throw StateError("checkpoint: more particles removed than the scene has");
+  p_.resize(initial_count_ - removed_);
   for (const auto& [name, v] : particle_arrays(p_))
     s.get_into(std::string("particles.") + name, *v);
+  if (!vm_rx_.empty()) {
+    for (auto* v : {&vm_rx_, &vm_ry_, &vm_rz_}) v->assign(p_.size(), 0.0);
+    s.get_into("solver.vm_reaction_x", vm_rx_);
+    s.get_into("solver.vm_reaction_y", vm_ry_);
+    s.get_into("solver.vm_reaction_z", vm_rz_);
+  }
+  size_particle_arrays();
   t_ = s.real("solver.time");
   const auto& c = s.counts_of("solver.counters");
   if (c.size() != 4) throw StateError("checkpoint: solver.counters has the wrong length");

@@ -49,6 +49,12 @@ void Contacts::index_pairs(size_t n) {
   indexed_rebuild_ = list_.rebuilds();
 }
 
+void Contacts::renumber(const std::vector<uint32_t>& new_index) {
+  list_.renumber(new_index);
+  if (!walls_.empty()) compact(wall_shear_, new_index, walls_.size());
+  indexed_rebuild_ = UINT64_MAX;  // the pair index is by particle: build it anew
+}
+
 void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
   const size_t n = p.size();
   list_.update(p);

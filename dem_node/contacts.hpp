@@ -27,6 +27,7 @@ class Contacts final : public Effect {
   unsigned needs() const override { return kNeedNeighbours; }
 
   void add_contact_force(const Particles& p, Forces& f, double h) override;
+  void renumber(const std::vector<uint32_t>& new_index) override;
 
   const ContactModel& model() const { return *model_; }
   const std::vector<Wall>& walls() const { return walls_; }

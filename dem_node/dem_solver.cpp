@@ -1,5 +1,6 @@
 #include "dem_node/dem_solver.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -62,6 +63,7 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
     Effect* e = effects_.back().get();
     if (e->hooks() & kFluidForce) fluid_force_effects_.push_back(e);
     if (e->hooks() & kBodyForce) body_force_effects_.push_back(e);
+    if (e->hooks() & kAddedMass) added_mass_effects_.push_back(e);
     needs_ |= e->needs();
   }
   // Contacts are asked for by contacts.model, not listed in dem.effects: one key says which model.
@@ -80,11 +82,20 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
     needs_ |= contacts_->needs();
   }
 
-  const size_t n = p_.size(), c = grid_.cells();
-  fluid_force_.assign(n);
-  substep_force_.assign(n, !contact_effects_.empty());
-  at_.assign(n);
-  drag_coefficient_.assign(n, 0.0);
+  // A particle may leave only through an open face of the fluid that no DEM wall closes; through
+  // any other it is an error (require_inside).
+  const auto planes = s.get_strings("walls.planes");
+  for (int f = 0; f < 6; ++f) {
+    const std::string face = std::string(1, char('x' + f / 2)) + (f % 2 ? "_hi" : "_lo");
+    const std::string key = "fluid.boundary_" + face;
+    outlet_face_[size_t(f)] = s.has(key) && s.get_string(key) == "outlet" &&
+                              std::find(planes.begin(), planes.end(), face) == planes.end();
+  }
+  initial_count_ = p_.size();
+  if (!added_mass_effects_.empty())
+    for (auto* v : {&vm_rx_, &vm_ry_, &vm_rz_}) v->assign(p_.size(), 0.0);
+  size_particle_arrays();
+  const size_t c = grid_.cells();
   sums_.porosity.assign(c, 1.0);
   cell_solid_.assign(c, 0.0);
   sums_.solid_velocity.assign(3 * c, 0.0);
@@ -93,6 +104,45 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
 }
 
 DemSolver::~DemSolver() = default;
+
+void DemSolver::size_particle_arrays() {
+  const size_t n = p_.size();
+  fluid_force_.assign(n);
+  substep_force_.assign(n, !contact_effects_.empty());
+  at_.assign(n);
+  drag_coefficient_.assign(n, 0.0);
+  if (!added_mass_effects_.empty()) {
+    added_mass_.assign(n, 0.0);
+    for (Effect* e : added_mass_effects_) e->add_added_mass(p_, added_mass_);
+  }
+}
+
+void DemSolver::remove_at_outlets() {
+  if (std::none_of(outlet_face_.begin(), outlet_face_.end(), [](bool b) { return b; })) return;
+  const size_t n = p_.size();
+  new_index_.resize(n);
+  uint32_t kept = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double x[3] = {p_.x[i], p_.y[i], p_.z[i]};
+    bool out = false;
+    for (int a = 0; a < 3; ++a)
+      out = out || (outlet_face_[size_t(2 * a)] && x[a] < grid_.lo[a]) ||
+            (outlet_face_[size_t(2 * a + 1)] && x[a] > grid_.hi[a]);
+    if (out) {
+      new_index_[i] = kGone;
+      ++removed_;
+      removed_volume_ += p_.volume[i];
+    } else {
+      new_index_[i] = kept++;
+    }
+  }
+  if (kept == n) return;
+  p_.remove(new_index_);
+  for (const auto& e : effects_) e->renumber(new_index_);
+  for (auto* v : {&vm_rx_, &vm_ry_, &vm_rz_})
+    if (!v->empty()) compact(*v, new_index_);
+  size_particle_arrays();
+}
 
 std::vector<std::string> DemSolver::active_effects() const {
   std::vector<std::string> out;
@@ -129,6 +179,7 @@ void DemSolver::interpolate_fluid(const FluidView& f) {
 }
 
 const CellSums& DemSolver::couple(const FluidView& fluid) {
+  remove_at_outlets();
   const size_t n = p_.size(), nc = grid_.cells();
   const double vcell = grid_.cell_volume();
   porosity_model_->weights(p_, grid_, weights_);
@@ -207,6 +258,15 @@ void DemSolver::fluid_forces_and_sums() {
       sums_.beta[c] += w * drag_coefficient_[i] / vcell;
     }
   }
+  if (vm_rx_.empty()) return;
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
+      const size_t c = weights_.cell[e];
+      const double w = weights_.weight[e];
+      sums_.force_on_fluid[3 * c] += w * vm_rx_[i];
+      sums_.force_on_fluid[3 * c + 1] += w * vm_ry_[i];
+      sums_.force_on_fluid[3 * c + 2] += w * vm_rz_[i];
+    }
 }
 
 void DemSolver::substep_forces(double h) {
@@ -221,8 +281,9 @@ constexpr size_t kParallelParticles = 8192;
 
 void DemSolver::kick(double h) {
   const size_t n = p_.size();
+  const double* added = added_mass_.empty() ? nullptr : added_mass_.data();
   auto kick_one = [&](size_t i) {
-    const double inv_m = h / p_.mass[i];
+    const double inv_m = h / (added ? p_.mass[i] + added[i] : p_.mass[i]);
     p_.vx[i] += inv_m * (fluid_force_.fx[i] + substep_force_.fx[i]);
     p_.vy[i] += inv_m * (fluid_force_.fy[i] + substep_force_.fy[i]);
     p_.vz[i] += inv_m * (fluid_force_.fz[i] + substep_force_.fz[i]);
@@ -268,6 +329,11 @@ Eigen::Vector3d DemSolver::advance(double dt) {
   // A held bed: the fluid forces of this interval were computed and exchanged in couple(); its
   // support takes them, and nothing moves.
   if (fixed_) substeps_done_ += uint64_t(substeps_);
+  if (!added_mass_.empty()) {
+    vx0_ = p_.vx;
+    vy0_ = p_.vy;
+    vz0_ = p_.vz;
+  }
   // Symplectic Euler, read as leapfrog: the stored velocity is the one at the half step, so the
   // scheme is second order and time-reversible for conservative forces (an elastic collision gives
   // its energy back) with one force evaluation per substep. The fluid force is frozen over the
@@ -283,7 +349,19 @@ Eigen::Vector3d DemSolver::advance(double dt) {
   ++intervals_;
   bed_.sample(t_, p_);
   coupled_ = false;  // the next refresh_fluid_forces() needs a couple() first
-  return sums_.force_on_particles * dt;
+  Eigen::Vector3d impulse = sums_.force_on_particles * dt;
+  // The added inertia's share of the fluid force, -m_a dv: on the particles now, on the fluid
+  // with the next exchange.
+  for (size_t i = 0; i < added_mass_.size(); ++i) {
+    const Eigen::Vector3d dp =
+        added_mass_[i] *
+        Eigen::Vector3d(p_.vx[i] - vx0_[i], p_.vy[i] - vy0_[i], p_.vz[i] - vz0_[i]);
+    impulse -= dp;
+    vm_rx_[i] = dp.x() / dt;
+    vm_ry_[i] = dp.y() / dt;
+    vm_rz_[i] = dp.z() / dt;
+  }
+  return impulse;
 }
 
 double DemSolver::kinetic_energy() const {
@@ -323,6 +401,8 @@ nlohmann::json DemSolver::report() const {
   r["counters"] = {{"intervals", intervals_},
                    {"substeps", substeps_done_},
                    {"particles", n},
+                   {"removed_at_outlets", removed_},
+                   {"removed_volume", removed_volume_},
                    {"kinetic_energy", kinetic_energy()},
                    {"porosity_model", porosity_model_->name()},
                    {"porosity_clamps", porosity_clamps_},

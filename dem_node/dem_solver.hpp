@@ -8,6 +8,7 @@
 // substeps with those fluid forces frozen, so the impulse each side receives is equal and opposite
 // by construction.
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -75,6 +76,9 @@ class DemSolver {
   // Solid volume per cell from the last couple(), before the porosity clamp, m^3.
   const std::vector<double>& cell_solid_volume() const { return cell_solid_; }
   const CouplingWeights& weights() const { return weights_; }
+  // Particles removed at the outlets so far, and their volume (m^3).
+  uint64_t removed_at_outlets() const { return removed_; }
+  double removed_volume() const { return removed_volume_; }
   // Translational + rotational kinetic energy of all particles, J.
   double kinetic_energy() const;
   double time() const { return t_; }
@@ -94,6 +98,11 @@ class DemSolver {
   void kick(double h);
   // Position update by h at the current velocities.
   void drift(double h);
+  // Removes the particles whose centre has crossed an outlet face (an open boundary of the fluid
+  // with no DEM wall), counting them and their volume, and renumbers what the effects keep.
+  void remove_at_outlets();
+  // Sizes the per-particle force and fluid arrays to the particles.
+  void size_particle_arrays();
   // The fluid forces of the particles at the interpolated fluid, and their cell sums (Scheme 3).
   void fluid_forces_and_sums();
   bool coupled_ = false;  // couple() ran since the last advance()
@@ -121,6 +130,17 @@ class DemSolver {
   unsigned needs_ = 0;
   int substeps_ = 1;
   bool fixed_ = false;  // dem.fixed: the particles are held where they start
+  // Faces (2 axis + side) through which particles leave: fluid outlets without a DEM wall.
+  std::array<bool, 6> outlet_face_{};
+  size_t initial_count_ = 0;
+  uint64_t removed_ = 0;         // particles removed at the outlets so far
+  double removed_volume_ = 0.0;  // their volume, m^3
+  std::vector<uint32_t> new_index_;
+  // Virtual mass (kAddedMass effects): each particle's added mass, its velocity at the start of the
+  // interval, and the reaction m_a dv / dt of the last interval, handed to the fluid's cells with
+  // the next exchange (the fluid advances alongside, so it can only take it one interval late).
+  std::vector<Effect*> added_mass_effects_;
+  std::vector<double> added_mass_, vx0_, vy0_, vz0_, vm_rx_, vm_ry_, vm_rz_;
   double t_ = 0.0;
   uint64_t intervals_ = 0, substeps_done_ = 0;
   std::vector<std::string> metrics_;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common/registry.hpp"
 #include "dem_node/particles.hpp"
@@ -24,6 +25,7 @@ enum Hook : unsigned {
   kBodyForce = 1u << 1,   // every substep, force independent of the fluid
   kContact = 1u << 2,     // every substep, forces and torques between particles and walls
   kImpulse = 1u << 3,     // every substep, after the forces' kick: contact impulses (hard contacts)
+  kAddedMass = 1u << 4,   // inertia the particle drags along (virtual mass), taken implicitly
 };
 
 enum Need : unsigned {
@@ -50,6 +52,9 @@ class Effect {
   // slip, the particle's drag coefficient (N s/m) to drag_coefficient (the implicit beta).
   virtual void add_fluid_force(const Particles&, const FluidAtParticles&, Forces&,
                                std::vector<double>& /*drag_coefficient*/) {}
+  // kAddedMass: add this effect's added mass (kg) of each particle to m. The DEM integrates
+  // (m + m_a) dv/dt = F and accounts for the impulse -m_a dv as the fluid's.
+  virtual void add_added_mass(const Particles&, std::vector<double>& /*m*/) {}
   // kBodyForce: add this effect's force on each particle to f.
   virtual void add_body_force(const Particles&, Forces&) {}
   // kContact: add this effect's contact forces and torques (f.tx.. are sized) for a substep of
@@ -58,6 +63,10 @@ class Effect {
   // kImpulse: change the velocities and spins by contact impulses, so that the drift over the
   // substep h that follows keeps every contact unilateral.
   virtual void apply_impulses(Particles&, double /*h*/) {}
+
+  // Particles were removed (dem_node/particles.hpp, kGone): whatever the effect keeps per particle
+  // or per pair moves to the new numbers.
+  virtual void renumber(const std::vector<uint32_t>& /*new_index*/) {}
 
   const EffectCounters& counters() const { return counters_; }
 

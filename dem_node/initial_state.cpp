@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <tuple>
@@ -45,14 +46,19 @@ InitialState from_lattice(const scene::Scene& s, const Grid& g) {
     r_max = s.get_double("walls.cylinder_radius") - 0.5 * d;
   }
   const int64_t cap = s.has("particles.count") ? s.get_int("particles.count") : INT64_MAX;
+  // fcc: the sites of a cubic grid of spacing pitch / sqrt(2) whose indices sum to an even number,
+  // so that each site's nearest neighbours (twelve of them) sit at the pitch.
+  const bool fcc = s.get_string("particles.lattice_kind") == "fcc";
+  const double step = fcc ? pitch / std::numbers::sqrt2 : pitch;
   InitialState st;
-  const auto steps = [&](int a) { return int(std::floor((hi[a] - lo[a] - d) / pitch)) + 1; };
+  const auto steps = [&](int a) { return int(std::floor((hi[a] - lo[a] - d) / step)) + 1; };
   const int nx = steps(0), ny = steps(1), nz = steps(2);
   for (int k = 0; k < nz && int64_t(st.positions.size()) < cap; ++k)
     for (int j = 0; j < ny && int64_t(st.positions.size()) < cap; ++j)
       for (int i = 0; i < nx && int64_t(st.positions.size()) < cap; ++i) {
+        if (fcc && (i + j + k) % 2) continue;
         const Eigen::Vector3d x =
-            lo + Eigen::Vector3d(0.5 * d + i * pitch, 0.5 * d + j * pitch, 0.5 * d + k * pitch);
+            lo + Eigen::Vector3d(0.5 * d + i * step, 0.5 * d + j * step, 0.5 * d + k * step);
         if (column && std::hypot(x.x() - cx, x.y() - cy) > r_max) continue;
         if (!((x.array() - 0.5 * d >= g.lo.array()).all() &&
               (x.array() + 0.5 * d <= g.hi.array()).all()))

@@ -27,6 +27,24 @@ bool NeighbourList::update(const Particles& p) {
   return stale;
 }
 
+void NeighbourList::renumber(const std::vector<uint32_t>& new_index) {
+  size_t o = 0;
+  for (size_t k = 0; k < keys_.size(); ++k) {
+    const uint32_t i = new_index[keys_[k] >> 32], j = new_index[keys_[k] & 0xffffffffu];
+    if (i == kGone || j == kGone) continue;
+    keys_[o] = uint64_t(i) << 32 | j;
+    shear_[o] = shear_[k];
+    first_[o] = i;
+    second_[o] = j;
+    ++o;
+  }
+  keys_.resize(o);
+  shear_.resize(o);
+  first_.resize(o);
+  second_.resize(o);
+  for (auto* v : {&x0_, &y0_, &z0_}) compact(*v, new_index);
+}
+
 void NeighbourList::rebuild(const Particles& p) {
   const size_t n = p.size();
   ++rebuilds_;

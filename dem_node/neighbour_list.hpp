@@ -34,6 +34,9 @@ class NeighbourList {
   const std::vector<uint32_t>& second() const { return second_; }
   std::vector<Eigen::Vector3d>& shear() { return shear_; }
   uint64_t rebuilds() const { return rebuilds_; }
+  // Particles were removed: the pairs of those that stay keep their springs under the new numbers,
+  // the build positions follow, so the list stays valid without a rebuild.
+  void renumber(const std::vector<uint32_t>& new_index);
   // Checkpoints (dem_node/checkpoint.cpp): the listed pairs, their springs and the build positions,
   // so a resumed run rebuilds when the uninterrupted one would.
   void save_state(StateBlock& s, const std::string& prefix) const;

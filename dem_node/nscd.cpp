@@ -54,6 +54,29 @@ void Nscd::apply(Particles& p, const Contact& c, double dpn, const Eigen::Vector
       p.wz[j] += rj * arm.z() / p.inertia[j];
 }
 
+void Nscd::renumber(const std::vector<uint32_t>& new_index) {
+  list_.renumber(new_index);
+  // The warm starts follow their contacts; a wall keeps its number.
+  size_t o = 0;
+  for (size_t k = 0; k < loaded_before_.size(); ++k) {
+    const uint32_t i = new_index[loaded_before_[k] >> 32];
+    uint32_t j = uint32_t(loaded_before_[k] & 0xffffffffu);
+    if (j < kWall) j = new_index[j];
+    if (i == kGone || j == kGone) continue;
+    loaded_before_[o] = uint64_t(i) << 32 | j;
+    if (loaded_pn_.size() == loaded_before_.size()) {
+      loaded_pn_[o] = loaded_pn_[k];
+      loaded_pt_[o] = loaded_pt_[k];
+    }
+    ++o;
+  }
+  if (loaded_pn_.size() == loaded_before_.size()) {
+    loaded_pn_.resize(o);
+    loaded_pt_.resize(o);
+  }
+  loaded_before_.resize(o);
+}
+
 void Nscd::gather(const Particles& p, double h) {
   contacts_.clear();
   list_.update(p);

@@ -36,6 +36,7 @@ class Nscd final : public Effect {
   unsigned needs() const override { return kNeedNeighbours; }
 
   void apply_impulses(Particles& p, double h) override;
+  void renumber(const std::vector<uint32_t>& new_index) override;
 
   nlohmann::json counters_json() const;
   uint64_t neighbour_rebuilds() const { return list_.rebuilds(); }

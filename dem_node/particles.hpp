@@ -3,9 +3,27 @@
 // contiguous arrays, which is what keeps the DEM's hot loops vectorizable and cache-friendly.
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace coflux::dem {
+
+// Particles leaving through an outlet are removed between coupling intervals: old particle i
+// becomes new_index[i], or kGone. The numbering is monotone, so whatever is sorted by particle
+// stays sorted.
+inline constexpr uint32_t kGone = UINT32_MAX;
+
+// Keeps the entries of the particles that stay, in their new places; `stride` entries per particle.
+template <class T>
+void compact(std::vector<T>& v, const std::vector<uint32_t>& new_index, size_t stride = 1) {
+  size_t kept = 0;
+  for (size_t i = 0; i < new_index.size() && stride * (i + 1) <= v.size(); ++i) {
+    if (new_index[i] == kGone) continue;
+    for (size_t k = 0; k < stride; ++k) v[stride * new_index[i] + k] = v[stride * i + k];
+    ++kept;
+  }
+  if (v.size() >= stride * new_index.size()) v.resize(stride * kept);
+}
 
 struct Particles {
   std::vector<double> x, y, z;     // centre, m
@@ -20,6 +38,10 @@ struct Particles {
   void resize(size_t n) {
     for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &diameter, &mass, &volume, &inertia})
       v->assign(n, 0.0);
+  }
+  void remove(const std::vector<uint32_t>& new_index) {
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &diameter, &mass, &volume, &inertia})
+      compact(*v, new_index);
   }
 };
 

@@ -41,7 +41,11 @@ void check_explicit_drag_interval(const scene::Scene& s) {
   if (init == "lattice") {
     const double pitch =
         s.has("particles.lattice_spacing") ? s.get_double("particles.lattice_spacing") : 1.05 * d;
-    eps = 1.0 - vp / (pitch * pitch * pitch);
+    // A cubic lattice holds one bead per pitch^3, an fcc one four per (sqrt(2) pitch)^3.
+    const double per_bead = s.get_string("particles.lattice_kind") == "fcc"
+                                ? std::pow(std::numbers::sqrt2 * pitch, 3) / 4.0
+                                : pitch * pitch * pitch;
+    eps = 1.0 - vp / per_bead;
   } else if (init == "list" && s.has("particles.positions")) {
     const Grid g = grid_from_scene(s);
     std::vector<double> solid(g.cells(), 0.0);

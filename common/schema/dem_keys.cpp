@@ -13,6 +13,8 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
           {"particles", false, "the particles' properties and initial state"},
           {"dem", false, "the DEM integrator and the forces it applies"},
           {"drag", false, "fluid-particle drag law"},
+          {"virtual_mass", false,
+           "the virtual-mass effect (dem.effects = [..., \"virtual_mass\"])"},
           {"contacts", false, "particle-particle and particle-wall contact model"},
           {"walls", false, "walls the particles collide with (used by the contact model)"},
       });
@@ -30,9 +32,16 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
           Key("particles.positions", K::Vec3List, "list: initial particle centres").in("m"),
           Key("particles.lattice_lo", K::Vec3, "lattice: lower corner of the box to fill").in("m"),
           Key("particles.lattice_hi", K::Vec3, "lattice: upper corner of the box to fill").in("m"),
-          Key("particles.lattice_spacing", K::Double, "lattice: pitch (default 1.05 diameters)")
+          Key("particles.lattice_spacing", K::Double,
+              "lattice: pitch, the distance between nearest neighbours (default 1.05 diameters)")
               .gt(0)
               .in("m"),
+          Key("particles.lattice_kind", K::String,
+              "lattice: cubic (solid fraction 0.524 at touching) or fcc (face-centred cubic, "
+              "0.740 at touching; at the default pitch of 1.05 d it holds a bed of porosity 0.360, "
+              "that of the densest random packings)")
+              .one_of({"cubic", "fcc"})
+              .or_default(R"("cubic")"),
           Key("particles.pour_lo", K::Vec3,
               "pour: lower corner of the box the beads are dropped in (default domain.lo)")
               .in("m"),
@@ -89,6 +98,12 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .gt(0)
               .le(10)
               .or_default("3.0"),
+
+          Key("virtual_mass.coefficient", K::Double,
+              "C_vm: the added mass is C_vm rho_f V_p (1/2 for a sphere)")
+              .ge(0)
+              .le(10)
+              .or_default("0.5"),
 
           // The model names are checked against the contact-model registry
           // (dem_node/scene_check.cpp).

@@ -28,6 +28,12 @@ foreach(t record_test replay_test schemes_test faults_test scene_from_bus_test n
   target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
                                           COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   add_dependencies(${t} coflux coupler fluid_node dem_node replay_node bus_injector)
+  # The fault tests time how soon a stopped or killed node is noticed; they run alone, so that a
+  # neighbouring test cannot starve the very processes whose lease they time.
+  set(serial FALSE)
+  if(t STREQUAL "faults_test" OR t STREQUAL "resume_test")
+    set(serial TRUE)
+  endif()
   gtest_discover_tests(${t} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
-                       DISCOVERY_TIMEOUT 30)
+                       RUN_SERIAL ${serial} DISCOVERY_TIMEOUT 30)
 endforeach()

@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
@@ -63,6 +65,43 @@ TEST(InitialState, LatticeFillsTheColumnBottomUpWithoutOverlap) {
   // Bottom up: 2000 beads at a 2.1 mm pitch in a 42.3 mm circle (about 300 per layer) need about
   // seven layers, far below the 300 mm the box allows.
   EXPECT_LT(zmax, 0.02);
+}
+
+// The fcc lattice: every bead's nearest neighbours sit at the pitch (twelve of them inside the
+// bulk), and a box of whole cubic cells (side 2 pitch / sqrt(2), four beads each) holds solid
+// pi / (3 sqrt(2)) / 1.05^3: porosity 0.3603 at the default pitch, the densest random packing's.
+TEST(InitialState, FccLatticeHasTwelveNeighboursAtThePitchAndTheDensestPorosity) {
+  const auto s =
+      scene::Scene::load_text(kColumn, "column.toml",
+                              {"particles.lattice_kind=\"fcc\"", "walls.cylinder_radius=0.5",
+                               "particles.lattice_hi=[0.0423, 0.0423, 0.03]"});
+  const auto st = initial_state(s, grid_from_scene(s));
+  const double d = 2e-3, pitch = 1.05 * d, step = pitch / std::numbers::sqrt2;
+  // Three cubic cells a side, from half a step below the third site on each axis.
+  const Eigen::Vector3d lo = Eigen::Vector3d::Constant(0.5 * d + 1.5 * step),
+                        hi = lo + Eigen::Vector3d::Constant(6 * step);
+  size_t inside = 0;
+  for (size_t i = 0; i < st.positions.size(); ++i) {
+    const auto& x = st.positions[i];
+    int near = 0;
+    double nearest = 1.0;
+    for (size_t j = 0; j < st.positions.size(); ++j) {
+      if (j == i) continue;
+      const double r = (x - st.positions[j]).norm();
+      nearest = std::min(nearest, r);
+      near += r < pitch * (1 + 1e-9);
+    }
+    ASSERT_NEAR(nearest, pitch, 1e-12) << i;
+    if ((x.array() >= lo.array()).all() && (x.array() < hi.array()).all()) {
+      ++inside;
+      EXPECT_EQ(near, 12) << i;
+    }
+  }
+  EXPECT_EQ(inside, 4u * 27u);
+  const double solid = double(inside) * std::numbers::pi * d * d * d / 6 / (hi - lo).prod();
+  EXPECT_NEAR(1 - solid, 1 - std::numbers::pi / (3 * std::numbers::sqrt2) / std::pow(1.05, 3),
+              1e-12);
+  EXPECT_NEAR(1 - solid, 0.3603, 1e-4);
 }
 
 TEST(InitialState, LatticeRefusesMoreParticlesThanItHolds) {

@@ -35,6 +35,7 @@ void VansSolver::save_state(StateBlock& s) const {
   s.put("vans.eps_prev", eps_prev_);
   s.put_vec3("vans.received", received_);
   s.put_vec3("vans.corrections", corrections_);
+  s.put_real("vans.initial_fluid_volume", initial_fluid_volume_);
   s.put("vans.figures", std::vector<double>{outflow_volume_, inlet_volume_, max_divergence_,
                                             last_divergence_, max_cfl_, dt_last_, assembled_dt_});
   s.put("vans.counters", std::vector<uint64_t>{intervals_, substeps_, pressure_iterations_,
@@ -66,6 +67,7 @@ void VansSolver::load_state(const StateBlock& s) {
   s.get_into("vans.eps_prev", eps_prev_);
   received_ = s.vec3("vans.received");
   corrections_ = s.vec3("vans.corrections");
+  initial_fluid_volume_ = s.real("vans.initial_fluid_volume");
   const auto& f = s.reals_of("vans.figures", 7);
   outflow_volume_ = f[0], inlet_volume_ = f[1], max_divergence_ = f[2], last_divergence_ = f[3],
   max_cfl_ = f[4], dt_last_ = f[5], assembled_dt_ = f[6];

@@ -49,6 +49,7 @@ VansSolver::VansSolver(const scene::Scene& s)
     eps_prev_ = state_.column.share;
     face_average(state_.column.share, state_.share_face);
   }
+  initial_fluid_volume_ = fluid_volume();
   body_force_ = s.get_vec3("fluid.body_force");
   pressure_solver_ = make_pressure_solver(s.get_string("fluid.pressure_solver"),
                                           s.get_double("fluid.pressure_tolerance"),
@@ -287,6 +288,7 @@ Eigen::Vector3d VansSolver::advance(double interval, const ParticleView& given,
     eps_prev_ = eps_new;
     set_porosity(eps_new);
     apply_boundary_velocities(state_.u, state_.time);
+    initial_fluid_volume_ = fluid_volume();  // the beads were there from the start
   }
   for (auto& e : effects_) e->begin_interval(p);
   const double domain_volume = mac_.cell_volume() * double(mac_.cells());
@@ -441,6 +443,9 @@ nlohmann::json VansSolver::report() const {
         {"unconverged_pressure_solves", unconverged_},
         {"max_relative_divergence", max_divergence_},
         {"max_cfl", max_cfl_},
+        {"inlet_volume", inlet_volume_},
+        {"net_outflow_volume", outflow_volume_},
+        {"fluid_volume_change", fluid_volume() - initial_fluid_volume_},
         {"impulse_received", {received_.x(), received_.y(), received_.z()}},
         {"momentum_source_total", {corrections_.x(), corrections_.y(), corrections_.z()}}}}};
   r["counters"]["built"] = {{"fluid_effect", FluidEffectRegistry::instance().built()},

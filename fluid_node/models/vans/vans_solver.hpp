@@ -137,6 +137,9 @@ class VansSolver final : public FluidModel {
   Eigen::Vector3d interval_drag_impulse_ = Eigen::Vector3d::Zero();
   double outflow_volume_ = 0.0, inlet_volume_ = 0.0, max_divergence_ = 0.0, last_divergence_ = 0.0,
          max_cfl_ = 0.0;
+  // The fluid volume at the first exchange: what it is now plus what left through the boundaries
+  // must still add up to it.
+  double initial_fluid_volume_ = 0.0;
   uint64_t intervals_ = 0, substeps_ = 0, pressure_iterations_ = 0, assemblies_ = 0,
            unconverged_ = 0;
 };
