@@ -149,6 +149,8 @@ std::vector<msgs::NodeStatus> Coupler::take_status() {
       continue;
     }
     instance_role_[s.instance] = s.data.role;
+    node_process_[s.data.role] = {s.data.host, s.data.pid};
+    lapsed_since_.erase(s.data.role);  // it wrote: whatever lapsed is back
     if (s.data.state == NodeState::error)
       throw RunFailure(std::string(msgs::role_name(s.data.role)) + " failed: " + s.data.message);
     out.push_back(std::move(s.data));
@@ -156,11 +158,30 @@ std::vector<msgs::NodeStatus> Coupler::take_status() {
   if (!lapsed_since_.empty()) {
     // Every node's writer alive again: the lapse was a stall, not a death.
     if (status_in_.alive_writers() >= instance_role_.size()) lapsed_since_.clear();
-    for (const auto& [role, since] : lapsed_since_)
-      if (now - since > kNodeGrace && !reports_.count(role))
-        throw RunFailure(std::string(msgs::role_name(role)) +
-                         " died: its DDS liveliness lapsed and did not come back (process killed "
-                         "or crashed?)");
+    for (const auto& [role, since] : lapsed_since_) {
+      if (now - since <= kNodeGrace || reports_.count(role)) continue;
+      const char* who = msgs::role_name(role);
+      const auto proc = node_process_.find(role);
+      if (proc != node_process_.end() && !host_.empty() && proc->second.first == host_) {
+        // On this host the kernel knows better than the lease: a starved node runs on (a stuck
+        // one meets the step deadline), a stopped or dead one is named now.
+        const int pid = proc->second.second;
+        switch (msgs::local_process_state(pid)) {
+          case msgs::ProcessState::running:
+            continue;
+          case msgs::ProcessState::stopped:
+            throw RunFailure(std::string(who) + " is stopped (process " + std::to_string(pid) +
+                             " in state T, by SIGSTOP or a debugger) and its DDS liveliness "
+                             "lapsed");
+          case msgs::ProcessState::gone:
+            throw RunFailure(std::string(who) + " died: process " + std::to_string(pid) +
+                             " is gone and its DDS liveliness lapsed (killed or crashed?)");
+        }
+      }
+      throw RunFailure(std::string(who) +
+                       " died: its DDS liveliness lapsed and did not come back (process killed "
+                       "or crashed?)");
+    }
   }
   if (msgs::interrupted()) throw RunFailure("interrupted by the user");
   return out;

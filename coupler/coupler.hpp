@@ -13,6 +13,7 @@
 #include "coupler/balance_audit.hpp"
 #include "coupler/recorder.hpp"
 #include "msgs/bus.hpp"
+#include "msgs/local_process.hpp"
 
 namespace coflux::coupler {
 
@@ -67,6 +68,10 @@ class Coupler {
   // 1.3 s, inside the 2 s the issue allows; a node that reported an error says why instead.
   static constexpr std::chrono::milliseconds kNodeGrace{800};
   std::map<msgs::Role, std::chrono::steady_clock::time_point> lapsed_since_;
+  // Each node's host and pid, from its status: a lapse of a node on this host is judged by its
+  // process (msgs/local_process.hpp).
+  std::map<msgs::Role, std::pair<std::string, int>> node_process_;
+  std::string host_ = msgs::this_host();
   std::map<msgs::Role, nlohmann::json> reports_;
   std::map<msgs::Role, double> node_wall_;
   std::string scheme_;

@@ -82,6 +82,8 @@ struct NodeStatus {
   double solver_s = 0.0;
   std::string message;
   std::string report;
+  std::string host;  // gethostname() of the node, and its process id
+  int32_t pid = 0;
 };
 
 struct Balance {

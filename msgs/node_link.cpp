@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <csignal>
 
+#include "msgs/local_process.hpp"
 #include "msgs/validate.hpp"
 
 namespace coflux::msgs {
@@ -46,6 +47,8 @@ void NodeLink::announce(NodeState state, uint64_t step, const Vec3& impulse,
   s.solver_s = solver_s_;
   s.message = message;
   s.report = report;
+  s.host = this_host();
+  s.pid = int32_t(::getpid());
   status_.write(s);
 }
 

@@ -183,6 +183,8 @@ struct WireTraits<NodeStatus> {
     w.solver_s = m.solver_s;
     w.message = wire::borrow(m.message);
     w.report = wire::borrow(m.report);
+    w.host = wire::borrow(m.host);
+    w.pid = m.pid;
   }
   static void from_wire(const Wire& w, NodeStatus& m) {
     m.run_id = wire::own(w.run_id);
@@ -196,6 +198,8 @@ struct WireTraits<NodeStatus> {
     m.solver_s = w.solver_s;
     m.message = wire::own(w.message);
     m.report = wire::own(w.report);
+    m.host = wire::own(w.host);
+    m.pid = w.pid;
   }
 };
 

@@ -11,6 +11,11 @@ target_compile_definitions(semi_implicit_solver_test PRIVATE COFLUX_SOURCE_DIR="
 gtest_discover_tests(semi_implicit_solver_test)
 
 
+# How the coupler judges a lapsed node on its own host (no DDS).
+add_executable(local_process_test local_process_test.cpp)
+target_link_libraries(local_process_test PRIVATE coflux_msgs GTest::gtest_main)
+gtest_discover_tests(local_process_test)
+
 # The solvers' checkpoint state: save, restore, continue bit for bit (no DDS).
 add_executable(checkpoint_state_test checkpoint_state_test.cpp)
 target_link_libraries(checkpoint_state_test PRIVATE coflux_dem coflux_fluid GTest::gtest_main)
