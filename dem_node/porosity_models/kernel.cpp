@@ -55,11 +55,14 @@ class KernelPorosity final : public PorosityModel {
   void weights(const Particles& p, const Grid& g, CouplingWeights& w) const override {
     const size_t n = p.size();
     const auto h = g.spacing();
+    const size_t stride[3] = {1, size_t(g.n[0]), size_t(g.n[0]) * size_t(g.n[1])};
     w.offset.resize(n + 1);
     w.cell.clear();
     w.weight.clear();
+    // Per axis, the weights of the cells the hat covers and those cells' index share.
     std::array<std::array<double, kMaxSpan>, 3> wa;
-    std::array<int, 3> first{}, count{};
+    std::array<std::array<size_t, kMaxSpan>, 3> ia;
+    std::array<int, 3> count{};
     for (size_t i = 0; i < n; ++i) {
       require_inside(p, i, g);
       w.offset[i] = uint32_t(w.cell.size());
@@ -67,41 +70,47 @@ class KernelPorosity final : public PorosityModel {
       for (int a = 0; a < 3; ++a) {
         const double x = xs[a], b = b_[a], lo = g.lo[a];
         if (g.n[a] == 1) {  // one cell across: all of it
-          first[a] = 0, count[a] = 1, wa[a][0] = 1.0;
+          count[a] = 1, wa[a][0] = 1.0, ia[a][0] = 0;
           continue;
         }
         if (box_.periodic(a)) {
           // Periodic: the hat over the unbounded row of cells, each folded onto its image.
-          first[a] = int(std::floor((x - b - lo) / h[a]));
-          count[a] = std::min(kMaxSpan, int(std::floor((x + b - lo) / h[a])) - first[a] + 1);
+          const int first = int(std::floor((x - b - lo) / h[a]));
+          count[a] = std::min(kMaxSpan, int(std::floor((x + b - lo) / h[a])) - first + 1);
           for (int c = 0; c < count[a]; ++c) {
-            const double c_lo = lo + (first[a] + c) * h[a];
+            const double c_lo = lo + (first + c) * h[a];
             wa[a][c] = hat_cdf(c_lo + h[a] - x, b) - hat_cdf(c_lo - x, b);
+            ia[a][c] = size_t(fold(first + c, g.n[a])) * stride[a];
           }
           continue;
         }
+        // The mirror images in the faces reach into the domain only from within b of a face.
+        const bool near_lo = x - lo < b, near_hi = g.hi[a] - x < b;
         const double mirror_lo = 2 * lo - x, mirror_hi = 2 * g.hi[a] - x;
-        first[a] = std::max(0, int(std::floor((x - b - lo) / h[a])));
+        const int first = std::max(0, int(std::floor((x - b - lo) / h[a])));
         const int last = std::min(g.n[a] - 1, int(std::floor((x + b - lo) / h[a])));
-        count[a] = std::min(kMaxSpan, last - first[a] + 1);
+        count[a] = std::min(kMaxSpan, last - first + 1);
         for (int c = 0; c < count[a]; ++c) {
-          const double c_lo = lo + (first[a] + c) * h[a];
-          const double c_hi = first[a] + c + 1 == g.n[a] ? g.hi[a] : c_lo + h[a];
-          wa[a][c] = hat_cdf(c_hi - x, b) - hat_cdf(c_lo - x, b) + hat_cdf(c_hi - mirror_lo, b) -
-                     hat_cdf(c_lo - mirror_lo, b) + hat_cdf(c_hi - mirror_hi, b) -
-                     hat_cdf(c_lo - mirror_hi, b);
+          const double c_lo = lo + (first + c) * h[a];
+          const double c_hi = first + c + 1 == g.n[a] ? g.hi[a] : c_lo + h[a];
+          double v = hat_cdf(c_hi - x, b) - hat_cdf(c_lo - x, b);
+          if (near_lo) v += hat_cdf(c_hi - mirror_lo, b) - hat_cdf(c_lo - mirror_lo, b);
+          if (near_hi) v += hat_cdf(c_hi - mirror_hi, b) - hat_cdf(c_lo - mirror_hi, b);
+          wa[a][c] = v;
+          ia[a][c] = size_t(first + c) * stride[a];
         }
       }
       for (int k = 0; k < count[2]; ++k)
-        for (int j = 0; j < count[1]; ++j)
+        for (int j = 0; j < count[1]; ++j) {
+          const double wjk = wa[1][j] * wa[2][k];
+          const size_t ijk = ia[1][j] + ia[2][k];
           for (int c = 0; c < count[0]; ++c) {
-            const double v = wa[0][c] * wa[1][j] * wa[2][k];
+            const double v = wa[0][c] * wjk;
             if (v <= 0) continue;
-            w.cell.push_back(
-                uint32_t(g.index(fold(first[0] + c, g.n[0]), fold(first[1] + j, g.n[1]),
-                                 fold(first[2] + k, g.n[2]))));
+            w.cell.push_back(uint32_t(ia[0][c] + ijk));
             w.weight.push_back(v);
           }
+        }
     }
     w.offset[n] = uint32_t(w.cell.size());
   }
