@@ -151,6 +151,7 @@ void DemSolver::load_state(const StateBlock& s) {
   for (size_t i = 0; i < effects_.size(); ++i)
     effects_[i]->load_state(s, "effects." + std::to_string(i) + "." + effects_[i]->name() + ".");
   coupled_ = false;
+  prepared_ = false;
 }
 
 std::string write_checkpoint(const std::string& step_dir, const scene::Scene& scene,

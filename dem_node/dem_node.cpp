@@ -145,6 +145,10 @@ void DemNode::run() {
     solver_s += duration<double>(steady_clock::now() - t0).count();
     link_.set_solver_s(solver_s);
     link_.announce(msgs::NodeState::stepped, k, {impulse.x(), impulse.y(), impulse.z()});
+    // While the fluid still steps: the weights and porosity of the next exchange.
+    t0 = steady_clock::now();
+    solver_.prepare_coupling();
+    solver_s += duration<double>(steady_clock::now() - t0).count();
   }
   if (const auto saved = save_bed_if_asked(scene_, solver_.particles()); !saved.empty())
     spdlog::info("wrote the final bed to {}", saved);

@@ -178,7 +178,8 @@ void DemSolver::interpolate_fluid(const FluidView& f) {
   }
 }
 
-const CellSums& DemSolver::couple(const FluidView& fluid) {
+void DemSolver::prepare_coupling() {
+  if (prepared_) return;
   remove_at_outlets();
   const size_t n = p_.size(), nc = grid_.cells();
   const double vcell = grid_.cell_volume();
@@ -218,7 +219,11 @@ const CellSums& DemSolver::couple(const FluidView& fluid) {
     }
   }
   porosity_clamps_ += porosity_clamps_last_;
+  prepared_ = true;
+}
 
+const CellSums& DemSolver::couple(const FluidView& fluid) {
+  prepare_coupling();
   interpolate_fluid(fluid);
   fluid_forces_and_sums();
   coupled_ = true;
@@ -348,7 +353,8 @@ Eigen::Vector3d DemSolver::advance(double dt) {
   t_ += dt;
   ++intervals_;
   bed_.sample(t_, p_);
-  coupled_ = false;  // the next refresh_fluid_forces() needs a couple() first
+  coupled_ = false;   // the next refresh_fluid_forces() needs a couple() first
+  prepared_ = false;  // the particles moved
   Eigen::Vector3d impulse = sums_.force_on_particles * dt;
   // The added inertia's share of the fluid force, -m_a dv: on the particles now, on the fluid
   // with the next exchange.

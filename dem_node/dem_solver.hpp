@@ -56,6 +56,11 @@ class DemSolver {
   DemSolver(const scene::Scene& scene, const Grid& grid);
   ~DemSolver();
 
+  // The half of couple() that needs no fluid: particles removed at the outlets, the coupling
+  // weights, porosity and solid velocity. dem_node calls it right after advance(), while the
+  // fluid is still stepping, so that only the fluid forces are left on the exchange's critical
+  // path; couple() does it itself when it was not called.
+  void prepare_coupling();
   const CellSums& couple(const FluidView& fluid);
   // semi_implicit coupling (DESIGN.md "One coupling step"): after couple() with u_f(t_k) has given
   // the fluid eps, u_s and beta, recomputes every particle's fluid force from the fluid's
@@ -68,7 +73,10 @@ class DemSolver {
 
   const Particles& particles() const { return p_; }
   // For tests and set-up code that place particles or give them spin before the first step.
-  Particles& mutable_particles() { return p_; }
+  Particles& mutable_particles() {
+    prepared_ = false;
+    return p_;
+  }
   // The contact pipeline, or nullptr when contacts.model is "none".
   const Contacts* contacts() const { return contacts_; }
   // The hard-contact pipeline, or nullptr unless contacts.model is "nscd".
@@ -105,7 +113,8 @@ class DemSolver {
   void size_particle_arrays();
   // The fluid forces of the particles at the interpolated fluid, and their cell sums (Scheme 3).
   void fluid_forces_and_sums();
-  bool coupled_ = false;  // couple() ran since the last advance()
+  bool coupled_ = false;   // couple() ran since the last advance()
+  bool prepared_ = false;  // prepare_coupling() ran since the particles last moved
 
   Grid grid_;
   Particles p_;

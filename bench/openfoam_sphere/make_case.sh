@@ -20,17 +20,7 @@ esac
 shell=$((level - 1))
 wake=$((level - 1))
 mkdir -p "$dir/system" "$dir/constant" "$dir/0"
-header() { # class object
-  cat <<H
-FoamFile
-{
-    version 2.0;
-    format ascii;
-    class $1;
-    object $2;
-}
-H
-}
+. "$(dirname "$0")/../openfoam_header.sh"
 
 header dictionary blockMeshDict > "$dir/system/blockMeshDict"
 cat >> "$dir/system/blockMeshDict" <<H

@@ -30,6 +30,20 @@ double buoyant_weight_per_area(int n, double d, double rho_p, double a) {
   return n * std::numbers::pi * d * d * d / 6 * (rho_p - 1000.0) * 9.81 / a;
 }
 
+// What every bed of the default scene's 2,000 beads must show at the end: all beads there, the
+// pressure drop carrying their buoyant weight within 2%, beads slow (an rms speed under 0.1 m/s,
+// twice the inlet's at most here), the fluid volume kept and the exchange balanced.
+void expect_a_steady_bed(const RunResult& r, double rho_p) {
+  const auto& m = r.summary["metrics"];
+  EXPECT_EQ(m["particle_count"].get<int>(), 2000);
+  const double weight = buoyant_weight_per_area(2000, 2e-3, rho_p, 0.02 * 0.02);
+  EXPECT_NEAR(m["pressure_drop"].get<double>(), weight, 0.02 * weight);
+  const double mass = 2000 * rho_p * std::numbers::pi * 8e-9 / 6;
+  EXPECT_LT(m["kinetic_energy"].get<double>(), 0.5 * mass * 0.1 * 0.1);
+  EXPECT_LT(fluid_volume_slip(r.summary), 1e-6);
+  EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
+}
+
 // Particles larger than a fluid cell (1.67 mm cells, 2 mm beads): the kernel porosity model
 // spreads each bead over the cells its kernel covers, so eps stays within (min_porosity, 1]
 // without a single clamp, and the fluid's continuity still holds to the solver tolerance.
@@ -140,14 +154,7 @@ TEST(HardCases, DensestPackingStartedImpulsivelyAtThreeTimesVmfFluidizes) {
           fresh_dir("hard-densest"), std::chrono::seconds(300));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_EQ(r.summary.value("status", ""), "ok") << r.summary.dump(2);
-  const auto& m = r.summary["metrics"];
-  EXPECT_EQ(m["particle_count"].get<int>(), 2000);
-  const double weight = buoyant_weight_per_area(2000, 2e-3, 2442, 0.02 * 0.02);
-  EXPECT_NEAR(m["pressure_drop"].get<double>(), weight, 0.02 * weight);
-  const double mass = 2000 * 2442 * std::numbers::pi * 8e-9 / 6;
-  EXPECT_LT(m["kinetic_energy"].get<double>(), 0.5 * mass * 0.1 * 0.1);
-  EXPECT_LT(fluid_volume_slip(r.summary), 1e-6);
-  EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
+  expect_a_steady_bed(r, 2442);
 }
 
 // NSCD at its largest allowed step: the skin (0.2 mm) must cover 2 h v at the highest impact speed
@@ -187,15 +194,8 @@ TEST(HardCases, NscdAtItsLargestStepStaysStableForOneSecond) {
   const auto r = run(bed, fresh_dir("hard-nscd"), std::chrono::seconds(500));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_EQ(r.summary.value("status", ""), "ok") << r.summary.dump(2);
-  const auto& m = r.summary["metrics"];
-  EXPECT_EQ(m["particle_count"].get<int>(), 2000);
-  const double weight = buoyant_weight_per_area(2000, 2e-3, 2442, 0.02 * 0.02);
-  EXPECT_NEAR(m["pressure_drop"].get<double>(), weight, 0.02 * weight);
-  const double mass = 2000 * 2442 * std::numbers::pi * 8e-9 / 6;
-  EXPECT_LT(m["kinetic_energy"].get<double>(), 0.5 * mass * 0.1 * 0.1);
+  expect_a_steady_bed(r, 2442);
   EXPECT_EQ(r.summary["effects"]["dem"]["nscd"]["unconverged_steps"].get<uint64_t>(), 0u);
-  EXPECT_LT(fluid_volume_slip(r.summary), 1e-6);
-  EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
 }
 
 // Particles leaving through an outlet: the small bed with its top open (no DEM wall at z_hi, the

@@ -190,6 +190,7 @@ TEST(PorosityModels, DensePackingIsClampedAtTheMinimumAndCounted) {
   const CellSums& sums = couple_in_flow(solver, g);
   const size_t c = g.cell_of(pos[0]);
   EXPECT_DOUBLE_EQ(sums.porosity[c], 0.3);
+  solver.advance(1e-5);  // the next interval's exchange (the beads barely move)
   couple_in_flow(solver, g);
   const auto r = solver.report();
   EXPECT_EQ(r["counters"]["porosity_clamps_last"].get<uint64_t>(), 1u);
