@@ -47,7 +47,7 @@ void NodeLink::announce(NodeState state, uint64_t step, const Vec3& impulse,
   s.solver_s = solver_s_;
   s.message = message;
   s.report = report;
-  s.host = this_host();
+  s.host = host_;
   s.pid = int32_t(::getpid());
   status_.write(s);
 }

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "msgs/bus.hpp"
+#include "msgs/local_process.hpp"
 #include "msgs/messages.hpp"
 
 namespace coflux::msgs {
@@ -56,6 +57,7 @@ class NodeLink {
 
   Bus& bus_;
   Role role_;
+  std::string host_ = this_host();  // asked once: every status carries it
   uint64_t grid_hash_, scene_hash_;
   Publisher<NodeStatus> status_;
   Subscriber<StepCommand> commands_;

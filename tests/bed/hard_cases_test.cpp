@@ -30,6 +30,14 @@ double buoyant_weight_per_area(int n, double d, double rho_p, double a) {
   return n * std::numbers::pi * d * d * d / 6 * (rho_p - 1000.0) * 9.81 / a;
 }
 
+// A scene beyond what the method can do must be refused at start, saying which limit.
+void expect_refused(const std::vector<std::string>& scene, const std::string& dir,
+                    const std::string& message) {
+  const auto r = run(scene, fresh_dir(dir));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+}
+
 // What every bed of the default scene's 2,000 beads must show at the end: all beads there, the
 // pressure drop carrying their buoyant weight within 2%, beads slow (an rms speed under 0.1 m/s,
 // twice the inlet's at most here), the fluid volume kept and the exchange balanced.
@@ -112,12 +120,9 @@ TEST(HardCases, FineParticlesRunSemiImplicitWhereExplicitIsRefused) {
                                      "output.average_from=0.025",
                                      "--set",
                                      "output.record_every=0"};
-  const auto refused = run(bed, fresh_dir("hard-fine-explicit"));
-  EXPECT_NE(refused.exit_code, 0);
-  EXPECT_NE(refused.output.find("coupling.interval: 0.001 s is 5.11 times the explicit-drag "
-                                "stability limit dt < 2 rho_f eps / beta = 0.000196 s"),
-            std::string::npos)
-      << refused.output;
+  expect_refused(bed, "hard-fine-explicit",
+                 "coupling.interval: 0.001 s is 5.11 times the explicit-drag stability limit dt "
+                 "< 2 rho_f eps / beta = 0.000196 s");
 
   auto semi = bed;
   semi.insert(semi.end(), {"--set", "coupling.scheme=\"semi_implicit\""});
@@ -183,12 +188,9 @@ TEST(HardCases, NscdAtItsLargestStepStaysStableForOneSecond) {
                                "\"particle_count\", \"kinetic_energy\"]"};
   auto too_fast = bed;
   too_fast.insert(too_fast.end(), {"--set", "contacts.max_impact_speed=1.0"});
-  const auto refused = run(too_fast, fresh_dir("hard-nscd-refused"));
-  EXPECT_NE(refused.exit_code, 0);
-  EXPECT_NE(refused.output.find("contacts.neighbour_skin: NSCD sees only pairs within half the "
-                                "skin, so the skin must be at least 2 h v = 0.0004 m"),
-            std::string::npos)
-      << refused.output;
+  expect_refused(too_fast, "hard-nscd-refused",
+                 "contacts.neighbour_skin: NSCD sees only pairs within half the skin, so the skin "
+                 "must be at least 2 h v = 0.0004 m");
 
   bed.insert(bed.end(), {"--set", "contacts.max_impact_speed=0.5"});
   const auto r = run(bed, fresh_dir("hard-nscd"), std::chrono::seconds(500));

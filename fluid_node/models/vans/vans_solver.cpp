@@ -49,7 +49,6 @@ VansSolver::VansSolver(const scene::Scene& s)
     eps_prev_ = state_.column.share;
     face_average(state_.column.share, state_.share_face);
   }
-  initial_fluid_volume_ = fluid_volume();
   body_force_ = s.get_vec3("fluid.body_force");
   pressure_solver_ = make_pressure_solver(s.get_string("fluid.pressure_solver"),
                                           s.get_double("fluid.pressure_tolerance"),
