@@ -11,6 +11,7 @@
 #include "common/scene_grid.hpp"
 #include "coupler/checkpoint.hpp"
 #include "msgs/node_link.hpp"
+#include "msgs/node_options.hpp"
 #include "msgs/validate.hpp"
 
 namespace coflux::coupler {
@@ -69,7 +70,8 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
 }
 
 namespace {
-// A sample of step k, or k + 1 for the fluid's u_f(t_k + dt) in the semi-implicit scheme.
+// A sample of step k, or of k + 1: the fluid's u_f(t_k + dt) goes out at the end of step k, and
+// the DEM exchanges ahead with it in the explicit and one-way schemes.
 msgs::Expected expected_for(uint64_t sample_step, uint64_t k, const std::string& run_id,
                             uint64_t grid_hash, uint32_t cells) {
   return {run_id, sample_step == k + 1 ? k + 1 : k, grid_hash, cells};
@@ -90,20 +92,21 @@ void Coupler::take_fields(uint64_t k) {
   }
   for (auto& s : particles_in_->take()) {
     if (!s.valid) continue;
-    if (auto why = msgs::check(s.data, {bus_.run_id(), k, grid_hash_, cells}); !why.empty()) {
+    const auto e = expected_for(s.data.header.step, k, bus_.run_id(), grid_hash_, cells);
+    if (auto why = msgs::check(s.data, e); !why.empty()) {
       spdlog::warn("record: refused ParticleFields: {}", why);
       continue;
     }
-    particles_by_step_[k] = std::move(s.data);
+    particles_by_step_[s.data.header.step] = std::move(s.data);
   }
   for (auto& s : snapshots_in_->take()) {
     if (!s.valid) continue;
-    if (auto why = msgs::check(s.data, {bus_.run_id(), k, grid_hash_, 0}, s.data.count);
-        !why.empty()) {
+    const auto e = expected_for(s.data.header.step, k, bus_.run_id(), grid_hash_, 0);
+    if (auto why = msgs::check(s.data, e, s.data.count); !why.empty()) {
       spdlog::warn("record: refused ParticleSnapshot: {}", why);
       continue;
     }
-    snapshot_by_step_[k] = std::move(s.data);
+    snapshot_by_step_[s.data.header.step] = std::move(s.data);
   }
 }
 
@@ -238,7 +241,7 @@ void Coupler::release(uint64_t k, double t, double dt, const Eigen::Vector3d& so
 
 void Coupler::await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& on_fluid) {
   std::set<Role> stepped;
-  std::map<Role, double> step_solver_s;
+  std::map<Role, double> step_solver_s, step_exchange_s;
   const auto deadline = seconds_key(scene_, "coupling.step_deadline");
   const bool ok = msgs::wait_until(bus_, deadline, [&] {
     for (const auto& st : take_status()) {
@@ -248,6 +251,8 @@ void Coupler::await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& 
       stepped.insert(st.role);
       step_solver_s[st.role] = st.solver_s - timing_.solver_s[st.role];
       timing_.solver_s[st.role] = st.solver_s;
+      step_exchange_s[st.role] = st.exchange_solver_s - timing_.exchange_solver_s[st.role];
+      timing_.exchange_solver_s[st.role] = st.exchange_solver_s;
     }
     take_fields(k);
     return stepped.size() == 2 && have_fields(k);
@@ -265,7 +270,8 @@ void Coupler::await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& 
         k, deadline.count() / 1000.0));
   }
   const double f = step_solver_s[Role::fluid], d = step_solver_s[Role::dem];
-  timing_.solver_critical_s += scheme_ == "semi_implicit" ? f + d : std::max(f, d);
+  const double x = step_exchange_s[Role::dem];  // the fluid's step starts once this is done
+  timing_.solver_critical_s += scheme_ == "semi_implicit" ? f + d : std::max(x + f, d);
 }
 
 void Coupler::write_checkpoint_file(uint64_t k, double t) {
@@ -324,15 +330,14 @@ int Coupler::run() {
   try {
     handshake();
     const double dt = scene_.get_double("coupling.interval");
-    const double duration = scene_.get_double("scene.duration");
-    const auto n = uint64_t(std::llround(duration / dt));
+    const uint64_t n = msgs::coupling_steps(scene_);
     if (n == 0) scene_.fail("scene.duration", "is shorter than one coupling interval");
     if (first_step_ >= n)
       throw RunFailure(
           fmt::format("the checkpoint is of step {}, the scene's last step is {}", first_step_, n));
     start_ = steady_clock::now();
     auto checkpoint_at = [&](uint64_t k) {
-      return checkpoint_every_ > 0 && k > first_step_ && k % checkpoint_every_ == 0;
+      return msgs::checkpoint_due(k, first_step_, checkpoint_every_);
     };
     // A resumed run hands the fluid the correction the checkpointed audit still owed it.
     release(first_step_, double(first_step_) * dt, dt, audit_.pending_source(),
@@ -444,6 +449,7 @@ void Coupler::write_result(const std::string& status, const std::string& error) 
     effects[side] = rep.value("effects", nlohmann::json::object());
     j["counters"][side] = rep.value("counters", nlohmann::json::object());
     j["solver_s"][side] = rep.value("solver_s", 0.0);
+    if (rep.contains("timing")) j["timing"][side] = rep["timing"];
   }
   j["metrics"] = metrics;
   j["effects"] = effects;

@@ -93,11 +93,14 @@ class Coupler {
   std::optional<checkpoint::Contents> resumed_;
   uint64_t checkpoints_written_ = 0;
   // Where the coupled loop's wall time goes (bench/coupling_overhead): waiting for the nodes'
-  // step, recording, checkpointing, and the nodes' solver time on the step's critical path (the
-  // longer of the two when they advance at once, their sum in the semi-implicit scheme).
+  // step, recording, checkpointing, and the nodes' solver time on the step's critical path. When
+  // they advance at once (explicit, one_way) that is the DEM's exchange (its fluid forces, which
+  // the fluid's step needs first) and then the longer of the fluid's step and the rest of the
+  // DEM's; in the semi-implicit scheme, where they take turns, the sum of the two.
   struct Timing {
     double loop_s = 0, wait_s = 0, record_s = 0, checkpoint_s = 0, solver_critical_s = 0;
-    std::map<msgs::Role, double> solver_s;  // the nodes' cumulative solver time, last reported
+    // The nodes' cumulative solver time and its exchange part, as last reported.
+    std::map<msgs::Role, double> solver_s, exchange_solver_s;
   } timing_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_progress_{};

@@ -14,6 +14,10 @@ std::vector<double> v3(const msgs::Vec3& a) { return {a[0], a[1], a[2]}; }
 }  // namespace
 
 namespace {
+h5::Compression deflate_if(bool yes) {
+  return yes ? h5::Compression::deflate : h5::Compression::none;
+}
+
 const char* const kParticleSets[] = {"/particles/position", "/particles/velocity",
                                      "/particles/diameter", "/particles/count"};
 }  // namespace
@@ -24,6 +28,8 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
       path_((std::filesystem::path(out_dir) / "run.h5").string()),
       grid_(grid),
       every_(uint64_t(scene.get_int("output.record_every"))),
+      dense_(deflate_if(scene.get_string("output.compression") == "all")),
+      sparse_(deflate_if(scene.get_string("output.compression") != "none")),
       file_(resume ? h5::File::open_write(path_) : h5::File::create(path_)) {
   if (resume) {
     reopen(scene, run_id, *resume);
@@ -54,18 +60,18 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
   sets_.emplace("/steps/time", steps.create_rows_double("time", {}));
   h5::Group fields = root.create_group("fields");
   h5::Group fl = fields.create_group("fluid");
-  sets_.emplace("/fields/fluid/velocity", fl.create_rows_double("velocity", {c, 3}));
+  sets_.emplace("/fields/fluid/velocity", fl.create_rows_double("velocity", {c, 3}, dense_));
   sets_.emplace("/fields/fluid/pressure_gradient",
-                fl.create_rows_double("pressure_gradient", {c, 3}));
+                fl.create_rows_double("pressure_gradient", {c, 3}, dense_));
   sets_.emplace("/fields/fluid/density", fl.create_rows_double("density", {}));
   sets_.emplace("/fields/fluid/viscosity", fl.create_rows_double("viscosity", {}));
   h5::Group pf = fields.create_group("particles");
-  sets_.emplace("/fields/particles/porosity", pf.create_rows_double("porosity", {c}));
+  sets_.emplace("/fields/particles/porosity", pf.create_rows_double("porosity", {c}, sparse_));
   sets_.emplace("/fields/particles/solid_velocity",
-                pf.create_rows_double("solid_velocity", {c, 3}));
+                pf.create_rows_double("solid_velocity", {c, 3}, sparse_));
   sets_.emplace("/fields/particles/force_on_fluid",
-                pf.create_rows_double("force_on_fluid", {c, 3}));
-  sets_.emplace("/fields/particles/beta", pf.create_rows_double("beta", {c}));
+                pf.create_rows_double("force_on_fluid", {c, 3}, sparse_));
+  sets_.emplace("/fields/particles/beta", pf.create_rows_double("beta", {c}, sparse_));
   sets_.emplace("/fields/particles/force_on_particles",
                 pf.create_rows_double("force_on_particles", {3}));
   sets_.emplace("/fields/particles/particle_count", pf.create_rows_u64("particle_count", {}));
@@ -137,9 +143,9 @@ h5::Dataset& Recorder::set(const std::string& path) {
 
 void Recorder::create_particle_sets(uint64_t n) {
   h5::Group p = file_.root().open_group("particles");
-  sets_.emplace(kParticleSets[0], p.create_rows_double("position", {n, 3}));
-  sets_.emplace(kParticleSets[1], p.create_rows_double("velocity", {n, 3}));
-  sets_.emplace(kParticleSets[2], p.create_rows_double("diameter", {n}));
+  sets_.emplace(kParticleSets[0], p.create_rows_double("position", {n, 3}, dense_));
+  sets_.emplace(kParticleSets[1], p.create_rows_double("velocity", {n, 3}, dense_));
+  sets_.emplace(kParticleSets[2], p.create_rows_double("diameter", {n}, sparse_));
   sets_.emplace(kParticleSets[3], p.create_rows_u64("count", {1}));
   particle_count_ = n;
 }

@@ -53,6 +53,10 @@ class Recorder {
   std::string out_dir_, path_;
   Grid grid_;
   uint64_t every_;
+  // How the fields of every cell or particle are stored (output.compression): deflate costs
+  // ~20 ms per MB of dense doubles (positions, velocities, the fluid's fields) for a 15-25% gain,
+  // ~2 ms per MB of the sparse ones (porosity, solid velocity, forces, beta, diameter) for 60%+.
+  h5::Compression dense_, sparse_;
   h5::File file_;
   std::map<std::string, h5::Dataset> sets_;
   std::vector<double> recorded_times_;

@@ -11,6 +11,8 @@ add_library(coflux_dem OBJECT
   effects/pressure_gradient.cpp
   effects/drag.cpp
   effects/virtual_mass.cpp
+  effects/saffman_lift.cpp
+  cell_vorticity.cpp
   drag_laws/paper.cpp
   drag_laws/di_felice.cpp
   drag_laws/wen_yu.cpp

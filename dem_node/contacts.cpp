@@ -3,10 +3,18 @@
 //   v_rel = (v_i + w_i x r_i n) - (v_j - w_j x r_j n),
 // the model gives the force F on i (-F on j), and the torques are r_i n x F_t on i and r_j n x F_t
 // on j (F_t the tangential part of F). A wall is a body at rest of infinite mass and radius.
+//
+// Rolling friction, when the scene asks for it, is the constant directional torque of Ai et al.
+// (2011, model A): M_i = -mu_r r_eff F_n w_r / |w_r| on i and -M_i on j, with w_r = w_i - w_j less
+// its twist about n, and F_n the compressive normal force. A sphere rolling on a plane then slows
+// at 5/7 mu_r g. A constant torque would overshoot a rolling speed near zero and chatter about it,
+// so one substep's torque never does more than stop the relative rolling (|M| h (1/I_i + 1/I_j)
+// <= |w_r|): at rest it is static rolling resistance.
 #include "dem_node/contacts.hpp"
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -30,7 +38,42 @@ Contacts::Contacts(const scene::Scene& s, const Grid& g)
     : model_(ContactModelRegistry::instance().make(s.get_string("contacts.model"), s)),
       walls_(walls_from_scene(s, g)),
       box_(PeriodicBox::from_scene(s, g)),
-      list_(s.get_double("contacts.neighbour_skin"), 0.5, box_) {}
+      list_(s.get_double("contacts.neighbour_skin"), 0.5, box_),
+      rolling_mu_(s.get_double("contacts.rolling_friction")),
+      wall_rolling_mu_(s.get_double("contacts.wall_rolling_friction")) {}
+
+namespace {
+// The rolling-friction torque on a body with relative angular velocity w (already without its
+// twist) pressed with normal force fn, capped so that it at most stops the relative rolling
+// within h (inv_inertia: 1/I_i + 1/I_j, or 1/I_i on a wall).
+Eigen::Vector3d rolling_torque(const Eigen::Vector3d& w, double mu_r, double r_eff, double fn,
+                               double h, double inv_inertia) {
+  const double speed = w.norm();
+  if (speed == 0.0 || fn <= 0.0) return Eigen::Vector3d::Zero();
+  const double m = std::min(mu_r * r_eff * fn, speed / (h * inv_inertia));
+  return (-m / speed) * w;
+}
+}  // namespace
+
+void Contacts::rolling_torques(const Particles& p, size_t begin, size_t end, double h) {
+  const uint32_t* first = list_.first().data();
+  const uint32_t* second = list_.second().data();
+  for (size_t k = begin; k < end; ++k) {
+    prx_[k] = pry_[k] = prz_[k] = 0.0;
+    if (pfx_[k] == 0.0 && pfy_[k] == 0.0 && pfz_[k] == 0.0) continue;  // apart
+    const uint32_t i = first[k], j = second[k];
+    double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
+    if (box_.any()) box_.nearest_image(dx, dy, dz);
+    const Eigen::Vector3d n = Eigen::Vector3d(dx, dy, dz).normalized();
+    const double fn = -(pfx_[k] * n.x() + pfy_[k] * n.y() + pfz_[k] * n.z());  // pushes i away
+    Eigen::Vector3d w(p.wx[i] - p.wx[j], p.wy[i] - p.wy[j], p.wz[i] - p.wz[j]);
+    w -= w.dot(n) * n;
+    const double ri = 0.5 * p.diameter[i], rj = 0.5 * p.diameter[j];
+    const Eigen::Vector3d m = rolling_torque(w, rolling_mu_, ri * rj / (ri + rj), fn, h,
+                                             1.0 / p.inertia[i] + 1.0 / p.inertia[j]);
+    prx_[k] = m.x(), pry_[k] = m.y(), prz_[k] = m.z();
+  }
+}
 
 void Contacts::index_pairs(size_t n) {
   const size_t np = list_.pairs();
@@ -63,6 +106,8 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
       incident_.size() != 2 * np) {
     index_pairs(n);
     for (auto* v : {&pfx_, &pfy_, &pfz_, &pmx_, &pmy_, &pmz_}) v->resize(np);
+    if (rolling_mu_ > 0)
+      for (auto* v : {&prx_, &pry_, &prz_}) v->resize(np);
   }
   const ContactModel& model = *model_;
   const PairPass pass{list_.first().data(), list_.second().data(),
@@ -82,6 +127,18 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
   } else {
     touching = model.pair_forces(p, pass, 0, np, h);
   }
+  const bool rolling = rolling_mu_ > 0;
+  if (rolling) {
+    if (np > kParallelFrom) {
+#pragma omp parallel
+      {
+        const size_t t = size_t(omp_get_thread_num()), nt = size_t(omp_get_num_threads());
+        rolling_torques(p, np * t / nt, np * (t + 1) / nt, h);
+      }
+    } else {
+      rolling_torques(p, 0, np, h);
+    }
+  }
 
   // Each particle sums its own pairs, then its walls: one pass over the particles, no races.
   const size_t nw = walls_.size();
@@ -95,8 +152,10 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
       const uint32_t k = inc[e] >> 1;
       if (inc[e] & 1) {  // the pair's second: the opposite force
         fx -= pfx_[k], fy -= pfy_[k], fz -= pfz_[k];
+        if (rolling) tx -= prx_[k], ty -= pry_[k], tz -= prz_[k];
       } else {
         fx += pfx_[k], fy += pfy_[k], fz += pfz_[k];
+        if (rolling) tx += prx_[k], ty += pry_[k], tz += prz_[k];
       }
       tx += r * pmx_[k], ty += r * pmy_[k], tz += r * pmz_[k];
     }
@@ -114,7 +173,11 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
       const Eigen::Vector3d v_rel = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) + r * wi.cross(nrm);
       const Eigen::Vector3d F =
           model.force({overlap, nrm, v_rel, r, p.mass[i]}, Pair::kWall, sh, h);
-      const Eigen::Vector3d M = r * nrm.cross(F - F.dot(nrm) * nrm);
+      Eigen::Vector3d M = r * nrm.cross(F - F.dot(nrm) * nrm);
+      if (wall_rolling_mu_ > 0) {
+        const Eigen::Vector3d w = wi - wi.dot(nrm) * nrm;
+        M += rolling_torque(w, wall_rolling_mu_, r, -F.dot(nrm), h, 1.0 / p.inertia[i]);
+      }
       fx += F.x(), fy += F.y(), fz += F.z();
       tx += M.x(), ty += M.y(), tz += M.z();
     }

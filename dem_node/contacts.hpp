@@ -53,6 +53,11 @@ class Contacts final : public Effect {
   // particle over its own pairs in ascending order: no races, and the sum order, hence the result,
   // does not depend on the thread count.
   std::vector<double> pfx_, pfy_, pfz_, pmx_, pmy_, pmz_;
+  // Rolling friction (contacts.rolling_friction, wall_rolling_friction): the pair's rolling
+  // torque on its first (its opposite on the second), computed only when mu_r > 0.
+  double rolling_mu_ = 0.0, wall_rolling_mu_ = 0.0;
+  std::vector<double> prx_, pry_, prz_;
+  void rolling_torques(const Particles& p, size_t begin, size_t end, double h);
   std::vector<uint32_t> incident_start_, incident_;
   uint64_t indexed_rebuild_ = 0;
   uint64_t contacts_found_ = 0, wall_contacts_found_ = 0, pairs_checked_ = 0;

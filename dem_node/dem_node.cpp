@@ -1,7 +1,9 @@
 #include "dem_node/dem_node.hpp"
 
+#include <omp.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "common/h5/checkpoint_file.hpp"
@@ -23,29 +25,63 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
       fields_out_(bus),
       snapshot_out_(bus),
       fluid_in_(bus) {
+  // The fluid waits for the exchange's forces before it can step, so the exchange may take its
+  // share of the cores too (the launcher gives each node half).
+  solver_.set_exchange_threads(std::min(2 * omp_get_max_threads(), omp_get_num_procs()));
   std::string effects;
   for (const auto& e : solver_.active_effects()) effects += (effects.empty() ? "" : ", ") + e;
   spdlog::info("{} particles; active effects: {}; {} coupling", solver_.particles().size(),
                effects.empty() ? "none" : effects, scene.get_string("coupling.scheme"));
 }
 
-void DemNode::receive_fluid(uint64_t step, milliseconds deadline, msgs::FluidFields& in) {
+bool DemNode::receive_fluid(uint64_t step, milliseconds deadline, msgs::FluidFields& in,
+                            bool stop_ends) {
   const msgs::Expected expect{link_.bus().run_id(), step, grid_.hash(), uint32_t(grid_.cells())};
   bool got = false;
-  link_.wait(
-      [&] {
-        for (auto& s : fluid_in_.take()) {
-          if (!s.valid) continue;
-          if (auto why = msgs::check(s.data, expect); !why.empty()) {
-            spdlog::warn("refused FluidFields: {}", why);
-            continue;
-          }
-          in = std::move(s.data);
-          got = true;
-        }
-        return got;
-      },
-      deadline, "FluidFields for step " + std::to_string(step));
+  auto take = [&] {
+    for (auto& s : fluid_in_.take()) {
+      if (!s.valid) continue;
+      if (auto why = msgs::check(s.data, expect); !why.empty()) {
+        spdlog::warn("refused FluidFields: {}", why);
+        continue;
+      }
+      in = std::move(s.data);
+      got = true;
+    }
+    return got;
+  };
+  const std::string what = "FluidFields for step " + std::to_string(step);
+  if (stop_ends) return link_.wait_unless_stopped(take, deadline, what);
+  link_.wait(take, deadline, what);
+  return true;
+}
+
+namespace {
+double since(steady_clock::time_point t) {
+  return duration<double>(steady_clock::now() - t).count();
+}
+}  // namespace
+
+void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) {
+  const auto t0 = steady_clock::now();
+  const CellSums& sums =
+      solver_.couple({in.velocity.data(), in.pressure_gradient.data(), in.density, in.viscosity});
+  timing_.couple_s += since(t0);
+  timing_.solver_s += since(t0);
+  const auto tp = steady_clock::now();
+  out_.header.step = step;
+  out_.header.time = time;
+  out_.porosity = sums.porosity;
+  out_.solid_velocity = sums.solid_velocity;
+  out_.force_on_fluid = sums.force_on_fluid;
+  out_.beta = sums.beta;
+  out_.force_on_particles = {sums.force_on_particles.x(), sums.force_on_particles.y(),
+                             sums.force_on_particles.z()};
+  out_.particle_count = uint32_t(solver_.particles().size());
+  out_.solid_volume = sums.solid_volume;
+  fields_out_.write(out_);
+  if (record_every_ > 0 && step % record_every_ == 0) publish_snapshot(step, time);
+  timing_.publish_s += since(tp);
 }
 
 void DemNode::publish_snapshot(uint64_t step, double time) {
@@ -75,10 +111,10 @@ void DemNode::run() {
       milliseconds(int64_t(scene_.get_double("coupling.ready_timeout") * 1000));
   const auto deadline = milliseconds(int64_t(scene_.get_double("coupling.step_deadline") * 1000));
   const bool semi_implicit = scene_.get_string("coupling.scheme") == "semi_implicit";
-  const auto record_every = uint64_t(scene_.get_int("output.record_every"));
+  record_every_ = uint64_t(scene_.get_int("output.record_every"));
   // The coupler reads ParticleFields and the snapshots too when it records; volatile samples
   // written before its reader matched would be lost.
-  const uint32_t readers = 1 + (record_every > 0 ? 1 : 0);
+  const uint32_t readers = 1 + (record_every_ > 0 ? 1 : 0);
   checkpoints_.check(scene_, "dem_node");
   uint64_t first = 0;
   if (!checkpoints_.resume.empty()) {
@@ -89,71 +125,85 @@ void DemNode::run() {
       ready_timeout,
       [&] {
         return fields_out_.matched_readers() >= readers && fluid_in_.matched_writers() >= 1 &&
-               (record_every == 0 || snapshot_out_.matched_readers() >= 1);
+               (record_every_ == 0 || snapshot_out_.matched_readers() >= 1);
       },
       first);
 
-  msgs::ParticleFields out;
-  out.header.run_id = link_.bus().run_id();
-  out.header.grid_hash = grid_.hash();
-  out.header.scene_hash = scene_.hash();
-  out.cells = uint32_t(grid_.cells());
+  out_.header.run_id = link_.bus().run_id();
+  out_.header.grid_hash = grid_.hash();
+  out_.header.scene_hash = scene_.hash();
+  out_.cells = uint32_t(grid_.cells());
   msgs::FluidFields in;
   bool have_next = false;  // semi_implicit: u_f(t_k) arrived in the previous step
-  double solver_s = 0;
+  // explicit and one_way: the exchange of step k + 1 needs only the particles at t_k + dt and the
+  // fluid's u_f(t_k + dt), which goes out at the end of the fluid's step k; done as soon as both
+  // are there, the fluid finds its ParticleFields waiting when the coupler releases the step
+  // instead of waiting for the DEM to hear of it. Not before a checkpoint: the checkpoint holds
+  // the state before the exchange (the virtual-mass effect keeps the u_f it last saw).
+  bool exchanged = false;
+  const auto checkpoint_every = uint64_t(scene_.get_int("output.checkpoint_every"));
+  const uint64_t steps = msgs::coupling_steps(scene_);
 
   for (uint64_t k = first;; ++k) {
+    auto tw = steady_clock::now();
     const msgs::StepCommand cmd = link_.next_command(k, deadline);
     if (cmd.command == msgs::Command::stop) break;
-    if (cmd.command == msgs::Command::checkpoint)
+    if (cmd.command == msgs::Command::checkpoint) {
+      if (exchanged)
+        throw std::logic_error("dem_node: a checkpoint asked for step " + std::to_string(k) +
+                               " after its exchange went out (msgs::checkpoint_due disagrees "
+                               "with the coupler)");
       write_checkpoint(
           (std::filesystem::path(checkpoints_.dir) / checkpoint::step_dir_name(k)).string(), scene_,
           grid_, link_.bus().run_id(), k, cmd.header.time, solver_);
-
-    if (!have_next) receive_fluid(k, deadline, in);
-    auto t0 = steady_clock::now();
-    const CellSums& sums =
-        solver_.couple({in.velocity.data(), in.pressure_gradient.data(), in.density, in.viscosity});
-    solver_s += duration<double>(steady_clock::now() - t0).count();
-
-    out.header.step = k;
-    out.header.time = cmd.header.time;
-    out.porosity = sums.porosity;
-    out.solid_velocity = sums.solid_velocity;
-    out.force_on_fluid = sums.force_on_fluid;
-    out.beta = sums.beta;
-    out.force_on_particles = {sums.force_on_particles.x(), sums.force_on_particles.y(),
-                              sums.force_on_particles.z()};
-    out.particle_count = uint32_t(solver_.particles().size());
-    out.solid_volume = sums.solid_volume;
-    fields_out_.write(out);
-    if (record_every > 0 && k % record_every == 0) publish_snapshot(k, cmd.header.time);
+    }
+    if (!exchanged && !have_next) receive_fluid(k, deadline, in);
+    timing_.wait_s += since(tw);
+    if (!exchanged) exchange(k, cmd.header.time, in);
 
     if (semi_implicit) {
       // The fluid advanced with eps, u_s and beta; the particles now take their forces from the
       // fluid's u_f(t_k + dt), which is also the start of the next step.
       receive_fluid(k + 1, deadline, in);
       have_next = true;
-      t0 = steady_clock::now();
+      const auto t0 = steady_clock::now();
       solver_.refresh_fluid_forces(
           {in.velocity.data(), in.pressure_gradient.data(), in.density, in.viscosity});
-      solver_s += duration<double>(steady_clock::now() - t0).count();
+      timing_.solver_s += since(t0);
     }
 
-    t0 = steady_clock::now();
+    auto t0 = steady_clock::now();
     const Eigen::Vector3d impulse = solver_.advance(cmd.dt);
-    solver_s += duration<double>(steady_clock::now() - t0).count();
-    link_.set_solver_s(solver_s);
+    timing_.advance_s += since(t0);
+    timing_.solver_s += since(t0);
+    link_.set_solver_s(timing_.solver_s, timing_.couple_s);
     link_.announce(msgs::NodeState::stepped, k, {impulse.x(), impulse.y(), impulse.z()});
     // While the fluid still steps: the weights and porosity of the next exchange.
     t0 = steady_clock::now();
     solver_.prepare_coupling();
-    solver_s += duration<double>(steady_clock::now() - t0).count();
+    timing_.prepare_s += since(t0);
+    timing_.solver_s += since(t0);
+
+    exchanged = false;
+    if (!semi_implicit && k + 1 < steps && !msgs::checkpoint_due(k + 1, first, checkpoint_every)) {
+      tw = steady_clock::now();
+      // A stop here is the end of the run (or a failure the next command reports).
+      if (!receive_fluid(k + 1, deadline, in, true)) continue;
+      timing_.wait_s += since(tw);
+      // t_{k+1} as the coupler computes it, (k + 1) dt.
+      exchange(k + 1, double(k + 1) * cmd.dt, in);
+      exchanged = true;
+    }
   }
   if (const auto saved = save_bed_if_asked(scene_, solver_.particles()); !saved.empty())
     spdlog::info("wrote the final bed to {}", saved);
   auto report = solver_.report();
-  report["solver_s"] = solver_s;
+  report["solver_s"] = timing_.solver_s;
+  report["timing"] = {{"couple_s", timing_.couple_s},
+                      {"advance_s", timing_.advance_s},
+                      {"prepare_s", timing_.prepare_s},
+                      {"publish_s", timing_.publish_s},
+                      {"wait_s", timing_.wait_s}};
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
 }
 

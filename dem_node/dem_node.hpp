@@ -21,9 +21,21 @@ class DemNode {
   DemSolver solver_;
   msgs::NodeLink link_;
   msgs::CheckpointOptions checkpoints_;
-  // The FluidFields of step `step`, checked; throws msgs::LinkError past the deadline.
-  void receive_fluid(uint64_t step, std::chrono::milliseconds deadline, msgs::FluidFields& in);
+  // The FluidFields of step `step`, checked; throws msgs::LinkError past the deadline, and returns
+  // false on a stop when `stop_ends` (the run ended before that step).
+  bool receive_fluid(uint64_t step, std::chrono::milliseconds deadline, msgs::FluidFields& in,
+                     bool stop_ends = false);
+  // The exchange of step `step`: the fluid forces at the particles from `in`, and the
+  // ParticleFields (and snapshot, when recorded) out.
+  void exchange(uint64_t step, double time, const msgs::FluidFields& in);
   void publish_snapshot(uint64_t step, double time);
+
+  // Where the node's wall time goes (its report's "timing"), for the coupling-overhead bench.
+  struct Timing {
+    double solver_s = 0, couple_s = 0, advance_s = 0, prepare_s = 0, publish_s = 0, wait_s = 0;
+  } timing_;
+  uint64_t record_every_ = 0;
+  msgs::ParticleFields out_;
 
   msgs::Publisher<msgs::ParticleFields> fields_out_;
   msgs::Publisher<msgs::ParticleSnapshot> snapshot_out_;

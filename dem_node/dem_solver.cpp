@@ -1,11 +1,14 @@
 #include "dem_node/dem_solver.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
 #include "common/scene.hpp"
+#include "dem_node/cell_vorticity.hpp"
 #include "dem_node/contact_model.hpp"
 #include "dem_node/contacts.hpp"
 #include "dem_node/drag_law.hpp"
@@ -150,12 +153,27 @@ std::vector<std::string> DemSolver::active_effects() const {
   return out;
 }
 
+// Below this many particles the integration and exchange loops run on one thread (a fork costs
+// more than the loop); a packed bed of the paper's column (20,000) forks.
+constexpr size_t kParallelParticles = 8192;
+
 void DemSolver::interpolate_fluid(const FluidView& f) {
   at_.density = f.density;
   at_.viscosity = f.viscosity;
   const size_t n = p_.size();
+  if (needs_ & kNeedVorticity) cell_vorticity(grid_, box_, f.velocity, cell_vorticity_);
+  if (exchange_threads_ > 1 && n > kParallelParticles) {
+    const size_t nt = size_t(exchange_threads_);
+#pragma omp parallel for schedule(static, 1) num_threads(exchange_threads_)
+    for (size_t r = 0; r < nt; ++r) interpolate_fluid_range(f, n * r / nt, n * (r + 1) / nt);
+  } else {
+    interpolate_fluid_range(f, 0, n);
+  }
+}
+
+void DemSolver::interpolate_fluid_range(const FluidView& f, size_t begin, size_t end) {
   // Only the inputs some active effect reads are gathered.
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = begin; i < end; ++i) {
     double ux = 0, uy = 0, uz = 0, gx = 0, gy = 0, gz = 0, eps = 0;
     for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
       const size_t c = weights_.cell[e];
@@ -175,6 +193,16 @@ void DemSolver::interpolate_fluid(const FluidView& f) {
     at_.ux[i] = ux, at_.uy[i] = uy, at_.uz[i] = uz;
     at_.gpx[i] = gx, at_.gpy[i] = gy, at_.gpz[i] = gz;
     at_.porosity[i] = eps;
+    if (needs_ & kNeedVorticity) {
+      double wx = 0, wy = 0, wz = 0;
+      for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
+        const double* w = cell_vorticity_.data() + 3 * weights_.cell[e];
+        wx += weights_.weight[e] * w[0];
+        wy += weights_.weight[e] * w[1];
+        wz += weights_.weight[e] * w[2];
+      }
+      at_.wx[i] = wx, at_.wy[i] = wy, at_.wz[i] = wz;
+    }
   }
 }
 
@@ -222,8 +250,24 @@ void DemSolver::prepare_coupling() {
   prepared_ = true;
 }
 
+namespace {
+// OpenMP's thread count for the parallel regions that name none (the fluid-force effects'), for
+// the life of the scope.
+class OmpThreads {
+ public:
+  explicit OmpThreads(int n) : saved_(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~OmpThreads() { omp_set_num_threads(saved_); }
+  OmpThreads(const OmpThreads&) = delete;
+  OmpThreads& operator=(const OmpThreads&) = delete;
+
+ private:
+  int saved_;
+};
+}  // namespace
+
 const CellSums& DemSolver::couple(const FluidView& fluid) {
   prepare_coupling();
+  OmpThreads threads(exchange_threads_);
   interpolate_fluid(fluid);
   fluid_forces_and_sums();
   coupled_ = true;
@@ -233,13 +277,14 @@ const CellSums& DemSolver::couple(const FluidView& fluid) {
 const CellSums& DemSolver::refresh_fluid_forces(const FluidView& fluid) {
   if (!coupled_)
     throw std::logic_error("DemSolver::refresh_fluid_forces: call couple() first in this interval");
+  OmpThreads threads(exchange_threads_);
   interpolate_fluid(fluid);
   fluid_forces_and_sums();
   return sums_;
 }
 
 void DemSolver::fluid_forces_and_sums() {
-  const size_t n = p_.size();
+  const size_t n = p_.size(), nc = grid_.cells();
   const double vcell = grid_.cell_volume();
   fluid_force_.zero();
   std::fill(drag_coefficient_.begin(), drag_coefficient_.end(), 0.0);
@@ -247,31 +292,56 @@ void DemSolver::fluid_forces_and_sums() {
     e->add_fluid_force(p_, at_, fluid_force_, drag_coefficient_);
 
   // Scheme 3: the force on the fluid is minus the sum of the particle forces, with the same
-  // weights.
-  std::fill(sums_.force_on_fluid.begin(), sums_.force_on_fluid.end(), 0.0);
-  std::fill(sums_.beta.begin(), sums_.beta.end(), 0.0);
+  // weights (and the virtual mass's lagged reaction). Each exchange thread sums its own range of
+  // particles into its own cells; the ranges are then added in thread order, so the sums depend
+  // on the thread count only, and with one thread they are those of the serial loop.
+  const bool parallel = exchange_threads_ > 1 && n > kParallelParticles;
+  const size_t nt = parallel ? size_t(exchange_threads_) : 1;
+  thread_sums_.resize(nt * 4 * nc);
+  auto sum_range = [&](size_t t, size_t begin, size_t end) {
+    double* f = thread_sums_.data() + t * 4 * nc;  // fx fy fz per cell, then beta per cell
+    double* beta = f + 3 * nc;
+    std::fill(f, f + 4 * nc, 0.0);
+    for (size_t i = begin; i < end; ++i) {
+      const double fx = fluid_force_.fx[i], fy = fluid_force_.fy[i], fz = fluid_force_.fz[i];
+      const double rx = vm_rx_.empty() ? 0.0 : vm_rx_[i];
+      const double ry = vm_rx_.empty() ? 0.0 : vm_ry_[i];
+      const double rz = vm_rx_.empty() ? 0.0 : vm_rz_[i];
+      for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
+        const size_t c = weights_.cell[e];
+        const double w = weights_.weight[e];
+        f[3 * c] -= w * fx;
+        f[3 * c + 1] -= w * fy;
+        f[3 * c + 2] -= w * fz;
+        if (!vm_rx_.empty()) {
+          f[3 * c] += w * rx;
+          f[3 * c + 1] += w * ry;
+          f[3 * c + 2] += w * rz;
+        }
+        beta[c] += w * drag_coefficient_[i] / vcell;
+      }
+    }
+  };
+  if (parallel) {
+#pragma omp parallel for schedule(static, 1) num_threads(int(nt))
+    for (size_t r = 0; r < nt; ++r) sum_range(r, n * r / nt, n * (r + 1) / nt);
+  } else {
+    sum_range(0, 0, n);
+  }
+  for (size_t j = 0; j < 3 * nc; ++j) {
+    double v = thread_sums_[j];
+    for (size_t t = 1; t < nt; ++t) v += thread_sums_[t * 4 * nc + j];
+    sums_.force_on_fluid[j] = v;
+  }
+  for (size_t c = 0; c < nc; ++c) {
+    double v = thread_sums_[3 * nc + c];
+    for (size_t t = 1; t < nt; ++t) v += thread_sums_[t * 4 * nc + 3 * nc + c];
+    sums_.beta[c] = v;
+  }
   sums_.force_on_particles.setZero();
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = 0; i < n; ++i)
     sums_.force_on_particles +=
         Eigen::Vector3d(fluid_force_.fx[i], fluid_force_.fy[i], fluid_force_.fz[i]);
-    for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
-      const size_t c = weights_.cell[e];
-      const double w = weights_.weight[e];
-      sums_.force_on_fluid[3 * c] -= w * fluid_force_.fx[i];
-      sums_.force_on_fluid[3 * c + 1] -= w * fluid_force_.fy[i];
-      sums_.force_on_fluid[3 * c + 2] -= w * fluid_force_.fz[i];
-      sums_.beta[c] += w * drag_coefficient_[i] / vcell;
-    }
-  }
-  if (vm_rx_.empty()) return;
-  for (size_t i = 0; i < n; ++i)
-    for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
-      const size_t c = weights_.cell[e];
-      const double w = weights_.weight[e];
-      sums_.force_on_fluid[3 * c] += w * vm_rx_[i];
-      sums_.force_on_fluid[3 * c + 1] += w * vm_ry_[i];
-      sums_.force_on_fluid[3 * c + 2] += w * vm_rz_[i];
-    }
 }
 
 void DemSolver::substep_forces(double h) {
@@ -279,10 +349,6 @@ void DemSolver::substep_forces(double h) {
   for (Effect* e : body_force_effects_) e->add_body_force(p_, substep_force_);
   for (Effect* e : contact_effects_) e->add_contact_force(p_, substep_force_, h);
 }
-
-// Below this many particles the integration loops run on one thread (a fork costs more than the
-// loop); a packed bed of the paper's column (20,000) forks.
-constexpr size_t kParallelParticles = 8192;
 
 void DemSolver::kick(double h) {
   const size_t n = p_.size();

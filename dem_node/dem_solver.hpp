@@ -70,6 +70,10 @@ class DemSolver {
   const CellSums& refresh_fluid_forces(const FluidView& fluid);
   // Returns the impulse (N s) the fluid forces delivered to the particles over dt.
   Eigen::Vector3d advance(double dt);
+  // Threads for the exchange (couple(), refresh_fluid_forces()). dem_node gives it the fluid's
+  // share of the cores too, as the fluid waits for these forces before it can step; 1 (the
+  // default) keeps the serial order of the cell sums.
+  void set_exchange_threads(int n) { exchange_threads_ = n < 1 ? 1 : n; }
 
   const Particles& particles() const { return p_; }
   // For tests and set-up code that place particles or give them spin before the first step.
@@ -113,8 +117,12 @@ class DemSolver {
   void size_particle_arrays();
   // The fluid forces of the particles at the interpolated fluid, and their cell sums (Scheme 3).
   void fluid_forces_and_sums();
-  bool coupled_ = false;   // couple() ran since the last advance()
-  bool prepared_ = false;  // prepare_coupling() ran since the particles last moved
+  void interpolate_fluid_range(const FluidView& f, size_t begin, size_t end);
+  int exchange_threads_ = 1;
+  std::vector<double> cell_vorticity_;  // curl u_f per cell, when an effect needs it
+  std::vector<double> thread_sums_;     // per exchange thread: force_on_fluid (3 per cell), beta
+  bool coupled_ = false;                // couple() ran since the last advance()
+  bool prepared_ = false;               // prepare_coupling() ran since the particles last moved
 
   Grid grid_;
   Particles p_;

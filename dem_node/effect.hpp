@@ -33,6 +33,7 @@ enum Need : unsigned {
   kNeedPressureGradient = 1u << 1,
   kNeedPorosity = 1u << 2,
   kNeedNeighbours = 1u << 3,  // a neighbour search (linked cells + Verlet lists)
+  kNeedVorticity = 1u << 4,   // the fluid's curl u at the particles (dem_node/cell_vorticity.hpp)
 };
 
 struct EffectCounters {

@@ -69,8 +69,9 @@ struct FluidAtParticles {
   std::vector<double> ux, uy, uz;     // interstitial fluid velocity, m/s
   std::vector<double> gpx, gpy, gpz;  // pressure gradient, Pa/m
   std::vector<double> porosity;
+  std::vector<double> wx, wy, wz;  // vorticity curl u_f, 1/s, gathered only when an effect needs it
   void assign(size_t n) {
-    for (auto* v : {&ux, &uy, &uz, &gpx, &gpy, &gpz, &porosity}) v->assign(n, 0.0);
+    for (auto* v : {&ux, &uy, &uz, &gpx, &gpy, &gpz, &porosity, &wx, &wy, &wz}) v->assign(n, 0.0);
   }
 };
 

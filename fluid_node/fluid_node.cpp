@@ -56,6 +56,8 @@ void FluidNode::run() {
   out.viscosity = model_->viscosity();
   msgs::ParticleFields in;
   double solver_s = 0;
+  // Where the node's wall time goes, for the coupling-overhead benchmark's breakdown.
+  double advance_s = 0, fields_s = 0, publish_s = 0, wait_s = 0;
 
   // one_way: the fluid ignores the particles, so its model sees no particle at all (eps = 1, no
   // force, no drag coefficient); the ParticleFields are still awaited and checked, to keep the
@@ -64,15 +66,22 @@ void FluidNode::run() {
   const std::vector<double> ones(nc, 1.0), zeros3(3 * nc, 0.0), zeros(nc, 0.0);
   const ParticleView no_particles{ones.data(), zeros3.data(), zeros3.data(), zeros.data()};
 
+  // The cell-centred fields are the solver's work (solver_s); their write is the exchange's.
   auto publish = [&](uint64_t step, double time) {
+    const auto t0 = steady_clock::now();
     out.header.step = step;
     out.header.time = time;
     model_->fields(out.velocity, out.pressure_gradient);
     pressure_drop_.sample(time, out.pressure_gradient);
+    const auto t1 = steady_clock::now();
+    solver_s += duration<double>(t1 - t0).count();
+    fields_s += duration<double>(t1 - t0).count();
     fields_out_.write(out);
+    publish_s += duration<double>(steady_clock::now() - t1).count();
   };
 
   for (uint64_t k = first;; ++k) {
+    const auto tw = steady_clock::now();
     const msgs::StepCommand cmd = link_.next_command(k, deadline);
     if (cmd.command == msgs::Command::stop) break;
     if (cmd.command == msgs::Command::checkpoint)
@@ -105,6 +114,7 @@ void FluidNode::run() {
         deadline, "ParticleFields for step " + std::to_string(k));
 
     const auto t0 = steady_clock::now();
+    wait_s += duration<double>(t0 - tw).count();
     const ParticleView view = scheme == "one_way"
                                   ? no_particles
                                   : ParticleView{in.porosity.data(), in.solid_velocity.data(),
@@ -112,7 +122,9 @@ void FluidNode::run() {
     const Eigen::Vector3d ms(cmd.momentum_source[0], cmd.momentum_source[1],
                              cmd.momentum_source[2]);
     const Eigen::Vector3d impulse = model_->advance(cmd.dt, view, ms);
-    solver_s += duration<double>(steady_clock::now() - t0).count();
+    const auto t1 = steady_clock::now();
+    solver_s += duration<double>(t1 - t0).count();
+    advance_s += duration<double>(t1 - t0).count();
     // t_{k+1} as the coupler computes it, (k + 1) dt, so the record's times do not depend on
     // which step published the fields.
     publish(k + 1, double(k + 1) * cmd.dt);
@@ -122,6 +134,10 @@ void FluidNode::run() {
   auto report = model_->report();
   pressure_drop_.report(report["metrics"]);
   report["solver_s"] = solver_s;
+  report["timing"] = {{"advance_s", advance_s},
+                      {"fields_s", fields_s},
+                      {"publish_s", publish_s},
+                      {"wait_s", wait_s}};
   report["model"] = model_->name();
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
 }

@@ -80,6 +80,9 @@ struct NodeStatus {
   Vec3 impulse{};
   double wall_s = 0.0;
   double solver_s = 0.0;
+  // The part of solver_s that computed fields the peer's step cannot start without (the DEM's
+  // fluid forces, ahead of the fluid's step in the explicit and one-way schemes).
+  double exchange_solver_s = 0.0;
   std::string message;
   std::string report;
   std::string host;  // gethostname() of the node, and its process id

@@ -45,6 +45,7 @@ void NodeLink::announce(NodeState state, uint64_t step, const Vec3& impulse,
   s.impulse = impulse;
   s.wall_s = wall_s();
   s.solver_s = solver_s_;
+  s.exchange_solver_s = exchange_solver_s_;
   s.message = message;
   s.report = report;
   s.host = host_;
@@ -116,20 +117,35 @@ StepCommand NodeLink::next_command(uint64_t expected, std::chrono::milliseconds 
 
 void NodeLink::wait(const std::function<bool()>& done, std::chrono::milliseconds timeout,
                     const std::string& what) {
+  wait_for(done, timeout, what, true);
+}
+
+bool NodeLink::wait_unless_stopped(const std::function<bool()>& done,
+                                   std::chrono::milliseconds timeout, const std::string& what) {
+  return wait_for(done, timeout, what, false);
+}
+
+bool NodeLink::wait_for(const std::function<bool()>& done, std::chrono::milliseconds timeout,
+                        const std::string& what, bool stop_fails) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (!done()) {
     check_coupler();
-    // A stop while waiting means the coupler has given up on this step (another node failed).
+    // A stop while waiting means the coupler has given up on this step (another node failed), or,
+    // for work done ahead, that the run is over.
+    bool stopped = false;
     for (auto& s : commands_.take())
       if (s.valid && s.data.header.run_id == bus_.run_id()) {
-        if (s.data.command == Command::stop)
+        if (s.data.command == Command::stop && stop_fails)
           throw LinkError("the coupler stopped the run while this node waited for " + what);
+        stopped = stopped || s.data.command == Command::stop;
         pending_.push_back(std::move(s.data));
       }
+    if (stopped) return false;
     if (std::chrono::steady_clock::now() > end)
       throw LinkError("no " + what + " within " + std::to_string(timeout.count() / 1000.0) + " s");
     bus_.wait(std::chrono::milliseconds(100));
   }
+  return true;
 }
 
 }  // namespace coflux::msgs

@@ -46,14 +46,23 @@ class NodeLink {
   // sends stop, the user interrupts, or `timeout` passes (`what` says what was awaited).
   void wait(const std::function<bool()>& done, std::chrono::milliseconds timeout,
             const std::string& what);
+  // The same, except that a stop ends the wait: returns false, and next_command() returns the
+  // stop (for work done ahead of a step the coupler may never release).
+  bool wait_unless_stopped(const std::function<bool()>& done, std::chrono::milliseconds timeout,
+                           const std::string& what);
 
   double wall_s() const;
   // The node's cumulative time inside its solver, sent with every status from now on (the coupler
   // splits its loop's wall time with it).
-  void set_solver_s(double s) { solver_s_ = s; }
+  void set_solver_s(double s, double exchange_s = 0.0) {
+    solver_s_ = s;
+    exchange_solver_s_ = exchange_s;
+  }
 
  private:
   void check_coupler();
+  bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds timeout,
+                const std::string& what, bool stop_fails);
 
   Bus& bus_;
   Role role_;
@@ -63,7 +72,7 @@ class NodeLink {
   Subscriber<StepCommand> commands_;
   std::vector<StepCommand> pending_;
   bool coupler_seen_ = false;
-  double solver_s_ = 0.0;
+  double solver_s_ = 0.0, exchange_solver_s_ = 0.0;
   static constexpr std::chrono::milliseconds kCouplerGrace{2000};
   std::optional<std::chrono::steady_clock::time_point> coupler_lapsed_since_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

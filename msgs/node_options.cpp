@@ -4,6 +4,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 #include <optional>
@@ -119,6 +120,10 @@ int run_node(const NodeOptions& o, Role role,
     }
   }
   return code;
+}
+
+uint64_t coupling_steps(const scene::Scene& s) {
+  return uint64_t(std::llround(s.get_double("scene.duration") / s.get_double("coupling.interval")));
 }
 
 }  // namespace coflux::msgs

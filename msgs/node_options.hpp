@@ -33,6 +33,17 @@ struct CheckpointOptions {
 };
 void add_checkpoint_options(CLI::App& app, CheckpointOptions& o);
 
+// Whether the coupler asks for a checkpoint before `step` (output.checkpoint_every = `every`) in a
+// run that started at `first_step`; the nodes ask it too, to keep a checkpoint's state from work
+// done ahead of the step.
+inline bool checkpoint_due(uint64_t step, uint64_t first_step, uint64_t every) {
+  return every > 0 && step > first_step && step % every == 0;
+}
+
+// The run's number of coupling steps, scene.duration / coupling.interval rounded: the coupler
+// releases steps 0 .. n - 1, and no node works ahead past them.
+uint64_t coupling_steps(const scene::Scene& s);
+
 // Large field samples: keep glibc from handing out fresh pages for every DDS buffer and from
 // returning them between steps (DDS-NOTES.md: first-touch page faults dominated 32 MiB round
 // trips). Call before the first Bus.

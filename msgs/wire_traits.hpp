@@ -181,6 +181,7 @@ struct WireTraits<NodeStatus> {
     wire::copy3(m.impulse, w.impulse);
     w.wall_s = m.wall_s;
     w.solver_s = m.solver_s;
+    w.exchange_solver_s = m.exchange_solver_s;
     w.message = wire::borrow(m.message);
     w.report = wire::borrow(m.report);
     w.host = wire::borrow(m.host);
@@ -196,6 +197,7 @@ struct WireTraits<NodeStatus> {
     wire::copy3(w.impulse, m.impulse);
     m.wall_s = w.wall_s;
     m.solver_s = w.solver_s;
+    m.exchange_solver_s = w.exchange_solver_s;
     m.message = wire::own(w.message);
     m.report = wire::own(w.report);
     m.host = wire::own(w.host);

@@ -39,8 +39,7 @@ void Dataset::append_raw(const void* values, uint64_t n, hid_t mem_type) {
   check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
                             nullptr),
         path_ + ": H5Sselect_hyperslab");
-  const hsize_t flat[1] = {row_size_};
-  Id mem_space(H5Screate_simple(1, flat, nullptr), H5Sclose, path_ + ": H5Screate_simple");
+  Id mem_space = memory_space(1);
   check(H5Dwrite(id_.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, values),
         path_ + ": H5Dwrite");
   ++rows_;
@@ -54,6 +53,15 @@ void Dataset::truncate(uint64_t rows) {
   for (auto d : row_shape_) dims.push_back(d);
   check(H5Dset_extent(id_.get(), dims.data()), path_ + ": H5Dset_extent");
   rows_ = rows;
+}
+
+// The memory space has the file selection's shape: with a flat one of another rank HDF5 maps the
+// two element by element, which was most of the recorder's time (measured with perf).
+Id Dataset::memory_space(uint64_t count_rows) const {
+  std::vector<hsize_t> dims{count_rows};
+  for (auto d : row_shape_) dims.push_back(d);
+  return Id(H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose,
+            path_ + ": H5Screate_simple");
 }
 
 Id Dataset::select_rows(uint64_t first, uint64_t count_rows) const {
@@ -77,8 +85,7 @@ void Dataset::write_row(uint64_t row, const std::vector<double>& values) {
     throw Error(path_ + ": a row has " + std::to_string(row_size_) + " values, got " +
                 std::to_string(values.size()));
   Id file_space = select_rows(row, 1);
-  const hsize_t flat[1] = {row_size_};
-  Id mem_space(H5Screate_simple(1, flat, nullptr), H5Sclose, path_ + ": H5Screate_simple");
+  Id mem_space = memory_space(1);
   check(H5Dwrite(id_.get(), H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(), H5P_DEFAULT,
                  values.data()),
         path_ + ": H5Dwrite");
@@ -87,8 +94,7 @@ void Dataset::write_row(uint64_t row, const std::vector<double>& values) {
 void Dataset::read_raw(uint64_t first, uint64_t count_rows, void* out, hid_t mem_type) const {
   if (count_rows == 0) return;
   Id file_space = select_rows(first, count_rows);
-  const hsize_t flat[1] = {count_rows * row_size_};
-  Id mem_space(H5Screate_simple(1, flat, nullptr), H5Sclose, path_ + ": H5Screate_simple");
+  Id mem_space = memory_space(count_rows);
   check(H5Dread(id_.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, out),
         path_ + ": H5Dread");
 }

@@ -45,6 +45,7 @@ class Dataset {
   void append_raw(const void* values, uint64_t n, hid_t mem_type);
   // The file dataspace with rows [first, first + count) selected.
   Id select_rows(uint64_t first, uint64_t count) const;
+  Id memory_space(uint64_t rows) const;  // `rows` rows of row_shape(), packed
   void read_raw(uint64_t first, uint64_t count, void* out, hid_t mem_type) const;
 
   Id id_;

@@ -32,7 +32,8 @@ std::vector<hsize_t> chunk_of(const std::vector<uint64_t>& row_shape, size_t val
 }
 
 Dataset create_rows(hid_t parent, const std::string& path, const std::string& name,
-                    const std::vector<uint64_t>& row_shape, hid_t file_type, size_t value_bytes) {
+                    const std::vector<uint64_t>& row_shape, hid_t file_type, size_t value_bytes,
+                    Compression compression) {
   std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED};
   for (auto d : row_shape) {
     if (d == 0) throw Error(join(path, name) + ": a row dimension is zero");
@@ -45,7 +46,7 @@ Dataset create_rows(hid_t parent, const std::string& path, const std::string& na
   Id plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, full + ": H5Pcreate");
   const auto chunk = chunk_of(row_shape, value_bytes);
   check(H5Pset_chunk(plist.get(), int(chunk.size()), chunk.data()), full + ": H5Pset_chunk");
-  if (chunk[0] == 1) {
+  if (chunk[0] == 1 && compression == Compression::deflate) {
     check(H5Pset_shuffle(plist.get()), full + ": H5Pset_shuffle");
     check(H5Pset_deflate(plist.get(), 1), full + ": H5Pset_deflate");
   }
@@ -132,12 +133,14 @@ bool Group::has(const std::string& name) const {
   return check(H5Lexists(id(), name.c_str(), H5P_DEFAULT), join(path_, name) + ": H5Lexists") > 0;
 }
 
-Dataset Group::create_rows_double(const std::string& name, const std::vector<uint64_t>& row_shape) {
-  return create_rows(id(), path_, name, row_shape, H5T_IEEE_F64LE, sizeof(double));
+Dataset Group::create_rows_double(const std::string& name, const std::vector<uint64_t>& row_shape,
+                                  Compression compression) {
+  return create_rows(id(), path_, name, row_shape, H5T_IEEE_F64LE, sizeof(double), compression);
 }
 
 Dataset Group::create_rows_u64(const std::string& name, const std::vector<uint64_t>& row_shape) {
-  return create_rows(id(), path_, name, row_shape, H5T_STD_U64LE, sizeof(uint64_t));
+  return create_rows(id(), path_, name, row_shape, H5T_STD_U64LE, sizeof(uint64_t),
+                     Compression::deflate);
 }
 
 Dataset Group::open_dataset(const std::string& name) const {

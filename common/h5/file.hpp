@@ -42,6 +42,10 @@ int64_t check(int64_t rc, const std::string& what);
 
 class Dataset;
 
+// Whether a large-row dataset is deflate-compressed (with the shuffle filter, which helps doubles
+// compress) or stored as it is.
+enum class Compression { deflate, none };
+
 // A group (the file's root included): children, attributes.
 class Group {
  public:
@@ -54,9 +58,9 @@ class Group {
   bool has(const std::string& name) const;
 
   // An extendible dataset of `row_shape` rows (e.g. {cells, 3}), zero rows at first, chunked;
-  // rows of 4 KiB and more are deflate-compressed, one row a chunk (with the shuffle filter,
-  // which helps doubles compress).
-  Dataset create_rows_double(const std::string& name, const std::vector<uint64_t>& row_shape);
+  // rows of 4 KiB and more are one row a chunk, compressed unless told otherwise.
+  Dataset create_rows_double(const std::string& name, const std::vector<uint64_t>& row_shape,
+                             Compression compression = Compression::deflate);
   Dataset create_rows_u64(const std::string& name, const std::vector<uint64_t>& row_shape);
   Dataset open_dataset(const std::string& name) const;
 

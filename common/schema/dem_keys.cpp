@@ -127,6 +127,18 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .ge(0)
               .le(10)
               .or_default("0.3"),
+          // The constant directional torque model (Ai et al. 2011, model A): a torque
+          // mu_r r_eff F_n against the pair's relative rolling (dem_node/contacts.cpp).
+          Key("contacts.rolling_friction", K::Double,
+              "rolling friction coefficient mu_r, particle-particle (soft models; 0: none)")
+              .ge(0)
+              .le(1)
+              .or_default("0.0"),
+          Key("contacts.wall_rolling_friction", K::Double,
+              "rolling friction coefficient mu_r, particle-wall (soft models; 0: none)")
+              .ge(0)
+              .le(1)
+              .or_default("0.0"),
           Key("contacts.stiffness", K::Double,
               "normal spring stiffness k_n (linear_spring_dashpot)")
               .gt(0)

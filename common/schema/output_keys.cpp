@@ -15,10 +15,7 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
               .or_default("[]")
               .no_repeats(),
           // Every step by default: only a run recorded at every step can be replayed (coflux
-          // replay),
-          // and the fields compress well (shuffle + deflate). Larger values thin the record for
-          // long
-          // runs; 0 writes no run.h5 at all.
+          // replay). Larger values thin the record for long runs; 0 writes no run.h5 at all.
           Key("output.record_every", K::Int,
               "coupling steps between two recorded steps in run.h5 (0: no record)")
               .ge(0)
@@ -26,6 +23,14 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
           // Each side writes its whole state (RUN_DIR/checkpoints/step_<K>/{fluid,dem,coupler}.h5)
           // before step K, K a multiple of this; `coflux run --resume RUN_DIR` continues from the
           // latest complete one.
+          // Measured on the 20,000-bead bench (2 MB a step): deflating everything costs 32 ms a
+          // step for a file 61% of the raw size; "sparse" 4 ms for 75%; "none" 1.4 ms for 100%.
+          Key("output.compression", K::String,
+              "which recorded fields are deflate-compressed: \"sparse\" (those mostly zero or "
+              "one: porosity, solid velocity, forces, beta, diameters), \"all\" (also positions, "
+              "velocities and the fluid's fields: smallest file, ~8x the CPU), \"none\"")
+              .one_of({"sparse", "all", "none"})
+              .or_default("\"sparse\""),
           Key("output.checkpoint_every", K::Int,
               "coupling steps between two checkpoints (0: no checkpoints)")
               .ge(0)

@@ -20,7 +20,7 @@ class Drag final : public Effect {
   void add_fluid_force(const Particles& p, const FluidAtParticles& u, Forces& f,
                        std::vector<double>& drag_coefficient) override {
     const size_t n = p.size();
-    for (size_t i = 0; i < n; ++i) {
+    auto one = [&](size_t i) {
       const double sx = u.ux[i] - p.vx[i], sy = u.uy[i] - p.vy[i], sz = u.uz[i] - p.vz[i];
       const double c = law_->coefficient({p.diameter[i], std::sqrt(sx * sx + sy * sy + sz * sz),
                                           u.porosity[i], u.density, u.viscosity});
@@ -28,6 +28,14 @@ class Drag final : public Effect {
       f.fy[i] += c * sy;
       f.fz[i] += c * sz;
       drag_coefficient[i] += c;
+    };
+    // The exchange's costliest loop (a pow per particle), on the fluid's critical path: it takes
+    // the threads DemSolver gives the exchange. Below a few thousand beads a fork costs more.
+    if (n > 8192) {
+#pragma omp parallel for schedule(static)
+      for (size_t i = 0; i < n; ++i) one(i);
+    } else {
+      for (size_t i = 0; i < n; ++i) one(i);
     }
     ++counters_.calls;
     counters_.particle_evaluations += n;

@@ -80,19 +80,25 @@ TEST(H5Wrapper, LargeRowsAreCompressedAndCompressWell) {
     File f = File::create(path);
     Dataset big = f.root().create_rows_double("field", {cells, 3});
     Dataset small = f.root().create_rows_double("scalar", {});
+    Dataset raw = f.root().create_rows_double("raw", {cells, 3}, Compression::none);
     // A hydrostatic pressure gradient: the same value in every cell, as the reservoir sends.
     std::vector<double> row(3 * cells);
     for (size_t c = 0; c < cells; ++c) row[3 * c + 2] = -9810.0;
     for (int k = 0; k < 20; ++k) {
       big.append(row);
       small.append(double(k));
+      if (k < 2) raw.append(row);
     }
     f.flush();
   }
   EXPECT_EQ(filters_of(path, "field"), 2);   // shuffle + deflate
   EXPECT_EQ(filters_of(path, "scalar"), 0);  // a few bytes a row: not worth a filter
-  // 20 rows of 480 kB of one repeated value: deflate must get that far below 1% of its size.
-  EXPECT_LT(std::filesystem::file_size(path), 20 * 3 * cells * sizeof(double) / 100);
+  EXPECT_EQ(filters_of(path, "raw"), 0);     // asked for none
+  // 20 rows of 480 kB of one repeated value: deflate must get that far below 1% of its size; the
+  // two raw rows are all of their 960 kB.
+  const auto raw_bytes = 2 * 3 * cells * sizeof(double);
+  EXPECT_GT(std::filesystem::file_size(path), raw_bytes);
+  EXPECT_LT(std::filesystem::file_size(path), raw_bytes + 20 * 3 * cells * sizeof(double) / 100);
   std::filesystem::remove(path);
 }
 
