@@ -106,21 +106,7 @@ PY
   return 0
 }
 
-openfoam_env() {
-  if ! command -v DPMFoam > /dev/null 2>&1 && [ ! -d /usr/share/openfoam ]; then
-    echo "installing the Debian package openfoam (1912)" >&2
-    if [ "$(id -u)" = 0 ]; then apt-get install -y openfoam >&2; else sudo apt-get install -y openfoam >&2; fi
-  fi
-  # The tools need the project's etc/ (WM_PROJECT_DIR) even with the binaries on the PATH; the
-  # Debian package's etc/bashrc works it out from BASH_SOURCE only, wrongly under a POSIX sh, and
-  # nothing else of it is needed here.
-  if [ ! -f "${WM_PROJECT_DIR:-/nonexistent}/etc/controlDict" ]; then
-    for d in /usr/lib/openfoam/openfoam1912 /usr/share/openfoam; do
-      if [ -f "$d/etc/controlDict" ]; then WM_PROJECT_DIR=$d; export WM_PROJECT_DIR; break; fi
-    done
-  fi
-  command -v DPMFoam > /dev/null 2>&1 || { echo "DPMFoam not found after install" >&2; exit 1; }
-}
+. "$root/bench/openfoam_env.sh"
 
 run_dpmfoam() {
   case_dir=$work/dpmfoam
@@ -162,7 +148,7 @@ for code in $codes; do
       mkdir -p "$bin"
       for f in coflux coupler fluid_node dem_node cyclonedds-loopback.xml; do cp -a "$cbin/$f" "$bin/"; done
       for v in $variants; do run_coflux "$v"; done ;;
-    dpmfoam) openfoam_env; run_dpmfoam ;;
+    dpmfoam) openfoam_env DPMFoam; run_dpmfoam ;;
     *) echo "bed_vs_dpmfoam.sh: unknown code '$code'" >&2; exit 2 ;;
   esac
 done

@@ -49,19 +49,7 @@ run_coflux() { # variant re
   line coflux "$variant" "$re" "$cd" "$wall"
 }
 
-openfoam_env() {
-  if ! command -v simpleFoam > /dev/null 2>&1 && [ ! -d /usr/lib/openfoam/openfoam1912 ]; then
-    echo "installing the Debian package openfoam (1912)" >&2
-    if [ "$(id -u)" = 0 ]; then apt-get install -y openfoam >&2; else sudo apt-get install -y openfoam >&2; fi
-  fi
-  if ! command -v simpleFoam > /dev/null 2>&1; then
-    for rc in /usr/lib/openfoam/openfoam1912/etc/bashrc /usr/share/openfoam/etc/bashrc; do
-      # shellcheck disable=SC1090
-      if [ -f "$rc" ]; then set +eu; . "$rc"; set -eu; break; fi
-    done
-  fi
-  command -v simpleFoam > /dev/null 2>&1 || { echo "simpleFoam not found after install" >&2; exit 1; }
-}
+. "$root/bench/openfoam_env.sh"
 
 run_openfoam() { # variant re
   case_dir=$work/openfoam-$1-$2
@@ -91,7 +79,7 @@ run_openfoam() { # variant re
 }
 
 for code in $codes; do
-  [ "$code" = openfoam ] && openfoam_env
+  [ "$code" = openfoam ] && openfoam_env simpleFoam
   for re in $res; do
     for v in $variants; do
       "run_$code" "$v" "$re"
