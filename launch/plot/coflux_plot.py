@@ -419,10 +419,15 @@ def plot_kinetic_energy(run, ke, out, written):
     finish(fig, ax, os.path.join(out, "kinetic_energy.png"), written)
 
 
-def bed_initial_state(run, fluid_branch, height):
-    """Packed-bed height H0 (the first plateau's, else the first snapshot's) and porosity
-    eps0 = 1 - V_solid / (A H0)."""
-    h0 = fluid_branch[0]["h"] if fluid_branch else float(height[0])
+def bed_initial_state(run, fluid_branch, height, defluid_branch=()):
+    """Packed-bed height H0 and porosity eps0 = 1 - V_solid / (A H0): of the bed the
+    defluidization leaves (its last plateau), which is how the paper reads the packed branch; else
+    of the first plateau, else of the first snapshot. (A bed started on a loose lattice is not yet
+    the packed bed of the experiment.)"""
+    if defluid_branch:
+        h0 = defluid_branch[-1]["h"]
+    else:
+        h0 = fluid_branch[0]["h"] if fluid_branch else float(height[0])
     vs = float(run.solid_volume[0]) if run.solid_volume is not None else \
         float(np.sum(math.pi * run.first_diameters ** 3 / 6.0))
     return h0, 1.0 - vs / (run.cross_section() * h0), vs
@@ -441,7 +446,7 @@ def plot_sweep(run, dp, height, out, written):
     g = abs(run.g_z)
     law = run.key("drag.law", "paper")
     mn = float(run.key("drag.mn", 4.7))
-    h0, eps0, vs = bed_initial_state(run, up, height)
+    h0, eps0, vs = bed_initial_state(run, up, height, down if len(down) >= 3 else ())
     weight = (rho_p - rho_f) * g * vs / run.cross_section()
     umax = max(p["u"] for p in up)
     uu = np.linspace(0.0, 1.15 * umax, 200)
@@ -459,7 +464,10 @@ def plot_sweep(run, dp, height, out, written):
             label=f"Ergun, packed bed (ε0 = {eps0:.3f}, H0 = {h0 * 1e3:.1f} mm)")
     level = float(np.mean([p["dp"] for p in up + down if p["u"] == umax]))
     # The top plateau sets the fluidized level only if the bed carried its weight there.
-    vmf, fit = minimum_fluidization(up + down, level) if level >= 0.9 * weight else (None, None)
+    # As metrics.v_mf (fluid_node/pressure_drop_probe.cpp): the defluidization branch, whose packed
+    # bed has no memory of how it was filled; the fluidization branch when the sweep only rises.
+    branch = down if len(down) >= 3 else up
+    vmf, fit = minimum_fluidization(branch, level) if level >= 0.9 * weight else (None, None)
     if vmf is None:
         ax.text(0.02, 0.95, "no v_mf: ΔP at the largest U is below 90% of the bed weight"
                 if level < 0.9 * weight else "no v_mf: no plateau on the packed branch",
@@ -467,7 +475,7 @@ def plot_sweep(run, dp, height, out, written):
     else:
         a, b = fit
         uf = np.linspace(0, vmf, 50)
-        ax.plot(uf, a * uf + b * uf * uf, color="tab:green", lw=1, label="packed branch, fit")
+        ax.plot(uf, a * uf + b * uf * uf, color="tab:green", lw=1, label=("defluidization" if branch is down else "fluidization") + " packed branch, fit")
         ax.axvline(vmf, color="tab:green", lw=1, ls="--", label=f"v_mf = {vmf * 1e3:.2f} mm/s (intersection)")
     reported = run.summary.get("metrics", {}).get("v_mf")
     if isinstance(reported, (int, float)):
