@@ -38,18 +38,7 @@ bool DemNode::receive_fluid(uint64_t step, milliseconds deadline, msgs::FluidFie
                             bool stop_ends) {
   const msgs::Expected expect{link_.bus().run_id(), step, grid_.hash(), uint32_t(grid_.cells())};
   bool got = false;
-  auto take = [&] {
-    for (auto& s : fluid_in_.take()) {
-      if (!s.valid) continue;
-      if (auto why = msgs::check(s.data, expect); !why.empty()) {
-        spdlog::warn("refused FluidFields: {}", why);
-        continue;
-      }
-      in = std::move(s.data);
-      got = true;
-    }
-    return got;
-  };
+  auto take = [&] { return got = msgs::take_checked(fluid_in_, expect, "FluidFields", in) || got; };
   const std::string what = "FluidFields for step " + std::to_string(step);
   if (stop_ends) return link_.wait_unless_stopped(take, deadline, what);
   link_.wait(take, deadline, what);

@@ -100,16 +100,7 @@ void FluidNode::run() {
     bool got = false;
     link_.wait(
         [&] {
-          for (auto& s : particles_in_.take()) {
-            if (!s.valid) continue;
-            if (auto why = msgs::check(s.data, expect); !why.empty()) {
-              spdlog::warn("refused ParticleFields: {}", why);
-              continue;
-            }
-            in = std::move(s.data);
-            got = true;
-          }
-          return got;
+          return got = msgs::take_checked(particles_in_, expect, "ParticleFields", in) || got;
         },
         deadline, "ParticleFields for step " + std::to_string(k));
 

@@ -136,20 +136,8 @@ void ReplayNode::run() {
     const msgs::Expected expect{bus.run_id(), k, grid.hash(), uint32_t(grid.cells())};
     auto receive = [&](auto& sub, auto& into, const char* what) {
       bool got = false;
-      link_.wait(
-          [&] {
-            for (auto& s : sub->take()) {
-              if (!s.valid) continue;
-              if (auto why = msgs::check(s.data, expect); !why.empty()) {
-                spdlog::warn("refused {}: {}", what, why);
-                continue;
-              }
-              into = std::move(s.data);
-              got = true;
-            }
-            return got;
-          },
-          deadline, std::string(what) + " for step " + std::to_string(k));
+      link_.wait([&] { return got = msgs::take_checked(*sub, expect, what, into) || got; },
+                 deadline, std::string(what) + " for step " + std::to_string(k));
     };
     if (fluid) {
       rec_.fluid(k, fl);

@@ -160,12 +160,18 @@ VariantResult read_variant(const Variant& v, const std::string& dir,
   }
   for (const auto& m : metrics) {
     const auto& ms = s.contains("metrics") ? s["metrics"] : json::object();
-    if (!ms.contains(m) || !ms[m].is_number()) {
+    // A scene with a fluid.inlet_table reports each plateau ({velocity, branch, NAME, ...}); the
+    // figure of merit is then the last plateau's, the one output.average_from moves.
+    const json* value = ms.contains(m) ? &ms[m] : nullptr;
+    if (value && value->is_array() && !value->empty() && value->back().is_object() &&
+        value->back().contains(m))
+      value = &value->back()[m];
+    if (!value || !value->is_number()) {
       r.message = "summary.json has no number metrics." + m +
                   " (does the scene list it in output.metrics? --set output.metrics=[...])";
       return r;
     }
-    r.metric[m] = ms[m].get<double>();
+    r.metric[m] = value->get<double>();
   }
   r.ok = true;
   return r;

@@ -4,6 +4,8 @@
 // command, and wait for a peer's sample while watching that the coupler is still alive and that
 // the user has not pressed Ctrl-C. A node that loses the coupler stops with an error instead of
 // waiting forever.
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <functional>
 #include <optional>
@@ -13,6 +15,7 @@
 #include "msgs/bus.hpp"
 #include "msgs/local_process.hpp"
 #include "msgs/messages.hpp"
+#include "msgs/validate.hpp"
 
 namespace coflux::msgs {
 
@@ -77,5 +80,22 @@ class NodeLink {
   std::optional<std::chrono::steady_clock::time_point> coupler_lapsed_since_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
+
+// Takes every sample `sub` holds; those that pass check(sample, e) replace `into` (the last one
+// wins), the others are refused with a warning naming `what`. True when one was taken.
+template <class T>
+bool take_checked(Subscriber<T>& sub, const Expected& e, const char* what, T& into) {
+  bool got = false;
+  for (auto& s : sub.take()) {
+    if (!s.valid) continue;
+    if (auto why = check(s.data, e); !why.empty()) {
+      spdlog::warn("refused {}: {}", what, why);
+      continue;
+    }
+    into = std::move(s.data);
+    got = true;
+  }
+  return got;
+}
 
 }  // namespace coflux::msgs

@@ -189,3 +189,32 @@ TEST(StudyTables, CsvQuotesListValues) {
   EXPECT_EQ(row, "variant_00,\"[5,5,50]\",ok,1.5,0.25,0.5,0.5,0.5,1,0,,");
   std::filesystem::remove(path);
 }
+
+// A scene with an inlet table reports its metrics per plateau; the study takes the last plateau's
+// (the fluidized one, which output.average_from moves), and a plain number as it is.
+TEST(StudyRead, TakesTheLastPlateauOfAPerPlateauMetric) {
+  const auto dir = std::filesystem::temp_directory_path() / "coflux-study-read-plateaus";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir / "summary.json");
+    f << R"({"status": "ok", "wall_s": {"total": 12.5}, "metrics": {
+      "pressure_drop": [{"velocity": 0.0, "branch": "fluidization", "pressure_drop": 537.9},
+                        {"velocity": 0.05, "branch": "fluidization", "pressure_drop": 858.97}],
+      "particle_count": 20100}})";
+  }
+  const auto r = read_variant({{"dem.porosity_model", "kernel"}}, dir.string(),
+                              {"pressure_drop", "particle_count"}, 0);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_DOUBLE_EQ(r.metric.at("pressure_drop"), 858.97);
+  EXPECT_DOUBLE_EQ(r.metric.at("particle_count"), 20100.0);
+  EXPECT_DOUBLE_EQ(r.wall_s, 12.5);
+  // A list that is not of plateaus is no figure of merit.
+  {
+    std::ofstream f(dir / "summary.json");
+    f << R"({"status": "ok", "wall_s": {"total": 1}, "metrics": {"pressure_drop": [1.0, 2.0]}})";
+  }
+  const auto bad = read_variant({}, dir.string(), {"pressure_drop"}, 0);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.message.find("no number metrics.pressure_drop"), std::string::npos) << bad.message;
+  std::filesystem::remove_all(dir);
+}
