@@ -1,5 +1,7 @@
 #include "launch/recording.hpp"
 
+#include <algorithm>
+
 #include "coupler/record_layout.hpp"
 
 namespace coflux::launch {
@@ -28,11 +30,17 @@ uint64_t Recording::record_every() const {
 uint64_t Recording::grid_hash() const {
   return file_.root().open_group("grid").u64_attribute("hash").at(0);
 }
+// A killed run's datasets may run ahead of their data (HDF5 can write a grown extent before the
+// chunk it grew into); the root attribute complete_rows counts the rows flushed whole.
+uint64_t Recording::complete_rows(size_t which, uint64_t extent) const {
+  if (!file_.root().has_attribute("complete_rows")) return extent;
+  return std::min(extent, file_.root().u64_attribute("complete_rows").at(which));
+}
 uint64_t Recording::rows() const {
-  return file_.root().open_group("steps").open_dataset("step").rows();
+  return complete_rows(0, file_.root().open_group("steps").open_dataset("step").rows());
 }
 uint64_t Recording::balance_rows() const {
-  return file_.root().open_group("balance").open_dataset("step").rows();
+  return complete_rows(1, file_.root().open_group("balance").open_dataset("step").rows());
 }
 bool Recording::has_particles() const {
   return file_.root().open_group("particles").has("position");

@@ -39,6 +39,8 @@ class Recording {
  private:
   // Step and time of recorded row `row`, shared by every sample read back.
   void read_step(uint64_t row, msgs::Header& h) const;
+  // `extent` cut to the complete_rows attribute's entry `which` (0 steps, 1 balance).
+  uint64_t complete_rows(size_t which, uint64_t extent) const;
 
   std::string path_;
   h5::File file_;

@@ -49,7 +49,7 @@ class PlotError(Exception):
 
 def dataset(f, path, rows):
     """The first `rows` rows of a dataset (a killed run may hold a row more in some datasets than
-    /steps/step says is complete), or None when the run did not record it."""
+    complete_rows says is whole), or None when the run did not record it."""
     if path not in f:
         return None
     return np.asarray(f[path][:rows])
@@ -89,9 +89,14 @@ class Run:
             self.lo = np.asarray(g["lo"], float)
             self.hi = np.asarray(g["hi"], float)
             self.cells = [int(c) for c in g["cells"]]
-            # /steps/step is extended last in every step: its length counts the complete rows.
-            self.steps = np.asarray(f["steps/step"][:])
-            s = len(self.steps)
+            # A killed run's datasets may run ahead of their data (HDF5 can write a grown extent
+            # before its chunk): the root attribute complete_rows counts the rows flushed whole.
+            complete = f.attrs.get("complete_rows", None)
+            s = len(f["steps/step"])
+            k = len(f["balance/step"]) if "balance/step" in f else 0
+            if complete is not None:
+                s, k = min(s, int(complete[0])), min(k, int(complete[1]))
+            self.steps = np.asarray(f["steps/step"][:s])
             if s == 0:
                 raise PlotError(f"{run_dir}: run.h5 holds no recorded step yet")
             self.time = dataset(f, "/steps/time", s)
@@ -100,7 +105,6 @@ class Run:
                 self.rho_f = np.full(s, float(self.key("fluid.density")))
             self.solid_volume = dataset(f, "/fields/particles/solid_volume", s)
             self._reduce_rows(f, s)
-            k = len(f["balance/step"]) if "balance/step" in f else 0
             self.bal_time = dataset(f, "/balance/time", k)
             self.bal_rel = dataset(f, "/balance/rel_imbalance", k)
             self.bal_cum = dataset(f, "/balance/cum_rel_imbalance", k)

@@ -180,14 +180,22 @@ TEST(Record, KilledCouplerLeavesAFileReadableUpToItsLastCompleteStep) {
   EXPECT_NE(r.exit_code, 0);
 
   const File f = File::open_read(out + "/run.h5");
-  const auto steps = dataset(f, "/steps/step").read_all_u64();
+  // A reader of a killed run trusts complete_rows, not the extents (record_layout.hpp): HDF5 may
+  // have written /steps/step's grown extent before another dataset's chunk.
+  ASSERT_TRUE(f.root().has_attribute("complete_rows"));
+  const auto complete = f.root().u64_attribute("complete_rows");
+  auto steps = dataset(f, "/steps/step").read_all_u64();
+  ASSERT_LE(complete.at(0), steps.size());
+  ASSERT_LE(complete.at(1), dataset(f, "/balance/step").rows());
+  steps.resize(complete.at(0));
   ASSERT_GT(steps.size(), 10u) << "the kill came before the run got going";
   ASSERT_LT(steps.size(), 30000u) << "the run finished before the kill";
   for (uint64_t i = 0; i < steps.size(); ++i) ASSERT_EQ(steps[i], i);
   const uint64_t last = steps.size() - 1;
   for (const char* p : {"/fields/fluid/pressure_gradient", "/fields/particles/force_on_fluid",
-                        "/particles/velocity", "/balance/impulse_particles"})
+                        "/particles/velocity"})
     EXPECT_GE(dataset(f, p).rows(), steps.size()) << p;
+  EXPECT_GE(dataset(f, "/balance/impulse_particles").rows(), complete.at(1));
   const auto gp = row(f, "/fields/fluid/pressure_gradient", last);
   EXPECT_DOUBLE_EQ(gp[2], -9810.0);
   // The bead sinks through the rising water: its velocity is downward, and slower than v_t.

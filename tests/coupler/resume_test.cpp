@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -55,12 +56,22 @@ Record read_record(const std::string& file) {
   Record r;
   r.steps = f.root().open_dataset("steps/step").rows();
   r.balances = f.root().open_dataset("balance/step").rows();
-  const auto steps = f.root().open_dataset("steps/step").read_all_u64();
+  // A killed run's extents may run ahead of their data; complete_rows counts the rows flushed
+  // whole (coupler/record_layout.hpp).
+  EXPECT_TRUE(f.root().has_attribute("complete_rows")) << file;
+  if (f.root().has_attribute("complete_rows")) {
+    const auto complete = f.root().u64_attribute("complete_rows");
+    EXPECT_LE(complete.at(0), r.steps) << file;
+    EXPECT_LE(complete.at(1), r.balances) << file;
+    r.steps = std::min(r.steps, complete.at(0));
+    r.balances = std::min(r.balances, complete.at(1));
+  }
+  auto steps = f.root().open_dataset("steps/step").read_all_u64();
+  steps.resize(r.steps);
   for (uint64_t i = 0; i < steps.size(); ++i) EXPECT_EQ(steps[i], i) << file;
   for (const auto& path : kDoubleSets) {
     const h5::Dataset d = f.root().open_dataset(path);
-    // A killed run may have extended a set by the step in flight; /steps/step (or /balance/step)
-    // says which rows are complete (coupler/record_layout.hpp).
+    // A killed run may have extended a set by the step in flight.
     const uint64_t complete = path.rfind("balance/", 0) == 0 ? r.balances : r.steps;
     EXPECT_GE(d.rows(), complete) << file << " " << path;
     std::vector<double>& out = r.rows[path];
