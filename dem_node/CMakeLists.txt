@@ -6,11 +6,13 @@ add_library(coflux_dem OBJECT
   coupling_weights.cpp
   scene_check.cpp
   initial_state.cpp
+  plane_of_motion.cpp
   bed_file.cpp
   effects/gravity.cpp
   effects/pressure_gradient.cpp
   effects/drag.cpp
   effects/virtual_mass.cpp
+  effects/viscous_damping.cpp
   effects/saffman_lift.cpp
   cell_vorticity.cpp
   drag_laws/paper.cpp

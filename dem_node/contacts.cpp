@@ -8,8 +8,13 @@
 // (2011, model A): M_i = -mu_r r_eff F_n w_r / |w_r| on i and -M_i on j, with w_r = w_i - w_j less
 // its twist about n, and F_n the compressive normal force. A sphere rolling on a plane then slows
 // at 5/7 mu_r g. A constant torque would overshoot a rolling speed near zero and chatter about it,
-// so one substep's torque never does more than stop the relative rolling (|M| h (1/I_i + 1/I_j)
-// <= |w_r|): at rest it is static rolling resistance.
+// so one substep's torque is capped: at most it stops the share 1/(z_i + z_j) of the relative
+// rolling, |M| h (1/I_i + 1/I_j) <= |w_r| / (z_i + z_j), z the touching contacts (pairs and walls)
+// of each particle; on a wall, |M| h / I_i <= |w_r| / z_i. Near rest the cap is a damper, and the
+// share keeps the sum of a particle's dampers stable: were each contact to stop the whole relative
+// rolling, a bead with z contacts would turn w into (1 - z) w each substep, a chatter at the
+// step's Nyquist frequency that grows until mu_r r F_n bounds it (a settled bed then never comes
+// to rest). Rolling at speed the cap is far above mu_r r F_n and changes nothing.
 #include "dem_node/contacts.hpp"
 
 #include <omp.h>
@@ -44,13 +49,13 @@ Contacts::Contacts(const scene::Scene& s, const Grid& g)
 
 namespace {
 // The rolling-friction torque on a body with relative angular velocity w (already without its
-// twist) pressed with normal force fn, capped so that it at most stops the relative rolling
-// within h (inv_inertia: 1/I_i + 1/I_j, or 1/I_i on a wall).
+// twist) pressed with normal force fn, capped so that it at most stops the share 1/share_of of the
+// relative rolling within h (inv_inertia: 1/I_i + 1/I_j, or 1/I_i on a wall).
 Eigen::Vector3d rolling_torque(const Eigen::Vector3d& w, double mu_r, double r_eff, double fn,
-                               double h, double inv_inertia) {
+                               double h, double inv_inertia, uint32_t share_of) {
   const double speed = w.norm();
   if (speed == 0.0 || fn <= 0.0) return Eigen::Vector3d::Zero();
-  const double m = std::min(mu_r * r_eff * fn, speed / (h * inv_inertia));
+  const double m = std::min(mu_r * r_eff * fn, speed / (h * inv_inertia * double(share_of)));
   return (-m / speed) * w;
 }
 }  // namespace
@@ -70,8 +75,31 @@ void Contacts::rolling_torques(const Particles& p, size_t begin, size_t end, dou
     w -= w.dot(n) * n;
     const double ri = 0.5 * p.diameter[i], rj = 0.5 * p.diameter[j];
     const Eigen::Vector3d m = rolling_torque(w, rolling_mu_, ri * rj / (ri + rj), fn, h,
-                                             1.0 / p.inertia[i] + 1.0 / p.inertia[j]);
+                                             1.0 / p.inertia[i] + 1.0 / p.inertia[j],
+                                             coordination_[i] + coordination_[j]);
     prx_[k] = m.x(), pry_[k] = m.y(), prz_[k] = m.z();
+  }
+}
+
+void Contacts::count_coordination(const Particles& p) {
+  const size_t n = p.size(), nw = walls_.size();
+  coordination_.resize(n);
+  auto count = [&](size_t i) {
+    uint32_t z = 0;
+    for (uint32_t e = incident_start_[i]; e < incident_start_[i + 1]; ++e) {
+      const uint32_t k = incident_[e] >> 1;
+      z += pfx_[k] != 0.0 || pfy_[k] != 0.0 || pfz_[k] != 0.0;
+    }
+    const double r = 0.5 * p.diameter[i];
+    Eigen::Vector3d nrm;
+    for (size_t w = 0; w < nw; ++w) z += walls_[w].overlap(p.x[i], p.y[i], p.z[i], r, nrm) > 0;
+    coordination_[i] = z;
+  };
+  if (n > kParallelFrom / 4) {
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < n; ++i) count(i);
+  } else {
+    for (size_t i = 0; i < n; ++i) count(i);
   }
 }
 
@@ -128,6 +156,7 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
     touching = model.pair_forces(p, pass, 0, np, h);
   }
   const bool rolling = rolling_mu_ > 0;
+  if (rolling || wall_rolling_mu_ > 0) count_coordination(p);
   if (rolling) {
     if (np > kParallelFrom) {
 #pragma omp parallel
@@ -176,7 +205,8 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
       Eigen::Vector3d M = r * nrm.cross(F - F.dot(nrm) * nrm);
       if (wall_rolling_mu_ > 0) {
         const Eigen::Vector3d w = wi - wi.dot(nrm) * nrm;
-        M += rolling_torque(w, wall_rolling_mu_, r, -F.dot(nrm), h, 1.0 / p.inertia[i]);
+        M += rolling_torque(w, wall_rolling_mu_, r, -F.dot(nrm), h, 1.0 / p.inertia[i],
+                            coordination_[i]);
       }
       fx += F.x(), fy += F.y(), fz += F.z();
       tx += M.x(), ty += M.y(), tz += M.z();

@@ -57,6 +57,10 @@ class Contacts final : public Effect {
   // torque on its first (its opposite on the second), computed only when mu_r > 0.
   double rolling_mu_ = 0.0, wall_rolling_mu_ = 0.0;
   std::vector<double> prx_, pry_, prz_;
+  // Touching pairs and walls of each particle this substep, which divide the rolling torque's cap
+  // (contacts.cpp), counted only when rolling friction is on.
+  std::vector<uint32_t> coordination_;
+  void count_coordination(const Particles& p);
   void rolling_torques(const Particles& p, size_t begin, size_t end, double h);
   std::vector<uint32_t> incident_start_, incident_;
   uint64_t indexed_rebuild_ = 0;

@@ -14,6 +14,7 @@
 #include "dem_node/drag_law.hpp"
 #include "dem_node/initial_state.hpp"
 #include "dem_node/nscd.hpp"
+#include "dem_node/plane_of_motion.hpp"
 #include "dem_node/porosity_model.hpp"
 #include "dem_node/scene_check.hpp"
 
@@ -48,6 +49,9 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
       p_.vz[i] = vel[i].z();
     }
   }
+  plane_ = PlaneOfMotion::from_scene(s, grid_);
+  plane_.check(s, p_,
+               s.get_string("particles.init") == "file" ? "particles.file" : "particles.positions");
   substeps_ = int(s.get_int("dem.substeps"));
   fixed_ = s.get_bool("dem.fixed");
   if (fixed_)  // held: at rest, whatever velocities the scene gave
@@ -413,6 +417,7 @@ Eigen::Vector3d DemSolver::advance(double dt) {
     substep_forces(h);
     kick(h);
     for (Effect* e : impulse_effects_) e->apply_impulses(p_, h);
+    plane_.project(p_);
     drift(h);
     ++substeps_done_;
   }

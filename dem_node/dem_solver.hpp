@@ -21,6 +21,7 @@
 #include "dem_node/effect.hpp"
 #include "dem_node/particles.hpp"
 #include "dem_node/periodic_box.hpp"
+#include "dem_node/plane_of_motion.hpp"
 
 namespace coflux::scene {
 class Scene;
@@ -131,9 +132,9 @@ class DemSolver {
   FluidAtParticles at_;
   std::vector<double> drag_coefficient_;
   CouplingWeights weights_, spilled_;
-  std::optional<ColumnCells> column_;
-  PeriodicBox box_;  // positions wrap along its periodic axes after each drift  // the fluid's cut
-                     // of the column wall, when there is one
+  std::optional<ColumnCells> column_;  // the fluid's cut of the column wall, when there is one
+  PeriodicBox box_;                    // positions wrap along its periodic axes after each drift
+  PlaneOfMotion plane_;                // discs: the plane their centres stay in
   std::unique_ptr<PorosityModel> porosity_model_;
   double min_porosity_ = 0.0;
   std::vector<double> cell_solid_;

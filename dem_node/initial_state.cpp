@@ -12,6 +12,7 @@
 
 #include "common/scene.hpp"
 #include "dem_node/bed_file.hpp"
+#include "dem_node/plane_of_motion.hpp"
 
 namespace coflux::dem {
 
@@ -51,14 +52,19 @@ InitialState from_lattice(const scene::Scene& s, const Grid& g) {
   const bool fcc = s.get_string("particles.lattice_kind") == "fcc";
   const double step = fcc ? pitch / std::numbers::sqrt2 : pitch;
   InitialState st;
-  const auto steps = [&](int a) { return int(std::floor((hi[a] - lo[a] - d) / step)) + 1; };
+  // Discs: one layer of sites, on the plane (the box's extent across it is not used).
+  const PlaneOfMotion plane = PlaneOfMotion::from_scene(s, g);
+  const auto steps = [&](int a) {
+    return a == plane.normal ? 1 : int(std::floor((hi[a] - lo[a] - d) / step)) + 1;
+  };
   const int nx = steps(0), ny = steps(1), nz = steps(2);
   for (int k = 0; k < nz && int64_t(st.positions.size()) < cap; ++k)
     for (int j = 0; j < ny && int64_t(st.positions.size()) < cap; ++j)
       for (int i = 0; i < nx && int64_t(st.positions.size()) < cap; ++i) {
         if (fcc && (i + j + k) % 2) continue;
-        const Eigen::Vector3d x =
+        Eigen::Vector3d x =
             lo + Eigen::Vector3d(0.5 * d + i * step, 0.5 * d + j * step, 0.5 * d + k * step);
+        if (plane.active()) x[plane.normal] = plane.coordinate;
         if (column && std::hypot(x.x() - cx, x.y() - cy) > r_max) continue;
         if (!((x.array() - 0.5 * d >= g.lo.array()).all() &&
               (x.array() + 0.5 * d <= g.hi.array()).all()))
@@ -130,8 +136,9 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
   const Eigen::Vector3d lo = s.has("particles.pour_lo") ? s.get_vec3("particles.pour_lo") : g.lo;
   const Eigen::Vector3d hi = s.has("particles.pour_hi") ? s.get_vec3("particles.pour_hi") : g.hi;
   Eigen::Vector3d a = lo.cwiseMax(g.lo).array() + r, b = hi.cwiseMin(g.hi).array() - r;
-  if (!((b - a).array() > 0).all())
-    s.fail("particles.pour_lo", "the pour box inside the domain is thinner than a particle");
+  for (int ax = 0; ax < 3; ++ax)
+    if (!(b[ax] - a[ax] > 0) && ax != PlaneOfMotion::from_scene(s, g).normal)
+      s.fail("particles.pour_lo", "the pour box inside the domain is thinner than a particle");
   const bool column = s.has("walls.cylinder_radius");
   double cx = 0, cy = 0, r_max = 0;
   if (column) {
@@ -142,6 +149,9 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
     a.x() = std::max(a.x(), cx - r_max), a.y() = std::max(a.y(), cy - r_max);
     b.x() = std::min(b.x(), cx + r_max), b.y() = std::min(b.y(), cy + r_max);
   }
+  // Discs: drawn on the plane; the pour box's extent across it is not used.
+  const PlaneOfMotion plane = PlaneOfMotion::from_scene(s, g);
+  if (plane.active()) a[plane.normal] = b[plane.normal] = plane.coordinate;
   const size_t count = size_t(s.get_int("particles.count"));
   std::mt19937_64 rng(uint64_t(s.get_int("particles.pour_seed")));
   std::uniform_real_distribution<double> ux(a.x(), b.x()), uy(a.y(), b.y()), uz(a.z(), b.z());
@@ -167,7 +177,8 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
              "the pour box holds only " + std::to_string(st.positions.size()) +
                  " particles placed at random; enlarge particles.pour_hi or lower "
                  "the count");
-    const Eigen::Vector3d x(ux(rng), uy(rng), uz(rng));
+    Eigen::Vector3d x(ux(rng), uy(rng), uz(rng));
+    if (plane.active()) x[plane.normal] = plane.coordinate;
     if (column && std::hypot(x.x() - cx, x.y() - cy) > r_max) continue;
     const Eigen::Vector3i c = bin(x);
     bool free = true;

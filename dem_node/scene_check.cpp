@@ -74,9 +74,44 @@ static void check_periodic(const scene::Scene& s) {
                               "skin) = " + fmt_jump(3 * reach) + " m");
 }
 
+// Discs move in the mid-plane of a slab at least a bead thick, with no wall across the plane and
+// no column (a 2-D scene's walls are the plane's edges).
+static void check_discs(const scene::Scene& s) {
+  if (s.get_string("particles.shape") != "disc") return;
+  const Grid g = grid_from_scene(s);
+  const std::string n = s.get_string("particles.plane_normal");
+  const int a = n[0] - 'x';
+  const double thickness = g.hi[a] - g.lo[a], d = s.get_double("particles.diameter");
+  if (thickness < d)
+    s.fail("domain.hi", "the discs' slab across " + n + " is " + fmt_jump(thickness) +
+                            " m thick, thinner than a bead (" + fmt_jump(d) + " m)");
+  if (g.n[a] != 1)
+    s.fail("domain.cells", "a 2-D scene of discs has one cell across " + n +
+                               " (particles.plane_normal), not " + std::to_string(g.n[a]));
+  for (const auto& plane : s.get_strings("walls.planes"))
+    if (plane[0] == n[0])
+      s.fail("walls.planes", "wall '" + plane + "' lies parallel to the discs' plane; discs " +
+                                 "never touch it, drop it");
+  if (s.has("walls.cylinder_radius"))
+    s.fail("walls.cylinder_radius", "discs move in a plane, which a column does not bound; use " +
+                                        std::string("walls.planes"));
+  if (PeriodicBox::from_scene(s, g).periodic(a))
+    s.fail("fluid.boundary_" + n + "_lo", "a periodic axis across the discs' plane means nothing");
+}
+
 void check_scene_names(const scene::Scene& s) {
   if (!s.has("particles.diameter")) return;  // no particles: no DEM
   check_periodic(s);
+  check_discs(s);
+  const auto listed = s.get_strings("dem.effects");
+  if (std::find(listed.begin(), listed.end(), "viscous_damping") != listed.end()) {
+    const double ch = s.get_double("viscous_damping.rate") * s.get_double("coupling.interval") /
+                      double(s.get_int("dem.substeps"));
+    if (ch > 0.1)
+      s.fail("viscous_damping.rate", "c h = " + fmt_jump(ch) +
+                                         " per DEM step; the explicit damping needs c h <= 0.1 " +
+                                         "(lower the rate or raise dem.substeps)");
+  }
   const auto& effects = EffectRegistry::instance();
   for (const auto& name : s.get_strings("dem.effects"))
     if (!effects.has(name))

@@ -13,6 +13,9 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
           {"particles", false, "the particles' properties and initial state"},
           {"dem", false, "the DEM integrator and the forces it applies"},
           {"drag", false, "fluid-particle drag law"},
+          {"viscous_damping", false,
+           "the viscous-damping effect that settles beds (dem.effects = [..., "
+           "\"viscous_damping\"])"},
           {"virtual_mass", false,
            "the virtual-mass effect (dem.effects = [..., \"virtual_mass\"])"},
           {"contacts", false, "particle-particle and particle-wall contact model"},
@@ -26,6 +29,17 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .gt(0)
               .mandatory()
               .in("kg/m^3"),
+          Key("particles.shape", K::String,
+              "sphere (3-D), or disc: the 2-D DEM's particle, whose centre stays in the domain's "
+              "mid-plane across particles.plane_normal and which spins about that normal only; "
+              "mass, volume and drag are the bead's (dem_node/plane_of_motion.hpp)")
+              .one_of({"sphere", "disc"})
+              .or_default(R"("sphere")"),
+          Key("particles.plane_normal", K::String,
+              "disc: the axis across the plane the discs move in (the domain is one cell across "
+              "it)")
+              .one_of({"x", "y", "z"})
+              .or_default(R"("y")"),
           Key("particles.init", K::String, "how the particles start (dem_node/initial_state.hpp)")
               .one_of({"list", "lattice", "pour", "file"})
               .or_default(R"("list")"),
@@ -98,6 +112,12 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .gt(0)
               .le(10)
               .or_default("3.0"),
+
+          Key("viscous_damping.rate", K::Double,
+              "c of the viscous_damping effect's force -c m v and torque -c I w, to settle a bed")
+              .gt(0)
+              .or_default("50.0")
+              .in("1/s"),
 
           Key("virtual_mass.coefficient", K::Double,
               "C_vm: the added mass is C_vm rho_f V_p (1/2 for a sphere)")

@@ -3,11 +3,16 @@
 // velocity v_t of the contact points:
 //   F_n = k_n delta + c_n v_n,        c_n = -2 beta sqrt(m_eff k_n),
 //   beta = ln e / sqrt(ln^2 e + pi^2),
-//   xi  += v_t h (kept in the tangent plane),   F_t = -k_t xi,   |F_t| <= mu max(F_n, 0),
+//   xi  += v_t h (kept in the tangent plane),   F_t = -k_t xi + c_t v_t,   |F_t| <= mu max(F_n, 0),
+//   c_t = -2 beta sqrt(2/7 m_eff k_t),
 // with k_t = contacts.tangential_stiffness_ratio * k_n. The normal force is not clipped at zero:
 // then the contact ends when the overlap does, and the velocity after it is exactly e times the
 // one before (a damped half period, pi / omega_d), at every impact speed. When the Coulomb limit
-// is reached the spring is reset to the sliding force (xi = -F_t / k_t).
+// is reached the spring is reset to the sliding force (xi = -(F_t - c_t v_t) / k_t).
+// The tangential dashpot damps the sticking contact's own oscillation, whose mass is 2/7 m_eff
+// (the contact point of two spheres, 1/m + r^2/I = 7/(2m)), as the normal one is damped: without
+// it a bead held by its tangential springs rocks in its pocket for ever, and a settled bed never
+// comes to rest.
 #include <cmath>
 #include <numbers>
 
@@ -35,11 +40,12 @@ class LinearSpringDashpot final : public ContactModelBase<LinearSpringDashpot> {
     const Eigen::Vector3d vt = c.v_rel - vn * c.normal;
     shear -= shear.dot(c.normal) * c.normal;  // the tangent plane turns with the pair
     shear += vt * h;
-    Eigen::Vector3d ft = -kt_ * shear;
+    const double ct = -2.0 * beta_[p] * std::sqrt(2.0 / 7.0 * c.m_eff * kt_);
+    Eigen::Vector3d ft = -kt_ * shear - ct * vt;
     const double limit = mu_[p] * std::max(fn, 0.0), ft2 = ft.squaredNorm();
     if (ft2 > limit * limit) {
       ft *= limit / std::sqrt(ft2);
-      shear = -ft / kt_;
+      shear = -(ft + ct * vt) / kt_;
     }
     return -fn * c.normal + ft;
   }

@@ -10,7 +10,7 @@ endforeach()
 foreach(t fluidized_bed_test effects_called_test hard_cases_test wide_bed_test
           packed_bed_test)
   add_executable(${t} ${t}.cpp)
-  target_link_libraries(${t} PRIVATE coflux_process nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_link_libraries(${t} PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
                                           COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   add_dependencies(${t} coflux coupler fluid_node dem_node)

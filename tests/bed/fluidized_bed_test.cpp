@@ -8,6 +8,8 @@
 
 #include <numbers>
 
+#include "common/h5/dataset.hpp"
+#include "common/h5/file.hpp"
 #include "tests/run_helpers.hpp"
 
 namespace coflux::test {
@@ -70,6 +72,42 @@ TEST(FluidizedBed, Column42mmPressureDropCarriesTheBuoyantWeightOverTheTrueArea)
   // Bounded: the bed stays in the 300 mm column, and the exchange balances to round-off.
   EXPECT_LT(m["bed_height"].back()["bed_height"].get<double>(), 0.3);
   EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
+}
+
+// The paper's DEM is 2-D: launch/scenes/fluidized_bed_2d.toml, 1,000 discs in a pseudo-2-D bed
+// one bead thick. The momentum fact holds over the slab's section (40 mm x 2 mm), and every
+// recorded disc is in the mid-plane y = 1 mm with no velocity across it.
+TEST(FluidizedBed, DiscBedPressureDropCarriesTheBuoyantWeightOfItsSlab) {
+  const std::string out = fresh_dir("fluidized-bed-2d");
+  const auto r = run({source("launch/scenes/fluidized_bed_2d.toml"), "--set", "scene.duration=0.6",
+                      "--set", "output.average_from=0.3", "--set", "output.record_every=100"},
+                     out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.summary.value("status", ""), "ok") << r.summary.dump(2);
+  const auto& m = r.summary["metrics"];
+  const double n = 1000, d = 2e-3, rho_p = 2442, rho_f = 1000, g = 9.81, area = 0.04 * 0.002;
+  ASSERT_EQ(m["particle_count"].get<double>(), n);
+  const double weight = n * std::numbers::pi * d * d * d / 6 * (rho_p - rho_f) * g / area;
+  EXPECT_NEAR(m["pressure_drop"].get<double>(), weight, 0.02 * weight)
+      << "buoyant weight per slab area " << weight << " Pa";
+  EXPECT_LT(m["bed_height"].get<double>(), 0.2);
+  EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
+
+  const auto f = h5::File::open_read(out + "/run.h5");
+  const auto complete = f.root().u64_attribute("complete_rows");
+  const h5::Group p = f.root().open_group("particles");
+  const h5::Dataset pos = p.open_dataset("position"), vel = p.open_dataset("velocity");
+  ASSERT_GE(complete.at(0), 5u);
+  std::vector<double> x, v;
+  for (uint64_t row = 0; row < complete.at(0); ++row) {
+    pos.read_row(row, x);
+    vel.read_row(row, v);
+    ASSERT_EQ(x.size(), 3 * size_t(n));
+    for (size_t i = 0; i < size_t(n); ++i) {
+      ASSERT_EQ(x[3 * i + 1], 0.001) << "row " << row << " disc " << i;
+      ASSERT_EQ(v[3 * i + 1], 0.0) << "row " << row << " disc " << i;
+    }
+  }
 }
 
 }  // namespace

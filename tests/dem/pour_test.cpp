@@ -6,11 +6,23 @@
 // no bead moves more than 1e-6 m over the next second, NSCD included, at a step twenty times the
 // soft models'.
 //
-// NOT YET VERIFIED, hence DISABLED_ (run with --gtest_also_run_disabled_tests): on the shared
-// machine a model's pour did not finish within 25 min of wall time (a few minutes of CPU), far over
-// the suite's budget; the settling criterion (max speed below 1e-4 m/s) may be too strict for
-// e = 0.9, so the pour runs to its 2 s cap. To do: measure, then cut the cost (one settled bed
-// per model saved to HDF5 and reused, a KE criterion, a larger softened step).
+// Three stages, each a solver built from the scene and the state of the one before (save_state
+// and load_state carry the particles and every contact's history, so no tangential spring is
+// lost between stages):
+// 1. pour: 0.6 s at the model's parameters, e = 0.9 (the beads fall 25 mm in 0.07 s and have
+//    stopped rearranging by 0.4 s); the packing is measured here.
+// 2. settle: a bed of e = 0.9 rings for seconds, and some modes no contact law damps at all: a
+//    bead spinning about the normals of its contacts, or rolling without slip in its pocket. The
+//    field settles beds with a global damping (LAMMPS's fix viscous), and so does this stage: the
+//    viscous_damping effect at 50/s, until no bead is faster than 1e-7 m/s.
+// 3. rest: 1 s back at the model's own parameters, no damping (NSCD at its large step); the
+//    largest excursion of any bead at any interval of that second stays under 1e-6 m.
+// The soft models carry a rolling friction of 0.05 when they settle and at rest: without one, a
+// sphere on a plane or in a shallow pocket has no rolling resistance and a bed never holds still.
+//
+// NSCD is still DISABLED_: its pour needs up to 1,000 Gauss-Seidel sweeps per 2e-4 s step once the
+// bed forms (15,000 contacts), about 1 s of wall time per ms simulated, some 10 minutes for the
+// pour alone, which the suite cannot carry. Run it with --gtest_also_run_disabled_tests.
 //
 // The soft models are softened (k_n = 200 N/m, E = 5e5 Pa) so the step can be 5e-5 s: the
 // packing of a poured bed is set by friction and restitution, not by the stiffness, as long as
@@ -19,12 +31,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <unordered_map>
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
+#include "common/state_block.hpp"
 #include "dem_node/dem_solver.hpp"
 #include "dem_node/nscd.hpp"
 
@@ -76,13 +91,48 @@ double max_speed(const Particles& p) {
   return std::sqrt(v2);
 }
 
-// Advances in 0.05 s chunks until no bead is faster than 1e-4 m/s (at most 2 s); returns the time.
-double settle(DemSolver& solver) {
-  while (solver.time() < 2.0) {
-    for (int k = 0; k < 50; ++k) solver.advance(1e-3);
-    if (max_speed(solver.particles()) < 1e-4) break;
+// Effect states are keyed "effects.<position>.<name>.": a stage that adds an effect (the
+// settling's damping) moves the others. This carries each effect's state to the position of the
+// effect of the same name, and leaves an effect new to the stage as it was built.
+StateBlock carried_over(const StateBlock& from, const StateBlock& fresh) {
+  auto split = [](const std::string& key) {  // "effects.2.contacts.list.x0" -> {"contacts", ...}
+    const size_t a = key.find('.', 8), b = key.find('.', a + 1);
+    return std::pair{key.substr(a + 1, b - a - 1), key.substr(0, a + 1)};
+  };
+  std::map<std::string, std::string> prefix_of;  // effect name -> "effects.<its position>."
+  auto names = [&](const auto& m) {
+    for (const auto& kv : m)
+      if (kv.first.rfind("effects.", 0) == 0)
+        prefix_of[split(kv.first).first] = split(kv.first).second;
+  };
+  names(fresh.reals);
+  names(fresh.counts);
+  StateBlock out = fresh;
+  auto carry = [&](const auto& src, auto& dst) {
+    for (const auto& [key, v] : src) {
+      if (key.rfind("effects.", 0) != 0) {
+        dst[key] = v;
+        continue;
+      }
+      const auto [name, prefix] = split(key);
+      if (prefix_of.count(name)) dst[prefix_of[name] + key.substr(prefix.size())] = v;
+    }
+  };
+  carry(from.reals, out.reals);
+  carry(from.counts, out.counts);
+  return out;
+}
+
+std::unique_ptr<DemSolver> stage(const std::vector<std::string>& sets, const DemSolver* from) {
+  const auto s = scene::Scene::load_text(kColumn, "pour.toml", sets);
+  auto solver = std::make_unique<DemSolver>(s, grid_from_scene(s));
+  if (from) {
+    StateBlock st, fresh;
+    from->save_state(st);
+    solver->save_state(fresh);
+    solver->load_state(carried_over(st, fresh));
   }
-  return solver.time();
+  return solver;
 }
 
 // Solid fraction of the bed's interior, where the field measures a packing: a cylinder 2 d inside
@@ -135,55 +185,77 @@ double largest_displacement(const Particles& a, const Particles& b) {
   return m;
 }
 
-// Pours, checks the packing, then runs 1 s more on a solver built with `rest_sets` (NSCD's large
-// step) from the settled state, or on the same one, and checks the creep.
+// Pours with `sets`, checks the packing, settles with `relax_sets` added, then runs 1 s with
+// `rest_sets` added and checks the creep.
 void pour_settle_rest(const std::vector<std::string>& sets,
+                      const std::vector<std::string>& relax_sets,
                       const std::vector<std::string>& rest_sets = {}) {
-  const auto s = scene::Scene::load_text(kColumn, "pour.toml", sets);
-  DemSolver solver(s, grid_from_scene(s));
-  ASSERT_EQ(solver.particles().size(), size_t(kBeads));
-  const double t = settle(solver);
-  ASSERT_LT(t, 2.0) << "the bed did not come to rest (max speed " << max_speed(solver.particles())
-                    << " m/s)";
-  const double phi = interior_packing(solver.particles());
-  EXPECT_GE(phi, 0.58) << "settled after " << t << " s";
-  EXPECT_LE(phi, 0.64) << "settled after " << t << " s";
+  auto pour = stage(sets, nullptr);
+  ASSERT_EQ(pour->particles().size(), size_t(kBeads));
+  while (pour->time() < 0.6 - 1e-9) pour->advance(1e-3);
+  const double phi = interior_packing(pour->particles());
+  EXPECT_GE(phi, 0.58);
+  EXPECT_LE(phi, 0.64);
   ::testing::Test::RecordProperty("packing_fraction", std::to_string(phi));
-  std::printf("packing fraction %.4f (settled after %.2f s)\n", phi, t);
+  std::printf("packing fraction %.4f (max speed %.2e m/s after the pour)\n", phi,
+              max_speed(pour->particles()));
 
-  std::unique_ptr<DemSolver> rest;
-  DemSolver* r = &solver;
-  if (!rest_sets.empty()) {
+  auto with = [&](std::vector<std::string> more) {
     std::vector<std::string> all = sets;
-    all.insert(all.end(), rest_sets.begin(), rest_sets.end());
-    const auto rs = scene::Scene::load_text(kColumn, "rest.toml", all);
-    rest = std::make_unique<DemSolver>(rs, grid_from_scene(rs));
-    rest->mutable_particles() = solver.particles();
-    r = rest.get();
+    all.insert(all.end(), more.begin(), more.end());
+    return all;
+  };
+  auto relax = stage(with(relax_sets), pour.get());
+  while (relax->time() < 2.0 && max_speed(relax->particles()) >= 1e-7)
+    for (int k = 0; k < 50; ++k) relax->advance(1e-3);
+  ASSERT_LT(max_speed(relax->particles()), 1e-7)
+      << "the bed did not relax by t = 2 s (max speed " << max_speed(relax->particles()) << ")";
+  std::printf("relaxed at t = %.2f s\n", relax->time());
+
+  auto rest = stage(with(rest_sets), relax.get());
+  const Particles start = rest->particles();
+  const double t0 = rest->time();
+  // The largest excursion at any interval of the second, not only at its end: a bead rocking in
+  // its pocket would come back.
+  double moved = 0;
+  while (rest->time() < t0 + 1.0 - 1e-9) {
+    rest->advance(1e-3);
+    moved = std::max(moved, largest_displacement(start, rest->particles()));
   }
-  const Particles start = r->particles();
-  const double t0 = r->time();
-  while (r->time() < t0 + 1.0 - 1e-9) r->advance(1e-3);
-  const double moved = largest_displacement(start, r->particles());
   EXPECT_LT(moved, 1e-6);
-  std::printf("largest displacement over 1 s at rest %.3e m\n", moved);
+  ::testing::Test::RecordProperty("creep_over_1s", std::to_string(moved));
+  std::printf("largest displacement over 1 s at rest %.3e m (max speed %.2e m/s)\n", moved,
+              max_speed(rest->particles()));
 }
 
-TEST(Pour, DISABLED_LinearSpringDashpotBedPacksAndStaysAtRest) {
+// Settling: viscous damping at 50/s drains in 0.1 s what e = 0.9 takes seconds to.
+const std::vector<std::string> kRelax = {"dem.effects=[\"gravity\", \"viscous_damping\"]",
+                                         "viscous_damping.rate=50"};
+const std::vector<std::string> kSoftRolling = {"contacts.rolling_friction=0.05",
+                                               "contacts.wall_rolling_friction=0.05"};
+std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+TEST(Pour, LinearSpringDashpotBedPacksAndStaysAtRest) {
   pour_settle_rest(
-      {"contacts.model=linear_spring_dashpot", "contacts.stiffness=200", "dem.substeps=20"});
+      {"contacts.model=linear_spring_dashpot", "contacts.stiffness=200", "dem.substeps=20"},
+      kRelax + kSoftRolling, kSoftRolling);
 }
 
-TEST(Pour, DISABLED_HertzMindlinBedPacksAndStaysAtRest) {
+TEST(Pour, HertzMindlinBedPacksAndStaysAtRest) {
   pour_settle_rest(
-      {"contacts.model=hertz_mindlin", "contacts.youngs_modulus=5e5", "dem.substeps=20"});
+      {"contacts.model=hertz_mindlin", "contacts.youngs_modulus=5e5", "dem.substeps=20"},
+      kRelax + kSoftRolling, kSoftRolling);
 }
 
-// Poured at 2e-4 s (the skin must see 2 h v at 1 m/s impacts), at rest at 1e-3 s: twenty times the
-// soft models' step.
+// Poured at 2e-4 s (the skin must see 2 h v at 1 m/s impacts), at rest at 1e-3 s: twenty times
+// the soft models' step. NSCD has no rolling friction.
 TEST(Pour, DISABLED_NscdBedPacksAndStaysAtRestAtItsLargeStep) {
   pour_settle_rest({"contacts.model=nscd", "contacts.neighbour_skin=4e-4", "dem.substeps=5",
                     "contacts.nscd_tolerance=1e-4"},
+                   kRelax,
                    {"dem.substeps=1", "contacts.max_impact_speed=0.1",
                     "contacts.neighbour_skin=2e-4", "contacts.nscd_tolerance=1e-6"});
 }
