@@ -95,8 +95,6 @@ static void check_discs(const scene::Scene& s) {
   if (s.has("walls.cylinder_radius"))
     s.fail("walls.cylinder_radius", "discs move in a plane, which a column does not bound; use " +
                                         std::string("walls.planes"));
-  if (PeriodicBox::from_scene(s, g).periodic(a))
-    s.fail("fluid.boundary_" + n + "_lo", "a periodic axis across the discs' plane means nothing");
 }
 
 void check_scene_names(const scene::Scene& s) {
