@@ -136,8 +136,10 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
   const Eigen::Vector3d lo = s.has("particles.pour_lo") ? s.get_vec3("particles.pour_lo") : g.lo;
   const Eigen::Vector3d hi = s.has("particles.pour_hi") ? s.get_vec3("particles.pour_hi") : g.hi;
   Eigen::Vector3d a = lo.cwiseMax(g.lo).array() + r, b = hi.cwiseMin(g.hi).array() - r;
+  // Discs: drawn on the plane; the pour box's extent across it is not used.
+  const PlaneOfMotion plane = PlaneOfMotion::from_scene(s, g);
   for (int ax = 0; ax < 3; ++ax)
-    if (!(b[ax] - a[ax] > 0) && ax != PlaneOfMotion::from_scene(s, g).normal)
+    if (!(b[ax] - a[ax] > 0) && ax != plane.normal)
       s.fail("particles.pour_lo", "the pour box inside the domain is thinner than a particle");
   const bool column = s.has("walls.cylinder_radius");
   double cx = 0, cy = 0, r_max = 0;
@@ -149,8 +151,6 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
     a.x() = std::max(a.x(), cx - r_max), a.y() = std::max(a.y(), cy - r_max);
     b.x() = std::min(b.x(), cx + r_max), b.y() = std::min(b.y(), cy + r_max);
   }
-  // Discs: drawn on the plane; the pour box's extent across it is not used.
-  const PlaneOfMotion plane = PlaneOfMotion::from_scene(s, g);
   if (plane.active()) a[plane.normal] = b[plane.normal] = plane.coordinate;
   const size_t count = size_t(s.get_int("particles.count"));
   std::mt19937_64 rng(uint64_t(s.get_int("particles.pour_seed")));
