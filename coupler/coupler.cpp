@@ -59,8 +59,9 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
                        ": the run was not recorded, so it cannot continue its record");
   }
   if (!opt_.out_dir.empty() && scene.get_int("output.record_every") > 0) {
-    recorder_ = std::make_unique<Recorder>(opt_.out_dir, scene, grid_from_scene(scene),
-                                           bus.run_id(), resumed_ ? &resumed_->state : nullptr);
+    record_ = std::make_unique<RecordWriter>(
+        std::make_unique<Recorder>(opt_.out_dir, scene, grid_from_scene(scene), bus.run_id(),
+                                   resumed_ ? &resumed_->state : nullptr));
     // Before the Scene goes out: the nodes wait for these readers before they announce ready.
     fluid_in_ = std::make_unique<msgs::Subscriber<msgs::FluidFields>>(bus);
     particles_in_ = std::make_unique<msgs::Subscriber<msgs::ParticleFields>>(bus);
@@ -79,7 +80,7 @@ msgs::Expected expected_for(uint64_t sample_step, uint64_t k, const std::string&
 }  // namespace
 
 void Coupler::take_fields(uint64_t k) {
-  if (!recorder_) return;
+  if (!record_) return;
   const uint32_t cells = grid_cells_;
   for (auto& s : fluid_in_->take()) {
     if (!s.valid) continue;
@@ -111,7 +112,7 @@ void Coupler::take_fields(uint64_t k) {
 }
 
 bool Coupler::have_fields(uint64_t k) const {
-  if (!recorder_ || !recorder_->records(k)) return true;
+  if (!record_ || !record_->recorder().records(k)) return true;
   if (!fluid_by_step_.count(k) || !particles_by_step_.count(k)) return false;
   // The snapshot must be there too, unless the DEM side publishes none (a replayed DEM whose
   // recording had no particles).
@@ -119,13 +120,16 @@ bool Coupler::have_fields(uint64_t k) const {
 }
 
 void Coupler::record(uint64_t k, const msgs::Balance& b) {
-  if (!recorder_) return;
-  if (recorder_->records(k)) {
-    auto snap = snapshot_by_step_.find(k);
-    recorder_->add_fields(fluid_by_step_.at(k), particles_by_step_.at(k),
-                          snap == snapshot_by_step_.end() ? nullptr : &snap->second);
+  if (!record_) return;
+  RecordWriter::Step s;
+  s.balance = b;
+  if (record_->recorder().records(k)) {
+    s.fluid = std::move(fluid_by_step_.at(k));
+    s.particles = std::move(particles_by_step_.at(k));
+    if (auto snap = snapshot_by_step_.find(k); snap != snapshot_by_step_.end())
+      s.snapshot = std::move(snap->second);
   }
-  recorder_->add_balance(b);
+  record_->push(std::move(s));
   fluid_by_step_.erase(fluid_by_step_.begin(), fluid_by_step_.upper_bound(k));
   particles_by_step_.erase(particles_by_step_.begin(), particles_by_step_.upper_bound(k));
   snapshot_by_step_.erase(snapshot_by_step_.begin(), snapshot_by_step_.upper_bound(k));
@@ -281,7 +285,7 @@ void Coupler::write_checkpoint_file(uint64_t k, double t) {
       (std::filesystem::path(checkpoint_dir_) / checkpoint::step_dir_name(k)).string();
   write_checkpoint(
       dir, {"coupler", k, t, scene_.hash(), grid_hash_, scene_.canonical_text(), bus_.run_id()},
-      audit_, recorder_.get());
+      audit_, record_ ? &record_->drain() : nullptr);
   ++checkpoints_written_;
   spdlog::info("checkpoint of step {} in {}", k, dir);
 }
@@ -380,9 +384,14 @@ int Coupler::run() {
       t0 = steady_clock::now();
     }
     // From the first release to the last record, what the split above shares out.
+    if (record_) {
+      const auto t3 = steady_clock::now();
+      record_->drain();
+      timing_.record_s += std::chrono::duration<double>(steady_clock::now() - t3).count();
+    }
     timing_.loop_s = std::chrono::duration<double>(steady_clock::now() - start_).count();
     finish();
-    if (recorder_) recorder_->write_xdmf();
+    if (record_) record_->drain().write_xdmf();
     write_result("ok", "");
     spdlog::info("done: {} steps, {} s simulated, max relative imbalance {:.3g}", steps_done_,
                  sim_time_, audit_.max_rel());
@@ -394,7 +403,7 @@ int Coupler::run() {
     } catch (const std::exception&) {
     }
     try {
-      if (recorder_) recorder_->write_xdmf();  // the steps recorded before the failure
+      if (record_) record_->drain().write_xdmf();  // the steps recorded before the failure
     } catch (const std::exception& x) {
       spdlog::error("could not write run.xdmf: {}", x.what());
     }
@@ -426,7 +435,10 @@ void Coupler::write_result(const std::string& status, const std::string& error) 
        {audit_.cum_particles().x(), audit_.cum_particles().y(), audit_.cum_particles().z()}},
       {"cum_impulse_fluid",
        {audit_.cum_fluid().x(), audit_.cum_fluid().y(), audit_.cum_fluid().z()}}};
-  if (recorder_) j["record"] = {{"file", recorder_->path()}, {"every", recorder_->every()}};
+  if (record_)
+    j["record"] = {{"file", record_->recorder().path()},
+                   {"every", record_->recorder().every()},
+                   {"thread_busy_s", record_->busy_s()}};
   j["checkpoints"] = {{"every", checkpoint_every_},
                       {"dir", checkpoint_dir_},
                       {"written", checkpoints_written_},

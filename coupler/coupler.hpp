@@ -11,7 +11,7 @@
 #include "common/h5/checkpoint_file.hpp"
 #include "common/scene.hpp"
 #include "coupler/balance_audit.hpp"
-#include "coupler/recorder.hpp"
+#include "coupler/record_writer.hpp"
 #include "msgs/bus.hpp"
 #include "msgs/local_process.hpp"
 
@@ -76,8 +76,8 @@ class Coupler {
   std::map<msgs::Role, double> node_wall_;
   std::string scheme_;
   BalanceAudit audit_;
-  // The record; absent without --out or with output.record_every = 0.
-  std::unique_ptr<Recorder> recorder_;
+  // The record, written on its own thread; absent without --out or with output.record_every = 0.
+  std::unique_ptr<RecordWriter> record_;
   std::unique_ptr<msgs::Subscriber<msgs::FluidFields>> fluid_in_;
   std::unique_ptr<msgs::Subscriber<msgs::ParticleFields>> particles_in_;
   std::unique_ptr<msgs::Subscriber<msgs::ParticleSnapshot>> snapshots_in_;

@@ -198,6 +198,11 @@ int run_scene(const RunRequest& req) {
   if (!std::getenv("OMP_NUM_THREADS"))
     base.env["OMP_NUM_THREADS"] =
         std::to_string(std::max(1u, std::thread::hardware_concurrency() / 2));
+  // The DEM's exchange takes the fluid's core too while the fluid waits for it; a GNU OpenMP
+  // worker spins for a while after its team ends, and on a machine the two nodes share that spin
+  // takes the core the fluid's step then needs (measured on 2 cores, bench/coupling_overhead: the
+  // fluid's step 18.0 against 14.1 ms, the loop 23.6 against 19.7 ms). Idle workers sleep instead.
+  if (!std::getenv("OMP_WAIT_POLICY")) base.env["OMP_WAIT_POLICY"] = "passive";
   base.env["COFLUX_RUN_ID"] = run_id;
 
   std::vector<std::string> scene_args;
