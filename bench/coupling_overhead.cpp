@@ -88,8 +88,13 @@ int main(int argc, char** argv) {
         "dem %6.3f s\n",
         phase("fluid", "wait_s"), phase("dem", "wait_s"), phase("fluid", "publish_s"),
         phase("dem", "publish_s"));
-    std::printf("  coupler waits       %8.3f s   recording %8.3f s   checkpoints %8.3f s\n",
-                double(t["wait_s"]), double(t["record_s"]), double(t["checkpoint_s"]));
+    // The record is written on a thread of its own: "waiting for the record" is what it cost the
+    // loop, the thread's busy time what it cost the machine.
+    const double record_busy = s.contains("record") ? s["record"].value("thread_busy_s", 0.0) : 0.0;
+    std::printf(
+        "  coupler waits       %8.3f s   for the record %6.3f s (its thread busy %.3f s)   "
+        "checkpoints %6.3f s\n",
+        double(t["wait_s"]), double(t["record_s"]), record_busy, double(t["checkpoint_s"]));
     std::printf("  outside the solvers %8.3f s = %.2f %% of the loop\n", overhead, 100 * share);
     shares.push_back(share);
   }

@@ -63,9 +63,11 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
         std::make_unique<Recorder>(opt_.out_dir, scene, grid_from_scene(scene), bus.run_id(),
                                    resumed_ ? &resumed_->state : nullptr));
     // Before the Scene goes out: the nodes wait for these readers before they announce ready.
-    fluid_in_ = std::make_unique<msgs::Subscriber<msgs::FluidFields>>(bus);
-    particles_in_ = std::make_unique<msgs::Subscriber<msgs::ParticleFields>>(bus);
-    snapshots_in_ = std::make_unique<msgs::Subscriber<msgs::ParticleSnapshot>>(bus);
+    fluid_in_ = std::make_unique<msgs::Subscriber<msgs::FluidFields>>(bus, msgs::Channel::record);
+    particles_in_ =
+        std::make_unique<msgs::Subscriber<msgs::ParticleFields>>(bus, msgs::Channel::record);
+    snapshots_in_ =
+        std::make_unique<msgs::Subscriber<msgs::ParticleSnapshot>>(bus, msgs::Channel::record);
   }
   scene_out_.write({bus.run_id(), scene.source_name(), scene.canonical_text(), scene.hash()});
 }
@@ -73,18 +75,22 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
 namespace {
 // A sample of step k, or of k + 1: the fluid's u_f(t_k + dt) goes out at the end of step k, and
 // the DEM exchanges ahead with it in the explicit and one-way schemes.
-msgs::Expected expected_for(uint64_t sample_step, uint64_t k, const std::string& run_id,
-                            uint64_t grid_hash, uint32_t cells) {
-  return {run_id, sample_step == k + 1 ? k + 1 : k, grid_hash, cells};
+// A sample of a step from `lo` (the oldest the record waits for) to `hi`: the fluid's u_f(t_k + dt)
+// goes out at the end of step k, and the DEM exchanges ahead with it in the explicit and one-way
+// schemes. Anything else is refused as stale or from the future.
+msgs::Expected expected_for(uint64_t sample_step, uint64_t lo, uint64_t hi,
+                            const std::string& run_id, uint64_t grid_hash, uint32_t cells) {
+  return {run_id, sample_step < lo ? lo : sample_step > hi ? hi : sample_step, grid_hash, cells};
 }
 }  // namespace
 
-void Coupler::take_fields(uint64_t k) {
+void Coupler::take_fields() {
   if (!record_) return;
   const uint32_t cells = grid_cells_;
+  const uint64_t lo = pending_.empty() ? steps_done_ : pending_.front().step, hi = steps_done_ + 1;
   for (auto& s : fluid_in_->take()) {
     if (!s.valid) continue;
-    const auto e = expected_for(s.data.header.step, k, bus_.run_id(), grid_hash_, cells);
+    const auto e = expected_for(s.data.header.step, lo, hi, bus_.run_id(), grid_hash_, cells);
     if (auto why = msgs::check(s.data, e); !why.empty()) {
       spdlog::warn("record: refused FluidFields: {}", why);
       continue;
@@ -93,7 +99,7 @@ void Coupler::take_fields(uint64_t k) {
   }
   for (auto& s : particles_in_->take()) {
     if (!s.valid) continue;
-    const auto e = expected_for(s.data.header.step, k, bus_.run_id(), grid_hash_, cells);
+    const auto e = expected_for(s.data.header.step, lo, hi, bus_.run_id(), grid_hash_, cells);
     if (auto why = msgs::check(s.data, e); !why.empty()) {
       spdlog::warn("record: refused ParticleFields: {}", why);
       continue;
@@ -102,7 +108,7 @@ void Coupler::take_fields(uint64_t k) {
   }
   for (auto& s : snapshots_in_->take()) {
     if (!s.valid) continue;
-    const auto e = expected_for(s.data.header.step, k, bus_.run_id(), grid_hash_, 0);
+    const auto e = expected_for(s.data.header.step, lo, hi, bus_.run_id(), grid_hash_, 0);
     if (auto why = msgs::check(s.data, e, s.data.count); !why.empty()) {
       spdlog::warn("record: refused ParticleSnapshot: {}", why);
       continue;
@@ -117,6 +123,30 @@ bool Coupler::have_fields(uint64_t k) const {
   // The snapshot must be there too, unless the DEM side publishes none (a replayed DEM whose
   // recording had no particles).
   return snapshot_by_step_.count(k) || snapshots_in_->matched_writers() == 0;
+}
+
+void Coupler::flush_records() {
+  take_fields();
+  while (!pending_.empty() && have_fields(pending_.front().step)) {
+    record(pending_.front().step, pending_.front().balance);
+    pending_.pop_front();
+  }
+}
+
+void Coupler::wait_records(size_t left) {
+  flush_records();
+  if (pending_.size() <= left) return;
+  const auto deadline = seconds_key(scene_, "coupling.step_deadline");
+  const bool ok = msgs::wait_until(bus_, deadline, [&] {
+    for (auto& st : take_status()) status_backlog_.push_back(std::move(st));
+    flush_records();
+    return pending_.size() <= left;
+  });
+  if (!ok)
+    throw RunFailure(fmt::format(
+        "the fields of step {} for the record did not arrive within the step deadline of "
+        "{} s (coupling.step_deadline)",
+        pending_.front().step, deadline.count() / 1000.0));
 }
 
 void Coupler::record(uint64_t k, const msgs::Balance& b) {
@@ -248,7 +278,10 @@ void Coupler::await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& 
   std::map<Role, double> step_solver_s, step_exchange_s;
   const auto deadline = seconds_key(scene_, "coupling.step_deadline");
   const bool ok = msgs::wait_until(bus_, deadline, [&] {
-    for (const auto& st : take_status()) {
+    std::vector<msgs::NodeStatus> statuses = std::move(status_backlog_);
+    status_backlog_.clear();
+    for (auto& st : take_status()) statuses.push_back(std::move(st));
+    for (const auto& st : statuses) {
       if (st.state != NodeState::stepped || st.step != k) continue;
       const Eigen::Vector3d imp(st.impulse[0], st.impulse[1], st.impulse[2]);
       (st.role == Role::dem ? on_particles : on_fluid) = imp;
@@ -258,8 +291,8 @@ void Coupler::await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& 
       step_exchange_s[st.role] = st.exchange_solver_s - timing_.exchange_solver_s[st.role];
       timing_.exchange_solver_s[st.role] = st.exchange_solver_s;
     }
-    take_fields(k);
-    return stepped.size() == 2 && have_fields(k);
+    flush_records();
+    return stepped.size() == 2;
   });
   if (!ok) {
     for (Role r : kNodes)
@@ -268,10 +301,6 @@ void Coupler::await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& 
             fmt::format("{} did not finish step {} within the step deadline of {} s "
                         "(coupling.step_deadline): stuck?",
                         msgs::role_name(r), k, deadline.count() / 1000.0));
-    throw RunFailure(fmt::format(
-        "the fields of step {} for the record did not arrive within the step deadline of "
-        "{} s (coupling.step_deadline)",
-        k, deadline.count() / 1000.0));
   }
   const double f = step_solver_s[Role::fluid], d = step_solver_s[Role::dem];
   const double x = step_exchange_s[Role::dem];  // the fluid's step starts once this is done
@@ -352,9 +381,12 @@ int Coupler::run() {
       Eigen::Vector3d on_p, on_f;
       await(k, on_p, on_f);
       const auto t1 = steady_clock::now();
-      // Before the audit takes step k: the checkpoint holds the state at t_k, and record(k - 1)
-      // is done (the record's length is that of steps < k).
-      if (checkpoint_at(k)) write_checkpoint_file(k, t);
+      // Before the audit takes step k: the checkpoint holds the state at t_k, and every step
+      // before k is recorded (the record's length is that of steps < k).
+      if (checkpoint_at(k)) {
+        wait_records(0);
+        write_checkpoint_file(k, t);
+      }
       const auto t2 = steady_clock::now();
       const Eigen::Vector3d source = audit_.add(on_p, on_f);
       steps_done_ = k + 1;
@@ -371,11 +403,15 @@ int Coupler::run() {
                              audit_.cum_fluid().z()};
       b.cum_rel_imbalance = audit_.cumulative_rel();
       balance_out_.write(b);
-      // The next step goes out before step k is recorded: the nodes compute while the coupler
-      // compresses and writes, so the record costs wall time only when it outlasts a step.
+      // The next step goes out before step k is recorded, without waiting for its fields: the
+      // nodes compute while their copies arrive and the record thread compresses and writes, so
+      // the record costs wall time only when it falls kRecordLag steps behind.
       if (k + 1 < n) release(k + 1, double(k + 1) * dt, dt, source, checkpoint_at(k + 1));
       const auto t3 = steady_clock::now();
-      record(k, b);
+      if (record_) {
+        pending_.push_back({k, b});
+        wait_records(kRecordLag);
+      }
       const auto t4 = steady_clock::now();
       timing_.wait_s += std::chrono::duration<double>(t1 - t0).count();
       timing_.checkpoint_s += std::chrono::duration<double>(t2 - t1).count();
@@ -386,6 +422,7 @@ int Coupler::run() {
     // From the first release to the last record, what the split above shares out.
     if (record_) {
       const auto t3 = steady_clock::now();
+      wait_records(0);
       record_->drain();
       timing_.record_s += std::chrono::duration<double>(steady_clock::now() - t3).count();
     }

@@ -2,6 +2,7 @@
 // The coupler owns the clock. It publishes the scene, refuses to start nodes whose grid or scene
 // differ from its own, releases each coupling step, audits and enforces Newton's third law on the
 // exchanged momentum, and ends the run with an error naming the node when one fails or dies.
+#include <deque>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -42,9 +43,15 @@ class Coupler {
   // Until both nodes have reported step k and its fields for the record are in.
   void await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& on_fluid);
   void write_checkpoint_file(uint64_t k, double t);
-  // Takes the exchanged samples the record needs, validated like the nodes do.
-  void take_fields(uint64_t k);
+  // Takes the nodes' copies of the recorded samples, validated like the nodes do: of a step the
+  // record still waits for, up to the one after the last step done.
+  void take_fields();
   bool have_fields(uint64_t k) const;
+  // Hands every pending step whose fields are in, in order, to the record.
+  void flush_records();
+  // Until at most `left` steps wait for their fields; a node that died meanwhile fails the run,
+  // fields missing past the step deadline too.
+  void wait_records(size_t left);
   void record(uint64_t k, const msgs::Balance& b);
   void finish();
   void stop_nodes(uint64_t k);
@@ -84,6 +91,17 @@ class Coupler {
   std::map<uint64_t, msgs::FluidFields> fluid_by_step_;
   std::map<uint64_t, msgs::ParticleFields> particles_by_step_;
   std::map<uint64_t, msgs::ParticleSnapshot> snapshot_by_step_;
+  // Steps done whose record waits for the nodes' copies of their fields, which the nodes send
+  // after the peer has its own: the next step is released without them, and the record follows
+  // at most kRecordLag steps behind.
+  struct PendingRecord {
+    uint64_t step;
+    msgs::Balance balance;
+  };
+  std::deque<PendingRecord> pending_;
+  static constexpr size_t kRecordLag = 8;
+  // Statuses taken while waiting for the record, for the next await().
+  std::vector<msgs::NodeStatus> status_backlog_;
   uint64_t steps_done_ = 0;
   double sim_time_ = 0.0;
   // Checkpoints: the folder, every how many steps (0: never), the step this run starts at (not 0

@@ -1,10 +1,5 @@
 #include "coupler/record_writer.hpp"
 
-#include <spdlog/spdlog.h>
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include <chrono>
 
 namespace coflux::coupler {
@@ -53,9 +48,6 @@ double RecordWriter::busy_s() const {
 }
 
 void RecordWriter::work() {
-  // Linux gives each thread its own nice value; failing to lower it only costs speed.
-  if (setpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)), 19) != 0)
-    spdlog::debug("record thread: could not lower its priority");
   std::unique_lock lock(m_);
   for (;;) {
     changed_.wait(lock, [&] { return !queue_.empty() || stopping_; });

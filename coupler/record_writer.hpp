@@ -1,10 +1,10 @@
 #pragma once
 // The coupler's record, written on a thread of its own so that compressing and writing step k
-// overlaps the nodes' step k + 1 instead of lying between two releases. The thread runs at the
-// lowest priority (nice 19): on a machine whose cores the two solvers fill, the record takes the
-// time they leave idle (waiting on each other, on the exchange) rather than theirs. A bounded
-// queue keeps it honest: when the record falls `kDepth` steps behind, the coupler waits for it,
-// and that wait is the record's cost in the run's timing.
+// overlaps the nodes' step k + 1 instead of lying between two releases. A bounded queue keeps it
+// honest: when the record falls `kDepth` steps behind, the coupler waits for it, and that wait is
+// the record's cost in the run's timing. (At the lowest priority the thread would take only the
+// time the solvers leave idle, but another run on the same cores then starves it; it runs at the
+// coupler's priority.)
 //
 // Only this thread touches the HDF5 file between start and drain(): HDF5's serial build is not
 // thread-safe, so everything else that needs the Recorder (a checkpoint, the XDMF file) drains

@@ -23,8 +23,11 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
       link_(bus, msgs::Role::dem, grid_.hash(), scene.hash()),
       checkpoints_(std::move(checkpoints)),
       fields_out_(bus),
-      snapshot_out_(bus),
       fluid_in_(bus) {
+  if (scene.get_int("output.record_every") > 0) {
+    record_out_ = std::make_unique<msgs::RecordCopy<msgs::ParticleFields>>(bus);
+    snapshot_out_ = std::make_unique<msgs::RecordCopy<msgs::ParticleSnapshot>>(bus);
+  }
   // The fluid waits for the exchange's forces before it can step, so the exchange may take its
   // share of the cores too (the launcher gives each node half).
   solver_.set_exchange_threads(std::min(2 * omp_get_max_threads(), omp_get_num_procs()));
@@ -69,7 +72,10 @@ void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) 
   out_.particle_count = uint32_t(solver_.particles().size());
   out_.solid_volume = sums.solid_volume;
   fields_out_.write(out_);
-  if (record_every_ > 0 && step % record_every_ == 0) publish_snapshot(step, time);
+  if (record_every_ > 0 && step % record_every_ == 0) {
+    record_out_->post(out_);
+    publish_snapshot(step, time);
+  }
   timing_.publish_s += since(tp);
 }
 
@@ -92,7 +98,7 @@ void DemNode::publish_snapshot(uint64_t step, double time) {
                            snapshot_.velocity[3 * i + 2] = p.vz[i];
     snapshot_.diameter[i] = p.diameter[i];
   }
-  snapshot_out_.write(snapshot_);
+  snapshot_out_->post(snapshot_);
 }
 
 void DemNode::run() {
@@ -101,9 +107,8 @@ void DemNode::run() {
   const auto deadline = milliseconds(int64_t(scene_.get_double("coupling.step_deadline") * 1000));
   const bool semi_implicit = scene_.get_string("coupling.scheme") == "semi_implicit";
   record_every_ = uint64_t(scene_.get_int("output.record_every"));
-  // The coupler reads ParticleFields and the snapshots too when it records; volatile samples
-  // written before its reader matched would be lost.
-  const uint32_t readers = 1 + (record_every_ > 0 ? 1 : 0);
+  // The coupler reads its copies of ParticleFields and the snapshots when it records; volatile
+  // samples written before its reader matched would be lost.
   checkpoints_.check(scene_, "dem_node");
   uint64_t first = 0;
   if (!checkpoints_.resume.empty()) {
@@ -113,8 +118,9 @@ void DemNode::run() {
   link_.handshake(
       ready_timeout,
       [&] {
-        return fields_out_.matched_readers() >= readers && fluid_in_.matched_writers() >= 1 &&
-               (record_every_ == 0 || snapshot_out_.matched_readers() >= 1);
+        return fields_out_.matched_readers() >= 1 && fluid_in_.matched_writers() >= 1 &&
+               (record_every_ == 0 ||
+                (record_out_->matched_readers() >= 1 && snapshot_out_->matched_readers() >= 1));
       },
       first);
 
@@ -186,6 +192,10 @@ void DemNode::run() {
   }
   if (const auto saved = save_bed_if_asked(scene_, solver_.particles()); !saved.empty())
     spdlog::info("wrote the final bed to {}", saved);
+  if (record_out_) {  // the coupler's record is complete before "done"
+    record_out_->flush();
+    snapshot_out_->flush();
+  }
   auto report = solver_.report();
   report["solver_s"] = timing_.solver_s;
   report["timing"] = {{"couple_s", timing_.couple_s},

@@ -7,6 +7,7 @@
 #include "msgs/bus.hpp"
 #include "msgs/node_link.hpp"
 #include "msgs/node_options.hpp"
+#include "msgs/record_copy.hpp"
 
 namespace coflux::dem {
 
@@ -38,7 +39,10 @@ class DemNode {
   msgs::ParticleFields out_;
 
   msgs::Publisher<msgs::ParticleFields> fields_out_;
-  msgs::Publisher<msgs::ParticleSnapshot> snapshot_out_;
+  // The coupler's copies of the recorded steps (fields and particle snapshot); absent when the
+  // scene records nothing.
+  std::unique_ptr<msgs::RecordCopy<msgs::ParticleFields>> record_out_;
+  std::unique_ptr<msgs::RecordCopy<msgs::ParticleSnapshot>> snapshot_out_;
   msgs::Subscriber<msgs::FluidFields> fluid_in_;
   msgs::ParticleSnapshot snapshot_;
 };

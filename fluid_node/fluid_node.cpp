@@ -22,6 +22,8 @@ FluidNode::FluidNode(msgs::Bus& bus, const scene::Scene& scene, msgs::Checkpoint
       fields_out_(bus),
       particles_in_(bus),
       pressure_drop_(scene) {
+  if (scene.get_int("output.record_every") > 0)
+    record_out_ = std::make_unique<msgs::RecordCopy<msgs::FluidFields>>(bus);
   spdlog::info("fluid model '{}' on {}x{}x{} cells, {} coupling", model_->name(), grid_.n[0],
                grid_.n[1], grid_.n[2], scene.get_string("coupling.scheme"));
 }
@@ -31,9 +33,9 @@ void FluidNode::run() {
       milliseconds(int64_t(scene_.get_double("coupling.ready_timeout") * 1000));
   const auto deadline = milliseconds(int64_t(scene_.get_double("coupling.step_deadline") * 1000));
   const std::string scheme = scene_.get_string("coupling.scheme");
-  // The coupler reads the fields too when it records; volatile samples written before its reader
-  // matched would be lost.
-  const uint32_t readers = 1 + (scene_.get_int("output.record_every") > 0 ? 1 : 0);
+  // The coupler reads its copy of the fields when it records; volatile samples written before its
+  // reader matched would be lost.
+  const auto record_every = uint64_t(scene_.get_int("output.record_every"));
   checkpoints_.check(scene_, "fluid_node");
   uint64_t first = 0;
   if (!checkpoints_.resume.empty()) {
@@ -43,7 +45,8 @@ void FluidNode::run() {
   link_.handshake(
       ready_timeout,
       [&] {
-        return fields_out_.matched_readers() >= readers && particles_in_.matched_writers() >= 1;
+        return fields_out_.matched_readers() >= 1 && particles_in_.matched_writers() >= 1 &&
+               (!record_out_ || record_out_->matched_readers() >= 1);
       },
       first);
 
@@ -77,6 +80,7 @@ void FluidNode::run() {
     solver_s += duration<double>(t1 - t0).count();
     fields_s += duration<double>(t1 - t0).count();
     fields_out_.write(out);
+    if (record_out_ && step % record_every == 0) record_out_->post(out);
     publish_s += duration<double>(steady_clock::now() - t1).count();
   };
 
@@ -130,6 +134,7 @@ void FluidNode::run() {
                       {"publish_s", publish_s},
                       {"wait_s", wait_s}};
   report["model"] = model_->name();
+  if (record_out_) record_out_->flush();  // the coupler's record is complete before "done"
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
 }
 

@@ -10,6 +10,7 @@
 #include "msgs/bus.hpp"
 #include "msgs/node_link.hpp"
 #include "msgs/node_options.hpp"
+#include "msgs/record_copy.hpp"
 
 namespace coflux::fluid {
 
@@ -27,6 +28,8 @@ class FluidNode {
   msgs::NodeLink link_;
   msgs::CheckpointOptions checkpoints_;
   msgs::Publisher<msgs::FluidFields> fields_out_;
+  // The coupler's copy of the recorded steps' fields; absent when the scene records nothing.
+  std::unique_ptr<msgs::RecordCopy<msgs::FluidFields>> record_out_;
   msgs::Subscriber<msgs::ParticleFields> particles_in_;
   PressureDropProbe pressure_drop_;
 };

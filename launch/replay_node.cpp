@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "common/scene_grid.hpp"
+#include "msgs/record_copy.hpp"
 #include "msgs/validate.hpp"
 
 namespace coflux::launch {
@@ -94,28 +95,37 @@ void ReplayNode::run() {
   const auto ready_timeout =
       milliseconds(int64_t(scene_.get_double("coupling.ready_timeout") * 1000));
   const auto deadline = milliseconds(int64_t(scene_.get_double("coupling.step_deadline") * 1000));
-  const uint32_t readers = 1 + (scene_.get_int("output.record_every") > 0 ? 1 : 0);
+  // The coupler records the replayed side's copies too, as it would the node's.
+  const auto record_every = uint64_t(scene_.get_int("output.record_every"));
+  const bool recorded = record_every > 0;
+  auto recorded_step = [&](uint64_t k) { return recorded && k % record_every == 0; };
   const bool fluid = as_ == Role::fluid;
 
   // The replayed side's endpoints: what it published, and what it read from the live side.
   std::unique_ptr<msgs::Publisher<msgs::FluidFields>> fluid_out;
   std::unique_ptr<msgs::Publisher<msgs::ParticleFields>> particles_out;
-  std::unique_ptr<msgs::Publisher<msgs::ParticleSnapshot>> snapshot_out;
+  std::unique_ptr<msgs::RecordCopy<msgs::FluidFields>> fluid_copy;
+  std::unique_ptr<msgs::RecordCopy<msgs::ParticleFields>> particles_copy;
+  std::unique_ptr<msgs::RecordCopy<msgs::ParticleSnapshot>> snapshot_out;
   std::unique_ptr<msgs::Subscriber<msgs::FluidFields>> fluid_in;
   std::unique_ptr<msgs::Subscriber<msgs::ParticleFields>> particles_in;
   if (fluid) {
     fluid_out = std::make_unique<msgs::Publisher<msgs::FluidFields>>(bus);
+    if (recorded) fluid_copy = std::make_unique<msgs::RecordCopy<msgs::FluidFields>>(bus);
     particles_in = std::make_unique<msgs::Subscriber<msgs::ParticleFields>>(bus);
   } else {
     particles_out = std::make_unique<msgs::Publisher<msgs::ParticleFields>>(bus);
-    if (rec_.has_particles() && readers > 1)
-      snapshot_out = std::make_unique<msgs::Publisher<msgs::ParticleSnapshot>>(bus);
+    if (recorded) particles_copy = std::make_unique<msgs::RecordCopy<msgs::ParticleFields>>(bus);
+    if (rec_.has_particles() && recorded)
+      snapshot_out = std::make_unique<msgs::RecordCopy<msgs::ParticleSnapshot>>(bus);
     fluid_in = std::make_unique<msgs::Subscriber<msgs::FluidFields>>(bus);
   }
   link_.handshake(ready_timeout, [&] {
     if (fluid)
-      return fluid_out->matched_readers() >= readers && particles_in->matched_writers() >= 1;
-    return particles_out->matched_readers() >= readers && fluid_in->matched_writers() >= 1 &&
+      return fluid_out->matched_readers() >= 1 && particles_in->matched_writers() >= 1 &&
+             (!fluid_copy || fluid_copy->matched_readers() >= 1);
+    return particles_out->matched_readers() >= 1 && fluid_in->matched_writers() >= 1 &&
+           (!particles_copy || particles_copy->matched_readers() >= 1) &&
            (!snapshot_out || snapshot_out->matched_readers() >= 1);
   });
   spdlog::info("replaying {} from {} ({} recorded steps)", fluid ? "fluid_node" : "dem_node",
@@ -143,6 +153,7 @@ void ReplayNode::run() {
       rec_.fluid(k, fl);
       stamp(fl.header, k, cmd.header.time);
       fluid_out->write(fl);
+      if (fluid_copy && recorded_step(k)) fluid_copy->post(fl);
       receive(particles_in, live_pf, "ParticleFields");
       rec_.particle_fields(k, pf);
       compare(k, live_pf, pf);
@@ -154,10 +165,11 @@ void ReplayNode::run() {
       rec_.particle_fields(k, pf);
       stamp(pf.header, k, cmd.header.time);
       particles_out->write(pf);
-      if (snapshot_out) {
+      if (particles_copy && recorded_step(k)) particles_copy->post(pf);
+      if (snapshot_out && recorded_step(k)) {
         rec_.snapshot(k, snap);
         stamp(snap.header, k, cmd.header.time);
-        snapshot_out->write(snap);
+        snapshot_out->post(snap);
       }
       link_.announce(msgs::NodeState::stepped, k, rec_.impulse_particles(k));
     }
@@ -169,6 +181,10 @@ void ReplayNode::run() {
                            {"effects", nlohmann::json::object()},
                            {"counters", {{"replayed_steps", compared_}}},
                            {"replay", verdict()}};
+  // The coupler's record is complete before "done".
+  if (fluid_copy) fluid_copy->flush();
+  if (particles_copy) particles_copy->flush();
+  if (snapshot_out) snapshot_out->flush();
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
 }
 

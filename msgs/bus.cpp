@@ -106,9 +106,9 @@ bool Bus::wait(std::chrono::milliseconds timeout) {
 }
 
 template <class T>
-Publisher<T>::Publisher(Bus& bus) {
+Publisher<T>::Publisher(Bus& bus, Channel channel) {
   topic_ = make_topic<T>(bus);
-  QosPtr qos(make_qos(WireTraits<T>::profile, bus.run_id()));
+  QosPtr qos(make_qos(WireTraits<T>::profile, bus.partition(channel)));
   writer_ =
       check(dds_create_writer(bus.participant(), topic_, qos.get(), nullptr), "dds_create_writer");
 }
@@ -129,9 +129,9 @@ uint32_t Publisher<T>::matched_readers() const {
 }
 
 template <class T>
-Subscriber<T>::Subscriber(Bus& bus) {
+Subscriber<T>::Subscriber(Bus& bus, Channel channel) {
   topic_ = make_topic<T>(bus);
-  QosPtr qos(make_qos(WireTraits<T>::profile, bus.run_id()));
+  QosPtr qos(make_qos(WireTraits<T>::profile, bus.partition(channel)));
   reader_ =
       check(dds_create_reader(bus.participant(), topic_, qos.get(), nullptr), "dds_create_reader");
   read_condition_ =

@@ -29,6 +29,12 @@ struct Sample {
   uint64_t instance = 0;  // instance handle (keyed topics: one per node)
 };
 
+// Which partition of the run an endpoint is in. The peers exchange their fields on `exchange`; each
+// side sends the coupler its copy of the recorded ones on `record`, after the peer has its own, so
+// that the copy's transmission never lies between a field and the peer waiting for it (a DDS
+// writer sends to every matched reader before its write returns).
+enum class Channel { exchange, record };
+
 class Bus {
  public:
   // The run id is also the DDS partition, so two runs on one machine never see each other.
@@ -38,6 +44,9 @@ class Bus {
   Bus& operator=(const Bus&) = delete;
 
   const std::string& run_id() const { return run_id_; }
+  std::string partition(Channel c) const {
+    return c == Channel::record ? run_id_ + ".record" : run_id_;
+  }
   // Blocks until a subscriber of this bus has a sample or a liveliness change, or the timeout
   // passes; returns false on timeout.
   bool wait(std::chrono::milliseconds timeout);
@@ -54,7 +63,7 @@ class Bus {
 template <class T>
 class Publisher {
  public:
-  explicit Publisher(Bus& bus);
+  explicit Publisher(Bus& bus, Channel channel = Channel::exchange);
   void write(const T& msg);
   uint32_t matched_readers() const;
 
@@ -66,7 +75,7 @@ class Publisher {
 template <class T>
 class Subscriber {
  public:
-  explicit Subscriber(Bus& bus);
+  explicit Subscriber(Bus& bus, Channel channel = Channel::exchange);
   // Takes every sample waiting, in arrival order.
   std::vector<Sample<T>> take();
   uint32_t matched_writers() const;
