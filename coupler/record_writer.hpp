@@ -9,14 +9,10 @@
 // Only this thread touches the HDF5 file between start and drain(): HDF5's serial build is not
 // thread-safe, so everything else that needs the Recorder (a checkpoint, the XDMF file) drains
 // first.
-#include <condition_variable>
-#include <deque>
-#include <exception>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <thread>
 
+#include "common/bounded_worker.hpp"
 #include "coupler/recorder.hpp"
 
 namespace coflux::coupler {
@@ -32,34 +28,32 @@ class RecordWriter {
   };
   static constexpr size_t kDepth = 8;
 
-  explicit RecordWriter(std::unique_ptr<Recorder> recorder);
-  ~RecordWriter();
-  RecordWriter(const RecordWriter&) = delete;
-  RecordWriter& operator=(const RecordWriter&) = delete;
+  explicit RecordWriter(std::unique_ptr<Recorder> recorder)
+      : recorder_(std::move(recorder)), worker_(kDepth, [this](Step& s) { write(s); }) {}
 
   // Queues a step; waits while kDepth steps are queued. Throws what the thread failed with.
-  void push(Step step);
+  void push(Step step) { worker_.push(std::move(step)); }
   // Returns once every queued step is in the file; throws what the thread failed with. The
   // Recorder is then the caller's until the next push.
-  Recorder& drain();
+  Recorder& drain() {
+    worker_.drain();
+    return *recorder_;
+  }
   const Recorder& recorder() const { return *recorder_; }
 
   // Wall time the caller spent waiting in push() and drain(); the thread's own busy time.
-  double waited_s() const { return waited_s_; }
-  double busy_s() const;
+  double waited_s() const { return worker_.waited_s(); }
+  double busy_s() const { return worker_.busy_s(); }
 
  private:
-  void work();
-  void rethrow_failure();
+  void write(const Step& s) {
+    if (s.fluid && s.particles)
+      recorder_->add_fields(*s.fluid, *s.particles, s.snapshot ? &*s.snapshot : nullptr);
+    recorder_->add_balance(s.balance);
+  }
 
   std::unique_ptr<Recorder> recorder_;
-  mutable std::mutex m_;
-  std::condition_variable changed_;
-  std::deque<Step> queue_;
-  bool writing_ = false, stopping_ = false;
-  std::exception_ptr failure_;
-  double waited_s_ = 0, busy_s_ = 0;
-  std::thread thread_;
+  BoundedWorker<Step> worker_;  // after recorder_: it writes through it until destroyed
 };
 
 }  // namespace coflux::coupler

@@ -1,0 +1,134 @@
+#pragma once
+// A thread of its own that handles items in the order they were pushed, at most `depth` of them
+// waiting: the caller hands work off its critical path (the coupler's record, a side's record
+// copies) and waits only when the worker is that far behind. A handler that throws stops the
+// worker: what was queued is dropped (later items would leave a gap), and push() and drain()
+// rethrow the failure. The destructor handles what is still queued, then joins.
+//
+// With `recycle`, up to `depth` handled items are kept for push_copy() to assign into, so that
+// items holding large buffers (field samples) cost no allocation once the worker is warm.
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace coflux {
+
+template <class T>
+class BoundedWorker {
+ public:
+  BoundedWorker(size_t depth, std::function<void(T&)> handle, bool recycle = false)
+      : depth_(depth), recycle_(recycle), handle_(std::move(handle)), thread_([this] { work(); }) {}
+  ~BoundedWorker() {
+    {
+      std::lock_guard lock(m_);
+      stopping_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+  BoundedWorker(const BoundedWorker&) = delete;
+  BoundedWorker& operator=(const BoundedWorker&) = delete;
+
+  void push(T item) {
+    std::unique_lock lock = wait_for_room();
+    queue_.push_back(std::move(item));
+    lock.unlock();
+    changed_.notify_all();
+  }
+
+  void push_copy(const T& item) {
+    std::unique_lock lock = wait_for_room();
+    T slot;
+    if (!spare_.empty()) {
+      slot = std::move(spare_.back());
+      spare_.pop_back();
+    }
+    lock.unlock();
+    slot = item;  // into the spare's buffers
+    lock.lock();
+    queue_.push_back(std::move(slot));
+    lock.unlock();
+    changed_.notify_all();
+  }
+
+  // Returns once every pushed item is handled.
+  void drain() {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::unique_lock lock(m_);
+    changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || failure_; });
+    waited_s_ += seconds_since(t0);
+    if (failure_) std::rethrow_exception(failure_);
+  }
+
+  // Wall time callers spent waiting in push() and drain(); the worker's time in the handler.
+  double waited_s() const {
+    std::lock_guard lock(m_);
+    return waited_s_;
+  }
+  double busy_s() const {
+    std::lock_guard lock(m_);
+    return busy_s_;
+  }
+
+ private:
+  static double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  std::unique_lock<std::mutex> wait_for_room() {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::unique_lock lock(m_);
+    changed_.wait(lock, [&] { return queue_.size() < depth_ || failure_; });
+    waited_s_ += seconds_since(t0);
+    if (failure_) std::rethrow_exception(failure_);
+    return lock;
+  }
+
+  void work() {
+    std::unique_lock lock(m_);
+    for (;;) {
+      changed_.wait(lock, [&] { return !queue_.empty() || stopping_; });
+      if (queue_.empty()) return;  // stopping, nothing left
+      T item = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+      lock.unlock();
+      const auto t0 = std::chrono::steady_clock::now();
+      std::exception_ptr failed;
+      try {
+        handle_(item);
+      } catch (...) {
+        failed = std::current_exception();
+      }
+      const double took = seconds_since(t0);
+      lock.lock();
+      busy_ = false;
+      busy_s_ += took;
+      if (failed) {
+        failure_ = failed;
+        queue_.clear();
+      }
+      if (recycle_ && spare_.size() < depth_) spare_.push_back(std::move(item));
+      changed_.notify_all();
+    }
+  }
+
+  const size_t depth_;
+  const bool recycle_;
+  std::function<void(T&)> handle_;
+  mutable std::mutex m_;
+  std::condition_variable changed_;
+  std::deque<T> queue_;
+  std::vector<T> spare_;
+  bool busy_ = false, stopping_ = false;
+  std::exception_ptr failure_;
+  double waited_s_ = 0, busy_s_ = 0;
+  std::thread thread_;  // last: it starts once everything above is constructed
+};
+
+}  // namespace coflux
