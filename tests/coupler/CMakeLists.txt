@@ -42,3 +42,7 @@ foreach(t record_test replay_test schemes_test faults_test scene_from_bus_test n
   gtest_discover_tests(${t} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
                        RUN_SERIAL ${serial} DISCOVERY_TIMEOUT 30)
 endforeach()
+
+add_executable(bounded_worker_test bounded_worker_test.cpp)
+target_link_libraries(bounded_worker_test PRIVATE coflux_common GTest::gtest_main)
+gtest_discover_tests(bounded_worker_test)

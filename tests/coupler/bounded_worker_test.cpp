@@ -1,0 +1,66 @@
+// The queue behind the coupler's record and the nodes' record copies (common/bounded_worker.hpp):
+// nothing pushed is lost or reordered, and a handler's failure reaches the caller instead of
+// vanishing on the worker's thread.
+#include "common/bounded_worker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <vector>
+
+namespace coflux::test {
+namespace {
+
+TEST(BoundedWorker, HandlesEveryItemInOrderThroughAShallowQueue) {
+  std::vector<int> seen;  // only the worker's thread touches it before drain()
+  BoundedWorker<int> w(2, [&](int& i) { seen.push_back(i); });
+  for (int i = 0; i < 5000; ++i) w.push(i);
+  w.drain();
+  ASSERT_EQ(seen.size(), 5000u);
+  for (int i = 0; i < 5000; ++i) ASSERT_EQ(seen[i], i);
+}
+
+TEST(BoundedWorker, RecycledCopiesCarryTheirOwnContent) {
+  // push_copy assigns into a handled item's buffers: each copy must still hold what was pushed.
+  std::vector<double> sums;
+  BoundedWorker<std::vector<double>> w(
+      3,
+      [&](std::vector<double>& v) {
+        double s = 0;
+        for (double x : v) s += x;
+        sums.push_back(s);
+      },
+      true);
+  std::vector<double> v;
+  for (int i = 0; i < 200; ++i) {
+    v.assign(size_t(1000 + i), double(i));  // the length changes too
+    w.push_copy(v);
+  }
+  w.drain();
+  ASSERT_EQ(sums.size(), 200u);
+  for (int i = 0; i < 200; ++i) EXPECT_EQ(sums[i], double(i) * (1000 + i)) << i;
+}
+
+TEST(BoundedWorker, AFailingHandlerStopsTheWorkAndTheCallerHearsWhy) {
+  std::vector<int> seen;
+  BoundedWorker<int> w(4, [&](int& i) {
+    if (i == 7) throw std::runtime_error("disk full at item 7");
+    seen.push_back(i);
+  });
+  bool threw = false;
+  try {
+    for (int i = 0; i < 1000; ++i) w.push(i);  // a later push meets the failure...
+    w.drain();                                 // ...or drain does
+  } catch (const std::runtime_error& e) {
+    threw = true;
+    EXPECT_STREQ(e.what(), "disk full at item 7");
+  }
+  EXPECT_TRUE(threw);
+  // Nothing after the failed item was handled: a record with a gap would look complete.
+  ASSERT_EQ(seen.size(), 7u);
+  for (int i = 0; i < 7; ++i) EXPECT_EQ(seen[i], i);
+  EXPECT_THROW(w.drain(), std::runtime_error);  // and it stays failed
+}
+
+}  // namespace
+}  // namespace coflux::test
