@@ -15,7 +15,8 @@ Heights from porosities use each run's own solid volume: H = V_s / (A (1 − ε)
 a run's inlet table above the packed bed is one point (mean over its second half, as coflux plot
 and metrics.bed_height take it); runs may be sweeps (both branches) or stepped-down expansions.
 
-  /usr/bin/python3 launch/plot/bed_expansion.py --out docs/img/fig8_42mm.png RUN_DIR [RUN_DIR...]
+  /usr/bin/python3 launch/plot/bed_expansion.py --out docs/img/fig8_42mm.png [--branch BRANCH] \
+      RUN_DIR [RUN_DIR...]
 
 prints a Markdown table of every point with its error against both references and writes the
 PNG (and, with --csv FILE, the table as CSV)."""
@@ -62,6 +63,9 @@ def main(argv=None):
     ap.add_argument("--out", required=True, help="PNG to write")
     ap.add_argument("--csv", help="also write the table as CSV here")
     ap.add_argument("--title", default=None)
+    ap.add_argument("--branch", choices=["both", "fluidization", "defluidization"], default="both",
+                    help="which plateaus to show: U rising to the largest plateau (which it "
+                         "ends), U falling after it, or both")
     a = ap.parse_args(argv)
     try:
         runs = [cp.Run(d) for d in a.runs]
@@ -88,6 +92,7 @@ def main(argv=None):
     vs_all = []
     for i, run in enumerate(runs):
         pts, vs = points(run)
+        pts = [p for p in pts if a.branch in ("both", p["branch"])]
         vs_all.append(vs)
         c = colours[i % len(colours)]
         law, mn = run.key("drag.law", "paper"), float(run.key("drag.mn", 4.7))
