@@ -73,8 +73,6 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
 }
 
 namespace {
-// A sample of step k, or of k + 1: the fluid's u_f(t_k + dt) goes out at the end of step k, and
-// the DEM exchanges ahead with it in the explicit and one-way schemes.
 // A sample of a step from `lo` (the oldest the record waits for) to `hi`: the fluid's u_f(t_k + dt)
 // goes out at the end of step k, and the DEM exchanges ahead with it in the explicit and one-way
 // schemes. Anything else is refused as stale or from the future.
