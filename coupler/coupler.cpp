@@ -186,6 +186,9 @@ std::vector<msgs::NodeStatus> Coupler::take_status() {
     instance_role_[s.instance] = s.data.role;
     node_process_[s.data.role] = {s.data.host, s.data.pid};
     lapsed_since_.erase(s.data.role);  // it wrote: whatever lapsed is back
+    // ...unless its writer lapsed while this sample was still unread (a coupler busy for longer
+    // than the lease): then the sample carries the lapse, and no invalid sample follows.
+    if (!s.instance_alive && !reports_.count(s.data.role)) lapsed_since_.emplace(s.data.role, now);
     if (s.data.state == NodeState::error)
       throw RunFailure(std::string(msgs::role_name(s.data.role)) + " failed: " + s.data.message);
     out.push_back(std::move(s.data));

@@ -156,6 +156,7 @@ std::vector<Sample<T>> Subscriber<T>::take() {
       s.valid = info[i].valid_data;
       s.writer = info[i].publication_handle;
       s.instance = info[i].instance_handle;
+      s.instance_alive = info[i].instance_state == DDS_IST_ALIVE;
       if (s.valid)
         WireTraits<T>::from_wire(*static_cast<const typename WireTraits<T>::Wire*>(buf[i]), s.data);
       out.push_back(std::move(s));

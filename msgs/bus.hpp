@@ -27,6 +27,9 @@ struct Sample {
   bool valid = true;
   uint64_t writer = 0;    // publication handle of the writer that sent it
   uint64_t instance = 0;  // instance handle (keyed topics: one per node)
+  // The instance still has a live writer. A writer that dies while its last sample is unread
+  // marks that sample instead of sending an invalid one.
+  bool instance_alive = true;
 };
 
 // Which partition of the run an endpoint is in. The peers exchange their fields on `exchange`; each
