@@ -125,10 +125,12 @@ int run(const std::string& bed, int steps, const std::string& model, double step
   const auto r = solver.report();
   std::printf(
       "coflux %s threads %d particles %zu step %.3g s steps %d simulated %.4g s wall %.3f s "
-      "contacts %llu rebuilds %llu max_displacement %.3e m particle_steps_per_s %.4e\n",
+      "contacts %llu listed_pairs %llu rebuilds %llu max_displacement %.3e m particle_steps_per_s "
+      "%.4e\n",
       model.c_str(), omp_get_max_threads(), p.size(), h, calls * substeps,
       calls * kSubsteps * kStep, wall,
       (unsigned long long)r["counters"]["contacts"].get<uint64_t>(),
+      (unsigned long long)r["effects"]["contacts"]["listed_pairs"].get<uint64_t>(),
       (unsigned long long)r["counters"]["neighbour_rebuilds"].get<uint64_t>(), moved,
       double(p.size()) * calls * substeps / wall);
   if (model == "nscd")

@@ -32,16 +32,28 @@ struct ContactGeometry {
 // particle-particle and particle-wall pairs.
 enum class Pair { kParticle = 0, kWall = 1 };
 
-// The listed pairs (i = first[k] < j = second[k]) of one pass and, per pair, where the results go:
-// the force F on i (-F on j) and the moment arm product n x F_t, which times r_i (r_j) is the
-// torque on i (on j). A pair that does not touch gets zeros and forgets its tangential spring.
+// One pair's result: the force F on i (-F on j) and the moment arm product n x F_t, which times
+// r_i (r_j) is the torque on i (on j). The six sit together because the per-particle gather reads
+// them through the incidence index, in an order the pair pass does not share: one cache line per
+// pair there, rather than six.
+struct PairResult {
+  double fx, fy, fz;
+  double mx, my, mz;
+};
+
+// The listed pairs (i = first[k] < j = second[k]) of one pass and where their results go. A pair
+// that does not touch gets zeros and forgets its tangential spring.
 struct PairPass {
   const uint32_t* first;
   const uint32_t* second;
   Eigen::Vector3d* shear;  // per pair, the tangential spring history, m
-  double *fx, *fy, *fz;
-  double *mx, *my, *mz;
+  PairResult* out;
   const PeriodicBox* periodic = nullptr;  // set when some axis is periodic: nearest images
+  // Set on one thread: each pair's force and torques are added to both particles at once, and
+  // `out` is not written. Each particle then receives its pairs in ascending k, the order the
+  // per-particle gather sums them in, so the result is the same to the bit, without the pass
+  // over the pair results.
+  Forces* scatter = nullptr;
 };
 
 class ContactModel {
@@ -60,8 +72,9 @@ class ContactModel {
   // a small fraction of the shortest one (see contacts.cpp).
   virtual double contact_time(double r_eff, double m_eff, double speed, Pair pair) const = 0;
 
-  // Particle-particle forces of pairs [begin, end) of the pass for a substep h; returns how many
-  // touch. One call per pass and thread, so the per-pair force is inlined, not a virtual call.
+  // Particle-particle forces of pairs [begin, end) of the pass for a substep h, stored per pair or
+  // (pass.scatter) added to the particles; returns how many touch. One call per pass and thread,
+  // so the per-pair force is inlined, not a virtual call.
   virtual uint64_t pair_forces(const Particles& p, const PairPass& pass, size_t begin, size_t end,
                                double h) const = 0;
 };
@@ -78,6 +91,12 @@ class ContactModelBase : public ContactModel {
 
   uint64_t pair_forces(const Particles& p, const PairPass& q, size_t begin, size_t end,
                        double h) const final {
+    return q.scatter ? pass<true>(p, q, begin, end, h) : pass<false>(p, q, begin, end, h);
+  }
+
+ private:
+  template <bool kScatter>
+  uint64_t pass(const Particles& p, const PairPass& q, size_t begin, size_t end, double h) const {
     const Model& model = static_cast<const Model&>(*this);
     uint64_t touching = 0;
     for (size_t k = begin; k < end; ++k) {
@@ -88,7 +107,7 @@ class ContactModelBase : public ContactModel {
       const double d2 = dx * dx + dy * dy + dz * dz;
       // Most listed pairs of a bed are near but apart: those cost no square root.
       if (d2 >= reach * reach || d2 == 0) {
-        q.fx[k] = q.fy[k] = q.fz[k] = q.mx[k] = q.my[k] = q.mz[k] = 0.0;
+        if constexpr (!kScatter) q.out[k] = PairResult{};
         q.shear[k].setZero();  // a pair that parts forgets its tangential spring
         continue;
       }
@@ -102,8 +121,15 @@ class ContactModelBase : public ContactModel {
                               p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])};
       const Eigen::Vector3d f = model.force_of(c, Pair::kParticle, q.shear[k], h);
       const Eigen::Vector3d m = nrm.cross(f - f.dot(nrm) * nrm);
-      q.fx[k] = f.x(), q.fy[k] = f.y(), q.fz[k] = f.z();
-      q.mx[k] = m.x(), q.my[k] = m.y(), q.mz[k] = m.z();
+      if constexpr (kScatter) {
+        Forces& o = *q.scatter;
+        o.fx[i] += f.x(), o.fy[i] += f.y(), o.fz[i] += f.z();
+        o.tx[i] += ri * m.x(), o.ty[i] += ri * m.y(), o.tz[i] += ri * m.z();
+        o.fx[j] -= f.x(), o.fy[j] -= f.y(), o.fz[j] -= f.z();
+        o.tx[j] += rj * m.x(), o.ty[j] += rj * m.y(), o.tz[j] += rj * m.z();
+      } else {
+        q.out[k] = PairResult{f.x(), f.y(), f.z(), m.x(), m.y(), m.z()};
+      }
       ++touching;
     }
     return touching;

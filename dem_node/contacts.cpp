@@ -65,12 +65,13 @@ void Contacts::rolling_torques(const Particles& p, size_t begin, size_t end, dou
   const uint32_t* second = list_.second().data();
   for (size_t k = begin; k < end; ++k) {
     prx_[k] = pry_[k] = prz_[k] = 0.0;
-    if (pfx_[k] == 0.0 && pfy_[k] == 0.0 && pfz_[k] == 0.0) continue;  // apart
+    const PairResult& q = pair_[k];
+    if (q.fx == 0.0 && q.fy == 0.0 && q.fz == 0.0) continue;  // apart
     const uint32_t i = first[k], j = second[k];
     double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
     if (box_.any()) box_.nearest_image(dx, dy, dz);
     const Eigen::Vector3d n = Eigen::Vector3d(dx, dy, dz).normalized();
-    const double fn = -(pfx_[k] * n.x() + pfy_[k] * n.y() + pfz_[k] * n.z());  // pushes i away
+    const double fn = -(q.fx * n.x() + q.fy * n.y() + q.fz * n.z());  // pushes i away
     Eigen::Vector3d w(p.wx[i] - p.wx[j], p.wy[i] - p.wy[j], p.wz[i] - p.wz[j]);
     w -= w.dot(n) * n;
     const double ri = 0.5 * p.diameter[i], rj = 0.5 * p.diameter[j];
@@ -88,7 +89,7 @@ void Contacts::count_coordination(const Particles& p) {
     uint32_t z = 0;
     for (uint32_t e = incident_start_[i]; e < incident_start_[i + 1]; ++e) {
       const uint32_t k = incident_[e] >> 1;
-      z += pfx_[k] != 0.0 || pfy_[k] != 0.0 || pfz_[k] != 0.0;
+      z += pair_[k].fx != 0.0 || pair_[k].fy != 0.0 || pair_[k].fz != 0.0;
     }
     const double r = 0.5 * p.diameter[i];
     Eigen::Vector3d nrm;
@@ -133,20 +134,22 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
   if (indexed_rebuild_ != list_.rebuilds() || incident_start_.size() != n + 1 ||
       incident_.size() != 2 * np) {
     index_pairs(n);
-    for (auto* v : {&pfx_, &pfy_, &pfz_, &pmx_, &pmy_, &pmz_}) v->resize(np);
+    pair_.resize(np);
     if (rolling_mu_ > 0)
       for (auto* v : {&prx_, &pry_, &prz_}) v->resize(np);
   }
   const ContactModel& model = *model_;
-  const PairPass pass{list_.first().data(), list_.second().data(),
-                      list_.shear().data(), pfx_.data(),
-                      pfy_.data(),          pfz_.data(),
-                      pmx_.data(),          pmy_.data(),
-                      pmz_.data(),          box_.any() ? &box_ : nullptr};
+  const bool rolling = rolling_mu_ > 0;
+  // On one thread the pass adds each pair's force to its two particles itself (same result, see
+  // PairPass); rolling friction needs every pair's force first, so it keeps the per-pair results.
+  const bool scatter =
+      !rolling && wall_rolling_mu_ == 0 && (np <= kParallelFrom || omp_get_max_threads() == 1);
+  const PairPass pass{list_.first().data(), list_.second().data(),        list_.shear().data(),
+                      pair_.data(),         box_.any() ? &box_ : nullptr, scatter ? &f : nullptr};
 
   uint64_t touching = 0;
   // A parallel region costs more than a small system's whole pass: only large ones fork.
-  if (np > kParallelFrom) {
+  if (!scatter && np > kParallelFrom) {
 #pragma omp parallel reduction(+ : touching)
     {
       const size_t t = size_t(omp_get_thread_num()), nt = size_t(omp_get_num_threads());
@@ -155,7 +158,6 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
   } else {
     touching = model.pair_forces(p, pass, 0, np, h);
   }
-  const bool rolling = rolling_mu_ > 0;
   if (rolling || wall_rolling_mu_ > 0) count_coordination(p);
   if (rolling) {
     if (np > kParallelFrom) {
@@ -169,7 +171,8 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
     }
   }
 
-  // Each particle sums its own pairs, then its walls: one pass over the particles, no races.
+  // Each particle sums its own pairs (unless the pass scattered them), then its walls: one pass
+  // over the particles, no races.
   const size_t nw = walls_.size();
   if (nw > 0) wall_shear_.resize(n * nw, Eigen::Vector3d::Zero());
   const uint32_t* inc = incident_.data();
@@ -177,16 +180,17 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
   auto gather = [&](size_t i) {
     const double r = 0.5 * p.diameter[i];
     double fx = f.fx[i], fy = f.fy[i], fz = f.fz[i], tx = f.tx[i], ty = f.ty[i], tz = f.tz[i];
-    for (uint32_t e = inc_start[i]; e < inc_start[i + 1]; ++e) {
+    for (uint32_t e = inc_start[i]; !scatter && e < inc_start[i + 1]; ++e) {
       const uint32_t k = inc[e] >> 1;
+      const PairResult& q = pair_[k];
       if (inc[e] & 1) {  // the pair's second: the opposite force
-        fx -= pfx_[k], fy -= pfy_[k], fz -= pfz_[k];
+        fx -= q.fx, fy -= q.fy, fz -= q.fz;
         if (rolling) tx -= prx_[k], ty -= pry_[k], tz -= prz_[k];
       } else {
-        fx += pfx_[k], fy += pfy_[k], fz += pfz_[k];
+        fx += q.fx, fy += q.fy, fz += q.fz;
         if (rolling) tx += prx_[k], ty += pry_[k], tz += prz_[k];
       }
-      tx += r * pmx_[k], ty += r * pmy_[k], tz += r * pmz_[k];
+      tx += r * q.mx, ty += r * q.my, tz += r * q.mz;
     }
     uint64_t touching_here = 0;
     for (size_t w = 0; w < nw; ++w) {

@@ -52,7 +52,7 @@ class Contacts final : public Effect {
   // Per-pair results of the parallel pair pass (force on first, n x F_t), then gathered per
   // particle over its own pairs in ascending order: no races, and the sum order, hence the result,
   // does not depend on the thread count.
-  std::vector<double> pfx_, pfy_, pfz_, pmx_, pmy_, pmz_;
+  std::vector<PairResult> pair_;
   // Rolling friction (contacts.rolling_friction, wall_rolling_friction): the pair's rolling
   // torque on its first (its opposite on the second), computed only when mu_r > 0.
   double rolling_mu_ = 0.0, wall_rolling_mu_ = 0.0;

@@ -25,8 +25,8 @@ struct Wall {
   double cx = 0.0, cy = 0.0;  // cylinder: axis position, m
   double radius = 0.0;        // cylinder: inner radius, m
 
-  // Overlap of a sphere of radius r centred at (x, y, z); > 0 when touching. `normal` is set
-  // (unit, towards the wall) only then.
+  // Overlap of a sphere of radius r centred at (x, y, z) when > 0 (touching); a value <= 0 means
+  // apart, and is not always the gap. `normal` is set (unit, towards the wall) only when touching.
   double overlap(double x, double y, double z, double r, Eigen::Vector3d& normal) const {
     if (shape == Shape::kPlane) {
       const double gap = side * ((axis == 0 ? x : axis == 1 ? y : z) - position) - r;
@@ -35,8 +35,12 @@ struct Wall {
       normal[axis] = -side;
       return -gap;
     }
-    const double dx = x - cx, dy = y - cy, rho = std::sqrt(dx * dx + dy * dy);
-    const double delta = rho + r - radius;
+    const double dx = x - cx, dy = y - cy, rho2 = dx * dx + dy * dy;
+    // Most beads of a column are clear of its wall: they cost no square root. The value returned
+    // then is only a (negative) sign, not the gap.
+    const double inner = radius - r;
+    if (inner > 0 && rho2 <= inner * inner) return -1.0;
+    const double rho = std::sqrt(rho2), delta = rho + r - radius;
     if (delta <= 0) return delta;
     // On the axis only if the sphere is wider than the column, which the scene check refuses.
     normal = rho > 0 ? Eigen::Vector3d(dx / rho, dy / rho, 0.0) : Eigen::Vector3d::UnitX();

@@ -1,0 +1,108 @@
+// The DEM's result does not depend on its thread count, to the bit. On one thread the pair pass
+// adds each contact force to its two particles as it goes; on two it stores the pair forces and
+// each particle then gathers its own, in the same order (dem_node/contact_model.hpp, PairPass). A
+// bed of 6,000 beads on an fcc lattice (36,000 listed pairs: above the size at which the pass
+// forks) falls onto the floor and against the column's wall for 20 ms, with friction, so that
+// contacts are made, held, slid and broken. Positions, velocities and spins must agree exactly.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "common/scene.hpp"
+#include "common/scene_grid.hpp"
+#include "dem_node/dem_solver.hpp"
+
+namespace coflux::dem {
+namespace {
+
+const char* kColumn = R"([scene]
+name = "thread_count"
+duration = 0.02
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [0.0423, 0.0423, 0.12]
+cells = [4, 4, 12]
+[coupling]
+interval = 1.0e-3
+[fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[particles]
+diameter = 2.0e-3
+density = 2442.0
+count = 6000
+init = "lattice"
+lattice_kind = "fcc"
+lattice_lo = [0.0, 0.0, 0.0]
+lattice_hi = [0.0423, 0.0423, 0.12]
+[dem]
+substeps = 50
+effects = ["gravity"]
+[contacts]
+restitution = 0.9
+wall_restitution = 0.9
+friction = 0.3
+wall_friction = 0.3
+[walls]
+planes = ["z_lo"]
+cylinder_axis = [0.02115, 0.02115]
+cylinder_radius = 0.02115
+)";
+
+Particles run(int threads, const std::vector<std::string>& sets) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  const auto s = scene::Scene::load_text(kColumn, "thread_count.toml", sets);
+  DemSolver solver(s, grid_from_scene(s));
+  for (int k = 0; k < 20; ++k) solver.advance(1e-3);
+  omp_set_num_threads(before);
+  const auto c = solver.report()["effects"]["contacts"];
+  EXPECT_GT(c["listed_pairs"].get<uint64_t>(), 16384u);
+  EXPECT_GT(c["contacts"].get<uint64_t>(), 1000u);
+  std::printf("%d thread(s): %llu touching pairs and %llu wall contacts at the end\n", threads,
+              (unsigned long long)c["contacts"].get<uint64_t>(),
+              (unsigned long long)c["wall_contacts"].get<uint64_t>());
+  return solver.particles();
+}
+
+void expect_same_bits(const std::vector<std::string>& sets) {
+  const Particles one = run(1, sets), two = run(2, sets);
+  ASSERT_EQ(one.size(), 6000u);
+  ASSERT_EQ(two.size(), one.size());
+  size_t moved = 0;
+  for (size_t i = 0; i < one.size(); ++i) {
+    ASSERT_EQ(one.x[i], two.x[i]) << "bead " << i;
+    ASSERT_EQ(one.y[i], two.y[i]) << "bead " << i;
+    ASSERT_EQ(one.z[i], two.z[i]) << "bead " << i;
+    ASSERT_EQ(one.vx[i], two.vx[i]) << "bead " << i;
+    ASSERT_EQ(one.vy[i], two.vy[i]) << "bead " << i;
+    ASSERT_EQ(one.vz[i], two.vz[i]) << "bead " << i;
+    ASSERT_EQ(one.wx[i], two.wx[i]) << "bead " << i;
+    ASSERT_EQ(one.wy[i], two.wy[i]) << "bead " << i;
+    ASSERT_EQ(one.wz[i], two.wz[i]) << "bead " << i;
+    moved += one.wx[i] != 0.0 || one.wy[i] != 0.0;
+  }
+  // Friction acted: most beads spin (the test would pass trivially on a bed that never touched).
+  EXPECT_GT(moved, one.size() / 2);
+}
+
+TEST(ThreadCount, HertzMindlinGivesTheSameBitsOnOneThreadAndTwo) {
+  expect_same_bits({"contacts.model=\"hertz_mindlin\"", "contacts.youngs_modulus=5e6",
+                    "contacts.poisson_ratio=0.25"});
+}
+
+TEST(ThreadCount, LinearSpringDashpotGivesTheSameBitsOnOneThreadAndTwo) {
+  expect_same_bits({"contacts.model=\"linear_spring_dashpot\"", "contacts.stiffness=1000"});
+}
+
+// Rolling friction keeps the per-pair results on one thread too: still the same bits.
+TEST(ThreadCount, RollingFrictionGivesTheSameBitsOnOneThreadAndTwo) {
+  expect_same_bits({"contacts.model=\"linear_spring_dashpot\"", "contacts.stiffness=1000",
+                    "contacts.rolling_friction=0.02", "contacts.wall_rolling_friction=0.02"});
+}
+
+}  // namespace
+}  // namespace coflux::dem
