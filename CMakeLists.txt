@@ -9,6 +9,23 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
+# The solvers' hot loops (the contact pairs above all) run about 15% faster with the instruction
+# set of the machine that builds them (AVX2 and FMA on x86-64): the DEM against LIGGGHTS
+# (bench/dem_vs_liggghts.sh) measured 7.3e6 particle-steps/s generic, 8.5e6 native. Results stay
+# deterministic for a build and thread count; a record replays bit for bit on the build that made
+# it. Building binaries for other machines: -DCOFLUX_ARCH=x86-64-v2 (or "" for the compiler's
+# default).
+set(COFLUX_ARCH "native" CACHE STRING "-march= of every target (empty: the compiler's default)")
+if(COFLUX_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-march=${COFLUX_ARCH}" COFLUX_HAS_MARCH)
+  if(COFLUX_HAS_MARCH)
+    add_compile_options("-march=${COFLUX_ARCH}")
+  else()
+    message(WARNING "the compiler refuses -march=${COFLUX_ARCH}: building for its default")
+  endif()
+endif()
+
 option(COFLUX_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 if(COFLUX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -24,8 +24,10 @@ double ColumnCells::circle_rectangle_area(double cx, double cy, double r, double
   };
   std::vector<double> cuts{a, b};
   for (double y : {y0, y1})
-    if (std::abs(y - cy) <= r) {  // tangent too: the branch changes at x = cx
-      const double w = std::sqrt(r * r - (y - cy) * (y - cy));
+    if (const double d = std::abs(y - cy); d <= r) {  // tangent too: the branch changes at x = cx
+      // (r - d)(r + d), not r^2 - d^2: exactly 0 at a tangent, where a fused multiply-add would
+      // leave r^2's rounding error, a root of a tiny negative (NaN) and no cut at x = cx.
+      const double w = std::sqrt(std::max(0.0, (r - d) * (r + d)));
       for (double x : {cx - w, cx + w})
         if (x > a && x < b) cuts.push_back(x);
     }

@@ -163,6 +163,22 @@ void Coupler::record(uint64_t k, const msgs::Balance& b) {
   snapshot_by_step_.erase(snapshot_by_step_.begin(), snapshot_by_step_.upper_bound(k));
 }
 
+void Coupler::check_local_processes(steady_clock::time_point now) {
+  if (now - processes_checked_ < kProcessCheck) return;
+  processes_checked_ = now;
+  for (const auto& [role, proc] : node_process_) {
+    if (reports_.count(role) || host_.empty() || proc.first != host_) continue;
+    if (msgs::local_process_state(proc.second) != msgs::ProcessState::gone) {
+      gone_since_.erase(role);
+      continue;
+    }
+    const auto since = gone_since_.emplace(role, now).first->second;
+    if (now - since > kProcessGrace)
+      throw RunFailure(std::string(msgs::role_name(role)) + " died: process " +
+                       std::to_string(proc.second) + " is gone (killed or crashed?)");
+  }
+}
+
 std::vector<msgs::NodeStatus> Coupler::take_status() {
   std::vector<msgs::NodeStatus> out;
   const auto now = steady_clock::now();
@@ -193,6 +209,7 @@ std::vector<msgs::NodeStatus> Coupler::take_status() {
       throw RunFailure(std::string(msgs::role_name(s.data.role)) + " failed: " + s.data.message);
     out.push_back(std::move(s.data));
   }
+  if (watch_processes_) check_local_processes(now);
   if (!lapsed_since_.empty()) {
     // Every node's writer alive again: the lapse was a stall, not a death.
     if (status_in_.alive_writers() >= instance_role_.size()) lapsed_since_.clear();
@@ -225,6 +242,17 @@ std::vector<msgs::NodeStatus> Coupler::take_status() {
   return out;
 }
 
+void Coupler::refuse(const std::string& why) {
+  // The other node may still be starting: give it a moment to match the command topic and
+  // hear the stop too (the topic keeps no history for late readers), rather than leave it
+  // waiting for a handshake that will not come.
+  stop_nodes(first_step_);
+  msgs::wait_until(bus_, seconds(2), [&] { return commands_.matched_readers() >= 2; });
+  stop_nodes(first_step_);
+  commands_.wait_for_acks(seconds(1));
+  throw RunFailure(why);
+}
+
 void Coupler::handshake() {
   std::set<Role> ready;
   const auto timeout = seconds_key(scene_, "coupling.ready_timeout");
@@ -233,17 +261,16 @@ void Coupler::handshake() {
       if (st.state != NodeState::ready) continue;
       const char* who = msgs::role_name(st.role);
       if (st.scene_hash != scene_.hash())
-        throw RunFailure(
+        refuse(
             fmt::format("refusing to start: {} runs scene {:016x} but the coupler has {:016x} (the "
                         "nodes were given "
                         "different scene files or --set overrides)",
                         who, st.scene_hash, scene_.hash()));
       if (st.grid_hash != grid_hash_)
-        throw RunFailure(
-            fmt::format("refusing to start: {} has grid {:016x} but the coupler has {:016x}", who,
-                        st.grid_hash, grid_hash_));
+        refuse(fmt::format("refusing to start: {} has grid {:016x} but the coupler has {:016x}",
+                           who, st.grid_hash, grid_hash_));
       if (st.step != first_step_)
-        throw RunFailure(fmt::format(
+        refuse(fmt::format(
             "refusing to start: {} would start at step {} but the coupler at step {} (resumed "
             "from different checkpoints, or one process without --resume?)",
             who, st.step, first_step_));
@@ -329,6 +356,7 @@ void Coupler::stop_nodes(uint64_t k) {
 }
 
 void Coupler::finish() {
+  watch_processes_ = false;  // the nodes now exit, after their last status
   stop_nodes(steps_done_);
   msgs::wait_until(bus_, seconds(10), [&] {
     for (const auto& st : take_status())
@@ -363,6 +391,7 @@ void Coupler::progress(uint64_t k, uint64_t n, double t, bool last) {
 int Coupler::run() {
   try {
     handshake();
+    watch_processes_ = true;
     const double dt = scene_.get_double("coupling.interval");
     const uint64_t n = msgs::coupling_steps(scene_);
     if (n == 0) scene_.fail("scene.duration", "is shorter than one coupling interval");

@@ -38,6 +38,9 @@ class Coupler {
 
  private:
   void handshake();
+  // Stops both nodes, including one that matches the command topic within the next 2 s, and
+  // throws RunFailure(why).
+  [[noreturn]] void refuse(const std::string& why);
   // Sends step k's command (checkpoint: asking both nodes for a checkpoint first).
   void release(uint64_t k, double t, double dt, const Eigen::Vector3d& source, bool checkpoint);
   // Until both nodes have reported step k and its fields for the record are in.
@@ -79,6 +82,15 @@ class Coupler {
   // process (msgs/local_process.hpp).
   std::map<msgs::Role, std::pair<std::string, int>> node_process_;
   std::string host_ = msgs::this_host();
+  // While the nodes step, a node process on this host that is gone is dead whatever DDS says: it
+  // is looked up every kProcessCheck and named once it has been gone for kProcessGrace (time
+  // for an error status written just before a failing node exits to arrive first). This does
+  // not wait for a lapse to reach the status reader, which under load has once not come.
+  bool watch_processes_ = false;
+  static constexpr std::chrono::milliseconds kProcessCheck{200}, kProcessGrace{500};
+  std::chrono::steady_clock::time_point processes_checked_{};
+  std::map<msgs::Role, std::chrono::steady_clock::time_point> gone_since_;
+  void check_local_processes(std::chrono::steady_clock::time_point now);
   std::map<msgs::Role, nlohmann::json> reports_;
   std::map<msgs::Role, double> node_wall_;
   std::string scheme_;

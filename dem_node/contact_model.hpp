@@ -49,11 +49,14 @@ struct PairPass {
   Eigen::Vector3d* shear;  // per pair, the tangential spring history, m
   PairResult* out;
   const PeriodicBox* periodic = nullptr;  // set when some axis is periodic: nearest images
-  // Set on one thread: each pair's force and torques are added to both particles at once, and
-  // `out` is not written. Each particle then receives its pairs in ascending k, the order the
-  // per-particle gather sums them in, so the result is the same to the bit, without the pass
-  // over the pair results.
+  // Set: each pair's force and torques are added to both particles as it goes, and `out` is not
+  // written, except for the pairs `deferred` marks: those were computed before, into `out`, and
+  // only their first particle gets its share now (contacts.cpp explains the order, which makes the
+  // result the same to the bit on any thread count).
   Forces* scatter = nullptr;
+  const uint8_t* deferred = nullptr;
+  // Set: the pass visits pairs index[begin..end) rather than begin..end.
+  const uint32_t* index = nullptr;
 };
 
 class ContactModel {
@@ -99,11 +102,22 @@ class ContactModelBase : public ContactModel {
   uint64_t pass(const Particles& p, const PairPass& q, size_t begin, size_t end, double h) const {
     const Model& model = static_cast<const Model&>(*this);
     uint64_t touching = 0;
-    for (size_t k = begin; k < end; ++k) {
+    for (size_t e = begin; e < end; ++e) {
+      const size_t k = q.index ? q.index[e] : e;
       const uint32_t i = q.first[k], j = q.second[k];
+      const double ri = 0.5 * p.diameter[i];
+      if constexpr (kScatter) {
+        if (q.deferred && q.deferred[k]) {
+          const PairResult& r = q.out[k];
+          Forces& o = *q.scatter;
+          o.fx[i] += r.fx, o.fy[i] += r.fy, o.fz[i] += r.fz;
+          o.tx[i] += ri * r.mx, o.ty[i] += ri * r.my, o.tz[i] += ri * r.mz;
+          continue;
+        }
+      }
       double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i];
       if (q.periodic) q.periodic->nearest_image(dx, dy, dz);
-      const double ri = 0.5 * p.diameter[i], rj = 0.5 * p.diameter[j], reach = ri + rj;
+      const double rj = 0.5 * p.diameter[j], reach = ri + rj;
       const double d2 = dx * dx + dy * dy + dz * dz;
       // Most listed pairs of a bed are near but apart: those cost no square root.
       if (d2 >= reach * reach || d2 == 0) {

@@ -124,50 +124,141 @@ void Contacts::index_pairs(size_t n) {
 void Contacts::renumber(const std::vector<uint32_t>& new_index) {
   list_.renumber(new_index);
   if (!walls_.empty()) compact(wall_shear_, new_index, walls_.size());
-  indexed_rebuild_ = UINT64_MAX;  // the pair index is by particle: build it anew
+  indexed_rebuild_ = planned_rebuild_ = UINT64_MAX;  // both are by particle: build them anew
+}
+
+void Contacts::plan_scatter(size_t n, size_t threads) {
+  const size_t np = list_.pairs();
+  const auto& first = list_.first();
+  const auto& second = list_.second();
+  // Ranges of particles with about the same number of pairs each (the list is sorted by first).
+  range_start_.assign(threads + 1, uint32_t(n));
+  block_start_.assign(threads + 1, uint32_t(np));
+  range_start_[0] = block_start_[0] = 0;
+  for (size_t t = 1; t < threads; ++t) {
+    const uint32_t s = np > 0 ? std::max(first[np * t / threads], range_start_[t - 1]) : 0;
+    range_start_[t] = s;
+    block_start_[t] = uint32_t(std::lower_bound(first.begin(), first.end(), s) - first.begin());
+  }
+  deferred_.assign(np, 0);
+  crossing_.clear();
+  from_below_start_.assign(threads + 1, 0);
+  for (size_t t = 0; t < threads; ++t)
+    for (uint32_t k = block_start_[t]; k < block_start_[t + 1]; ++k)
+      if (second[k] >= range_start_[t + 1]) {
+        deferred_[k] = 1;
+        crossing_.push_back(k);
+      }
+  // The crossing pairs again, grouped by the range of their second, each group ascending in k.
+  auto range_of = [&](uint32_t i) {
+    return size_t(std::upper_bound(range_start_.begin(), range_start_.end() - 1, i) -
+                  range_start_.begin()) -
+           1;
+  };
+  for (uint32_t k : crossing_) ++from_below_start_[range_of(second[k]) + 1];
+  for (size_t t = 0; t < threads; ++t) from_below_start_[t + 1] += from_below_start_[t];
+  from_below_.resize(crossing_.size());
+  std::vector<uint32_t> fill(from_below_start_.begin(), from_below_start_.end() - 1);
+  for (uint32_t k : crossing_) from_below_[fill[range_of(second[k])]++] = k;
+  planned_rebuild_ = list_.rebuilds();
+  planned_threads_ = threads;
+}
+
+// Without rolling friction, the pass adds each pair's force to its two particles as it goes. Each
+// particle must receive its pairs in ascending k whatever the thread count, for the same bits.
+// Particle i's pairs in k order are: those with a first below i's range (crossing from below),
+// those inside its range, then those with a second above it (crossing to above), because the
+// list is sorted by (first, second). So with the particles cut into one range per thread,
+//   1. the crossing pairs are computed first, into pair_, shared out among the threads;
+//   2. each thread then adds to its range the crossing pairs from below, and passes over its own
+//      block of pairs (first in its range) in k order, scattering the pairs inside its range and
+//      adding the stored crossing ones to their first.
+// Each thread writes only its own range's particles: no races, and on one thread nothing crosses.
+uint64_t Contacts::scatter_pairs(const Particles& p, Forces& f, double h, size_t threads) {
+  const size_t n = p.size();
+  if (planned_rebuild_ != list_.rebuilds() || planned_threads_ != threads ||
+      deferred_.size() != list_.pairs() || range_start_.back() != n)
+    plan_scatter(n, threads);
+  const ContactModel& model = *model_;
+  PairPass pass{list_.first().data(), list_.second().data(), list_.shear().data(), pair_.data(),
+                box_.any() ? &box_ : nullptr};
+  if (threads == 1) {
+    pass.scatter = &f;
+    return model.pair_forces(p, pass, 0, list_.pairs(), h);
+  }
+  uint64_t touching = 0;
+  const size_t nc = crossing_.size();
+#pragma omp parallel reduction(+ : touching)
+  {
+    const size_t id = size_t(omp_get_thread_num()), nt = size_t(omp_get_num_threads());
+    PairPass crossing = pass;
+    crossing.index = crossing_.data();
+    for (size_t t = id; t < threads; t += nt)
+      touching += model.pair_forces(p, crossing, nc * t / threads, nc * (t + 1) / threads, h);
+#pragma omp barrier
+    PairPass own = pass;
+    own.scatter = &f;
+    own.deferred = deferred_.data();
+    const uint32_t* second = list_.second().data();
+    for (size_t t = id; t < threads; t += nt) {
+      for (uint32_t e = from_below_start_[t]; e < from_below_start_[t + 1]; ++e) {
+        const uint32_t k = from_below_[e], j = second[k];
+        const PairResult& r = pair_[k];
+        const double rj = 0.5 * p.diameter[j];
+        f.fx[j] -= r.fx, f.fy[j] -= r.fy, f.fz[j] -= r.fz;
+        f.tx[j] += rj * r.mx, f.ty[j] += rj * r.my, f.tz[j] += rj * r.mz;
+      }
+      touching += model.pair_forces(p, own, block_start_[t], block_start_[t + 1], h);
+    }
+  }
+  return touching;
 }
 
 void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
   const size_t n = p.size();
   list_.update(p);
   const size_t np = list_.pairs();
-  if (indexed_rebuild_ != list_.rebuilds() || incident_start_.size() != n + 1 ||
-      incident_.size() != 2 * np) {
-    index_pairs(n);
-    pair_.resize(np);
-    if (rolling_mu_ > 0)
-      for (auto* v : {&prx_, &pry_, &prz_}) v->resize(np);
-  }
+  if (pair_.size() != np) pair_.resize(np);
   const ContactModel& model = *model_;
   const bool rolling = rolling_mu_ > 0;
-  // On one thread the pass adds each pair's force to its two particles itself (same result, see
-  // PairPass); rolling friction needs every pair's force first, so it keeps the per-pair results.
-  const bool scatter =
-      !rolling && wall_rolling_mu_ == 0 && (np <= kParallelFrom || omp_get_max_threads() == 1);
-  const PairPass pass{list_.first().data(), list_.second().data(),        list_.shear().data(),
-                      pair_.data(),         box_.any() ? &box_ : nullptr, scatter ? &f : nullptr};
+  // Rolling friction needs every pair's force before any torque (the cap counts each particle's
+  // contacts): it keeps the per-pair results and a gather per particle.
+  const bool scatter = !rolling && wall_rolling_mu_ == 0;
+  // A parallel region costs more than a small system's whole pass: only large ones fork.
+  const size_t threads = np > kParallelFrom ? size_t(omp_get_max_threads()) : 1;
 
   uint64_t touching = 0;
-  // A parallel region costs more than a small system's whole pass: only large ones fork.
-  if (!scatter && np > kParallelFrom) {
-#pragma omp parallel reduction(+ : touching)
-    {
-      const size_t t = size_t(omp_get_thread_num()), nt = size_t(omp_get_num_threads());
-      touching += model.pair_forces(p, pass, np * t / nt, np * (t + 1) / nt, h);
-    }
+  if (scatter) {
+    touching = scatter_pairs(p, f, h, threads);
   } else {
-    touching = model.pair_forces(p, pass, 0, np, h);
-  }
-  if (rolling || wall_rolling_mu_ > 0) count_coordination(p);
-  if (rolling) {
-    if (np > kParallelFrom) {
-#pragma omp parallel
+    if (indexed_rebuild_ != list_.rebuilds() || incident_start_.size() != n + 1 ||
+        incident_.size() != 2 * np) {
+      index_pairs(n);
+      if (rolling_mu_ > 0)
+        for (auto* v : {&prx_, &pry_, &prz_}) v->resize(np);
+    }
+    const PairPass pass{list_.first().data(), list_.second().data(), list_.shear().data(),
+                        pair_.data(), box_.any() ? &box_ : nullptr};
+    if (threads > 1) {
+#pragma omp parallel reduction(+ : touching)
       {
         const size_t t = size_t(omp_get_thread_num()), nt = size_t(omp_get_num_threads());
-        rolling_torques(p, np * t / nt, np * (t + 1) / nt, h);
+        touching += model.pair_forces(p, pass, np * t / nt, np * (t + 1) / nt, h);
       }
     } else {
-      rolling_torques(p, 0, np, h);
+      touching = model.pair_forces(p, pass, 0, np, h);
+    }
+    count_coordination(p);
+    if (rolling) {
+      if (threads > 1) {
+#pragma omp parallel
+        {
+          const size_t t = size_t(omp_get_thread_num()), nt = size_t(omp_get_num_threads());
+          rolling_torques(p, np * t / nt, np * (t + 1) / nt, h);
+        }
+      } else {
+        rolling_torques(p, 0, np, h);
+      }
     }
   }
 
@@ -180,7 +271,8 @@ void Contacts::add_contact_force(const Particles& p, Forces& f, double h) {
   auto gather = [&](size_t i) {
     const double r = 0.5 * p.diameter[i];
     double fx = f.fx[i], fy = f.fy[i], fz = f.fz[i], tx = f.tx[i], ty = f.ty[i], tz = f.tz[i];
-    for (uint32_t e = inc_start[i]; !scatter && e < inc_start[i + 1]; ++e) {
+    const uint32_t e_begin = scatter ? 0 : inc_start[i], e_end = scatter ? 0 : inc_start[i + 1];
+    for (uint32_t e = e_begin; e < e_end; ++e) {
       const uint32_t k = inc[e] >> 1;
       const PairResult& q = pair_[k];
       if (inc[e] & 1) {  // the pair's second: the opposite force

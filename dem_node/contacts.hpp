@@ -49,9 +49,9 @@ class Contacts final : public Effect {
   void index_pairs(size_t n);
 
   std::vector<Eigen::Vector3d> wall_shear_;  // particle i, wall w at i * walls + w
-  // Per-pair results of the parallel pair pass (force on first, n x F_t), then gathered per
-  // particle over its own pairs in ascending order: no races, and the sum order, hence the result,
-  // does not depend on the thread count.
+  // Per-pair results (force on first, n x F_t): with rolling friction those of every pair, then
+  // gathered per particle over its own pairs in ascending order (no races, and the sum order, hence
+  // the result, does not depend on the thread count); otherwise only those of the crossing pairs.
   std::vector<PairResult> pair_;
   // Rolling friction (contacts.rolling_friction, wall_rolling_friction): the pair's rolling
   // torque on its first (its opposite on the second), computed only when mu_r > 0.
@@ -63,7 +63,17 @@ class Contacts final : public Effect {
   void count_coordination(const Particles& p);
   void rolling_torques(const Particles& p, size_t begin, size_t end, double h);
   std::vector<uint32_t> incident_start_, incident_;
-  uint64_t indexed_rebuild_ = 0;
+  uint64_t indexed_rebuild_ = UINT64_MAX;
+  // The pass that scatters each pair's force as it goes (no rolling friction), on `threads`
+  // threads with the same bits on any count (contacts.cpp). Planned at each list rebuild: the
+  // particle range and pair block of each thread, and the pairs crossing from one range to the
+  // next, computed first (deferred_[k] = 1) and grouped by the range of their second.
+  uint64_t scatter_pairs(const Particles& p, Forces& f, double h, size_t threads);
+  void plan_scatter(size_t n, size_t threads);
+  std::vector<uint32_t> range_start_, block_start_, crossing_, from_below_start_, from_below_;
+  std::vector<uint8_t> deferred_;
+  uint64_t planned_rebuild_ = UINT64_MAX;
+  size_t planned_threads_ = 0;
   uint64_t contacts_found_ = 0, wall_contacts_found_ = 0, pairs_checked_ = 0;
   uint64_t contacts_now_ = 0, wall_contacts_now_ = 0;
 };

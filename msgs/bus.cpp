@@ -122,6 +122,11 @@ void Publisher<T>::write(const T& msg) {
 }
 
 template <class T>
+bool Publisher<T>::wait_for_acks(std::chrono::milliseconds timeout) {
+  return dds_wait_for_acks(writer_, DDS_MSECS(timeout.count())) == DDS_RETCODE_OK;
+}
+
+template <class T>
 uint32_t Publisher<T>::matched_readers() const {
   dds_publication_matched_status_t st;
   check(dds_get_publication_matched_status(writer_, &st), "dds_get_publication_matched_status");

@@ -69,6 +69,9 @@ class Publisher {
   explicit Publisher(Bus& bus, Channel channel = Channel::exchange);
   void write(const T& msg);
   uint32_t matched_readers() const;
+  // Blocks until every matched reader acknowledged what was written, or the timeout passes; true
+  // when all did.
+  bool wait_for_acks(std::chrono::milliseconds timeout);
 
  private:
   int32_t topic_ = 0;

@@ -55,10 +55,34 @@ void NodeLink::announce(NodeState state, uint64_t step, const Vec3& impulse,
 
 void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<bool()>& ready,
                          uint64_t first_step) {
+  // A coupler that refuses the run (its peer's scene differs, say) stops it before this node is
+  // ready, and may be gone by then: its stop, or its disappearance, ends the wait.
+  bool matched = false;
+  const Expected e{bus_.run_id(), first_step, grid_hash_, 0};
   const bool ok = wait_until(bus_, timeout, [&] {
     if (interrupted()) throw LinkError("interrupted before the run started");
+    for (auto& s : commands_.take()) {
+      if (!s.valid) continue;
+      if (auto why = check(s.data, e); !why.empty()) {
+        spdlog::warn("dropped a StepCommand: {}", why);
+        continue;
+      }
+      if (s.data.command == Command::stop)
+        throw LinkError("the coupler stopped the run before it started (see its log)");
+      pending_.push_back(std::move(s.data));
+    }
+    if (commands_.matched_writers() >= 1) {
+      matched = true;
+      coupler_lapsed_since_.reset();
+    } else if (matched) {
+      const auto now = std::chrono::steady_clock::now();
+      if (!coupler_lapsed_since_) coupler_lapsed_since_ = now;
+      if (now - *coupler_lapsed_since_ > kCouplerGrace)
+        throw LinkError("the coupler left before the run started (see its log)");
+    }
     return status_.matched_readers() >= 1 && commands_.matched_writers() >= 1 && ready();
   });
+  coupler_lapsed_since_.reset();
   if (!ok)
     throw LinkError("no coupler or peer found within " + std::to_string(timeout.count() / 1000.0) +
                     " s (is the coupler running with the same run id and DDS configuration?)");

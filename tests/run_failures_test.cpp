@@ -105,7 +105,8 @@ TEST(RunFailures, KilledDemNodeIsNoticedWithinThreeSeconds) {
   while (alive(coupler) && steady_clock::now() - killed_at < seconds(10))
     std::this_thread::sleep_for(milliseconds(10));
   const double noticed_s = duration<double>(steady_clock::now() - killed_at).count();
-  EXPECT_LT(noticed_s, 3.0) << "the coupler took " << noticed_s << " s to notice";
+  EXPECT_LT(noticed_s, 3.0) << "the coupler took " << noticed_s << " s to notice; its log:\n"
+                            << read_file(out + "/coupler.log");
 
   const auto r = finish_run(*launcher, out, seconds(30));
   EXPECT_NE(r.exit_code, 0);

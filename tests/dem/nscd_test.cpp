@@ -93,7 +93,9 @@ TEST(Nscd, RestingStackSatisfiesTheContactLawsToTheTolerance) {
   EXPECT_EQ(r["contacts"].get<uint64_t>(), 5u);  // four pairs and the floor
   EXPECT_LE(r["residual"].get<double>(), 1e-9);
   EXPECT_EQ(r["unconverged_steps"].get<uint64_t>(), 0u);
-  EXPECT_GT(r["sweeps"].get<int>(), 1);  // a stack needs the sweeps to pass the load down
+  // The load has to pass down the stack, one contact per sweep: more than one sweep a step over
+  // the run (at rest the warm start may need just one; 1,162 in all here).
+  EXPECT_GT(r["sweeps_total"].get<uint64_t>(), 100u * 5u);
 }
 
 TEST(Nscd, SkinTooSmallForTheStepIsRefusedWithTheBound) {

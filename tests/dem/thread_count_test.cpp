@@ -1,6 +1,7 @@
-// The DEM's result does not depend on its thread count, to the bit. On one thread the pair pass
-// adds each contact force to its two particles as it goes; on two it stores the pair forces and
-// each particle then gathers its own, in the same order (dem_node/contact_model.hpp, PairPass). A
+// The DEM's result does not depend on its thread count, to the bit. The pair pass adds each contact
+// force to its two particles as it goes; on more threads, the pairs that cross from one thread's
+// particles to the next are computed first and added in their place in the order
+// (dem_node/contacts.cpp); with rolling friction each particle gathers its stored pairs instead. A
 // bed of 6,000 beads on an fcc lattice (36,000 listed pairs: above the size at which the pass
 // forks) falls onto the floor and against the column's wall for 20 ms, with friction, so that
 // contacts are made, held, slid and broken. Positions, velocities and spins must agree exactly.
@@ -68,38 +69,47 @@ Particles run(int threads, const std::vector<std::string>& sets) {
   return solver.particles();
 }
 
-void expect_same_bits(const std::vector<std::string>& sets) {
-  const Particles one = run(1, sets), two = run(2, sets);
-  ASSERT_EQ(one.size(), 6000u);
+void expect_same_bits(const std::vector<std::string>& sets, const Particles& one, int threads) {
+  const Particles two = run(threads, sets);
   ASSERT_EQ(two.size(), one.size());
   size_t moved = 0;
   for (size_t i = 0; i < one.size(); ++i) {
-    ASSERT_EQ(one.x[i], two.x[i]) << "bead " << i;
-    ASSERT_EQ(one.y[i], two.y[i]) << "bead " << i;
-    ASSERT_EQ(one.z[i], two.z[i]) << "bead " << i;
-    ASSERT_EQ(one.vx[i], two.vx[i]) << "bead " << i;
-    ASSERT_EQ(one.vy[i], two.vy[i]) << "bead " << i;
-    ASSERT_EQ(one.vz[i], two.vz[i]) << "bead " << i;
-    ASSERT_EQ(one.wx[i], two.wx[i]) << "bead " << i;
-    ASSERT_EQ(one.wy[i], two.wy[i]) << "bead " << i;
-    ASSERT_EQ(one.wz[i], two.wz[i]) << "bead " << i;
+    SCOPED_TRACE(std::to_string(threads) + " threads, bead " + std::to_string(i));
+    ASSERT_EQ(one.x[i], two.x[i]);
+    ASSERT_EQ(one.y[i], two.y[i]);
+    ASSERT_EQ(one.z[i], two.z[i]);
+    ASSERT_EQ(one.vx[i], two.vx[i]);
+    ASSERT_EQ(one.vy[i], two.vy[i]);
+    ASSERT_EQ(one.vz[i], two.vz[i]);
+    ASSERT_EQ(one.wx[i], two.wx[i]);
+    ASSERT_EQ(one.wy[i], two.wy[i]);
+    ASSERT_EQ(one.wz[i], two.wz[i]);
     moved += one.wx[i] != 0.0 || one.wy[i] != 0.0;
   }
   // Friction acted: most beads spin (the test would pass trivially on a bed that never touched).
   EXPECT_GT(moved, one.size() / 2);
 }
 
-TEST(ThreadCount, HertzMindlinGivesTheSameBitsOnOneThreadAndTwo) {
+// Two threads (the machine's cores) and three (more ranges than cores, so a range boundary falls
+// where the two-thread run has none).
+void expect_same_bits(const std::vector<std::string>& sets) {
+  const Particles one = run(1, sets);
+  ASSERT_EQ(one.size(), 6000u);
+  expect_same_bits(sets, one, 2);
+  expect_same_bits(sets, one, 3);
+}
+
+TEST(ThreadCount, HertzMindlinGivesTheSameBitsOnOneTwoAndThreeThreads) {
   expect_same_bits({"contacts.model=\"hertz_mindlin\"", "contacts.youngs_modulus=5e6",
                     "contacts.poisson_ratio=0.25"});
 }
 
-TEST(ThreadCount, LinearSpringDashpotGivesTheSameBitsOnOneThreadAndTwo) {
+TEST(ThreadCount, LinearSpringDashpotGivesTheSameBitsOnOneTwoAndThreeThreads) {
   expect_same_bits({"contacts.model=\"linear_spring_dashpot\"", "contacts.stiffness=1000"});
 }
 
 // Rolling friction keeps the per-pair results on one thread too: still the same bits.
-TEST(ThreadCount, RollingFrictionGivesTheSameBitsOnOneThreadAndTwo) {
+TEST(ThreadCount, RollingFrictionGivesTheSameBitsOnOneTwoAndThreeThreads) {
   expect_same_bits({"contacts.model=\"linear_spring_dashpot\"", "contacts.stiffness=1000",
                     "contacts.rolling_friction=0.02", "contacts.wall_rolling_friction=0.02"});
 }
