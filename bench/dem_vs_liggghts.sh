@@ -3,8 +3,9 @@
 # 20,000 beads of the 42.3 mm column, Hertz-Mindlin E = 5e6 Pa, nu = 0.25, e = 0.9, mu = 0.3,
 # dt = 2e-5 s, gravity, no fluid, 10,000 steps (bench/liggghts/in.settled_bed and
 # bench/dem_settled_bed_bench.cpp). Prints each code's particle-steps per second, the median of
-# three runs, for 1 and 2 threads (coflux: OMP_NUM_THREADS; LIGGGHTS: serial, and mpirun -np 2
-# when mpirun is there), and on its last line `ratio R`, coflux over LIGGGHTS on one thread each.
+# RUNS runs (3 unless set; the runs take turns, see below), for 1 and 2 threads (coflux:
+# OMP_NUM_THREADS; LIGGGHTS: serial, and mpirun -np 2 when mpirun is there), and on its last line
+# `ratio R`, coflux over LIGGGHTS on one thread each.
 #
 #   bench/dem_vs_liggghts.sh [BUILD_DIR] [WORK_DIR]     # defaults: build, /tmp/coflux-dem-vs-liggghts
 #   STEPS=2000 RUNS=1 bench/dem_vs_liggghts.sh           # a quick look
@@ -95,27 +96,35 @@ liggghts_run() {  # procs
     "$(cpu_rate "$n" "$steps" "$work/time.txt")"
 }
 
-# name label command...: runs the command $runs times, prints the medians, keeps the wall one.
-declare -A figure
-measure() {
-  local name=$1 label=$2
-  shift 2
-  local rows
-  rows=$(for k in $(seq "$runs"); do "$@"; done)
-  figure[$name]=$(awk '{ print $1 }' <<< "$rows" | median)
-  local cpu
-  cpu=$(awk '{ print $2 }' <<< "$rows" | median)
-  printf "%-24s %12.4g particle-steps/s   (per CPU second: %.4g; median of %d)\n" "$label" \
-    "${figure[$name]}" "$cpu" "$runs"
+# The runs of the four configurations take turns (coflux 1, LIGGGHTS 1, coflux 2, LIGGGHTS 2, then
+# again), so that a change in the machine's load (a shared host: the same run can vary by 30% from
+# one minute to the next here) falls on all of them alike rather than on whichever ran then.
+declare -A figure rows
+names=(coflux1 liggghts1 coflux2)
+command -v mpirun > /dev/null && names+=(liggghts2)
+run_one() {
+  case $1 in
+    coflux1) coflux 1 ;;
+    coflux2) coflux 2 ;;
+    liggghts1) liggghts_run 1 ;;
+    liggghts2) liggghts_run 2 ;;
+  esac
 }
+for k in $(seq "$runs"); do
+  for name in "${names[@]}"; do rows[$name]+="$(run_one "$name")"$'\n'; done
+done
+declare -A label=([coflux1]="coflux 1 thread:" [coflux2]="coflux 2 threads:"
+  [liggghts1]="LIGGGHTS serial:" [liggghts2]="LIGGGHTS mpirun -np 2:")
 
 echo "$(grep -c -v '^#' "$bed") beads, $steps steps, load average $(cut -d' ' -f1-3 /proc/loadavg)"
-measure coflux1 "coflux 1 thread:" coflux 1
-measure coflux2 "coflux 2 threads:" coflux 2
-measure liggghts1 "LIGGGHTS serial:" liggghts_run 1
-if command -v mpirun > /dev/null; then
-  measure liggghts2 "LIGGGHTS mpirun -np 2:" liggghts_run 2
-fi
+for name in coflux1 coflux2 liggghts1 liggghts2; do
+  [ -n "${rows[$name]:-}" ] || continue
+  figure[$name]=$(awk 'NF { print $1 }' <<< "${rows[$name]}" | median)
+  cpu=$(awk 'NF { print $2 }' <<< "${rows[$name]}" | median)
+  printf "%-24s %12.4g particle-steps/s   (per CPU second: %.4g; median of %d; runs: %s)\n" \
+    "${label[$name]}" "${figure[$name]}" "$cpu" "$runs" \
+    "$(awk 'NF { printf "%s%.3g", sep, $1; sep = " " }' <<< "${rows[$name]}")"
+done
 awk -v c1="${figure[coflux1]}" -v c2="${figure[coflux2]}" -v l1="${figure[liggghts1]}" \
   -v l2="${figure[liggghts2]:-0}" 'BEGIN {
     printf "speed-up on 2 threads: coflux %.2f", c2 / c1
