@@ -22,3 +22,7 @@ target_compile_definitions(coupling_overhead PRIVATE COFLUX_SOURCE_DIR="${COFLUX
 # The immersed sphere's drag, vans alone: C_D as it settles and the wall time of a variant.
 add_executable(sphere_drag_bench sphere_drag_bench.cpp)
 target_link_libraries(sphere_drag_bench PRIVATE coflux_fluid CLI11::CLI11)
+
+# NSCD's pour of 5,000 beads into the 42.3 mm column: Gauss-Seidel sweeps per step and wall time.
+add_executable(nscd_pour_bench nscd_pour_bench.cpp)
+target_link_libraries(nscd_pour_bench PRIVATE coflux_dem CLI11::CLI11 OpenMP::OpenMP_CXX)

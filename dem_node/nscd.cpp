@@ -19,39 +19,32 @@ Nscd::Nscd(const scene::Scene& s, const Grid& g)
       e_{s.get_double("contacts.restitution"), s.get_double("contacts.wall_restitution")},
       mu_{s.get_double("contacts.friction"), s.get_double("contacts.wall_friction")},
       tolerance_(s.get_double("contacts.nscd_tolerance")),
-      max_sweeps_(int(s.get_int("contacts.nscd_max_sweeps"))) {}
+      bounce_speed_(s.get_double("contacts.nscd_bounce_speed")),
+      max_sweeps_(int(s.get_int("contacts.nscd_max_sweeps"))),
+      conjugate_(s.get_string("contacts.nscd_solver") == "nonsmooth_cg") {}
 
-void Nscd::relative_motion(const Particles& p, const Contact& c, double& approach,
-                           Eigen::Vector3d& slip) const {
-  const uint32_t i = c.i;
-  const double ri = 0.5 * p.diameter[i];
-  Eigen::Vector3d v = Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]) +
-                      ri * Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]).cross(c.n);
+void Nscd::relative_motion(const Contact& c, double& approach, Eigen::Vector3d& slip) const {
+  const Body& bi = bodies_[c.i];
+  Eigen::Vector3d v = bi.v + bi.r * bi.w.cross(c.n);
   if (c.j < kWall) {
-    const uint32_t j = c.j;
-    const double rj = 0.5 * p.diameter[j];
-    v -= Eigen::Vector3d(p.vx[j], p.vy[j], p.vz[j]) -
-         rj * Eigen::Vector3d(p.wx[j], p.wy[j], p.wz[j]).cross(c.n);
+    const Body& bj = bodies_[c.j];
+    v -= bj.v - bj.r * bj.w.cross(c.n);
   }
   approach = v.dot(c.n);
   slip = v - approach * c.n;
 }
 
-void Nscd::apply(Particles& p, const Contact& c, double dpn, const Eigen::Vector3d& dpt) const {
+void Nscd::apply(const Contact& c, double dpn, const Eigen::Vector3d& dpt) {
   // Impulse on i: -dpn n + dpt; on j the opposite. Torques r n x dpt on both (as for the soft
   // contacts).
   const Eigen::Vector3d imp = -dpn * c.n + dpt, arm = c.n.cross(dpt);
-  const uint32_t i = c.i;
-  const double ri = 0.5 * p.diameter[i];
-  p.vx[i] += imp.x() / p.mass[i], p.vy[i] += imp.y() / p.mass[i], p.vz[i] += imp.z() / p.mass[i];
-  p.wx[i] += ri * arm.x() / p.inertia[i], p.wy[i] += ri * arm.y() / p.inertia[i],
-      p.wz[i] += ri * arm.z() / p.inertia[i];
+  Body& bi = bodies_[c.i];
+  bi.v += bi.inv_m * imp;
+  bi.w += bi.r_over_inertia * arm;
   if (c.j >= kWall) return;
-  const uint32_t j = c.j;
-  const double rj = 0.5 * p.diameter[j];
-  p.vx[j] -= imp.x() / p.mass[j], p.vy[j] -= imp.y() / p.mass[j], p.vz[j] -= imp.z() / p.mass[j];
-  p.wx[j] += rj * arm.x() / p.inertia[j], p.wy[j] += rj * arm.y() / p.inertia[j],
-      p.wz[j] += rj * arm.z() / p.inertia[j];
+  Body& bj = bodies_[c.j];
+  bj.v -= bj.inv_m * imp;
+  bj.w += bj.r_over_inertia * arm;
 }
 
 void Nscd::renumber(const std::vector<uint32_t>& new_index) {
@@ -80,18 +73,24 @@ void Nscd::renumber(const std::vector<uint32_t>& new_index) {
 void Nscd::gather(const Particles& p, double h) {
   contacts_.clear();
   list_.update(p);
+  bodies_.resize(p.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    const double r = 0.5 * p.diameter[i];
+    bodies_[i] = {Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]),
+                  Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]), 1 / p.mass[i], r, r / p.inertia[i]};
+  }
   // Every listed pair within half the skin takes part (a far one only ever binds if its
   // neighbours push it shut). Newton's law for a new impact, non-penetration for the rest.
   const double reach = 0.5 * list_skin_;
-  auto consider = [&](Contact c, double gap) {
+  auto consider = [&](Contact c, double e, double gap) {
     if (gap > reach) return;
     double a;
     Eigen::Vector3d slip;
-    relative_motion(p, c, a, slip);
+    relative_motion(c, a, slip);
     const uint64_t key = uint64_t(c.i) << 32 | c.j;
     const auto it = std::lower_bound(loaded_before_.begin(), loaded_before_.end(), key);
     const bool lasting = it != loaded_before_.end() && *it == key;
-    c.target = !lasting && a > 0 && gap - h * a <= 0 ? -c.e * a : gap / h;
+    c.target = !lasting && a > bounce_speed_ && gap - h * a <= 0 ? -e * a : gap / h;
     if (lasting && loaded_pn_.size() == loaded_before_.size()) {
       const size_t o = size_t(it - loaded_before_.begin());
       c.pn = loaded_pn_[o];
@@ -109,11 +108,10 @@ void Nscd::gather(const Particles& p, double h) {
               j,
               d / dist,
               0,
-              1 / p.mass[i] + 1 / p.mass[j],
-              1 / p.mass[i] + ri * ri / p.inertia[i] + 1 / p.mass[j] + rj * rj / p.inertia[j],
-              e_[0],
+              1 / (1 / p.mass[i] + 1 / p.mass[j]),
+              1 / (1 / p.mass[i] + ri * ri / p.inertia[i] + 1 / p.mass[j] + rj * rj / p.inertia[j]),
               mu_[0]};
-    consider(c, dist - ri - rj);
+    consider(c, e_[0], dist - ri - rj);
   }
   for (uint32_t i = 0; i < p.size(); ++i) {
     const double r = 0.5 * p.diameter[i];
@@ -122,15 +120,10 @@ void Nscd::gather(const Particles& p, double h) {
       Eigen::Vector3d n;
       const double overlap = walls_[w].overlap(p.x[i], p.y[i], p.z[i], r + reach, n);
       if (overlap <= 0) continue;
-      Contact c{i,
-                kWall + uint32_t(w),
-                n,
-                0,
-                1 / p.mass[i],
-                1 / p.mass[i] + r * r / p.inertia[i],
-                e_[1],
+      Contact c{i,     kWall + uint32_t(w), n,
+                0,     p.mass[i],           1 / (1 / p.mass[i] + r * r / p.inertia[i]),
                 mu_[1]};
-      consider(c, reach - overlap);
+      consider(c, e_[1], reach - overlap);
     }
   }
 }
@@ -150,31 +143,21 @@ void Nscd::apply_impulses(Particles& p, double h) {
     return;
   }
   for (const Contact& c : contacts_)
-    if (c.pn > 0) apply(p, c, c.pn, c.pt);  // the warm start
-  for (int sweep = 1; sweep <= max_sweeps_; ++sweep) {
-    double change = 0, largest = 0;
-    for (Contact& c : contacts_) {
-      double a;
-      Eigen::Vector3d slip;
-      relative_motion(p, c, a, slip);
-      // Normal: the impulse that brings a^+ + e a^- to zero, or none if the contact opens.
-      const double pn = std::max(0.0, c.pn + (a - c.target) / c.inv_mn);
-      const double dpn = pn - c.pn;
-      // Tangential: the impulse that stops the slip, cut to Coulomb's disc |P_t| <= mu P_n. The
-      // slip after the normal update is unchanged (the operator is diagonal).
-      Eigen::Vector3d pt = c.pt - slip / c.inv_mt;
-      const double limit = c.mu * pn, norm = pt.norm();
-      if (norm > limit) pt *= norm > 0 ? limit / norm : 0.0;
-      const Eigen::Vector3d dpt = pt - c.pt;
-      apply(p, c, dpn, dpt);
-      c.pn = pn;
-      c.pt = pt;
-      change = std::max(change, std::abs(dpn) + dpt.norm());
-      largest = std::max(largest, pn + pt.norm());
-    }
-    sweeps_last_ = sweep;
+    if (c.pn > 0) apply(c, c.pn, c.pt);  // the warm start
+  if (conjugate_) directions_.assign(contacts_.size(), Direction{});
+  double previous2 = 0;
+  for (int k = 1; k <= max_sweeps_; ++k) {
+    double change = 0, largest = 0, change2 = 0;
+    sweep(change, largest, change2);
+    if (conjugate_) conjugate(change2, previous2, k == 1);
+    sweeps_last_ = k;
     residual_last_ = largest > 0 ? change / largest : 0.0;
     if (residual_last_ <= tolerance_) break;
+  }
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Body& b = bodies_[i];
+    p.vx[i] = b.v.x(), p.vy[i] = b.v.y(), p.vz[i] = b.v.z();
+    p.wx[i] = b.w.x(), p.wy[i] = b.w.y(), p.wz[i] = b.w.z();
   }
   sweeps_total_ += uint64_t(sweeps_last_);
   order_.clear();
@@ -195,6 +178,60 @@ void Nscd::apply_impulses(Particles& p, double h) {
   loaded_pn_.swap(pn_now_);
   loaded_pt_.swap(pt_now_);
   if (residual_last_ > tolerance_) ++unconverged_;
+}
+
+void Nscd::sweep(double& change, double& largest, double& change2) {
+  for (size_t k = 0; k < contacts_.size(); ++k) {
+    Contact& c = contacts_[k];
+    double a;
+    Eigen::Vector3d slip;
+    relative_motion(c, a, slip);
+    // Normal: the impulse that brings a^+ + e a^- to zero, or none if the contact opens.
+    const double pn = std::max(0.0, c.pn + (a - c.target) * c.mn);
+    const double dpn = pn - c.pn;
+    // Tangential: the impulse that stops the slip, cut to Coulomb's disc |P_t| <= mu P_n. The
+    // slip after the normal update is unchanged (the operator is diagonal).
+    Eigen::Vector3d pt = c.pt - slip * c.mt;
+    // Compared squared: only a sliding contact waits for the root (a sweep is one chain of
+    // dependent updates, bead after bead).
+    const double limit = c.mu * pn, norm2 = pt.squaredNorm(), norm = std::sqrt(norm2);
+    if (norm2 > limit * limit) pt *= limit / norm;
+    const Eigen::Vector3d dpt = pt - c.pt;
+    apply(c, dpn, dpt);
+    c.pn = pn;
+    c.pt = pt;
+    change = std::max(change, std::abs(dpn) + dpt.norm());
+    largest = std::max(largest, pn + std::min(norm, limit));
+    change2 += dpn * dpn + dpt.squaredNorm();
+    if (conjugate_) directions_[k].step_n = dpn, directions_[k].step_t = dpt;
+  }
+}
+
+void Nscd::conjugate(double change2, double& previous2, bool first) {
+  // The sweep's change is minus the gradient of the nonsmooth CG; beta by Fletcher-Reeves.
+  const double beta = first || previous2 == 0 ? 0.0 : change2 / previous2;
+  previous2 = change2;
+  if (beta > 1) {  // the sweeps are not in a descent along the old direction: restart
+    for (Direction& d : directions_) d.dir_n = 0, d.dir_t.setZero();
+    return;
+  }
+  for (size_t k = 0; k < contacts_.size(); ++k) {
+    Contact& c = contacts_[k];
+    Direction& d = directions_[k];
+    if (beta > 0) {
+      // Along the direction, then back into the cone: every impulse stays admissible.
+      const double pn = std::max(0.0, c.pn + beta * d.dir_n);
+      Eigen::Vector3d pt = c.pt + beta * d.dir_t;
+      pt -= pt.dot(c.n) * c.n;
+      const double limit = c.mu * pn, norm = pt.norm();
+      if (norm > limit) pt *= norm > 0 ? limit / norm : 0.0;
+      apply(c, pn - c.pn, pt - c.pt);
+      c.pn = pn;
+      c.pt = pt;
+    }
+    d.dir_n = beta * d.dir_n + d.step_n;
+    d.dir_t = beta * d.dir_t + d.step_t;
+  }
 }
 
 nlohmann::json Nscd::counters_json() const {

@@ -18,6 +18,19 @@
 // 1/m_t = 1/m_i + r_i^2/I_i + 1/m_j + r_j^2/I_j); sweeps repeat until the largest change of any
 // impulse in a sweep is below contacts.nscd_tolerance times the largest impulse. Walls are bodies
 // of infinite mass, as for the soft models.
+//
+// contacts.nscd_solver = "nonsmooth_cg" (the default) accelerates the sweeps as Silcowitz, Niebe &
+// Erleben's nonsmooth nonlinear conjugate gradient (2010): after each sweep the impulses move on
+// along the previous sweeps' changes, by beta = |change|^2 / |previous change|^2 (restarting when
+// beta > 1), cut back into the Coulomb cone. In a dense bed plain Gauss-Seidel stalls: the load
+// paths through a dozen layers of beads are a slow mode that it corrects by a part in 10^4 per
+// sweep. "gauss_seidel" keeps the plain sweeps (the paper's).
+//
+// contacts.nscd_bounce_speed: an unloaded contact closing slower than this is held shut
+// (non-penetration) rather than bounced by Newton's law. In a resting bed, contacts that a sweep
+// left unloaded reclose at about g h, and bouncing each at e g h keeps a time-stepped bed
+// chattering (real beads do not bounce at such speeds: their restitution falls to zero at low
+// impact speeds, and more so in a liquid). 0 (the default) bounces every impact.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 
@@ -48,30 +61,48 @@ class Nscd final : public Effect {
 
  private:
   struct Contact {
-    uint32_t i, j;          // j == kWall + w for wall w
-    Eigen::Vector3d n;      // unit, from i towards j
-    double target;          // largest approach speed allowed after the impulses, m/s
-    double inv_mn, inv_mt;  // 1/m_eff, 1/m_t
-    double e, mu;
+    uint32_t i, j;      // j == kWall + w for wall w
+    Eigen::Vector3d n;  // unit, from i towards j
+    double target;      // largest approach speed allowed after the impulses, m/s
+    double mn, mt;      // m_eff and m_t (the local Delassus operator's inverse)
+    double mu;
     double pn = 0;  // normal impulse, N s
     Eigen::Vector3d pt = Eigen::Vector3d::Zero();
+  };
+  // What a sweep reads and writes of a particle, in one place (the sweeps visit a particle once
+  // per contact: its velocities, and the divisions by its mass and inertia done once a step).
+  struct Body {
+    Eigen::Vector3d v, w;
+    double inv_m, r, r_over_inertia;
+  };
+  // The last sweep's change of a contact's impulses and the conjugate direction (nonsmooth_cg).
+  struct Direction {
+    double step_n = 0, dir_n = 0;
+    Eigen::Vector3d step_t = Eigen::Vector3d::Zero(), dir_t = Eigen::Vector3d::Zero();
   };
   static constexpr uint32_t kWall = 0x80000000u;
 
   void gather(const Particles& p, double h);
   // Approach speed along n and tangential slip of the contact points, from the current velocities.
-  void relative_motion(const Particles& p, const Contact& c, double& approach,
-                       Eigen::Vector3d& slip) const;
-  void apply(Particles& p, const Contact& c, double dpn, const Eigen::Vector3d& dpt) const;
+  void relative_motion(const Contact& c, double& approach, Eigen::Vector3d& slip) const;
+  void apply(const Contact& c, double dpn, const Eigen::Vector3d& dpt);
+  // One Gauss-Seidel sweep; returns the largest change and the largest impulse, and the sum of
+  // the squared changes.
+  void sweep(double& change, double& largest, double& change2);
+  // The nonsmooth CG step after a sweep whose squared change is change2.
+  void conjugate(double change2, double& previous2, bool first);
 
   std::vector<Wall> walls_;
   PeriodicBox box_;
   NeighbourList list_;
   double list_skin_;
   double e_[2], mu_[2];
-  double tolerance_;
+  double tolerance_, bounce_speed_;
   int max_sweeps_;
+  bool conjugate_;
   std::vector<Contact> contacts_;
+  std::vector<Body> bodies_;
+  std::vector<Direction> directions_;
   // Contacts (i << 32 | j) that carried an impulse in the last step, ascending: those are lasting.
   // Their impulses start the next step's sweeps (warm start): a bed at rest carries the same
   // impulses step after step, so the sweeps then only correct them instead of rebuilding the

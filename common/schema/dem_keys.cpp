@@ -197,6 +197,17 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .gt(0)
               .le(0.1)
               .or_default("1.0e-6"),
+          Key("contacts.nscd_solver", K::String,
+              "nscd: plain projected Gauss-Seidel sweeps, or the sweeps accelerated as a nonsmooth "
+              "nonlinear conjugate gradient (dem_node/nscd.hpp)")
+              .one_of({"gauss_seidel", "nonsmooth_cg"})
+              .or_default(R"("nonsmooth_cg")"),
+          Key("contacts.nscd_bounce_speed", K::Double,
+              "nscd: an unloaded contact closing slower than this is held shut instead of "
+              "bounced (0: every impact bounces by the restitution)")
+              .ge(0)
+              .or_default("0.0")
+              .in("m/s"),
           Key("contacts.nscd_max_sweeps", K::Int,
               "nscd: most Gauss-Seidel sweeps per step (a step that needs more is counted)")
               .ge(1)

@@ -16,36 +16,20 @@
 #include "common/scene_grid.hpp"
 #include "dem_node/bed_file.hpp"
 #include "dem_node/dem_solver.hpp"
+#include "tests/dem/pour_column_scene.hpp"
 
 namespace coflux::dem {
 namespace {
 
-const char* kColumn = R"([scene]
-name = "column"
-duration = 0.1
-[domain]
-lo = [0.0, 0.0, 0.0]
-hi = [0.0423, 0.0423, 0.3]
-cells = [4, 4, 24]
-[coupling]
-interval = 1.0e-4
-[fluid]
-density = 1000.0
-viscosity = 1.0e-3
-[particles]
-diameter = 2.0e-3
-density = 2442.0
-init = "lattice"
+const std::string kColumn =
+    test::column_scene("column", 0.1, 0.3, "[4, 4, 24]", 1e-4, R"(init = "lattice"
 lattice_lo = [0.0, 0.0, 0.0]
 lattice_hi = [0.0423, 0.0423, 0.3]
 [dem]
 substeps = 100
 [contacts]
 model = "hertz_mindlin"
-[walls]
-cylinder_axis = [0.02115, 0.02115]
-cylinder_radius = 0.02115
-)";
+)");
 
 TEST(InitialState, LatticeFillsTheColumnBottomUpWithoutOverlap) {
   const auto s = scene::Scene::load_text(kColumn, "column.toml", {"particles.count=2000"});

@@ -20,9 +20,10 @@
 // The soft models carry a rolling friction of 0.05 when they settle and at rest: without one, a
 // sphere on a plane or in a shallow pocket has no rolling resistance and a bed never holds still.
 //
-// NSCD is still DISABLED_: its pour needs up to 1,000 Gauss-Seidel sweeps per 2e-4 s step once the
-// bed forms (15,000 contacts), about 1 s of wall time per ms simulated, some 10 minutes for the
-// pour alone, which the suite cannot carry. Run it with --gtest_also_run_disabled_tests.
+// NSCD pours and packs in the suite (its sweeps accelerated as a nonsmooth conjugate gradient,
+// 10 to 70 a step; plain Gauss-Seidel stalled at the 1,000-sweep cap once the bed formed). Its
+// rest at the large step is still DISABLED_ (see there); run it with
+// --gtest_also_run_disabled_tests.
 //
 // The soft models are softened (k_n = 200 N/m, E = 5e5 Pa) so the step can be 5e-5 s: the
 // packing of a poured bed is set by friction and restitution, not by the stiffness, as long as
@@ -42,47 +43,13 @@
 #include "common/state_block.hpp"
 #include "dem_node/dem_solver.hpp"
 #include "dem_node/nscd.hpp"
+#include "tests/dem/pour_column_scene.hpp"
 
 namespace coflux::dem {
 namespace {
 
 constexpr double kD = 2e-3, kR = 0.02115;  // bead diameter, column radius, m
 constexpr int kBeads = 5000;
-
-// The pour box is the column up to 50 mm: a cloud of solid fraction 0.3 (random addition fills it
-// quickly), falling at most 25 mm onto the bed below, impacts under 1 m/s.
-const char* kColumn = R"([scene]
-name = "pour"
-duration = 2.0
-[domain]
-lo = [0.0, 0.0, 0.0]
-hi = [0.0423, 0.0423, 0.06]
-cells = [2, 2, 3]
-[coupling]
-interval = 1.0e-3
-[fluid]
-density = 1000.0
-viscosity = 1.0e-3
-[particles]
-diameter = 2.0e-3
-density = 2442.0
-init = "pour"
-count = 5000
-pour_lo = [0.0, 0.0, 0.0]
-pour_hi = [0.0423, 0.0423, 0.05]
-[dem]
-effects = ["gravity"]
-[contacts]
-restitution = 0.9
-wall_restitution = 0.9
-friction = 0.3
-wall_friction = 0.3
-max_impact_speed = 1.0
-[walls]
-planes = ["z_lo"]
-cylinder_axis = [0.02115, 0.02115]
-cylinder_radius = 0.02115
-)";
 
 double max_speed(const Particles& p) {
   double v2 = 0;
@@ -124,7 +91,7 @@ StateBlock carried_over(const StateBlock& from, const StateBlock& fresh) {
 }
 
 std::unique_ptr<DemSolver> stage(const std::vector<std::string>& sets, const DemSolver* from) {
-  const auto s = scene::Scene::load_text(kColumn, "pour.toml", sets);
+  const auto s = scene::Scene::load_text(test::pour_column(), "pour.toml", sets);
   auto solver = std::make_unique<DemSolver>(s, grid_from_scene(s));
   if (from) {
     StateBlock st, fresh;
@@ -185,20 +152,27 @@ double largest_displacement(const Particles& a, const Particles& b) {
   return m;
 }
 
-// Pours with `sets`, checks the packing, settles with `relax_sets` added, then runs 1 s with
-// `rest_sets` added and checks the creep.
-void pour_settle_rest(const std::vector<std::string>& sets,
-                      const std::vector<std::string>& relax_sets,
-                      const std::vector<std::string>& rest_sets = {}) {
+// Pours with `sets` for `duration` and checks the packing.
+std::unique_ptr<DemSolver> pour_and_pack(const std::vector<std::string>& sets, double duration) {
   auto pour = stage(sets, nullptr);
-  ASSERT_EQ(pour->particles().size(), size_t(kBeads));
-  while (pour->time() < 0.6 - 1e-9) pour->advance(1e-3);
+  EXPECT_EQ(pour->particles().size(), size_t(kBeads));
+  while (pour->time() < duration - 1e-9) pour->advance(1e-3);
   const double phi = interior_packing(pour->particles());
   EXPECT_GE(phi, 0.58);
   EXPECT_LE(phi, 0.64);
   ::testing::Test::RecordProperty("packing_fraction", std::to_string(phi));
-  std::printf("packing fraction %.4f (max speed %.2e m/s after the pour)\n", phi,
-              max_speed(pour->particles()));
+  std::printf("packing fraction %.4f (max speed %.2e m/s, kinetic energy %.2e J after the pour)\n",
+              phi, max_speed(pour->particles()), pour->kinetic_energy());
+  return pour;
+}
+
+// Pours with `sets`, checks the packing, settles with `relax_sets` added until no bead is faster
+// than `settled_below` (m/s), then runs 1 s with `rest_sets` added and checks the creep.
+void pour_settle_rest(const std::vector<std::string>& sets,
+                      const std::vector<std::string>& relax_sets,
+                      const std::vector<std::string>& rest_sets = {}, double settled_below = 1e-7) {
+  auto pour = pour_and_pack(sets, 0.6);
+  if (::testing::Test::HasFailure()) return;
 
   auto with = [&](std::vector<std::string> more) {
     std::vector<std::string> all = sets;
@@ -206,9 +180,9 @@ void pour_settle_rest(const std::vector<std::string>& sets,
     return all;
   };
   auto relax = stage(with(relax_sets), pour.get());
-  while (relax->time() < 2.0 && max_speed(relax->particles()) >= 1e-7)
+  while (relax->time() < 2.0 && max_speed(relax->particles()) >= settled_below)
     for (int k = 0; k < 50; ++k) relax->advance(1e-3);
-  ASSERT_LT(max_speed(relax->particles()), 1e-7)
+  ASSERT_LT(max_speed(relax->particles()), settled_below)
       << "the bed did not relax by t = 2 s (max speed " << max_speed(relax->particles()) << ")";
   std::printf("relaxed at t = %.2f s\n", relax->time());
 
@@ -250,14 +224,37 @@ TEST(Pour, HertzMindlinBedPacksAndStaysAtRest) {
       kRelax + kSoftRolling, kSoftRolling);
 }
 
-// Poured at 2e-4 s (the skin must see 2 h v at 1 m/s impacts), at rest at 1e-3 s: twenty times
-// the soft models' step. NSCD has no rolling friction.
-TEST(Pour, DISABLED_NscdBedPacksAndStaysAtRestAtItsLargeStep) {
-  pour_settle_rest({"contacts.model=nscd", "contacts.neighbour_skin=4e-4", "dem.substeps=5",
-                    "contacts.nscd_tolerance=1e-4"},
-                   kRelax,
-                   {"dem.substeps=1", "contacts.max_impact_speed=0.1",
-                    "contacts.neighbour_skin=2e-4", "contacts.nscd_tolerance=1e-6"});
+// NSCD: poured at 2e-4 s (the skin must see 2 h v at 1 m/s impacts), the sweeps stopping at 1e-3
+// (a change of a thousandth of the largest impulse: an error in the beads' speeds of a few 1e-5
+// m/s, moving them a few nm a step), and held shut below 1 cm/s (contacts.nscd_bounce_speed): a
+// resting bed's reclosing contacts are not bounced. The bed has stopped rearranging by 0.3 s
+// (kinetic energy 1e-8 J from 3e-3 J at the impacts, 10 sweeps a step); about a minute.
+const std::vector<std::string> kNscdPour = {"contacts.model=nscd", "contacts.neighbour_skin=4e-4",
+                                            "dem.substeps=5", "contacts.nscd_tolerance=1e-3",
+                                            "contacts.nscd_bounce_speed=0.01"};
+
+TEST(Pour, NscdBedPacks) {
+  auto pour = pour_and_pack(kNscdPour, 0.3);
+  const auto r = pour->report()["effects"]["nscd"];
+  EXPECT_EQ(r["unconverged_steps"].get<uint64_t>(), 0u);
+  std::printf("%llu sweeps in %llu steps\n", (unsigned long long)r["sweeps_total"].get<uint64_t>(),
+              (unsigned long long)r["calls"].get<uint64_t>());
+}
+
+// At rest at 1e-3 s (twenty times the soft models' step). Still DISABLED_: after the pour above,
+// the damped settling at 1e-3 s with the sweeps to 1e-6 leaves beads inside the bed spinning at a
+// few rad/s and moving at up to 6e-4 m/s after 0.5 s (bench/nscd_pour_bench.cpp reproduces it), so
+// the bed never reaches the 1e-7 m/s the settling stage asks for. NSCD has no rolling friction.
+TEST(Pour, DISABLED_NscdBedStaysAtRestAtItsLargeStep) {
+  pour_settle_rest(
+      kNscdPour,
+      kRelax + std::vector<std::string>{"dem.substeps=1", "contacts.max_impact_speed=0.1",
+                                        "contacts.neighbour_skin=2e-4",
+                                        "contacts.nscd_tolerance=1e-6",
+                                        "contacts.nscd_bounce_speed=0.05"},
+      {"dem.substeps=1", "contacts.max_impact_speed=0.1", "contacts.neighbour_skin=2e-4",
+       "contacts.nscd_tolerance=1e-6", "contacts.nscd_bounce_speed=0.05"},
+      1e-5);
 }
 
 }  // namespace

@@ -15,26 +15,13 @@
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "dem_node/dem_solver.hpp"
+#include "tests/dem/pour_column_scene.hpp"
 
 namespace coflux::dem {
 namespace {
 
-const char* kColumn = R"([scene]
-name = "thread_count"
-duration = 0.02
-[domain]
-lo = [0.0, 0.0, 0.0]
-hi = [0.0423, 0.0423, 0.12]
-cells = [4, 4, 12]
-[coupling]
-interval = 1.0e-3
-[fluid]
-density = 1000.0
-viscosity = 1.0e-3
-[particles]
-diameter = 2.0e-3
-density = 2442.0
-count = 6000
+const std::string kColumn =
+    test::column_scene("thread_count", 0.02, 0.12, "[4, 4, 12]", 1e-3, R"(count = 6000
 init = "lattice"
 lattice_kind = "fcc"
 lattice_lo = [0.0, 0.0, 0.0]
@@ -42,16 +29,8 @@ lattice_hi = [0.0423, 0.0423, 0.12]
 [dem]
 substeps = 50
 effects = ["gravity"]
-[contacts]
-restitution = 0.9
-wall_restitution = 0.9
-friction = 0.3
-wall_friction = 0.3
-[walls]
-planes = ["z_lo"]
-cylinder_axis = [0.02115, 0.02115]
-cylinder_radius = 0.02115
-)";
+)" + std::string(test::kPaperContacts),
+                       "planes = [\"z_lo\"]\n");
 
 Particles run(int threads, const std::vector<std::string>& sets) {
   const int before = omp_get_max_threads();
