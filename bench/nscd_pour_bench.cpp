@@ -20,6 +20,19 @@
 #include "tests/dem/pour_column_scene.hpp"
 using namespace coflux;
 
+// The deepest overlap of two beads (all pairs: only at printing).
+double deepest_overlap(const dem::Particles& p) {
+  double o = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    for (size_t j = i + 1; j < p.size(); ++j) {
+      const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i], dz = p.z[j] - p.z[i],
+                   r = 0.5 * (p.diameter[i] + p.diameter[j]);
+      if (dx * dx + dy * dy + dz * dz < r * r)
+        o = std::max(o, r - std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+  return o;
+}
+
 // The fastest bead.
 size_t fastest(const dem::Particles& p) {
   size_t b = 0;
@@ -52,12 +65,13 @@ void run(dem::DemSolver& d, double T, int every) {
     double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf(
         "t %.3f wall %.1f sweeps/step %.1f last %d res %.2e contacts %lu unconv %lu KE %.3e "
-        "vmax %.2e m/s moved %.2e m\n  fastest bead at (%.5f %.5f %.5f) m, %.2e m from the wall, v "
+        "vmax %.2e m/s moved %.2e m overlap %.2e m\n  fastest bead at (%.5f %.5f %.5f) m, %.2e m "
+        "from the wall, v "
         "(%.2e %.2e %.2e) m/s, w (%.2e %.2e %.2e) 1/s\n",
         d.time(), w, double(tot - last) / double(calls - last_calls), d.nscd()->last_sweeps(),
         d.nscd()->last_residual(), (unsigned long)d.nscd()->touching(),
         (unsigned long)j["unconverged_steps"].get<uint64_t>(), d.kinetic_energy(),
-        std::hypot(p.vx[f], p.vy[f], p.vz[f]), moved, p.x[f], p.y[f], p.z[f],
+        std::hypot(p.vx[f], p.vy[f], p.vz[f]), moved, deepest_overlap(p), p.x[f], p.y[f], p.z[f],
         0.02115 - std::hypot(p.x[f] - 0.02115, p.y[f] - 0.02115) - 0.5 * p.diameter[f], p.vx[f],
         p.vy[f], p.vz[f], p.wx[f], p.wy[f], p.wz[f]);
     std::fflush(stdout);

@@ -241,10 +241,14 @@ TEST(Pour, NscdBedPacks) {
               (unsigned long long)r["calls"].get<uint64_t>());
 }
 
-// At rest at 1e-3 s (twenty times the soft models' step). Still DISABLED_: after the pour above,
-// the damped settling at 1e-3 s with the sweeps to 1e-6 leaves beads inside the bed spinning at a
-// few rad/s and moving at up to 6e-4 m/s after 0.5 s (bench/nscd_pour_bench.cpp reproduces it), so
-// the bed never reaches the 1e-7 m/s the settling stage asks for. NSCD has no rolling friction.
+// At rest at 1e-3 s (twenty times the soft models' step), the sweeps to 1e-6, contacts closing
+// slower than 5 cm/s held shut. Still DISABLED_, and failing: it runs in about 3 minutes now, but
+// the bed creeps 8.2e-6 m over the second (1e-6 allowed). The damped settling cannot bring every
+// bead under 1e-7 m/s, only under 1e-5 (by 1.35 s; hence the 1e-5 here, the soft models' 1e-7):
+// a bead or two inside the bed keep oscillating in their cages at up to 1e-3 m/s, spinning at a
+// few rad/s about the vertical, while the deepest overlap is 3e-9 m and damping at 50/s should
+// stop them in 0.1 s (bench/nscd_pour_bench prints the fastest bead). Plain Gauss-Seidel does the
+// same. NSCD has no rolling friction.
 TEST(Pour, DISABLED_NscdBedStaysAtRestAtItsLargeStep) {
   pour_settle_rest(
       kNscdPour,
