@@ -245,10 +245,11 @@ TEST(Pour, NscdBedPacks) {
 // slower than 5 cm/s held shut. Still DISABLED_, and failing: it runs in about 3 minutes now, but
 // the bed creeps 8.2e-6 m over the second (1e-6 allowed). The damped settling cannot bring every
 // bead under 1e-7 m/s, only under 1e-5 (by 1.35 s; hence the 1e-5 here, the soft models' 1e-7):
-// a bead or two inside the bed keep oscillating in their cages at up to 1e-3 m/s, spinning at a
-// few rad/s about the vertical, while the deepest overlap is 3e-9 m and damping at 50/s should
-// stop them in 0.1 s (bench/nscd_pour_bench prints the fastest bead). Plain Gauss-Seidel does the
-// same. NSCD has no rolling friction.
+// a bead or two inside the bed keep rolling to and fro in their pockets, like a marble in a bowl
+// (speed up to 1e-3 m/s changing smoothly step by step, a period of about 0.1 s, some 7 um of
+// amplitude, spinning a few rad/s), while the deepest overlap is 3e-9 m and the damping at 50/s
+// should stop them in 0.1 s: something feeds them (bench/nscd_pour_bench prints the fastest bead).
+// Plain Gauss-Seidel does the same. NSCD has no rolling friction.
 TEST(Pour, DISABLED_NscdBedStaysAtRestAtItsLargeStep) {
   pour_settle_rest(
       kNscdPour,
