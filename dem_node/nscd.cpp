@@ -180,6 +180,19 @@ void Nscd::apply_impulses(Particles& p, double h) {
   if (residual_last_ > tolerance_) ++unconverged_;
 }
 
+namespace {
+
+// Cuts a tangential impulse to Coulomb's disc |P_t| <= limit; returns its length before the cut.
+// Compared squared, so that a sticking contact does not wait for the root (a sweep is one chain of
+// dependent updates, bead after bead).
+double cut_to_disc(Eigen::Vector3d& pt, double limit) {
+  const double norm2 = pt.squaredNorm(), norm = std::sqrt(norm2);
+  if (norm2 > limit * limit) pt *= limit / norm;
+  return norm;
+}
+
+}  // namespace
+
 void Nscd::sweep(double& change, double& largest, double& change2) {
   for (size_t k = 0; k < contacts_.size(); ++k) {
     Contact& c = contacts_[k];
@@ -192,10 +205,7 @@ void Nscd::sweep(double& change, double& largest, double& change2) {
     // Tangential: the impulse that stops the slip, cut to Coulomb's disc |P_t| <= mu P_n. The
     // slip after the normal update is unchanged (the operator is diagonal).
     Eigen::Vector3d pt = c.pt - slip * c.mt;
-    // Compared squared: only a sliding contact waits for the root (a sweep is one chain of
-    // dependent updates, bead after bead).
-    const double limit = c.mu * pn, norm2 = pt.squaredNorm(), norm = std::sqrt(norm2);
-    if (norm2 > limit * limit) pt *= limit / norm;
+    const double limit = c.mu * pn, norm = cut_to_disc(pt, limit);
     const Eigen::Vector3d dpt = pt - c.pt;
     apply(c, dpn, dpt);
     c.pn = pn;
@@ -222,9 +232,7 @@ void Nscd::conjugate(double change2, double& previous2, bool first) {
       // Along the direction, then back into the cone: every impulse stays admissible.
       const double pn = std::max(0.0, c.pn + beta * d.dir_n);
       Eigen::Vector3d pt = c.pt + beta * d.dir_t;
-      pt -= pt.dot(c.n) * c.n;
-      const double limit = c.mu * pn, norm = pt.norm();
-      if (norm > limit) pt *= norm > 0 ? limit / norm : 0.0;
+      cut_to_disc(pt, c.mu * pn);
       apply(c, pn - c.pn, pt - c.pt);
       c.pn = pn;
       c.pt = pt;
