@@ -81,11 +81,9 @@ void run(dem::DemSolver& d, double T, int every) {
 }
 int main(int argc, char** argv) {
   CLI::App app{
-      "NSCD's pour of 5,000 beads into the 42.3 mm column (tests/dem/pour_test.cpp's scene): "
-      "sweeps per step, residual, contacts and wall time as it goes. A first stage to "
-      "--first-until "
-      "with --first-set, then the state goes on to --until with --set (both take the scene's "
-      "key=value)."};
+      "NSCD's pour of 5,000 beads into the 42.3 mm column (tests/dem/pour_test.cpp's scene), in "
+      "two stages: to --first-until, then on to --until. Prints the sweeps per step, residual, "
+      "contacts, fastest bead, deepest overlap and wall time as it goes."};
   std::vector<std::string> both = {"contacts.model=nscd", "contacts.neighbour_skin=4e-4",
                                    "dem.substeps=5", "contacts.nscd_tolerance=1e-3",
                                    "contacts.nscd_bounce_speed=0.01"};

@@ -149,7 +149,7 @@ void Nscd::apply_impulses(Particles& p, double h) {
   for (int k = 1; k <= max_sweeps_; ++k) {
     double change = 0, largest = 0, change2 = 0;
     sweep(change, largest, change2);
-    if (conjugate_) conjugate(change2, previous2, k == 1);
+    if (conjugate_) conjugate(change2, previous2);
     sweeps_last_ = k;
     residual_last_ = largest > 0 ? change / largest : 0.0;
     if (residual_last_ <= tolerance_) break;
@@ -217,9 +217,9 @@ void Nscd::sweep(double& change, double& largest, double& change2) {
   }
 }
 
-void Nscd::conjugate(double change2, double& previous2, bool first) {
+void Nscd::conjugate(double change2, double& previous2) {
   // The sweep's change is minus the gradient of the nonsmooth CG; beta by Fletcher-Reeves.
-  const double beta = first || previous2 == 0 ? 0.0 : change2 / previous2;
+  const double beta = previous2 > 0 ? change2 / previous2 : 0.0;  // 0 after the first sweep
   previous2 = change2;
   if (beta > 1) {  // the sweeps are not in a descent along the old direction: restart
     for (Direction& d : directions_) d.dir_n = 0, d.dir_t.setZero();

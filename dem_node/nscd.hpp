@@ -89,8 +89,9 @@ class Nscd final : public Effect {
   // One Gauss-Seidel sweep; returns the largest change and the largest impulse, and the sum of
   // the squared changes.
   void sweep(double& change, double& largest, double& change2);
-  // The nonsmooth CG step after a sweep whose squared change is change2.
-  void conjugate(double change2, double& previous2, bool first);
+  // The nonsmooth CG step after a sweep whose squared change is change2 (previous2: the last
+  // sweep's, 0 before the first).
+  void conjugate(double change2, double& previous2);
 
   std::vector<Wall> walls_;
   PeriodicBox box_;

@@ -13,6 +13,15 @@
 namespace coflux::dem::test {
 
 inline constexpr double kDiameter = 2e-3, kDensity = 2442.0;
+
+// Water and the paper's glass beads: the [fluid] table and the head of [particles].
+inline constexpr const char* kWaterAndGlassBeads = R"([fluid]
+density = 1000.0
+viscosity = 1.0e-3
+[particles]
+diameter = 2.0e-3
+density = 2442.0
+)";
 inline double bead_mass() {
   return kDensity * std::numbers::pi * kDiameter * kDiameter * kDiameter / 6.0;
 }
@@ -41,13 +50,8 @@ hi = [0.02, 0.02, 0.02]
 cells = [2, 2, 2]
 [coupling]
 interval = 1.0e-5
-[fluid]
-density = 1000.0
-viscosity = 1.0e-3
-[particles]
-diameter = 2.0e-3
-density = 2442.0
-positions = )" + vec_list(positions) +
+)" + std::string(kWaterAndGlassBeads) +
+                           "positions = " + vec_list(positions) +
                            "\nvelocities = " + vec_list(velocities) + R"(
 [dem]
 substeps = 10

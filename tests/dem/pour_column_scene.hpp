@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <string>
 
+#include "tests/dem/dem_test_scene.hpp"
+
 namespace coflux::dem::test {
 
 // [scene], [domain] from the floor to `top` (m) in `cells`, [coupling], [fluid] and the beads'
@@ -29,15 +31,9 @@ hi = [0.0423, 0.0423, %s]
 cells = %s
 [coupling]
 interval = %s
-[fluid]
-density = 1000.0
-viscosity = 1.0e-3
-[particles]
-diameter = 2.0e-3
-density = 2442.0
 )",
                 name, real(duration).c_str(), real(top).c_str(), cells, real(interval).c_str());
-  return head + particles_to_contacts + "[walls]\n" + walls +
+  return std::string(head) + kWaterAndGlassBeads + particles_to_contacts + "[walls]\n" + walls +
          "cylinder_axis = [0.02115, 0.02115]\ncylinder_radius = 0.02115\n";
 }
 
