@@ -6,9 +6,11 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <thread>
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
@@ -63,8 +65,25 @@ int main(int argc, char** argv) {
   msgs::Publisher<msgs::FluidFields> fluid_out(bus);
   msgs::Publisher<msgs::ParticleFields> particles_out(bus);
 
-  int sent = 0;
+  // A volatile writer's samples reach only the readers it has matched by then: inject only once
+  // both writers have matched readers and their counts held for 0.3 s (the nodes' readers and
+  // any other). Before, a first injection could go out ahead of discovery and be lost.
   const auto start = std::chrono::steady_clock::now();
+  auto counts = [&] {
+    return std::pair{fluid_out.matched_readers(), particles_out.matched_readers()};
+  };
+  auto seen = counts();
+  auto steady_since = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < std::chrono::seconds(20)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const auto now = counts();
+    if (now != seen) seen = now, steady_since = std::chrono::steady_clock::now();
+    if (seen.first > 0 && seen.second > 0 &&
+        std::chrono::steady_clock::now() - steady_since > std::chrono::milliseconds(300))
+      break;
+  }
+  commands.take();  // the steps released while waiting are past
+  int sent = 0;
   while (sent < count && std::chrono::steady_clock::now() - start < std::chrono::seconds(60)) {
     bus.wait(std::chrono::milliseconds(100));
     for (auto& s : commands.take()) {
