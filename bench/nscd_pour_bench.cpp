@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,13 +34,14 @@ double deepest_overlap(const dem::Particles& p) {
   return o;
 }
 
-// The fastest bead.
+// The bead with the fastest point, |v| + r |w| (a bead may barely move and still spin).
 size_t fastest(const dem::Particles& p) {
   size_t b = 0;
-  double v2 = -1;
+  double top = -1;
   for (size_t i = 0; i < p.size(); ++i) {
-    const double q = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
-    if (q > v2) v2 = q, b = i;
+    const double q = std::hypot(p.vx[i], p.vy[i], p.vz[i]) +
+                     0.5 * p.diameter[i] * std::hypot(p.wx[i], p.wy[i], p.wz[i]);
+    if (q > top) top = q, b = i;
   }
   return b;
 }
@@ -87,8 +89,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> both = {"contacts.model=nscd", "contacts.neighbour_skin=4e-4",
                                    "dem.substeps=5", "contacts.nscd_tolerance=1e-3",
                                    "contacts.nscd_bounce_speed=0.01"};
-  std::vector<std::string> sets, first_sets, then_sets;
-  double first_until = 0.1, until = 0.12;
+  std::vector<std::string> sets, first_sets, then_sets, last_sets;
+  double first_until = 0.1, until = 0.12, last_until = 0;
   int every = 2;
   app.add_option("--set", sets, "scene overrides of both stages");
   app.add_option("--first-set", first_sets, "scene overrides of the first stage only");
@@ -96,6 +98,8 @@ int main(int argc, char** argv) {
   app.add_option("--first-until", first_until, "end of the first stage, s")
       ->check(CLI::PositiveNumber);
   app.add_option("--until", until, "end of the second stage, s")->check(CLI::PositiveNumber);
+  app.add_option("--last-set", last_sets, "scene overrides of a third stage only");
+  app.add_option("--last-until", last_until, "end of a third stage, s (none unless given)");
   app.add_option("--every", every, "coupling intervals (1 ms) per printed line of the second stage")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
@@ -104,15 +108,25 @@ int main(int argc, char** argv) {
     a.insert(a.end(), b.begin(), b.end());
     return a;
   };
-  const std::vector<std::string> one = with(both, first_sets), two = with(both, then_sets);
-  const auto s1 = scene::Scene::load_text(dem::test::pour_column(), "pour.toml", one);
-  dem::DemSolver d(s1, grid_from_scene(s1));
-  run(d, first_until, 10);
-  const auto s2 = scene::Scene::load_text(dem::test::pour_column(), "pour.toml", two);
-  dem::DemSolver e(s2, grid_from_scene(s2));
-  StateBlock st;
-  d.save_state(st);
-  e.load_state(st);
+  // A solver for the stage with these overrides, starting from the state `from` left (if any).
+  auto stage = [&](const std::vector<std::string>& stage_sets, const dem::DemSolver* from) {
+    const auto sc =
+        scene::Scene::load_text(dem::test::pour_column(), "pour.toml", with(both, stage_sets));
+    auto d = std::make_unique<dem::DemSolver>(sc, grid_from_scene(sc));
+    if (from) {
+      StateBlock st;
+      from->save_state(st);
+      d->load_state(st);
+    }
+    return d;
+  };
+  auto first = stage(first_sets, nullptr);
+  run(*first, first_until, 10);
+  auto second = stage(then_sets, first.get());
   std::printf("-- second stage\n");
-  run(e, until, every);
+  run(*second, until, every);
+  if (last_until <= until) return 0;
+  auto third = stage(last_sets, second.get());
+  std::printf("-- third stage\n");
+  run(*third, last_until, every);
 }

@@ -72,6 +72,7 @@ void Nscd::save_state(StateBlock& s, const std::string& p) const {
   s.put(p + "loaded_before", loaded_before_);
   s.put(p + "loaded_pn", loaded_pn_);  // the warm start of the next step's sweeps
   s.put_vec3s(p + "loaded_pt", loaded_pt_);
+  s.put_vec3s(p + "loaded_pr", loaded_pr_);
   s.put(p + "found", std::vector<uint64_t>{contacts_now_, contacts_found_, sweeps_total_,
                                            unconverged_, uint64_t(sweeps_last_)});
   s.put_real(p + "residual_last", residual_last_);
@@ -83,6 +84,9 @@ void Nscd::load_state(const StateBlock& s, const std::string& p) {
   loaded_before_ = s.counts_of(p + "loaded_before");
   loaded_pn_ = s.reals_of(p + "loaded_pn", loaded_before_.size());
   loaded_pt_ = s.vec3s(p + "loaded_pt");
+  loaded_pr_ = s.vec3s(p + "loaded_pr");
+  if (loaded_pt_.size() != loaded_before_.size() || loaded_pr_.size() != loaded_before_.size())
+    throw StateError("checkpoint: " + p + "loaded_pt and loaded_pr must have one row per contact");
   const auto& f = s.counts_of(p + "found");
   if (f.size() != 5) throw StateError("checkpoint: " + p + "found has the wrong length");
   contacts_now_ = f[0], contacts_found_ = f[1], sweeps_total_ = f[2], unconverged_ = f[3],

@@ -88,6 +88,7 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
     effects_.push_back(std::move(c));
     needs_ |= contacts_->needs();
   }
+  spins_ = contact_model != "none";
 
   // A particle may leave only through an open face of the fluid that no DEM wall closes; through
   // any other it is an error (require_inside).
@@ -115,7 +116,7 @@ DemSolver::~DemSolver() = default;
 void DemSolver::size_particle_arrays() {
   const size_t n = p_.size();
   fluid_force_.assign(n);
-  substep_force_.assign(n, !contact_effects_.empty());
+  substep_force_.assign(n, spins_);
   at_.assign(n);
   drag_coefficient_.assign(n, 0.0);
   if (!added_mass_effects_.empty()) {
@@ -362,7 +363,7 @@ void DemSolver::kick(double h) {
     p_.vx[i] += inv_m * (fluid_force_.fx[i] + substep_force_.fx[i]);
     p_.vy[i] += inv_m * (fluid_force_.fy[i] + substep_force_.fy[i]);
     p_.vz[i] += inv_m * (fluid_force_.fz[i] + substep_force_.fz[i]);
-    if (contact_effects_.empty()) return;  // only contacts exert torques
+    if (!spins_) return;
     const double inv_i = h / p_.inertia[i];
     p_.wx[i] += inv_i * substep_force_.tx[i];
     p_.wy[i] += inv_i * substep_force_.ty[i];

@@ -128,7 +128,7 @@ class DemSolver {
   Grid grid_;
   Particles p_;
   Forces fluid_force_;
-  Forces substep_force_;  // body + contact; carries torques only when contacts are active
+  Forces substep_force_;  // body + contact; carries torques only when something spins the beads
   FluidAtParticles at_;
   std::vector<double> drag_coefficient_;
   CouplingWeights weights_, spilled_;
@@ -148,6 +148,8 @@ class DemSolver {
   unsigned needs_ = 0;
   int substeps_ = 1;
   bool fixed_ = false;  // dem.fixed: the particles are held where they start
+  // Contacts (soft or NSCD) spin the particles; without them no torque is carried or applied.
+  bool spins_ = false;
   // Faces (2 axis + side) through which particles leave: fluid outlets without a DEM wall.
   std::array<bool, 6> outlet_face_{};
   size_t initial_count_ = 0;

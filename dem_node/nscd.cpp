@@ -18,6 +18,8 @@ Nscd::Nscd(const scene::Scene& s, const Grid& g)
       list_skin_(s.get_double("contacts.neighbour_skin")),
       e_{s.get_double("contacts.restitution"), s.get_double("contacts.wall_restitution")},
       mu_{s.get_double("contacts.friction"), s.get_double("contacts.wall_friction")},
+      mu_r_{s.get_double("contacts.rolling_friction"),
+            s.get_double("contacts.wall_rolling_friction")},
       tolerance_(s.get_double("contacts.nscd_tolerance")),
       bounce_speed_(s.get_double("contacts.nscd_bounce_speed")),
       max_sweeps_(int(s.get_int("contacts.nscd_max_sweeps"))),
@@ -32,6 +34,17 @@ void Nscd::relative_motion(const Contact& c, double& approach, Eigen::Vector3d& 
   }
   approach = v.dot(c.n);
   slip = v - approach * c.n;
+}
+
+Eigen::Vector3d Nscd::relative_rolling(const Contact& c) const {
+  Eigen::Vector3d w = bodies_[c.i].w;
+  if (c.j < kWall) w -= bodies_[c.j].w;
+  return w - w.dot(c.n) * c.n;
+}
+
+void Nscd::apply_rolling(const Contact& c, const Eigen::Vector3d& dpr) {
+  bodies_[c.i].w += bodies_[c.i].inv_inertia * dpr;
+  if (c.j < kWall) bodies_[c.j].w -= bodies_[c.j].inv_inertia * dpr;
 }
 
 void Nscd::apply(const Contact& c, double dpn, const Eigen::Vector3d& dpt) {
@@ -60,12 +73,14 @@ void Nscd::renumber(const std::vector<uint32_t>& new_index) {
     if (loaded_pn_.size() == loaded_before_.size()) {
       loaded_pn_[o] = loaded_pn_[k];
       loaded_pt_[o] = loaded_pt_[k];
+      loaded_pr_[o] = loaded_pr_[k];
     }
     ++o;
   }
   if (loaded_pn_.size() == loaded_before_.size()) {
     loaded_pn_.resize(o);
     loaded_pt_.resize(o);
+    loaded_pr_.resize(o);
   }
   loaded_before_.resize(o);
 }
@@ -77,7 +92,11 @@ void Nscd::gather(const Particles& p, double h) {
   for (size_t i = 0; i < p.size(); ++i) {
     const double r = 0.5 * p.diameter[i];
     bodies_[i] = {Eigen::Vector3d(p.vx[i], p.vy[i], p.vz[i]),
-                  Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]), 1 / p.mass[i], r, r / p.inertia[i]};
+                  Eigen::Vector3d(p.wx[i], p.wy[i], p.wz[i]),
+                  1 / p.mass[i],
+                  r,
+                  r / p.inertia[i],
+                  1 / p.inertia[i]};
   }
   // Every listed pair within half the skin takes part (a far one only ever binds if its
   // neighbours push it shut). Newton's law for a new impact, non-penetration for the rest.
@@ -95,6 +114,7 @@ void Nscd::gather(const Particles& p, double h) {
       const size_t o = size_t(it - loaded_before_.begin());
       c.pn = loaded_pn_[o];
       c.pt = loaded_pt_[o] - loaded_pt_[o].dot(c.n) * c.n;  // into the pair's new tangent plane
+      if (c.mu_r > 0) c.pr = loaded_pr_[o] - loaded_pr_[o].dot(c.n) * c.n;
     }
     contacts_.push_back(c);
   };
@@ -110,7 +130,10 @@ void Nscd::gather(const Particles& p, double h) {
               0,
               1 / (1 / p.mass[i] + 1 / p.mass[j]),
               1 / (1 / p.mass[i] + ri * ri / p.inertia[i] + 1 / p.mass[j] + rj * rj / p.inertia[j]),
-              mu_[0]};
+              mu_[0],
+              1 / (1 / p.inertia[i] + 1 / p.inertia[j]),
+              ri * rj / (ri + rj),
+              mu_r_[0]};
     consider(c, e_[0], dist - ri - rj);
   }
   for (uint32_t i = 0; i < p.size(); ++i) {
@@ -120,9 +143,10 @@ void Nscd::gather(const Particles& p, double h) {
       Eigen::Vector3d n;
       const double overlap = walls_[w].overlap(p.x[i], p.y[i], p.z[i], r + reach, n);
       if (overlap <= 0) continue;
-      Contact c{i,     kWall + uint32_t(w), n,
-                0,     p.mass[i],           1 / (1 / p.mass[i] + r * r / p.inertia[i]),
-                mu_[1]};
+      Contact c{i,       kWall + uint32_t(w), n,
+                0,       p.mass[i],           1 / (1 / p.mass[i] + r * r / p.inertia[i]),
+                mu_[1],  p.inertia[i],        r,
+                mu_r_[1]};
       consider(c, e_[1], reach - overlap);
     }
   }
@@ -140,10 +164,13 @@ void Nscd::apply_impulses(Particles& p, double h) {
     loaded_before_.clear();
     loaded_pn_.clear();
     loaded_pt_.clear();
+    loaded_pr_.clear();
     return;
   }
-  for (const Contact& c : contacts_)
-    if (c.pn > 0) apply(c, c.pn, c.pt);  // the warm start
+  for (const Contact& c : contacts_) {  // the warm start
+    if (c.pn > 0) apply(c, c.pn, c.pt);
+    if (c.mu_r > 0 && c.pn > 0) apply_rolling(c, c.pr);
+  }
   if (conjugate_) directions_.assign(contacts_.size(), Direction{});
   double previous2 = 0;
   for (int k = 1; k <= max_sweeps_; ++k) {
@@ -169,14 +196,17 @@ void Nscd::apply_impulses(Particles& p, double h) {
   loaded_now_.resize(order_.size());
   pn_now_.resize(order_.size());
   pt_now_.resize(order_.size());
+  pr_now_.resize(order_.size());
   for (size_t o = 0; o < order_.size(); ++o) {
     loaded_now_[o] = key_of(order_[o]);
     pn_now_[o] = contacts_[order_[o]].pn;
     pt_now_[o] = contacts_[order_[o]].pt;
+    pr_now_[o] = contacts_[order_[o]].pr;
   }
   loaded_before_.swap(loaded_now_);
   loaded_pn_.swap(pn_now_);
   loaded_pt_.swap(pt_now_);
+  loaded_pr_.swap(pr_now_);
   if (residual_last_ > tolerance_) ++unconverged_;
 }
 
@@ -210,9 +240,22 @@ void Nscd::sweep(double& change, double& largest, double& change2) {
     apply(c, dpn, dpt);
     c.pn = pn;
     c.pt = pt;
-    change = std::max(change, std::abs(dpn) + dpt.norm());
-    largest = std::max(largest, pn + std::min(norm, limit));
+    double moved = std::abs(dpn) + dpt.norm();
     change2 += dpn * dpn + dpt.squaredNorm();
+    if (c.mu_r > 0) {
+      // Rolling: the angular impulse that stops the relative rolling, cut to |M| <= mu_r r_eff P_n.
+      Eigen::Vector3d pr = c.pr - relative_rolling(c) * c.mr;
+      cut_to_disc(pr, c.mu_r * c.reff * pn);
+      const Eigen::Vector3d dpr = pr - c.pr;
+      apply_rolling(c, dpr);
+      c.pr = pr;
+      const double as_impulse = dpr.norm() / c.reff;
+      moved += as_impulse;
+      change2 += as_impulse * as_impulse;
+      if (conjugate_) directions_[k].step_r = dpr;
+    }
+    change = std::max(change, moved);
+    largest = std::max(largest, pn + std::min(norm, limit));
     if (conjugate_) directions_[k].step_n = dpn, directions_[k].step_t = dpt;
   }
 }
@@ -236,9 +279,16 @@ void Nscd::conjugate(double change2, double& previous2) {
       apply(c, pn - c.pn, pt - c.pt);
       c.pn = pn;
       c.pt = pt;
+      if (c.mu_r > 0) {
+        Eigen::Vector3d pr = c.pr + beta * d.dir_r;
+        cut_to_disc(pr, c.mu_r * c.reff * pn);
+        apply_rolling(c, pr - c.pr);
+        c.pr = pr;
+      }
     }
     d.dir_n = beta * d.dir_n + d.step_n;
     d.dir_t = beta * d.dir_t + d.step_t;
+    d.dir_r = beta * d.dir_r + d.step_r;
   }
 }
 

@@ -11,13 +11,20 @@
 //                                       P_n >= 0,  a^+ <= g / h,  P_n (a^+ - g / h) = 0
 //   (so lasting contacts, as in a bed at rest, do not bounce, and a push from a neighbour cannot
 //   drive a pair into overlap);
-//   Coulomb's dry friction:             |P_t| <= mu P_n,  s^+ = 0 or P_t = -mu P_n s^+/|s^+|.
+//   Coulomb's dry friction:             |P_t| <= mu P_n,  s^+ = 0 or P_t = -mu P_n s^+/|s^+|;
+//   rolling friction (contacts.rolling_friction, wall_rolling_friction = mu_r > 0; the soft models'
+//   constant directional torque, as an impulse): with r_eff = r_i r_j / (r_i + r_j) (r_i at a
+//   wall) and w_r the relative rolling, the tangential part of w_i - w_j, an angular impulse M
+//   on i (-M on j) with |M| <= mu_r r_eff P_n, w_r^+ = 0 or M = -mu_r r_eff P_n w_r^+/|w_r^+|.
+//   Without it a hard bead resting on two neighbours can roll about the axis through its two
+//   contacts without slip: a pendulum that nothing damps.
 // The sweeps start from the impulses the same contacts carried in the previous step (warm start).
 // One sweep visits each contact and solves its own two laws exactly with the others frozen (for
 // spheres the local Delassus operator is diagonal: 1/m_eff along n, 1/m_t across, with
-// 1/m_t = 1/m_i + r_i^2/I_i + 1/m_j + r_j^2/I_j); sweeps repeat until the largest change of any
-// impulse in a sweep is below contacts.nscd_tolerance times the largest impulse. Walls are bodies
-// of infinite mass, as for the soft models.
+// 1/m_t = 1/m_i + r_i^2/I_i + 1/m_j + r_j^2/I_j, and 1/I_i + 1/I_j for rolling); sweeps repeat
+// until the largest change of any impulse in a sweep (M counted as M / r_eff) is below
+// contacts.nscd_tolerance times the largest impulse. Walls are bodies of infinite mass, as for the
+// soft models.
 //
 // contacts.nscd_solver = "nonsmooth_cg" (the default) accelerates the sweeps as Silcowitz, Niebe &
 // Erleben's nonsmooth nonlinear conjugate gradient (2010): after each sweep the impulses move on
@@ -66,19 +73,24 @@ class Nscd final : public Effect {
     double target;      // largest approach speed allowed after the impulses, m/s
     double mn, mt;      // m_eff and m_t (the local Delassus operator's inverse)
     double mu;
+    double mr;      // 1 / (1/I_i + 1/I_j), kg m^2
+    double reff;    // r_i r_j / (r_i + r_j), or r_i at a wall, m
+    double mu_r;    // rolling friction coefficient (0: none)
     double pn = 0;  // normal impulse, N s
     Eigen::Vector3d pt = Eigen::Vector3d::Zero();
+    Eigen::Vector3d pr = Eigen::Vector3d::Zero();  // rolling angular impulse on i, N m s
   };
   // What a sweep reads and writes of a particle, in one place (the sweeps visit a particle once
   // per contact: its velocities, and the divisions by its mass and inertia done once a step).
   struct Body {
     Eigen::Vector3d v, w;
-    double inv_m, r, r_over_inertia;
+    double inv_m, r, r_over_inertia, inv_inertia;
   };
   // The last sweep's change of a contact's impulses and the conjugate direction (nonsmooth_cg).
   struct Direction {
     double step_n = 0, dir_n = 0;
     Eigen::Vector3d step_t = Eigen::Vector3d::Zero(), dir_t = Eigen::Vector3d::Zero();
+    Eigen::Vector3d step_r = Eigen::Vector3d::Zero(), dir_r = Eigen::Vector3d::Zero();
   };
   static constexpr uint32_t kWall = 0x80000000u;
 
@@ -86,6 +98,9 @@ class Nscd final : public Effect {
   // Approach speed along n and tangential slip of the contact points, from the current velocities.
   void relative_motion(const Contact& c, double& approach, Eigen::Vector3d& slip) const;
   void apply(const Contact& c, double dpn, const Eigen::Vector3d& dpt);
+  // The relative rolling w_i - w_j (w_i at a wall), its part in the tangent plane.
+  Eigen::Vector3d relative_rolling(const Contact& c) const;
+  void apply_rolling(const Contact& c, const Eigen::Vector3d& dpr);
   // One Gauss-Seidel sweep; returns the largest change and the largest impulse, and the sum of
   // the squared changes.
   void sweep(double& change, double& largest, double& change2);
@@ -97,7 +112,7 @@ class Nscd final : public Effect {
   PeriodicBox box_;
   NeighbourList list_;
   double list_skin_;
-  double e_[2], mu_[2];
+  double e_[2], mu_[2], mu_r_[2];
   double tolerance_, bounce_speed_;
   int max_sweeps_;
   bool conjugate_;
@@ -110,7 +125,7 @@ class Nscd final : public Effect {
   // weight of the bed from zero, layer by layer.
   std::vector<uint64_t> loaded_before_, loaded_now_;
   std::vector<double> loaded_pn_, pn_now_;
-  std::vector<Eigen::Vector3d> loaded_pt_, pt_now_;
+  std::vector<Eigen::Vector3d> loaded_pt_, pt_now_, loaded_pr_, pr_now_;
   std::vector<uint32_t> order_;
   uint64_t contacts_now_ = 0, contacts_found_ = 0, sweeps_total_ = 0, unconverged_ = 0;
   int sweeps_last_ = 0;

@@ -135,10 +135,6 @@ void check_scene_names(const scene::Scene& s) {
       if (w.shape == Wall::Shape::kCylinder && w.radius <= s.get_double("particles.diameter"))
         s.fail("walls.cylinder_radius", "must be larger than a particle's diameter");
     // Held beads never step, so no contact step can be unstable.
-    if (model == "nscd")
-      for (const char* key : {"contacts.rolling_friction", "contacts.wall_rolling_friction"})
-        if (s.get_double(key) > 0)
-          s.fail(key, "rolling friction is built for the soft contact models, not for nscd");
     if (!s.get_bool("dem.fixed")) {
       if (model == "nscd")
         check_nscd_step(s);

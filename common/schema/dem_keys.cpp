@@ -148,14 +148,15 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .le(10)
               .or_default("0.3"),
           // The constant directional torque model (Ai et al. 2011, model A): a torque
-          // mu_r r_eff F_n against the pair's relative rolling (dem_node/contacts.cpp).
+          // mu_r r_eff F_n against the pair's relative rolling (dem_node/contacts.cpp); under
+          // nscd the same bound on an angular impulse (dem_node/nscd.hpp).
           Key("contacts.rolling_friction", K::Double,
-              "rolling friction coefficient mu_r, particle-particle (soft models; 0: none)")
+              "rolling friction coefficient mu_r, particle-particle (0: none)")
               .ge(0)
               .le(1)
               .or_default("0.0"),
           Key("contacts.wall_rolling_friction", K::Double,
-              "rolling friction coefficient mu_r, particle-wall (soft models; 0: none)")
+              "rolling friction coefficient mu_r, particle-wall (0: none)")
               .ge(0)
               .le(1)
               .or_default("0.0"),

@@ -24,7 +24,7 @@ class ViscousDamping final : public Effect {
       f.fy[i] -= cm * p.vy[i];
       f.fz[i] -= cm * p.vz[i];
     }
-    if (!f.tx.empty())  // torques are carried only with contacts, the only other source of spin
+    if (!f.tx.empty())  // torques are carried only with contacts (soft or NSCD), which spin beads
       for (size_t i = 0; i < n; ++i) {
         const double ci = rate_ * p.inertia[i];
         f.tx[i] -= ci * p.wx[i];

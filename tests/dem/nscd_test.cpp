@@ -98,6 +98,30 @@ TEST(Nscd, RestingStackSatisfiesTheContactLawsToTheTolerance) {
   EXPECT_GT(r["sweeps_total"].get<uint64_t>(), 100u * 5u);
 }
 
+// A bead rolling on the floor under viscous damping at c = 50/s: once it rolls without slip,
+// the damping takes the same fraction c h of its speed and of its spin each step, so it goes on
+// rolling and its speed falls as (1 - c h)^n exactly (to the sweep tolerance). With the spin left
+// undamped, friction would feed the spin's 2/7 of the energy back and the speed fall only at about
+// 5/7 c: NSCD's beads have torques too.
+TEST(Nscd, ViscousDampingDrainsTheSpinAsWellAsTheSpeed) {
+  const double c = 50, h = 1e-3;
+  const auto s = bead_scene(
+      {V(0.01, 0.01, kR + 1e-7)}, {V(0.1, 0, 0)},
+      nscd_sets({"walls.planes=[\"z_lo\"]", "dem.effects=[\"gravity\", \"viscous_damping\"]",
+                 "viscous_damping.rate=50", "coupling.interval=1e-3", "dem.substeps=1",
+                 "contacts.max_impact_speed=0.1", "contacts.wall_friction=0.3",
+                 "contacts.wall_restitution=0.0"}));
+  DemSolver solver(s, grid_from_scene(s));
+  // Sliding ends after 2 v / (7 mu g) = 10 ms; by 20 ms it rolls.
+  for (int k = 0; k < 20; ++k) solver.advance(h);
+  const double v1 = solver.particles().vx[0];
+  EXPECT_NEAR(solver.particles().wy[0] * kR, v1, 1e-9 * std::abs(v1));  // rolling, no slip
+  for (int k = 0; k < 40; ++k) solver.advance(h);
+  const auto& p = solver.particles();
+  EXPECT_NEAR(p.vx[0] / v1, std::pow(1 - c * h, 40), 1e-6);
+  EXPECT_NEAR(p.wy[0] * kR, p.vx[0], 1e-9 * std::abs(v1));
+}
+
 TEST(Nscd, SkinTooSmallForTheStepIsRefusedWithTheBound) {
   try {
     const auto s = bead_scene(

@@ -14,16 +14,16 @@
 // 2. settle: a bed of e = 0.9 rings for seconds, and some modes no contact law damps at all: a
 //    bead spinning about the normals of its contacts, or rolling without slip in its pocket. The
 //    field settles beds with a global damping (LAMMPS's fix viscous), and so does this stage: the
-//    viscous_damping effect at 50/s, until no bead is faster than 1e-7 m/s.
+//    viscous_damping effect at 50/s (on speeds and spins), until no point of any bead is faster
+//    than 1e-7 m/s (1e-4 under NSCD, whose sweeps' own error keeps beads spinning at 1e-2 rad/s).
 // 3. rest: 1 s back at the model's own parameters, no damping (NSCD at its large step); the
 //    largest excursion of any bead at any interval of that second stays under 1e-6 m.
-// The soft models carry a rolling friction of 0.05 when they settle and at rest: without one, a
-// sphere on a plane or in a shallow pocket has no rolling resistance and a bed never holds still.
+// Every model carries a rolling friction of 0.05 at rest (the soft ones when they settle too):
+// without one, a sphere on a plane or in a shallow pocket has no rolling resistance and a bed
+// never holds still.
 //
-// NSCD pours and packs in the suite (its sweeps accelerated as a nonsmooth conjugate gradient,
-// 10 to 70 a step; plain Gauss-Seidel stalled at the 1,000-sweep cap once the bed formed). Its
-// rest at the large step is still DISABLED_ (see there); run it with
-// --gtest_also_run_disabled_tests.
+// NSCD pours (its sweeps accelerated as a nonsmooth conjugate gradient, 10 to 70 a step; plain
+// Gauss-Seidel stalled at the 1,000-sweep cap once the bed formed) and rests at 1 ms.
 //
 // The soft models are softened (k_n = 200 N/m, E = 5e5 Pa) so the step can be 5e-5 s: the
 // packing of a poured bed is set by friction and restitution, not by the stiffness, as long as
@@ -33,6 +33,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -51,11 +52,16 @@ namespace {
 constexpr double kD = 2e-3, kR = 0.02115;  // bead diameter, column radius, m
 constexpr int kBeads = 5000;
 
+// The fastest point of any bead, |v| + r |w|: a bead that barely moves may still spin, and a spin
+// about an axis off its centre swings it in its pocket like a pendulum.
 double max_speed(const Particles& p) {
-  double v2 = 0;
+  double fastest = 0;
   for (size_t i = 0; i < p.size(); ++i)
-    v2 = std::max(v2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
-  return std::sqrt(v2);
+    fastest = std::max(
+        fastest, std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]) +
+                     0.5 * p.diameter[i] *
+                         std::sqrt(p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]));
+  return fastest;
 }
 
 // Effect states are keyed "effects.<position>.<name>.": a stage that adds an effect (the
@@ -166,12 +172,15 @@ std::unique_ptr<DemSolver> pour_and_pack(const std::vector<std::string>& sets, d
   return pour;
 }
 
-// Pours with `sets`, checks the packing, settles with `relax_sets` added until no bead is faster
-// than `settled_below` (m/s), then runs 1 s with `rest_sets` added and checks the creep.
+// Pours with `sets` for 0.6 s, checks the packing (and `check_pour`), settles with `relax_sets`
+// added until no point of any bead is faster than `settled_below` (m/s), then runs 1 s with
+// `rest_sets` added and checks the creep.
 void pour_settle_rest(const std::vector<std::string>& sets,
-                      const std::vector<std::string>& relax_sets,
-                      const std::vector<std::string>& rest_sets = {}, double settled_below = 1e-7) {
+                      const std::vector<std::string>& relax_sets, double settled_below,
+                      const std::vector<std::string>& rest_sets,
+                      const std::function<void(const DemSolver&)>& check_pour = {}) {
   auto pour = pour_and_pack(sets, 0.6);
+  if (check_pour) check_pour(*pour);
   if (::testing::Test::HasFailure()) return;
 
   auto with = [&](std::vector<std::string> more) {
@@ -215,51 +224,45 @@ std::vector<std::string> operator+(std::vector<std::string> a, const std::vector
 TEST(Pour, LinearSpringDashpotBedPacksAndStaysAtRest) {
   pour_settle_rest(
       {"contacts.model=linear_spring_dashpot", "contacts.stiffness=200", "dem.substeps=20"},
-      kRelax + kSoftRolling, kSoftRolling);
+      kRelax + kSoftRolling, 1e-7, kSoftRolling);
 }
 
 TEST(Pour, HertzMindlinBedPacksAndStaysAtRest) {
   pour_settle_rest(
       {"contacts.model=hertz_mindlin", "contacts.youngs_modulus=5e5", "dem.substeps=20"},
-      kRelax + kSoftRolling, kSoftRolling);
+      kRelax + kSoftRolling, 1e-7, kSoftRolling);
 }
 
 // NSCD: poured at 2e-4 s (the skin must see 2 h v at 1 m/s impacts), the sweeps stopping at 1e-3
 // (a change of a thousandth of the largest impulse: an error in the beads' speeds of a few 1e-5
 // m/s, moving them a few nm a step), and held shut below 1 cm/s (contacts.nscd_bounce_speed): a
 // resting bed's reclosing contacts are not bounced. The bed has stopped rearranging by 0.3 s
-// (kinetic energy 1e-8 J from 3e-3 J at the impacts, 10 sweeps a step); about a minute.
+// (kinetic energy 1e-8 J from 3e-3 J at the impacts, 10 sweeps a step); it pours on to 0.6 s, as
+// the soft models do, so that it is calmer when the sweeps' tolerance tightens.
 const std::vector<std::string> kNscdPour = {"contacts.model=nscd", "contacts.neighbour_skin=4e-4",
                                             "dem.substeps=5", "contacts.nscd_tolerance=1e-3",
                                             "contacts.nscd_bounce_speed=0.01"};
+// Settled and at rest at 1e-3 s, twenty times the soft models' step: the sweeps to 1e-6, and
+// contacts closing slower than 5 cm/s held shut. At rest with the soft models' rolling friction:
+// without it a bead resting on two neighbours rolls about the axis through its two contacts
+// without slip, a pendulum (here one of period ~1.4 s that swung a bead 3.4 um and back) that the
+// damped settling, overdamped for it, leaves displaced, and that swings once the damping stops.
+const std::vector<std::string> kNscdRest = {
+    "dem.substeps=1", "contacts.max_impact_speed=0.1", "contacts.neighbour_skin=2e-4",
+    "contacts.nscd_tolerance=1e-6", "contacts.nscd_bounce_speed=0.05"};
 
-TEST(Pour, NscdBedPacks) {
-  auto pour = pour_and_pack(kNscdPour, 0.3);
-  const auto r = pour->report()["effects"]["nscd"];
-  EXPECT_EQ(r["unconverged_steps"].get<uint64_t>(), 0u);
-  std::printf("%llu sweeps in %llu steps\n", (unsigned long long)r["sweeps_total"].get<uint64_t>(),
-              (unsigned long long)r["calls"].get<uint64_t>());
-}
-
-// At rest at 1e-3 s (twenty times the soft models' step), the sweeps to 1e-6, contacts closing
-// slower than 5 cm/s held shut. Still DISABLED_, and failing: it runs in about 3 minutes now, but
-// the bed creeps 8.2e-6 m over the second (1e-6 allowed). The damped settling cannot bring every
-// bead under 1e-7 m/s, only under 1e-5 (by 1.35 s; hence the 1e-5 here, the soft models' 1e-7):
-// a bead or two inside the bed keep rolling to and fro in their pockets, like a marble in a bowl
-// (speed up to 1e-3 m/s changing smoothly step by step, a period of about 0.1 s, some 7 um of
-// amplitude, spinning a few rad/s), while the deepest overlap is 3e-9 m and the damping at 50/s
-// should stop them in 0.1 s: something feeds them (bench/nscd_pour_bench prints the fastest bead).
-// Plain Gauss-Seidel does the same. NSCD has no rolling friction.
-TEST(Pour, DISABLED_NscdBedStaysAtRestAtItsLargeStep) {
-  pour_settle_rest(
-      kNscdPour,
-      kRelax + std::vector<std::string>{"dem.substeps=1", "contacts.max_impact_speed=0.1",
-                                        "contacts.neighbour_skin=2e-4",
-                                        "contacts.nscd_tolerance=1e-6",
-                                        "contacts.nscd_bounce_speed=0.05"},
-      {"dem.substeps=1", "contacts.max_impact_speed=0.1", "contacts.neighbour_skin=2e-4",
-       "contacts.nscd_tolerance=1e-6", "contacts.nscd_bounce_speed=0.05"},
-      1e-5);
+// Settled by the damping at the resting step and tolerance, without rolling friction (which
+// doubles the sweeps of a moving bed) until no point of a bead is faster than 1e-4 m/s: below
+// that the sweeps' own error keeps some spinning at 1e-2 rad/s. At rest with rolling friction.
+TEST(Pour, NscdBedPacksAndStaysAtRestAtItsLargeStep) {
+  pour_settle_rest(kNscdPour, kRelax + kNscdRest, 1e-4, kNscdRest + kSoftRolling,
+                   [](const DemSolver& pour) {
+                     const auto r = pour.report()["effects"]["nscd"];
+                     EXPECT_EQ(r["unconverged_steps"].get<uint64_t>(), 0u);
+                     std::printf("%llu sweeps in %llu steps of the pour\n",
+                                 (unsigned long long)r["sweeps_total"].get<uint64_t>(),
+                                 (unsigned long long)r["calls"].get<uint64_t>());
+                   });
 }
 
 }  // namespace

@@ -1,12 +1,13 @@
 // Rolling friction (contacts.rolling_friction, wall_rolling_friction: the constant directional
-// torque mu_r r_eff F_n against the relative rolling) under each soft contact model, through the
-// real DemSolver, against rigid-body mechanics:
+// torque mu_r r_eff F_n against the relative rolling; under nscd an angular impulse bounded by
+// mu_r r_eff P_n) under each contact model, through the real DemSolver, against rigid-body
+// mechanics:
 // - a bead rolling on the floor slows at 5/7 mu_r g (the torque mu_r r m g against rolling, with
 //   the floor's friction keeping the contact point at rest: m a (1 + I/(m r^2)) = -mu_r m g), comes
 //   to rest and stays there; without rolling friction it rolls on;
 // - two beads colliding head-on with opposite spins, no Coulomb friction: each spin falls by
-//   mu_r r_eff J / I (J the normal impulse, 2 m_eff v at e = 1), and the two spins' sum is kept;
-// - nscd refuses rolling friction.
+//   mu_r r_eff J / I (J the normal impulse, 2 m_eff v at e = 1), and the two spins' sum is kept.
+// NSCD steps at 1 ms where the soft models need 0.5 us: no contact stiffness to resolve.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +16,7 @@
 
 #include "dem_node/contacts.hpp"
 #include "dem_node/dem_solver.hpp"
+#include "dem_node/nscd.hpp"
 #include "tests/dem/dem_test_scene.hpp"
 
 namespace coflux::dem {
@@ -31,6 +33,7 @@ constexpr double kYoung = 1e8, kPoisson = 0.25, kStiffness = 1e4;
 // Static overlap of a bead resting on the floor under its weight, for each model's normal law
 // (Hertz: F = 4/3 E* sqrt(r) delta^1.5 with E* = E / (2 (1 - nu^2)) for like materials).
 double resting_overlap(const std::string& model) {
+  if (model == "nscd") return 0.0;  // hard spheres
   const double w = bead_mass() * kG;
   if (model == "linear_spring_dashpot") return w / kStiffness;
   const double e_star = kYoung / (2 * (1 - kPoisson * kPoisson));
@@ -45,11 +48,15 @@ std::vector<std::string> sets(const std::string& model, std::vector<std::string>
                              "contacts.max_impact_speed=1.0",
                              "coupling.interval=5e-6",
                              "dem.substeps=10"};
+  if (model == "nscd")
+    s.insert(s.end(), {"coupling.interval=1e-3", "dem.substeps=1", "contacts.max_impact_speed=0.5",
+                       "contacts.neighbour_skin=1e-3", "contacts.nscd_tolerance=1e-10",
+                       "contacts.nscd_max_sweeps=10000"});
   s.insert(s.end(), more.begin(), more.end());
   return s;
 }
 
-const char* const kModels[] = {"linear_spring_dashpot", "hertz_mindlin"};
+const char* const kModels[] = {"linear_spring_dashpot", "hertz_mindlin", "nscd"};
 
 // Velocity of the bead after advancing the solver to time t.
 double roll_until(DemSolver& solver, double t, double dt) {
@@ -115,7 +122,8 @@ TEST(RollingFriction, HeadOnCollisionOfSpinningBeadsLosesMuRReffJOverIOfEachSpin
     const auto s =
         bead_scene({V(0.008, 0.01, 0.01), V(0.0105, 0.01, 0.01)}, {V(v, 0, 0), V(-v, 0, 0)},
                    sets(model, {"contacts.friction=0.0", "contacts.restitution=1.0",
-                                "contacts.rolling_friction=" + std::to_string(mu_r)}));
+                                "contacts.rolling_friction=" + std::to_string(mu_r),
+                                "contacts.max_impact_speed=1.0", "contacts.neighbour_skin=2e-3"}));
     DemSolver solver(s, grid_from_scene(s));
     solver.mutable_particles().wy[0] = w0;
     solver.mutable_particles().wy[1] = -w0;
@@ -123,7 +131,8 @@ TEST(RollingFriction, HeadOnCollisionOfSpinningBeadsLosesMuRReffJOverIOfEachSpin
     bool started = false;
     for (int k = 0; k < 200000; ++k) {
       solver.advance(dt);
-      const bool touching = solver.contacts()->touching_pairs() > 0;
+      const bool touching = solver.contacts() ? solver.contacts()->touching_pairs() > 0
+                                              : solver.nscd()->touching() > 0;
       started = started || touching;
       if (started && !touching) break;
     }
@@ -135,18 +144,6 @@ TEST(RollingFriction, HeadOnCollisionOfSpinningBeadsLosesMuRReffJOverIOfEachSpin
     EXPECT_NEAR(p.wy[1], -(w0 - dw), 0.01 * dw) << model;
     EXPECT_NEAR(p.wy[0] + p.wy[1], 0.0, 1e-9 * w0) << model;
     EXPECT_NEAR(p.vx[0], -v, 1e-3 * v) << model;  // the normal rebound is untouched
-  }
-}
-
-TEST(RollingFriction, NscdRefusesIt) {
-  const auto s = bead_scene({V(0.01, 0.01, 0.01)}, {V(0, 0, 0)},
-                            {"contacts.model=nscd", "contacts.rolling_friction=0.05"});
-  try {
-    DemSolver solver(s, grid_from_scene(s));
-    FAIL() << "accepted";
-  } catch (const scene::SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("contacts.rolling_friction"), std::string::npos)
-        << e.what();
   }
 }
 
