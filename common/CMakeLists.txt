@@ -41,6 +41,7 @@ inline constexpr std::string_view kDefaultSceneText = R\"@COFLUX_SCENE_DELIMITER
 
 add_library(coflux_common STATIC
   scene.cpp
+  exchanged_fields.cpp
   scene_schema.cpp
   schema/run_keys.cpp
   schema/fluid_keys.cpp

@@ -34,6 +34,7 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
       opt_(std::move(options)),
       grid_hash_(grid_from_scene(scene).hash()),
       grid_cells_(uint32_t(grid_from_scene(scene).cells())),
+      exchanged_(exchanged_fields(scene)),
       scene_out_(bus),
       commands_(bus),
       balance_out_(bus),
@@ -77,8 +78,13 @@ namespace {
 // goes out at the end of step k, and the DEM exchanges ahead with it in the explicit and one-way
 // schemes. Anything else is refused as stale or from the future.
 msgs::Expected expected_for(uint64_t sample_step, uint64_t lo, uint64_t hi,
-                            const std::string& run_id, uint64_t grid_hash, uint32_t cells) {
-  return {run_id, sample_step < lo ? lo : sample_step > hi ? hi : sample_step, grid_hash, cells};
+                            const std::string& run_id, uint64_t grid_hash, uint32_t cells,
+                            const ExchangedFields& fields) {
+  return {run_id,
+          sample_step < lo   ? lo
+          : sample_step > hi ? hi
+                             : sample_step,
+          grid_hash, cells, fields};
 }
 }  // namespace
 
@@ -88,7 +94,8 @@ void Coupler::take_fields() {
   const uint64_t lo = pending_.empty() ? steps_done_ : pending_.front().step, hi = steps_done_ + 1;
   for (auto& s : fluid_in_->take()) {
     if (!s.valid) continue;
-    const auto e = expected_for(s.data.header.step, lo, hi, bus_.run_id(), grid_hash_, cells);
+    const auto e =
+        expected_for(s.data.header.step, lo, hi, bus_.run_id(), grid_hash_, cells, exchanged_);
     if (auto why = msgs::check(s.data, e); !why.empty()) {
       spdlog::warn("record: refused FluidFields: {}", why);
       continue;
@@ -97,7 +104,8 @@ void Coupler::take_fields() {
   }
   for (auto& s : particles_in_->take()) {
     if (!s.valid) continue;
-    const auto e = expected_for(s.data.header.step, lo, hi, bus_.run_id(), grid_hash_, cells);
+    const auto e =
+        expected_for(s.data.header.step, lo, hi, bus_.run_id(), grid_hash_, cells, exchanged_);
     if (auto why = msgs::check(s.data, e); !why.empty()) {
       spdlog::warn("record: refused ParticleFields: {}", why);
       continue;
@@ -106,7 +114,8 @@ void Coupler::take_fields() {
   }
   for (auto& s : snapshots_in_->take()) {
     if (!s.valid) continue;
-    const auto e = expected_for(s.data.header.step, lo, hi, bus_.run_id(), grid_hash_, 0);
+    const auto e =
+        expected_for(s.data.header.step, lo, hi, bus_.run_id(), grid_hash_, 0, exchanged_);
     if (auto why = msgs::check(s.data, e, s.data.count); !why.empty()) {
       spdlog::warn("record: refused ParticleSnapshot: {}", why);
       continue;

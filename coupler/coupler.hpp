@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "common/exchanged_fields.hpp"
 #include "common/h5/checkpoint_file.hpp"
 #include "common/scene.hpp"
 #include "coupler/balance_audit.hpp"
@@ -68,6 +69,7 @@ class Coupler {
   CouplerOptions opt_;
   uint64_t grid_hash_;
   uint32_t grid_cells_;
+  ExchangedFields exchanged_;  // which optional arrays the fields samples carry
   msgs::Publisher<msgs::Scene> scene_out_;
   msgs::Publisher<msgs::StepCommand> commands_;
   msgs::Publisher<msgs::Balance> balance_out_;

@@ -2,7 +2,8 @@
 // The layout of run.h5, the record of one run, shared by the writer (coupler/recorder.hpp) and
 // the readers (coflux replay, the tests). S is the number of recorded steps (one row each, every
 // output.record_every coupling steps), K the number of coupling steps done, C the grid's cells,
-// N the particles; 3-vectors are the last dimension.
+// N the particles; 3-vectors are the last dimension. The optional arrays are recorded only when
+// the run's exchange carries them (common/exchanged_fields.hpp).
 //
 //   /                    attributes run_id, scheme, record_every (u64), format ("coflux-run 1")
 //   /scene               attributes canonical (resolved TOML), original (the text as read),
@@ -11,10 +12,10 @@
 //   /steps/step          [S] u64      coupling step k of each recorded row
 //   /steps/time          [S]          t_k (s)
 //   /fields/fluid/velocity           [S, C, 3]  interstitial u_f (m/s)
-//   /fields/fluid/pressure_gradient  [S, C, 3]  (Pa/m)
+//   /fields/fluid/pressure_gradient  [S, C, 3]  (Pa/m); only when the particles read it
 //   /fields/fluid/density, viscosity [S]
 //   /fields/particles/porosity       [S, C]
-//   /fields/particles/solid_velocity [S, C, 3]  (m/s)
+//   /fields/particles/solid_velocity [S, C, 3]  (m/s); this and beta only in semi_implicit runs
 //   /fields/particles/force_on_fluid [S, C, 3]  (N per cell)
 //   /fields/particles/beta           [S, C]     (kg/(m^3 s))
 //   /fields/particles/force_on_particles [S, 3] (N), particle_count [S] u64, solid_volume [S] (m^3)

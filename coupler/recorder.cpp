@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "common/exchanged_fields.hpp"
 #include "coupler/record_layout.hpp"
 #include "coupler/xdmf_writer.hpp"
 
@@ -61,17 +62,22 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
   h5::Group fields = root.create_group("fields");
   h5::Group fl = fields.create_group("fluid");
   sets_.emplace("/fields/fluid/velocity", fl.create_rows_double("velocity", {c, 3}, dense_));
-  sets_.emplace("/fields/fluid/pressure_gradient",
-                fl.create_rows_double("pressure_gradient", {c, 3}, dense_));
+  // The optional arrays only when the run's exchange carries them (common/exchanged_fields.hpp).
+  const ExchangedFields x = exchanged_fields(scene);
+  if (x.pressure_gradient)
+    sets_.emplace("/fields/fluid/pressure_gradient",
+                  fl.create_rows_double("pressure_gradient", {c, 3}, dense_));
   sets_.emplace("/fields/fluid/density", fl.create_rows_double("density", {}));
   sets_.emplace("/fields/fluid/viscosity", fl.create_rows_double("viscosity", {}));
   h5::Group pf = fields.create_group("particles");
   sets_.emplace("/fields/particles/porosity", pf.create_rows_double("porosity", {c}, sparse_));
-  sets_.emplace("/fields/particles/solid_velocity",
-                pf.create_rows_double("solid_velocity", {c, 3}, sparse_));
+  if (x.implicit_drag)
+    sets_.emplace("/fields/particles/solid_velocity",
+                  pf.create_rows_double("solid_velocity", {c, 3}, sparse_));
   sets_.emplace("/fields/particles/force_on_fluid",
                 pf.create_rows_double("force_on_fluid", {c, 3}, sparse_));
-  sets_.emplace("/fields/particles/beta", pf.create_rows_double("beta", {c}, sparse_));
+  if (x.implicit_drag)
+    sets_.emplace("/fields/particles/beta", pf.create_rows_double("beta", {c}, sparse_));
   sets_.emplace("/fields/particles/force_on_particles",
                 pf.create_rows_double("force_on_particles", {3}));
   sets_.emplace("/fields/particles/particle_count", pf.create_rows_u64("particle_count", {}));
@@ -153,13 +159,14 @@ void Recorder::create_particle_sets(uint64_t n) {
 void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields& p,
                           const msgs::ParticleSnapshot* snap) {
   set("/fields/fluid/velocity").append(f.velocity);
-  set("/fields/fluid/pressure_gradient").append(f.pressure_gradient);
+  if (!f.pressure_gradient.empty())
+    set("/fields/fluid/pressure_gradient").append(f.pressure_gradient);
   set("/fields/fluid/density").append(f.density);
   set("/fields/fluid/viscosity").append(f.viscosity);
   set("/fields/particles/porosity").append(p.porosity);
-  set("/fields/particles/solid_velocity").append(p.solid_velocity);
+  if (!p.solid_velocity.empty()) set("/fields/particles/solid_velocity").append(p.solid_velocity);
   set("/fields/particles/force_on_fluid").append(p.force_on_fluid);
-  set("/fields/particles/beta").append(p.beta);
+  if (!p.beta.empty()) set("/fields/particles/beta").append(p.beta);
   set("/fields/particles/force_on_particles").append(v3(p.force_on_particles));
   set("/fields/particles/particle_count").append(uint64_t(p.particle_count));
   set("/fields/particles/solid_volume").append(p.solid_volume);
@@ -214,6 +221,8 @@ void Recorder::write_xdmf() const {
   r.times = recorded_times_;
   r.particles = particles_recorded_ ? particle_count_ : 0;
   r.particle_counts = recorded_counts_;
+  r.pressure_gradient = sets_.count("/fields/fluid/pressure_gradient") > 0;
+  r.implicit_drag = sets_.count("/fields/particles/beta") > 0;
   write_xdmf_file((std::filesystem::path(out_dir_) / "run.xdmf").string(), r);
 }
 

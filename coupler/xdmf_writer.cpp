@@ -67,13 +67,16 @@ std::string xdmf_text(const XdmfRecord& r) {
       const char* name;
       const char* path;
       bool vector;
-    } fields[] = {{"fluid_velocity", "/fields/fluid/velocity", true},
-                  {"pressure_gradient", "/fields/fluid/pressure_gradient", true},
-                  {"porosity", "/fields/particles/porosity", false},
-                  {"solid_velocity", "/fields/particles/solid_velocity", true},
-                  {"force_on_fluid", "/fields/particles/force_on_fluid", true},
-                  {"beta", "/fields/particles/beta", false}};
+      bool recorded;
+    } fields[] = {
+        {"fluid_velocity", "/fields/fluid/velocity", true, true},
+        {"pressure_gradient", "/fields/fluid/pressure_gradient", true, r.pressure_gradient},
+        {"porosity", "/fields/particles/porosity", false, true},
+        {"solid_velocity", "/fields/particles/solid_velocity", true, r.implicit_drag},
+        {"force_on_fluid", "/fields/particles/force_on_fluid", true, true},
+        {"beta", "/fields/particles/beta", false, r.implicit_drag}};
     for (const auto& f : fields) {
+      if (!f.recorded) continue;
       x << "<Attribute Name=\"" << f.name << "\" AttributeType=\""
         << (f.vector ? "Vector" : "Scalar") << "\" Center=\"Cell\">"
         << (f.vector ? row_of(r, f.path, s, {c, 3}, cells + " 3")

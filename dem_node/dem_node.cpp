@@ -22,8 +22,13 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
       solver_(scene, grid_),
       link_(bus, msgs::Role::dem, grid_.hash(), scene.hash()),
       checkpoints_(std::move(checkpoints)),
+      exchanged_(exchanged_fields(scene)),
       fields_out_(bus),
       fluid_in_(bus) {
+  if (solver_.reads_pressure_gradient() && !exchanged_.pressure_gradient)
+    throw std::logic_error(
+        "dem_node: an active effect reads the fluid's pressure gradient, which this scene's "
+        "exchange leaves out (common/exchanged_fields.cpp does not know that effect)");
   if (scene.get_int("output.record_every") > 0) {
     record_out_ = std::make_unique<msgs::RecordCopy<msgs::ParticleFields>>(bus);
     snapshot_out_ = std::make_unique<msgs::RecordCopy<msgs::ParticleSnapshot>>(bus);
@@ -39,7 +44,8 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
 
 bool DemNode::receive_fluid(uint64_t step, milliseconds deadline, msgs::FluidFields& in,
                             bool stop_ends) {
-  const msgs::Expected expect{link_.bus().run_id(), step, grid_.hash(), uint32_t(grid_.cells())};
+  const msgs::Expected expect{link_.bus().run_id(), step, grid_.hash(), uint32_t(grid_.cells()),
+                              exchanged_};
   bool got = false;
   auto take = [&] { return got = msgs::take_checked(fluid_in_, expect, "FluidFields", in) || got; };
   const std::string what = "FluidFields for step " + std::to_string(step);
@@ -64,9 +70,11 @@ void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) 
   out_.header.step = step;
   out_.header.time = time;
   out_.porosity = sums.porosity;
-  out_.solid_velocity = sums.solid_velocity;
   out_.force_on_fluid = sums.force_on_fluid;
-  out_.beta = sums.beta;
+  if (exchanged_.implicit_drag) {
+    out_.solid_velocity = sums.solid_velocity;
+    out_.beta = sums.beta;
+  }
   out_.force_on_particles = {sums.force_on_particles.x(), sums.force_on_particles.y(),
                              sums.force_on_particles.z()};
   out_.particle_count = uint32_t(solver_.particles().size());

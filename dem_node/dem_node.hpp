@@ -1,6 +1,7 @@
 #pragma once
 // dem_node binds the particle solver to the bus: one class whose constructor wires the endpoints,
 // and run() the step protocol (DESIGN.md "One coupling step", explicit scheme).
+#include "common/exchanged_fields.hpp"
 #include "common/grid.hpp"
 #include "common/scene.hpp"
 #include "dem_node/dem_solver.hpp"
@@ -36,6 +37,7 @@ class DemNode {
     double solver_s = 0, couple_s = 0, advance_s = 0, prepare_s = 0, publish_s = 0, wait_s = 0;
   } timing_;
   uint64_t record_every_ = 0;
+  ExchangedFields exchanged_;  // which optional arrays FluidFields and ParticleFields carry
   msgs::ParticleFields out_;
 
   msgs::Publisher<msgs::ParticleFields> fields_out_;

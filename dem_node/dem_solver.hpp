@@ -96,6 +96,8 @@ class DemSolver {
   double kinetic_energy() const;
   double time() const { return t_; }
   std::vector<std::string> active_effects() const;
+  // Whether an active effect reads the fluid's pressure gradient at the particles.
+  bool reads_pressure_gradient() const { return (needs_ & kNeedPressureGradient) != 0; }
   // Metrics the scene asked for (output.metrics), effect counters, step counters.
   nlohmann::json report() const;
   // Checkpoints (dem_node/checkpoint.cpp): everything a resumed run needs to continue bit for bit,

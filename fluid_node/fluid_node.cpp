@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "common/exchanged_fields.hpp"
 #include "common/h5/checkpoint_file.hpp"
 #include "common/scene_grid.hpp"
 #include "fluid_node/checkpoint.hpp"
@@ -58,6 +59,12 @@ void FluidNode::run() {
   out.density = model_->density();
   out.viscosity = model_->viscosity();
   msgs::ParticleFields in;
+  // The pressure gradient goes out only when the particles read it; the bed's pressure-drop probe
+  // reads it here either way.
+  const ExchangedFields exchanged = exchanged_fields(scene_);
+  std::vector<double> unsent_gradient;
+  std::vector<double>& gradient =
+      exchanged.pressure_gradient ? out.pressure_gradient : unsent_gradient;
   double solver_s = 0;
   // Where the node's wall time goes, for the coupling-overhead benchmark's breakdown.
   double advance_s = 0, fields_s = 0, publish_s = 0, wait_s = 0;
@@ -74,8 +81,8 @@ void FluidNode::run() {
     const auto t0 = steady_clock::now();
     out.header.step = step;
     out.header.time = time;
-    model_->fields(out.velocity, out.pressure_gradient);
-    pressure_drop_.sample(time, out.pressure_gradient);
+    model_->fields(out.velocity, gradient);
+    pressure_drop_.sample(time, gradient);
     const auto t1 = steady_clock::now();
     solver_s += duration<double>(t1 - t0).count();
     fields_s += duration<double>(t1 - t0).count();
@@ -100,7 +107,8 @@ void FluidNode::run() {
     // (the state it is computed from is the same either way).
     if (k == first) publish(k, cmd.header.time);
 
-    const msgs::Expected expect{link_.bus().run_id(), k, grid_.hash(), uint32_t(grid_.cells())};
+    const msgs::Expected expect{link_.bus().run_id(), k, grid_.hash(), uint32_t(grid_.cells()),
+                                exchanged};
     bool got = false;
     link_.wait(
         [&] {

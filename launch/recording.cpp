@@ -56,12 +56,23 @@ void Recording::read_step(uint64_t row, msgs::Header& h) const {
   h.time = time.at(0);
 }
 
+namespace {
+void read_if_recorded(const h5::Group& g, const char* name, uint64_t row,
+                      std::vector<double>& out) {
+  if (g.has(name))
+    g.open_dataset(name).read_row(row, out);
+  else
+    out.clear();
+}
+}  // namespace
+
 void Recording::fluid(uint64_t row, msgs::FluidFields& out) const {
   const h5::Group f = file_.root().open_group("fields").open_group("fluid");
   std::vector<double> scalar;
   read_step(row, out.header);
   f.open_dataset("velocity").read_row(row, out.velocity);
-  f.open_dataset("pressure_gradient").read_row(row, out.pressure_gradient);
+  // Arrays the run's exchange left out (common/exchanged_fields.hpp) are not in the record.
+  read_if_recorded(f, "pressure_gradient", row, out.pressure_gradient);
   out.cells = uint32_t(out.velocity.size() / 3);
   f.open_dataset("density").read_row(row, scalar);
   out.density = scalar.at(0);
@@ -76,9 +87,9 @@ void Recording::particle_fields(uint64_t row, msgs::ParticleFields& out) const {
   read_step(row, out.header);
   p.open_dataset("porosity").read_row(row, out.porosity);
   out.cells = uint32_t(out.porosity.size());
-  p.open_dataset("solid_velocity").read_row(row, out.solid_velocity);
+  read_if_recorded(p, "solid_velocity", row, out.solid_velocity);
   p.open_dataset("force_on_fluid").read_row(row, out.force_on_fluid);
-  p.open_dataset("beta").read_row(row, out.beta);
+  read_if_recorded(p, "beta", row, out.beta);
   p.open_dataset("force_on_particles").read_row(row, v);
   out.force_on_particles = to3(v);
   p.open_dataset("particle_count").read_row(row, u);

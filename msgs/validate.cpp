@@ -24,6 +24,15 @@ std::string check_finite3(const char* name, const Vec3& v) {
   return {};
 }
 
+// An optional array is as long as the grid asks when the scene's exchange carries it, and empty
+// when it does not (common/exchanged_fields.hpp).
+std::string check_optional(const char* name, const std::vector<double>& v, size_t len,
+                           bool carried) {
+  if (carried || v.empty()) return check_array(name, v, carried ? len : 0);
+  return std::string(name) + " has " + std::to_string(v.size()) +
+         " values, expected none (this scene's exchange does not carry it)";
+}
+
 }  // namespace
 
 std::string check(const Header& h, const Expected& e) {
@@ -49,7 +58,8 @@ std::string check(const FluidFields& m, const Expected& e) {
   if (!(std::isfinite(m.viscosity) && m.viscosity > 0))
     return "fluid viscosity is not a positive number";
   if (auto r = check_array("velocity", m.velocity, 3 * size_t{e.cells}); !r.empty()) return r;
-  if (auto r = check_array("pressure_gradient", m.pressure_gradient, 3 * size_t{e.cells});
+  if (auto r = check_optional("pressure_gradient", m.pressure_gradient, 3 * size_t{e.cells},
+                              e.fields.pressure_gradient);
       !r.empty())
     return r;
   return check(m.header, e);
@@ -64,11 +74,14 @@ std::string check(const ParticleFields& m, const Expected& e) {
     if (m.porosity[i] < 0.0 || m.porosity[i] > 1.0)
       return "porosity[" + std::to_string(i) + "] = " + std::to_string(m.porosity[i]) +
              " is outside [0, 1]";
-  if (auto r = check_array("solid_velocity", m.solid_velocity, 3 * size_t{e.cells}); !r.empty())
+  if (auto r = check_optional("solid_velocity", m.solid_velocity, 3 * size_t{e.cells},
+                              e.fields.implicit_drag);
+      !r.empty())
     return r;
   if (auto r = check_array("force_on_fluid", m.force_on_fluid, 3 * size_t{e.cells}); !r.empty())
     return r;
-  if (auto r = check_array("beta", m.beta, e.cells); !r.empty()) return r;
+  if (auto r = check_optional("beta", m.beta, e.cells, e.fields.implicit_drag); !r.empty())
+    return r;
   if (auto r = check_finite3("force_on_particles", m.force_on_particles); !r.empty()) return r;
   if (!(std::isfinite(m.solid_volume) && m.solid_volume >= 0))
     return "solid volume is not a non-negative number";

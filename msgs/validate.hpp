@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "common/exchanged_fields.hpp"
 #include "msgs/messages.hpp"
 
 namespace coflux::msgs {
@@ -14,6 +15,7 @@ struct Expected {
   uint64_t step = 0;
   uint64_t grid_hash = 0;
   uint32_t cells = 0;
+  ExchangedFields fields;  // the optional arrays: full when carried, empty when not
 };
 
 std::string check(const Header& h, const Expected& e);

@@ -10,7 +10,7 @@
 namespace coflux::msgs {
 namespace {
 
-const Expected kExpect{"run-a", 7, 0xabcdef, 4};
+const Expected kExpect{"run-a", 7, 0xabcdef, 4, {}};
 
 ParticleFields good_particles() {
   ParticleFields m;
@@ -38,6 +38,31 @@ FluidFields good_fluid() {
 TEST(SampleValidation, GoodSamplesPass) {
   EXPECT_EQ(check(good_particles(), kExpect), "");
   EXPECT_EQ(check(good_fluid(), kExpect), "");
+}
+
+// A scene whose exchange leaves the optional arrays out (common/exchanged_fields.hpp) expects them
+// empty: a sample that carries them anyway, or one that lacks them where the scene needs them, is
+// refused, so both sides agree on what crosses the bus.
+TEST(SampleValidation, OptionalArraysAreEmptyExactlyWhenTheSceneLeavesThemOut) {
+  Expected lean = kExpect;
+  lean.fields = {false, false};
+  auto p = good_particles();
+  auto f = good_fluid();
+  EXPECT_NE(check(p, lean).find("solid_velocity has 12 values, expected none"), std::string::npos);
+  EXPECT_NE(check(f, lean).find("pressure_gradient has 12 values, expected none"),
+            std::string::npos);
+  p.solid_velocity.clear();
+  p.beta.clear();
+  f.pressure_gradient.clear();
+  EXPECT_EQ(check(p, lean), "");
+  EXPECT_EQ(check(f, lean), "");
+  EXPECT_NE(check(p, kExpect).find("solid_velocity has 0 values, expected 12"), std::string::npos);
+  EXPECT_NE(check(f, kExpect).find("pressure_gradient has 0 values, expected 12"),
+            std::string::npos);
+  p.beta.assign(4, 10.0);  // one of the pair carried, the other not
+  EXPECT_NE(check(p, lean).find("beta has 4 values, expected none"), std::string::npos);
+  lean.fields.implicit_drag = true;
+  EXPECT_NE(check(p, lean).find("solid_velocity has 0 values, expected 12"), std::string::npos);
 }
 
 TEST(SampleValidation, EachDefectIsRefusedWithItsReason) {

@@ -7,6 +7,7 @@
 //            as the paper's law and Di Felice's were fitted (a homogeneous bed at rest balances
 //            drag against the buoyant weight, REFERENCE.md's 1-D balance).
 // Other fluid models publish the gradient they impose, and the particles take all of it.
+#include "common/exchanged_fields.hpp"
 #include "common/scene.hpp"
 #include "dem_node/effect.hpp"
 
@@ -16,8 +17,7 @@ namespace {
 class PressureGradient final : public Effect {
  public:
   explicit PressureGradient(const scene::Scene& s)
-      : hydrostatic_only_(s.get_string("fluid.model") == "vans" &&
-                          s.get_string("fluid.vans_model") == "B"),
+      : hydrostatic_only_(!particles_take_whole_pressure_gradient(s)),
         g_(s.get_vec3("gravity.g")) {}
   const char* name() const override { return "pressure_gradient"; }
   unsigned hooks() const override { return kFluidForce; }

@@ -12,6 +12,7 @@
 #include <limits>
 #include <thread>
 
+#include "common/exchanged_fields.hpp"
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "msgs/bus.hpp"
@@ -97,7 +98,10 @@ int main(int argc, char** argv) {
       ff.viscosity = 1e-3;
       // A fluid rushing upward at 10 m/s: a DEM that used it would not settle as it should.
       ff.velocity.assign(3 * cells, 10.0);
-      ff.pressure_gradient.assign(3 * cells, 0.0);
+      // The optional arrays as the scene's exchange carries them, so that the spoiled one is the
+      // sample's only defect.
+      const ExchangedFields x = exchanged_fields(scene);
+      if (x.pressure_gradient) ff.pressure_gradient.assign(3 * cells, 0.0);
       spoil(ff, f, ff.velocity, run_id, k);
       fluid_out.write(ff);
 
@@ -105,9 +109,9 @@ int main(int argc, char** argv) {
       pf.header = {run_id, k, s.data.header.time, grid.hash(), scene.hash()};
       pf.cells = cells;
       pf.porosity.assign(cells, 0.5);
-      pf.solid_velocity.assign(3 * cells, 0.0);
+      if (x.implicit_drag) pf.solid_velocity.assign(3 * cells, 0.0);
       pf.force_on_fluid.assign(3 * cells, 1.0);
-      pf.beta.assign(cells, 0.0);
+      if (x.implicit_drag) pf.beta.assign(cells, 0.0);
       spoil(pf, f, pf.porosity, run_id, k);
       particles_out.write(pf);
       std::printf("injected %s at step %llu\n", fault_name(f), (unsigned long long)k);

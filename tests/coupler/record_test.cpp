@@ -75,9 +75,13 @@ TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
   }
   for (const char* p :
        {"/fields/fluid/velocity", "/fields/fluid/pressure_gradient", "/fields/particles/porosity",
-        "/fields/particles/solid_velocity", "/fields/particles/force_on_fluid",
-        "/fields/particles/beta", "/particles/position", "/particles/velocity"})
+        "/fields/particles/force_on_fluid", "/particles/position", "/particles/velocity"})
     EXPECT_EQ(dataset(f, p).rows(), kSteps) << p;
+  // Explicit coupling: the fluid reads no implicit drag, so the exchange carries no solid velocity
+  // or beta and the record has none (the reservoir's particles take its whole pressure gradient,
+  // which is therefore exchanged and recorded).
+  EXPECT_FALSE(f.root().open_group("fields").open_group("particles").has("solid_velocity"));
+  EXPECT_FALSE(f.root().open_group("fields").open_group("particles").has("beta"));
 
   const double d = 2e-3, vcell = 0.02 * 0.02 * 0.02;
   const double eps_bead = 1.0 - std::numbers::pi * d * d * d / 6.0 / vcell;
@@ -98,11 +102,6 @@ TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
       else
         EXPECT_EQ(eps[c], 1.0) << "step " << k << " cell " << c;
     }
-    // One bead: its cell's volume-weighted solid velocity is its own (to the rounding of v V / V).
-    const auto v = row(f, "/particles/velocity", k),
-               us = row(f, "/fields/particles/solid_velocity", k);
-    for (int a = 0; a < 3; ++a)
-      EXPECT_NEAR(us[3 * cell + a], v[a], 1e-15 * (std::abs(v[a]) + 1e-300));
     EXPECT_EQ(row(f, "/particles/diameter", k), std::vector<double>{d});
 
     // Scheme 3: the cell sums are minus the particle forces (one term: exact).
@@ -134,7 +133,9 @@ TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
     if (refs < 20) {
       EXPECT_EQ(dataset(f, (*it)[1]).rows(), kSteps) << (*it)[1];
     }
-  EXPECT_EQ(refs, kSteps * (6 + 3));
+  // Per step the four exchanged cell fields (no solid velocity or beta in explicit coupling) and
+  // the particles' position, velocity and diameter.
+  EXPECT_EQ(refs, kSteps * (4 + 3));
 }
 
 TEST(Record, RecordEveryThinsTheFieldsButKeepsEveryBalance) {

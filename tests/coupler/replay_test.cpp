@@ -75,9 +75,12 @@ TEST_F(ReplayTest, LiveDemReproducesItsRecordedParticleFieldsBitForBit) {
   EXPECT_EQ(r.summary["metrics"]["terminal_velocity"].get<double>(), terminal_);
   // The replay's own record holds the live DEM's fields: the same bytes as the original's.
   const File a = File::open_read(recording()), b = File::open_read(out + "/run.h5");
-  for (const char* n :
-       {"porosity", "solid_velocity", "force_on_fluid", "beta", "force_on_particles"})
+  for (const char* n : {"porosity", "force_on_fluid", "force_on_particles"})
     EXPECT_TRUE(same_bits(all(a, "particles", n), all(b, "particles", n))) << n;
+  // The explicit scheme's exchange carries no implicit-drag arrays, so neither record has them.
+  for (const File* f : {&a, &b})
+    for (const char* n : {"solid_velocity", "beta"})
+      EXPECT_FALSE(f->root().open_group("fields").open_group("particles").has(n)) << n;
   EXPECT_TRUE(
       same_bits(a.root().open_group("particles").open_dataset("position").read_all_double(),
                 b.root().open_group("particles").open_dataset("position").read_all_double()));

@@ -70,6 +70,9 @@ Record read_record(const std::string& file) {
   steps.resize(r.steps);
   for (uint64_t i = 0; i < steps.size(); ++i) EXPECT_EQ(steps[i], i) << file;
   for (const auto& path : kDoubleSets) {
+    // The optional arrays are there when the scene's exchange carries them; both records of a
+    // scene must agree on which (the maps compared then differ otherwise).
+    if (!f.root().has(path)) continue;
     const h5::Dataset d = f.root().open_dataset(path);
     // A killed run may have extended a set by the step in flight.
     const uint64_t complete = path.rfind("balance/", 0) == 0 ? r.balances : r.steps;
@@ -88,6 +91,9 @@ Record read_record(const std::string& file) {
 void expect_same_rows(const Record& a, const Record& b, uint64_t steps, uint64_t balances,
                       const std::string& what) {
   for (const auto& path : kDoubleSets) {
+    ASSERT_EQ(a.rows.count(path), b.rows.count(path))
+        << what << ": " << path << " in one record only";
+    if (!a.rows.count(path)) continue;  // an array this scene's exchange leaves out
     const auto& x = a.rows.at(path);
     const auto& y = b.rows.at(path);
     const uint64_t n = path.rfind("balance/", 0) == 0 ? balances : steps;
