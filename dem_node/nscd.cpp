@@ -20,6 +20,7 @@ Nscd::Nscd(const scene::Scene& s, const Grid& g)
       mu_{s.get_double("contacts.friction"), s.get_double("contacts.wall_friction")},
       mu_r_{s.get_double("contacts.rolling_friction"),
             s.get_double("contacts.wall_rolling_friction")},
+      rolls_(mu_r_[0] > 0 || mu_r_[1] > 0),
       tolerance_(s.get_double("contacts.nscd_tolerance")),
       bounce_speed_(s.get_double("contacts.nscd_bounce_speed")),
       max_sweeps_(int(s.get_int("contacts.nscd_max_sweeps"))),
@@ -87,6 +88,7 @@ void Nscd::renumber(const std::vector<uint32_t>& new_index) {
 
 void Nscd::gather(const Particles& p, double h) {
   contacts_.clear();
+  rolling_.clear();
   list_.update(p);
   bodies_.resize(p.size());
   for (size_t i = 0; i < p.size(); ++i) {
@@ -101,7 +103,7 @@ void Nscd::gather(const Particles& p, double h) {
   // Every listed pair within half the skin takes part (a far one only ever binds if its
   // neighbours push it shut). Newton's law for a new impact, non-penetration for the rest.
   const double reach = 0.5 * list_skin_;
-  auto consider = [&](Contact c, double e, double gap) {
+  auto consider = [&](Contact c, double e, double gap, Rolling r) {
     if (gap > reach) return;
     double a;
     Eigen::Vector3d slip;
@@ -114,9 +116,10 @@ void Nscd::gather(const Particles& p, double h) {
       const size_t o = size_t(it - loaded_before_.begin());
       c.pn = loaded_pn_[o];
       c.pt = loaded_pt_[o] - loaded_pt_[o].dot(c.n) * c.n;  // into the pair's new tangent plane
-      if (c.mu_r > 0) c.pr = loaded_pr_[o] - loaded_pr_[o].dot(c.n) * c.n;
+      if (r.mu_r > 0) r.pr = loaded_pr_[o] - loaded_pr_[o].dot(c.n) * c.n;
     }
     contacts_.push_back(c);
+    if (rolls_) rolling_.push_back(r);
   };
   for (size_t k = 0; k < list_.pairs(); ++k) {
     const uint32_t i = list_.first()[k], j = list_.second()[k];
@@ -130,11 +133,9 @@ void Nscd::gather(const Particles& p, double h) {
               0,
               1 / (1 / p.mass[i] + 1 / p.mass[j]),
               1 / (1 / p.mass[i] + ri * ri / p.inertia[i] + 1 / p.mass[j] + rj * rj / p.inertia[j]),
-              mu_[0],
-              1 / (1 / p.inertia[i] + 1 / p.inertia[j]),
-              ri * rj / (ri + rj),
-              mu_r_[0]};
-    consider(c, e_[0], dist - ri - rj);
+              mu_[0]};
+    consider(c, e_[0], dist - ri - rj,
+             {1 / (1 / p.inertia[i] + 1 / p.inertia[j]), ri * rj / (ri + rj), mu_r_[0]});
   }
   for (uint32_t i = 0; i < p.size(); ++i) {
     const double r = 0.5 * p.diameter[i];
@@ -143,11 +144,10 @@ void Nscd::gather(const Particles& p, double h) {
       Eigen::Vector3d n;
       const double overlap = walls_[w].overlap(p.x[i], p.y[i], p.z[i], r + reach, n);
       if (overlap <= 0) continue;
-      Contact c{i,       kWall + uint32_t(w), n,
-                0,       p.mass[i],           1 / (1 / p.mass[i] + r * r / p.inertia[i]),
-                mu_[1],  p.inertia[i],        r,
-                mu_r_[1]};
-      consider(c, e_[1], reach - overlap);
+      Contact c{i,     kWall + uint32_t(w), n,
+                0,     p.mass[i],           1 / (1 / p.mass[i] + r * r / p.inertia[i]),
+                mu_[1]};
+      consider(c, e_[1], reach - overlap, {p.inertia[i], r, mu_r_[1]});
     }
   }
 }
@@ -167,11 +167,14 @@ void Nscd::apply_impulses(Particles& p, double h) {
     loaded_pr_.clear();
     return;
   }
-  for (const Contact& c : contacts_) {  // the warm start
-    if (c.pn > 0) apply(c, c.pn, c.pt);
-    if (c.mu_r > 0 && c.pn > 0) apply_rolling(c, c.pr);
+  for (size_t k = 0; k < contacts_.size(); ++k) {  // the warm start
+    const Contact& c = contacts_[k];
+    if (c.pn <= 0) continue;
+    apply(c, c.pn, c.pt);
+    if (rolls_ && rolling_[k].mu_r > 0) apply_rolling(c, rolling_[k].pr);
   }
   if (conjugate_) directions_.assign(contacts_.size(), Direction{});
+  if (conjugate_ && rolls_) rolling_directions_.assign(contacts_.size(), RollingDirection{});
   double previous2 = 0;
   for (int k = 1; k <= max_sweeps_; ++k) {
     double change = 0, largest = 0, change2 = 0;
@@ -201,7 +204,7 @@ void Nscd::apply_impulses(Particles& p, double h) {
     loaded_now_[o] = key_of(order_[o]);
     pn_now_[o] = contacts_[order_[o]].pn;
     pt_now_[o] = contacts_[order_[o]].pt;
-    pr_now_[o] = contacts_[order_[o]].pr;
+    pr_now_[o] = rolls_ ? rolling_[order_[o]].pr : Eigen::Vector3d::Zero();
   }
   loaded_before_.swap(loaded_now_);
   loaded_pn_.swap(pn_now_);
@@ -242,17 +245,18 @@ void Nscd::sweep(double& change, double& largest, double& change2) {
     c.pt = pt;
     double moved = std::abs(dpn) + dpt.norm();
     change2 += dpn * dpn + dpt.squaredNorm();
-    if (c.mu_r > 0) {
+    if (rolls_ && rolling_[k].mu_r > 0) {
       // Rolling: the angular impulse that stops the relative rolling, cut to |M| <= mu_r r_eff P_n.
-      Eigen::Vector3d pr = c.pr - relative_rolling(c) * c.mr;
-      cut_to_disc(pr, c.mu_r * c.reff * pn);
-      const Eigen::Vector3d dpr = pr - c.pr;
+      Rolling& r = rolling_[k];
+      Eigen::Vector3d pr = r.pr - relative_rolling(c) * r.mr;
+      cut_to_disc(pr, r.mu_r * r.reff * pn);
+      const Eigen::Vector3d dpr = pr - r.pr;
       apply_rolling(c, dpr);
-      c.pr = pr;
-      const double as_impulse = dpr.norm() / c.reff;
+      r.pr = pr;
+      const double as_impulse = dpr.norm() / r.reff;
       moved += as_impulse;
       change2 += as_impulse * as_impulse;
-      if (conjugate_) directions_[k].step_r = dpr;
+      if (conjugate_) rolling_directions_[k].step = dpr;
     }
     change = std::max(change, moved);
     largest = std::max(largest, pn + std::min(norm, limit));
@@ -266,6 +270,7 @@ void Nscd::conjugate(double change2, double& previous2) {
   previous2 = change2;
   if (beta > 1) {  // the sweeps are not in a descent along the old direction: restart
     for (Direction& d : directions_) d.dir_n = 0, d.dir_t.setZero();
+    for (RollingDirection& d : rolling_directions_) d.dir.setZero();
     return;
   }
   for (size_t k = 0; k < contacts_.size(); ++k) {
@@ -279,16 +284,20 @@ void Nscd::conjugate(double change2, double& previous2) {
       apply(c, pn - c.pn, pt - c.pt);
       c.pn = pn;
       c.pt = pt;
-      if (c.mu_r > 0) {
-        Eigen::Vector3d pr = c.pr + beta * d.dir_r;
-        cut_to_disc(pr, c.mu_r * c.reff * pn);
-        apply_rolling(c, pr - c.pr);
-        c.pr = pr;
+      if (rolls_ && rolling_[k].mu_r > 0) {
+        Rolling& r = rolling_[k];
+        Eigen::Vector3d pr = r.pr + beta * rolling_directions_[k].dir;
+        cut_to_disc(pr, r.mu_r * r.reff * pn);
+        apply_rolling(c, pr - r.pr);
+        r.pr = pr;
       }
     }
     d.dir_n = beta * d.dir_n + d.step_n;
     d.dir_t = beta * d.dir_t + d.step_t;
-    d.dir_r = beta * d.dir_r + d.step_r;
+    if (rolls_) {
+      RollingDirection& rd = rolling_directions_[k];
+      rd.dir = beta * rd.dir + rd.step;
+    }
   }
 }
 

@@ -73,11 +73,16 @@ class Nscd final : public Effect {
     double target;      // largest approach speed allowed after the impulses, m/s
     double mn, mt;      // m_eff and m_t (the local Delassus operator's inverse)
     double mu;
-    double mr;      // 1 / (1/I_i + 1/I_j), kg m^2
-    double reff;    // r_i r_j / (r_i + r_j), or r_i at a wall, m
-    double mu_r;    // rolling friction coefficient (0: none)
     double pn = 0;  // normal impulse, N s
     Eigen::Vector3d pt = Eigen::Vector3d::Zero();
+  };
+  // A contact's rolling resistance, beside it in rolling_ and only when the scene asks for rolling
+  // friction: the sweeps stream through the contacts, and carrying these 48 bytes in every contact
+  // of a scene without it cost 6-7% of an NSCD pour.
+  struct Rolling {
+    double mr;    // 1 / (1/I_i + 1/I_j), kg m^2
+    double reff;  // r_i r_j / (r_i + r_j), or r_i at a wall, m
+    double mu_r;  // rolling friction coefficient (0: none at this contact)
     Eigen::Vector3d pr = Eigen::Vector3d::Zero();  // rolling angular impulse on i, N m s
   };
   // What a sweep reads and writes of a particle, in one place (the sweeps visit a particle once
@@ -90,7 +95,9 @@ class Nscd final : public Effect {
   struct Direction {
     double step_n = 0, dir_n = 0;
     Eigen::Vector3d step_t = Eigen::Vector3d::Zero(), dir_t = Eigen::Vector3d::Zero();
-    Eigen::Vector3d step_r = Eigen::Vector3d::Zero(), dir_r = Eigen::Vector3d::Zero();
+  };
+  struct RollingDirection {  // the same for a contact's rolling impulse, beside rolling_
+    Eigen::Vector3d step = Eigen::Vector3d::Zero(), dir = Eigen::Vector3d::Zero();
   };
   static constexpr uint32_t kWall = 0x80000000u;
 
@@ -113,18 +120,22 @@ class Nscd final : public Effect {
   NeighbourList list_;
   double list_skin_;
   double e_[2], mu_[2], mu_r_[2];
+  bool rolls_;  // rolling friction at pairs or walls: rolling_ and rolling_directions_ are kept
   double tolerance_, bounce_speed_;
   int max_sweeps_;
   bool conjugate_;
   std::vector<Contact> contacts_;
   std::vector<Body> bodies_;
   std::vector<Direction> directions_;
+  std::vector<Rolling> rolling_;                      // one per contact, when rolls_
+  std::vector<RollingDirection> rolling_directions_;  // one per contact, when rolls_ and CG
   // Contacts (i << 32 | j) that carried an impulse in the last step, ascending: those are lasting.
   // Their impulses start the next step's sweeps (warm start): a bed at rest carries the same
   // impulses step after step, so the sweeps then only correct them instead of rebuilding the
   // weight of the bed from zero, layer by layer.
   std::vector<uint64_t> loaded_before_, loaded_now_;
   std::vector<double> loaded_pn_, pn_now_;
+  // loaded_pr_ is zero without rolling friction, so a checkpoint has the same arrays either way.
   std::vector<Eigen::Vector3d> loaded_pt_, pt_now_, loaded_pr_, pr_now_;
   std::vector<uint32_t> order_;
   uint64_t contacts_now_ = 0, contacts_found_ = 0, sweeps_total_ = 0, unconverged_ = 0;
