@@ -81,13 +81,22 @@ void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) 
   out_.solid_volume = sums.solid_volume;
   fields_out_.write(out_);
   if (record_every_ > 0 && step % record_every_ == 0) {
-    record_out_->post(out_);
-    publish_snapshot(step, time);
+    // The snapshot is of the particles at t_k, so it is taken now; its copies go out once the
+    // step's own work is done (post_record_copies).
+    take_snapshot(step, time);
+    copies_due_ = true;
   }
   timing_.publish_s += since(tp);
 }
 
-void DemNode::publish_snapshot(uint64_t step, double time) {
+void DemNode::post_record_copies() {
+  if (!copies_due_) return;
+  record_out_->post(out_);
+  snapshot_out_->post(snapshot_);
+  copies_due_ = false;
+}
+
+void DemNode::take_snapshot(uint64_t step, double time) {
   const Particles& p = solver_.particles();
   const size_t n = p.size();
   snapshot_.header.run_id = link_.bus().run_id();
@@ -106,7 +115,6 @@ void DemNode::publish_snapshot(uint64_t step, double time) {
                            snapshot_.velocity[3 * i + 2] = p.vz[i];
     snapshot_.diameter[i] = p.diameter[i];
   }
-  snapshot_out_->post(snapshot_);
 }
 
 void DemNode::run() {
@@ -185,6 +193,7 @@ void DemNode::run() {
     t0 = steady_clock::now();
     solver_.prepare_coupling();
     timing_.prepare_s += since(t0);
+    post_record_copies();
     timing_.solver_s += since(t0);
 
     exchanged = false;
@@ -200,6 +209,7 @@ void DemNode::run() {
   }
   if (const auto saved = save_bed_if_asked(scene_, solver_.particles()); !saved.empty())
     spdlog::info("wrote the final bed to {}", saved);
+  post_record_copies();
   if (record_out_) {  // the coupler's record is complete before "done"
     record_out_->flush();
     snapshot_out_->flush();

@@ -30,13 +30,22 @@ class DemNode {
   // The exchange of step `step`: the fluid forces at the particles from `in`, and the
   // ParticleFields (and snapshot, when recorded) out.
   void exchange(uint64_t step, double time, const msgs::FluidFields& in);
-  void publish_snapshot(uint64_t step, double time);
+  // Fills snapshot_ with the particles as they are (not sent yet).
+  void take_snapshot(uint64_t step, double time);
+  // Hands the coupler's copies of the last exchange (ParticleFields and snapshot) to their
+  // sender thread. Called once the DEM's step and the next exchange's preparation are done, when
+  // the DEM waits for the fluid: sent right after the exchange, their 1.3 MB crossed the
+  // loopback while the fluid was receiving its ParticleFields and starting its step
+  // (bench/coupling_overhead, recorded every step: 5.2% against 6.5% outside the solvers, median
+  // of three runs taken in turn).
+  void post_record_copies();
 
   // Where the node's wall time goes (its report's "timing"), for the coupling-overhead bench.
   struct Timing {
     double solver_s = 0, couple_s = 0, advance_s = 0, prepare_s = 0, publish_s = 0, wait_s = 0;
   } timing_;
   uint64_t record_every_ = 0;
+  bool copies_due_ = false;    // the last exchange's record copies are still to be posted
   ExchangedFields exchanged_;  // which optional arrays FluidFields and ParticleFields carry
   msgs::ParticleFields out_;
 
