@@ -58,18 +58,12 @@ class BoundedWorker {
 
   // Returns once every pushed item is handled.
   void drain() {
-    const auto t0 = std::chrono::steady_clock::now();
     std::unique_lock lock(m_);
     changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || failure_; });
-    waited_s_ += seconds_since(t0);
     if (failure_) std::rethrow_exception(failure_);
   }
 
-  // Wall time callers spent waiting in push() and drain(); the worker's time in the handler.
-  double waited_s() const {
-    std::lock_guard lock(m_);
-    return waited_s_;
-  }
+  // The worker's time in the handler (the callers time their own waits).
   double busy_s() const {
     std::lock_guard lock(m_);
     return busy_s_;
@@ -81,10 +75,8 @@ class BoundedWorker {
   }
 
   std::unique_lock<std::mutex> wait_for_room() {
-    const auto t0 = std::chrono::steady_clock::now();
     std::unique_lock lock(m_);
     changed_.wait(lock, [&] { return queue_.size() < depth_ || failure_; });
-    waited_s_ += seconds_since(t0);
     if (failure_) std::rethrow_exception(failure_);
     return lock;
   }
@@ -127,7 +119,7 @@ class BoundedWorker {
   std::vector<T> spare_;
   bool busy_ = false, stopping_ = false;
   std::exception_ptr failure_;
-  double waited_s_ = 0, busy_s_ = 0;
+  double busy_s_ = 0;
   std::thread thread_;  // last: it starts once everything above is constructed
 };
 

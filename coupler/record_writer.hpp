@@ -41,8 +41,7 @@ class RecordWriter {
   }
   const Recorder& recorder() const { return *recorder_; }
 
-  // Wall time the caller spent waiting in push() and drain(); the thread's own busy time.
-  double waited_s() const { return worker_.waited_s(); }
+  // The thread's own busy time (the coupler times its waits for the record itself).
   double busy_s() const { return worker_.busy_s(); }
 
  private:
