@@ -73,59 +73,64 @@ int main(int argc, char** argv) {
                "counts both)");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);
-  const auto s = coflux::scene::Scene::load_file(file, sets);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto wall = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-  coflux::fluid::vans::VansSolver solver(s);
-  if (coarse_first) {
-    const auto n = s.get_int3("domain.cells");
-    auto coarse_sets = sets;
-    coarse_sets.push_back("domain.cells=[" + std::to_string(n[0] / 2) + "," +
-                          std::to_string(n[1] / 2) + "," + std::to_string(n[2] / 2) + "]");
-    const auto sc = coflux::scene::Scene::load_file(file, coarse_sets);
-    coflux::fluid::vans::VansSolver coarse(sc);
-    std::printf("coarse stage on %lld x %lld x %lld cells\n", (long long)n[0] / 2,
-                (long long)n[1] / 2, (long long)n[2] / 2);
-    const Settled c = settle_drag(coarse, sc, settle, 0.0);
-    std::printf("coarse result cd=%.6g t=%.4g wall_s=%.1f\n", c.cd, c.t, wall());
-    // Trilinear interpolation of the coarse cell-centre velocity, clamped at the boundaries.
-    std::vector<double> u, gp;
-    coarse.fields(u, gp);
-    const coflux::Grid g = [&] {
-      coflux::Grid x;
-      x.lo = sc.get_vec3("domain.lo");
-      x.hi = sc.get_vec3("domain.hi");
-      const auto c3 = sc.get_int3("domain.cells");
-      for (int a = 0; a < 3; ++a) x.n[a] = int(c3[a]);
-      return x;
-    }();
-    const Eigen::Vector3d h = g.spacing();
-    solver.set_velocity([&](const Eigen::Vector3d& x) {
-      int i0[3];
-      double w[3];
-      for (int a = 0; a < 3; ++a) {
-        const double q = std::clamp((x[a] - g.lo[a]) / h[a] - 0.5, 0.0, g.n[a] - 1.0);
-        i0[a] = std::min(int(q), std::max(0, g.n[a] - 2));
-        w[a] = g.n[a] > 1 ? q - i0[a] : 0.0;
-      }
-      Eigen::Vector3d v = Eigen::Vector3d::Zero();
-      for (int c = 0; c < 8; ++c) {
-        int id[3];
-        double wt = 1.0;
+  try {
+    const auto s = coflux::scene::Scene::load_file(file, sets);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto wall = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    coflux::fluid::vans::VansSolver solver(s);
+    if (coarse_first) {
+      const auto n = s.get_int3("domain.cells");
+      auto coarse_sets = sets;
+      coarse_sets.push_back("domain.cells=[" + std::to_string(n[0] / 2) + "," +
+                            std::to_string(n[1] / 2) + "," + std::to_string(n[2] / 2) + "]");
+      const auto sc = coflux::scene::Scene::load_file(file, coarse_sets);
+      coflux::fluid::vans::VansSolver coarse(sc);
+      std::printf("coarse stage on %lld x %lld x %lld cells\n", (long long)n[0] / 2,
+                  (long long)n[1] / 2, (long long)n[2] / 2);
+      const Settled c = settle_drag(coarse, sc, settle, 0.0);
+      std::printf("coarse result cd=%.6g t=%.4g wall_s=%.1f\n", c.cd, c.t, wall());
+      // Trilinear interpolation of the coarse cell-centre velocity, clamped at the boundaries.
+      std::vector<double> u, gp;
+      coarse.fields(u, gp);
+      const coflux::Grid g = [&] {
+        coflux::Grid x;
+        x.lo = sc.get_vec3("domain.lo");
+        x.hi = sc.get_vec3("domain.hi");
+        const auto c3 = sc.get_int3("domain.cells");
+        for (int a = 0; a < 3; ++a) x.n[a] = int(c3[a]);
+        return x;
+      }();
+      const Eigen::Vector3d h = g.spacing();
+      solver.set_velocity([&](const Eigen::Vector3d& x) {
+        int i0[3];
+        double w[3];
         for (int a = 0; a < 3; ++a) {
-          const int bit = (c >> a) & 1;
-          id[a] = std::min(i0[a] + bit, g.n[a] - 1);
-          wt *= bit ? w[a] : 1.0 - w[a];
+          const double q = std::clamp((x[a] - g.lo[a]) / h[a] - 0.5, 0.0, g.n[a] - 1.0);
+          i0[a] = std::min(int(q), std::max(0, g.n[a] - 2));
+          w[a] = g.n[a] > 1 ? q - i0[a] : 0.0;
         }
-        const size_t cell = g.index(id[0], id[1], id[2]);
-        for (int a = 0; a < 3; ++a) v[a] += wt * u[3 * cell + a];
-      }
-      return v;
-    });
+        Eigen::Vector3d v = Eigen::Vector3d::Zero();
+        for (int c = 0; c < 8; ++c) {
+          int id[3];
+          double wt = 1.0;
+          for (int a = 0; a < 3; ++a) {
+            const int bit = (c >> a) & 1;
+            id[a] = std::min(i0[a] + bit, g.n[a] - 1);
+            wt *= bit ? w[a] : 1.0 - w[a];
+          }
+          const size_t cell = g.index(id[0], id[1], id[2]);
+          for (int a = 0; a < 3; ++a) v[a] += wt * u[3 * cell + a];
+        }
+        return v;
+      });
+    }
+    const Settled r = settle_drag(solver, s, settle, wall());
+    std::printf("result re=%.4g cd=%.6g force=%.6g t=%.4g wall_s=%.1f cells=%zu substeps=%llu\n",
+                r.re, r.cd, r.force, r.t, wall(), solver.state().eps.size(), r.substeps);
+  } catch (const std::exception& e) {  // a bad scene or override: its message names the key
+    std::fprintf(stderr, "sphere_drag_bench: %s\n", e.what());
+    return 1;
   }
-  const Settled r = settle_drag(solver, s, settle, wall());
-  std::printf("result re=%.4g cd=%.6g force=%.6g t=%.4g wall_s=%.1f cells=%zu substeps=%llu\n",
-              r.re, r.cd, r.force, r.t, wall(), solver.state().eps.size(), r.substeps);
 }
