@@ -193,8 +193,10 @@ void DemNode::run() {
     t0 = steady_clock::now();
     solver_.prepare_coupling();
     timing_.prepare_s += since(t0);
-    post_record_copies();
     timing_.solver_s += since(t0);
+    t0 = steady_clock::now();
+    post_record_copies();
+    timing_.publish_s += since(t0);
 
     exchanged = false;
     if (!semi_implicit && k + 1 < steps && !msgs::checkpoint_due(k + 1, first, checkpoint_every)) {
