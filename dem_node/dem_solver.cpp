@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/exchanged_fields.hpp"
 #include "common/scene.hpp"
 #include "dem_node/cell_vorticity.hpp"
 #include "dem_node/contact_model.hpp"
@@ -106,9 +107,12 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
   const size_t c = grid_.cells();
   sums_.porosity.assign(c, 1.0);
   cell_solid_.assign(c, 0.0);
-  sums_.solid_velocity.assign(3 * c, 0.0);
   sums_.force_on_fluid.assign(3 * c, 0.0);
-  sums_.beta.assign(c, 0.0);
+  implicit_drag_sums_ = exchanged_fields(s).implicit_drag;
+  if (implicit_drag_sums_) {
+    sums_.solid_velocity.assign(3 * c, 0.0);
+    sums_.beta.assign(c, 0.0);
+  }
 }
 
 DemSolver::~DemSolver() = default;
@@ -223,24 +227,33 @@ void DemSolver::prepare_coupling() {
   }
 
   // Porosity and solid velocity from the particle volumes.
-  std::fill(sums_.solid_velocity.begin(), sums_.solid_velocity.end(), 0.0);
   std::vector<double>& solid = sums_.porosity;  // holds solid volume until the end of this block
   std::fill(solid.begin(), solid.end(), 0.0);
   sums_.solid_volume = 0.0;
-  for (size_t i = 0; i < n; ++i)
-    for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
-      const size_t c = weights_.cell[e];
-      const double v = weights_.weight[e] * p_.volume[i];
-      solid[c] += v;
-      sums_.solid_velocity[3 * c] += v * p_.vx[i];
-      sums_.solid_velocity[3 * c + 1] += v * p_.vy[i];
-      sums_.solid_velocity[3 * c + 2] += v * p_.vz[i];
-      sums_.solid_volume += v;
-    }
+  if (implicit_drag_sums_) {
+    std::fill(sums_.solid_velocity.begin(), sums_.solid_velocity.end(), 0.0);
+    for (size_t i = 0; i < n; ++i)
+      for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
+        const size_t c = weights_.cell[e];
+        const double v = weights_.weight[e] * p_.volume[i];
+        solid[c] += v;
+        sums_.solid_velocity[3 * c] += v * p_.vx[i];
+        sums_.solid_velocity[3 * c + 1] += v * p_.vy[i];
+        sums_.solid_velocity[3 * c + 2] += v * p_.vz[i];
+        sums_.solid_volume += v;
+      }
+  } else {
+    for (size_t i = 0; i < n; ++i)
+      for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
+        const double v = weights_.weight[e] * p_.volume[i];
+        solid[weights_.cell[e]] += v;
+        sums_.solid_volume += v;
+      }
+  }
   porosity_clamps_last_ = 0;
   for (size_t c = 0; c < nc; ++c) {
     cell_solid_[c] = solid[c];
-    if (solid[c] > 0)
+    if (implicit_drag_sums_ && solid[c] > 0)
       for (int a = 0; a < 3; ++a) sums_.solid_velocity[3 * c + a] /= solid[c];
     // Relative to the volume open to the beads: a cut cell of the column holds less than V_cell;
     // a masked one is empty after the spill.
@@ -302,12 +315,15 @@ void DemSolver::fluid_forces_and_sums() {
   // on the thread count only, and with one thread they are those of the serial loop.
   const bool parallel = exchange_threads_ > 1 && n > kParallelParticles;
   const size_t nt = parallel ? size_t(exchange_threads_) : 1;
-  thread_sums_.resize(nt * 4 * nc);
+  const bool with_beta = implicit_drag_sums_;
+  const size_t stride = (with_beta ? 4 : 3) * nc;
+  thread_sums_.resize(nt * stride);
   auto sum_range = [&](size_t t, size_t begin, size_t end) {
-    double* f = thread_sums_.data() + t * 4 * nc;  // fx fy fz per cell, then beta per cell
+    double* f = thread_sums_.data() + t * stride;  // fx fy fz per cell, then beta per cell
     double* beta = f + 3 * nc;
-    std::fill(f, f + 4 * nc, 0.0);
+    std::fill(f, f + stride, 0.0);
     for (size_t i = begin; i < end; ++i) {
+      const double beta_i = with_beta ? drag_coefficient_[i] / vcell : 0.0;
       const double fx = fluid_force_.fx[i], fy = fluid_force_.fy[i], fz = fluid_force_.fz[i];
       const double rx = vm_rx_.empty() ? 0.0 : vm_rx_[i];
       const double ry = vm_rx_.empty() ? 0.0 : vm_ry_[i];
@@ -323,7 +339,7 @@ void DemSolver::fluid_forces_and_sums() {
           f[3 * c + 1] += w * ry;
           f[3 * c + 2] += w * rz;
         }
-        beta[c] += w * drag_coefficient_[i] / vcell;
+        if (with_beta) beta[c] += w * beta_i;
       }
     }
   };
@@ -335,14 +351,15 @@ void DemSolver::fluid_forces_and_sums() {
   }
   for (size_t j = 0; j < 3 * nc; ++j) {
     double v = thread_sums_[j];
-    for (size_t t = 1; t < nt; ++t) v += thread_sums_[t * 4 * nc + j];
+    for (size_t t = 1; t < nt; ++t) v += thread_sums_[t * stride + j];
     sums_.force_on_fluid[j] = v;
   }
-  for (size_t c = 0; c < nc; ++c) {
-    double v = thread_sums_[3 * nc + c];
-    for (size_t t = 1; t < nt; ++t) v += thread_sums_[t * 4 * nc + 3 * nc + c];
-    sums_.beta[c] = v;
-  }
+  if (with_beta)
+    for (size_t c = 0; c < nc; ++c) {
+      double v = thread_sums_[3 * nc + c];
+      for (size_t t = 1; t < nt; ++t) v += thread_sums_[t * stride + 3 * nc + c];
+      sums_.beta[c] = v;
+    }
   sums_.force_on_particles.setZero();
   for (size_t i = 0; i < n; ++i)
     sums_.force_on_particles +=

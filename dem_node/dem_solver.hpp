@@ -44,7 +44,9 @@ struct FluidView {
 };
 
 struct CellSums {
-  std::vector<double> porosity;        // 1 per cell
+  std::vector<double> porosity;  // 1 per cell
+  // solid_velocity and beta are summed only when the scene's exchange carries them
+  // (semi_implicit, common/exchanged_fields.hpp); otherwise they stay empty.
   std::vector<double> solid_velocity;  // 3 per cell, volume-weighted mean, m/s
   std::vector<double> force_on_fluid;  // 3 per cell, N
   std::vector<double> beta;            // 1 per cell, kg/(m^3 s)
@@ -124,6 +126,7 @@ class DemSolver {
   int exchange_threads_ = 1;
   std::vector<double> cell_vorticity_;  // curl u_f per cell, when an effect needs it
   std::vector<double> thread_sums_;     // per exchange thread: force_on_fluid (3 per cell), beta
+  bool implicit_drag_sums_ = true;      // sums_ carries solid_velocity and beta
   bool coupled_ = false;                // couple() ran since the last advance()
   bool prepared_ = false;               // prepare_coupling() ran since the particles last moved
 

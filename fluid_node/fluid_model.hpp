@@ -36,6 +36,9 @@ class FluidModel {
   // Interstitial velocity and pressure gradient at the cell centres now (3 per cell each).
   virtual void fields(std::vector<double>& velocity,
                       std::vector<double>& pressure_gradient) const = 0;
+  // The velocity alone, for the steps whose exchange leaves the pressure gradient out and where no
+  // probe reads it (common/exchanged_fields.hpp): the gradient is the costlier half.
+  virtual void velocity_field(std::vector<double>& velocity) const = 0;
   // Advance by dt with the particles' forces on the fluid and an extra momentum source (N s over
   // the interval, the coupler's correction); returns the impulse (N s) the fluid received from
   // the particles over dt.

@@ -59,9 +59,10 @@ void FluidNode::run() {
   out.density = model_->density();
   out.viscosity = model_->viscosity();
   msgs::ParticleFields in;
-  // The pressure gradient goes out only when the particles read it; the bed's pressure-drop probe
-  // reads it here either way.
+  // The pressure gradient goes out only when the particles read it, and is computed only when it
+  // goes out or the bed's pressure-drop probe reads it.
   const ExchangedFields exchanged = exchanged_fields(scene_);
+  const bool computes_gradient = exchanged.pressure_gradient || pressure_drop_.active();
   std::vector<double> unsent_gradient;
   std::vector<double>& gradient =
       exchanged.pressure_gradient ? out.pressure_gradient : unsent_gradient;
@@ -81,8 +82,12 @@ void FluidNode::run() {
     const auto t0 = steady_clock::now();
     out.header.step = step;
     out.header.time = time;
-    model_->fields(out.velocity, gradient);
-    pressure_drop_.sample(time, gradient);
+    if (computes_gradient) {
+      model_->fields(out.velocity, gradient);
+      pressure_drop_.sample(time, gradient);
+    } else {
+      model_->velocity_field(out.velocity);
+    }
     const auto t1 = steady_clock::now();
     solver_s += duration<double>(t1 - t0).count();
     fields_s += duration<double>(t1 - t0).count();

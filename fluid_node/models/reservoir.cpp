@@ -36,6 +36,12 @@ class Reservoir final : public FluidModel {
       }
   }
 
+  void velocity_field(std::vector<double>& velocity) const override {
+    velocity.resize(3 * grid_.cells());
+    for (size_t c = 0; c < grid_.cells(); ++c)
+      for (int a = 0; a < 3; ++a) velocity[3 * c + a] = u_[a];
+  }
+
   Eigen::Vector3d advance(double dt, const ParticleView& p,
                           const Eigen::Vector3d& momentum_source) override {
     Eigen::Vector3d f = Eigen::Vector3d::Zero();

@@ -58,5 +58,45 @@ TEST(ExchangedFields, ModelBLeavesTheGradientOutAndOnlySemiImplicitCarriesTheImp
   EXPECT_FALSE(x.implicit_drag);
 }
 
+// The particle side sums only what the step carries: under explicit coupling no solid velocity or
+// beta is summed (the vectors stay empty), and the force on the fluid is the same, bit for bit, as
+// the semi-implicit run's, whose beta per cell is the beads' drag coefficients over the cell
+// volume.
+TEST(ExchangedFields, TheDemSumsTheImplicitDragOnlyWhenTheStepCarriesIt) {
+  const std::vector<V> at{V(0.004, 0.005, 0.006), V(0.015, 0.004, 0.014)};
+  const std::vector<V> moving{V(-0.02, 0.0, 0.0), V(0.01, 0.0, 0.0)};
+  auto solver_for = [&](const char* scheme) {
+    const auto s = test::bead_scene(at, moving,
+                                    {"dem.effects=[\"drag\"]", "drag.law=\"paper\"",
+                                     std::string("coupling.scheme=\"") + scheme + "\""});
+    return std::make_unique<DemSolver>(s, grid_from_scene(s));
+  };
+  const size_t nc = 8;
+  std::vector<double> u(3 * nc), gp(3 * nc, 0.0);
+  for (size_t c = 0; c < nc; ++c) u[3 * c + 2] = 0.05;  // both beads slip 0.05 m/s along z
+  const FluidView fluid{u.data(), gp.data(), 1000.0, 1e-3};
+
+  auto explicit_solver = solver_for("explicit");
+  const CellSums exp = explicit_solver->couple(fluid);
+  EXPECT_TRUE(exp.beta.empty());
+  EXPECT_TRUE(exp.solid_velocity.empty());
+
+  auto semi_solver = solver_for("semi_implicit");
+  const CellSums semi = semi_solver->couple(fluid);
+  ASSERT_EQ(semi.beta.size(), nc);
+  ASSERT_EQ(semi.solid_velocity.size(), 3 * nc);
+  EXPECT_EQ(exp.force_on_fluid, semi.force_on_fluid);
+  EXPECT_EQ(exp.porosity, semi.porosity);
+  // Drag is beta V (u_f - v_p): summed over the cells, beta V times the common slip is the drag.
+  double beta_volume = 0.0, moving_cells = 0.0;
+  for (size_t c = 0; c < nc; ++c) {
+    beta_volume += semi.beta[c] * 1e-6;  // cells of 10 mm
+    moving_cells += semi.solid_velocity[3 * c] != 0.0;
+  }
+  EXPECT_GT(semi.force_on_particles.z(), 0.0);
+  EXPECT_NEAR(beta_volume * 0.05, semi.force_on_particles.z(), 1e-12 * semi.force_on_particles.z());
+  EXPECT_GE(moving_cells, 2);  // each bead's cells carry its velocity
+}
+
 }  // namespace
 }  // namespace coflux::dem

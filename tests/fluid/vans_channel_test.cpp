@@ -50,8 +50,10 @@ double poiseuille_l2_error(int n, double t_start, double t_end, int intervals) {
   const double span = t_end - t_start;
   for (int step = 0; step < intervals; ++step)
     solver.advance(span / intervals, {}, Eigen::Vector3d::Zero());
-  std::vector<double> u, gp;
+  std::vector<double> u, gp, u_alone;
   solver.fields(u, gp);
+  solver.velocity_field(u_alone);  // what fluid_node sends when no one reads the gradient
+  EXPECT_EQ(u_alone, u);
   double err2 = 0.0, ref2 = 0.0;
   for (int k = 0; k < n; ++k) {
     const double z = (k + 0.5) * kH / n;

@@ -253,8 +253,8 @@ Eigen::Vector3d VansSolver::advance(double interval, const ParticleView& given,
   if (semi_implicit_ && reads_particles_ && p.force_on_fluid && p.beta && p.solid_velocity) {
     // The DEM's cell sums carry the drag at u_f(t_k) (Scheme 3); the drag is taken implicitly at
     // the new velocity instead, so what stays explicit is F_pf + beta V (u_f(t_k) - u_s).
-    std::vector<double> u, gp;
-    fields(u, gp);
+    std::vector<double> u;
+    velocity_field(u);
     non_drag_force_.assign(p.force_on_fluid, p.force_on_fluid + 3 * mac_.cells());
     const double v = mac_.cell_volume();
     for (size_t c = 0; c < mac_.cells(); ++c)
@@ -370,10 +370,26 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
   ++substeps_;
 }
 
+void VansSolver::velocity_field(std::vector<double>& velocity) const {
+  velocity.resize(3 * mac_.cells());
+  for (int k = 0; k < mac_.n[2]; ++k)
+    for (int j = 0; j < mac_.n[1]; ++j)
+      for (int i = 0; i < mac_.n[0]; ++i) {
+        const size_t c = mac_.cell(i, j, k);
+        const std::array<int, 3> lo{i, j, k};
+        for (int a = 0; a < 3; ++a) {
+          std::array<int, 3> hi = lo;
+          ++hi[a];
+          velocity[3 * c + a] = 0.5 * (state_.u[a][mac_.face(a, lo[0], lo[1], lo[2])] +
+                                       state_.u[a][mac_.face(a, hi[0], hi[1], hi[2])]);
+        }
+      }
+}
+
 void VansSolver::fields(std::vector<double>& velocity,
                         std::vector<double>& pressure_gradient) const {
+  velocity_field(velocity);
   const size_t n = mac_.cells();
-  velocity.resize(3 * n);
   pressure_gradient.resize(3 * n);
   const double rho = state_.density;
   // Gradient of p' on the a-face (i, j, k); at a wall or inlet, that of the next interior face.
@@ -404,8 +420,6 @@ void VansSolver::fields(std::vector<double>& velocity,
         for (int a = 0; a < 3; ++a) {
           std::array<int, 3> lo{i, j, k}, hi{i, j, k};
           ++hi[a];
-          velocity[3 * c + a] = 0.5 * (state_.u[a][mac_.face(a, lo[0], lo[1], lo[2])] +
-                                       state_.u[a][mac_.face(a, hi[0], hi[1], hi[2])]);
           double dynamic = 0.0;
           if (mac_.n[a] > 1 && !state_.solid_cell(c)) {
             // Next to the column's wall the closed face has no pressure gradient to offer; the

@@ -41,6 +41,7 @@ class VansSolver final : public FluidModel {
 
   const char* name() const override { return "vans"; }
   void fields(std::vector<double>& velocity, std::vector<double>& pressure_gradient) const override;
+  void velocity_field(std::vector<double>& velocity) const override;
   Eigen::Vector3d advance(double dt, const ParticleView& particles,
                           const Eigen::Vector3d& momentum_source) override;
   double density() const override { return state_.density; }
