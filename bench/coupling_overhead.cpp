@@ -92,9 +92,10 @@ int main(int argc, char** argv) {
     // loop, the thread's busy time what it cost the machine.
     const double record_busy = s.contains("record") ? s["record"].value("thread_busy_s", 0.0) : 0.0;
     std::printf(
-        "  coupler waits       %8.3f s   for the record %6.3f s (its thread busy %.3f s)   "
-        "checkpoints %6.3f s\n",
-        double(t["wait_s"]), double(t["record_s"]), record_busy, double(t["checkpoint_s"]));
+        "  coupler waits       %8.3f s   for the record %6.3f s (of which its tail after the last "
+        "step %.3f s; its thread busy %.3f s)   checkpoints %6.3f s\n",
+        double(t["wait_s"]), double(t["record_s"]), t.value("record_drain_s", 0.0), record_busy,
+        double(t["checkpoint_s"]));
     std::printf("  outside the solvers %8.3f s = %.2f %% of the loop\n", overhead, 100 * share);
     shares.push_back(share);
   }

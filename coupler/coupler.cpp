@@ -463,7 +463,8 @@ int Coupler::run() {
       const auto t3 = steady_clock::now();
       wait_records(0);
       record_->drain();
-      timing_.record_s += std::chrono::duration<double>(steady_clock::now() - t3).count();
+      timing_.record_drain_s = std::chrono::duration<double>(steady_clock::now() - t3).count();
+      timing_.record_s += timing_.record_drain_s;
     }
     timing_.loop_s = std::chrono::duration<double>(steady_clock::now() - start_).count();
     finish();
@@ -526,6 +527,7 @@ void Coupler::write_result(const std::string& status, const std::string& error) 
   j["timing"] = {{"loop_s", timing_.loop_s},
                  {"wait_s", timing_.wait_s},
                  {"record_s", timing_.record_s},
+                 {"record_drain_s", timing_.record_drain_s},
                  {"checkpoint_s", timing_.checkpoint_s},
                  {"solver_critical_s", timing_.solver_critical_s},
                  {"overhead_s", overhead},

@@ -131,6 +131,7 @@ class Coupler {
   // DEM's; in the semi-implicit scheme, where they take turns, the sum of the two.
   struct Timing {
     double loop_s = 0, wait_s = 0, record_s = 0, checkpoint_s = 0, solver_critical_s = 0;
+    double record_drain_s = 0;  // the part of record_s after the last step: the record's tail
     // The nodes' cumulative solver time and its exchange part, as last reported.
     std::map<msgs::Role, double> solver_s, exchange_solver_s;
   } timing_;
