@@ -50,6 +50,7 @@ add_library(coflux_common STATIC
   plateaus.cpp
   min_fluidization.cpp
   column_cells.cpp
+  graded_axis.cpp
 )
 target_include_directories(coflux_common
   PUBLIC ${COFLUX_REPO_DIR}

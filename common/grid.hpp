@@ -1,12 +1,15 @@
 #pragma once
 // The coupling grid (DESIGN.md): uniform Cartesian cells, cell-centred fields flattened as
 // i + nx*(j + ny*k). Its hash travels in every message so that two nodes on different grids are
-// refused before the first exchange.
+// refused before the first exchange. A resolved flow without particles may stretch it per axis
+// (common/graded_axis.hpp): then `faces` holds each axis's face coordinates, and spacing(),
+// centre() and cell_of() (the uniform grid's, which the DEM uses) do not apply.
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 namespace coflux {
 
@@ -20,6 +23,10 @@ struct Grid {
   Eigen::Vector3d lo = Eigen::Vector3d::Zero();
   Eigen::Vector3d hi = Eigen::Vector3d::Ones();
   std::array<int, 3> n{1, 1, 1};
+  // Empty on a uniform grid; else n[a] + 1 face coordinates per axis, m.
+  std::array<std::vector<double>, 3> faces;
+
+  bool stretched() const { return !faces[0].empty(); }
 
   Eigen::Vector3d spacing() const {
     return {(hi.x() - lo.x()) / n[0], (hi.y() - lo.y()) / n[1], (hi.z() - lo.z()) / n[2]};
@@ -50,7 +57,10 @@ struct Grid {
   uint64_t hash() const {
     uint64_t h = fnv1a(lo.data(), 3 * sizeof(double));
     h = fnv1a(hi.data(), 3 * sizeof(double), h);
-    return fnv1a(n.data(), sizeof n, h);
+    h = fnv1a(n.data(), sizeof n, h);
+    for (const auto& f : faces)
+      if (!f.empty()) h = fnv1a(f.data(), f.size() * sizeof(double), h);
+    return h;
   }
 };
 

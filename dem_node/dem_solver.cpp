@@ -27,6 +27,10 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
   const double rho = s.get_double("particles.density");
   const InitialState init = initial_state(s, grid_);
   const auto& pos = init.positions;
+  if (grid_.stretched() && !pos.empty())
+    s.fail("domain.core_cells",
+           "a stretched grid is for resolved flows without particles: the DEM's porosity and "
+           "coupling forces are summed on equal cells (leave domain.core_* out)");
   p_.resize(pos.size());
   for (size_t i = 0; i < pos.size(); ++i) {
     const double d = init.diameters.empty() ? d_scene : init.diameters[i];

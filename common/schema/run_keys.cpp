@@ -25,6 +25,15 @@ void add_run_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .ge(1)
               .le(4096)
               .mandatory(),
+          Key("domain.core_lo", K::Vec3,
+              "stretched grid: lower corner of the core of uniform cells (resolved flows without "
+              "particles; cells grow geometrically outside it)")
+              .in("m"),
+          Key("domain.core_hi", K::Vec3, "stretched grid: upper corner of the core").in("m"),
+          Key("domain.core_cells", K::Int3,
+              "stretched grid: cells along x, y, z inside the core (of domain.cells)")
+              .ge(1)
+              .le(4096),
 
           Key("coupling.scheme", K::String, "coupling scheme between fluid and DEM")
               .one_of({"explicit", "semi_implicit", "one_way"})

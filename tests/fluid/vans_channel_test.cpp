@@ -34,10 +34,16 @@ double startup_exact(double z, double t) {
 }
 
 // L2 error of the profile, relative to the L2 norm of the exact one, at time t (infinite: steady).
-double poiseuille_l2_error(int n, double t_start, double t_end, int intervals) {
+// core_cells > 0: a stretched grid across the channel, uniform over its middle half (core_cells of
+// the n cells) and growing toward both walls.
+double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, int core_cells = 0) {
   test::VansScene sc;
   sc.hi = "[0.02, 0.001, " + std::to_string(kH) + "]";
   sc.cells = "[2, 1, " + std::to_string(n) + "]";
+  if (core_cells > 0)
+    sc.domain = {"core_lo = [0.0, 0.0, " + std::to_string(0.25 * kH) + "]",
+                 "core_hi = [0.02, 0.001, " + std::to_string(0.75 * kH) + "]",
+                 "core_cells = [2, 1, " + std::to_string(core_cells) + "]"};
   sc.interval = t_end / intervals;
   sc.fluid = {"effects = [\"advection\", \"viscosity\", \"gravity\"]",
               "boundary_x_lo = \"periodic\"", "boundary_x_hi = \"periodic\"",
@@ -56,7 +62,7 @@ double poiseuille_l2_error(int n, double t_start, double t_end, int intervals) {
   EXPECT_EQ(u_alone, u);
   double err2 = 0.0, ref2 = 0.0;
   for (int k = 0; k < n; ++k) {
-    const double z = (k + 0.5) * kH / n;
+    const double z = solver.state().mac.centre_x[2][size_t(k)];
     const double exact = startup_exact(z, t_start + solver.state().time);
     for (int i = 0; i < 2; ++i) {
       const double got = u[3 * (i + 2 * k)];
@@ -104,6 +110,43 @@ TEST(VansChannel, SteadyPoiseuilleParabolaIsReproduced) {
   // is left of it bounds the error.
   const double err = poiseuille_l2_error(16, 0.0, 150.0, 150);
   std::printf("steady Poiseuille 16 cells across: L2 error %.3e\n", err);
+  EXPECT_LT(err, 2e-6);
+}
+
+// The same start-up flow on a stretched grid (domain.core_*): the middle half of the channel holds
+// 5/8 of the cells and the cells grow toward the walls (by 1.2 per cell at 16 cells, 1.1 at 32,
+// 1.05 at 64: a smooth grading refined), so the near-wall rows are the coarsest. The three-point
+// differences at the cells' own distances and the wall parabola at its own distances keep second
+// order on a smooth grading; at 16 cells the error is within the brief's 0.5 % as on the uniform
+// grid.
+TEST(VansChannel, StartupPoiseuilleOnAStretchedGridConvergesAtSecondOrder) {
+  const double t = 0.1 * kH * kH / kNu;
+  std::vector<int> cells{16, 32, 64, 128};
+  std::vector<double> err;
+  // The solver's substeps keep dt within the viscous limit of the smallest cell.
+  for (int n : cells)
+    err.push_back(poiseuille_l2_error(n, 0.2 * t, t, 60 * (n / 8) * (n / 8), 5 * n / 8));
+  for (size_t i = 0; i < cells.size(); ++i)
+    std::printf("stretched start-up Poiseuille %3d cells across: L2 error %.3e\n", cells[i],
+                err[i]);
+  EXPECT_LT(err[0], 0.005);
+  // The coarse near-wall rows carry the wall closure's O(h) local error on cells 1.2-1.6 times the
+  // uniform ones, so the pair orders climb more slowly than there (measured 1.51, 1.74, 1.87): each
+  // pair must beat the one before, and the finest reach 1.8.
+  double last = 0.0;
+  for (size_t i = 1; i < cells.size(); ++i) {
+    const double order = std::log2(err[i - 1] / err[i]);
+    std::printf("observed order %d -> %d: %.3f\n", cells[i - 1], cells[i], order);
+    EXPECT_GT(order, last);
+    last = order;
+  }
+  EXPECT_GE(last, 1.8);
+}
+
+// A parabola is what the stretched stencils reproduce exactly, as the uniform ones do.
+TEST(VansChannel, SteadyPoiseuilleParabolaIsReproducedOnAStretchedGrid) {
+  const double err = poiseuille_l2_error(16, 0.0, 150.0, 150, 10);
+  std::printf("steady Poiseuille, stretched, 16 cells across: L2 error %.3e\n", err);
   EXPECT_LT(err, 2e-6);
 }
 

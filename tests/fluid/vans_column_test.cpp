@@ -56,8 +56,8 @@ ColumnRun run_column() {
     for (int j = 0; j < m.n[1]; ++j)
       for (int i = 0; i < m.n[0]; ++i) {
         const size_t f = m.face(2, i, j, k);
-        q += st.eps_face[2][f] * st.u[2][f] * m.face_area(2);
-        if (!st.closed_face(2, f)) open += m.face_area(2);
+        q += st.eps_face[2][f] * st.u[2][f] * m.face_area(2, {i, j, k});
+        if (!st.closed_face(2, f)) open += m.face_area(2, {i, j, k});
       }
     r.worst_flow_rate_error = std::max(r.worst_flow_rate_error, std::abs(q - want) / want);
     r.open_area = open;

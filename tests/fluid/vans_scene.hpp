@@ -14,11 +14,13 @@ struct VansScene {
   std::string scheme = "explicit";
   std::string gravity = "[0.0, 0.0, -9.81]";
   double density = 1000.0, viscosity = 1e-3;
-  std::vector<std::string> fluid;  // extra lines of the [fluid] table
+  std::vector<std::string> fluid;   // extra lines of the [fluid] table
+  std::vector<std::string> domain;  // extra lines of the [domain] table (a stretched grid's core)
 
   scene::Scene build(const std::string& name = "vans_test") const {
     std::string t = "[scene]\nname = \"" + name + "\"\nduration = 1.0\n";
     t += "[domain]\nlo = " + lo + "\nhi = " + hi + "\ncells = " + cells + "\n";
+    for (const auto& l : domain) t += l + "\n";
     t += "[coupling]\nscheme = \"" + scheme + "\"\ninterval = " + std::to_string(interval) + "\n";
     t += "[gravity]\ng = " + gravity + "\n";
     t += "[fluid]\nmodel = \"vans\"\ndensity = " + std::to_string(density) +

@@ -73,21 +73,24 @@ struct FlowState {
   // wall further than the next face (a face normal to b) leaves that face's u = 0 where it is.
   double wall_fraction(int a, const std::array<int, 3>& p, int b, int dir) const {
     double x[2];
-    for (int d = 0; d < 2; ++d) x[d] = lo[d] + (d == a ? p[d] : p[d] + 0.5) * mac.h[d];
+    const auto at = mac.face_position(a, p);
+    for (int d = 0; d < 2; ++d) x[d] = lo[d] + at[size_t(d)];
     const double px = x[0] - column.cx, py = x[1] - column.cy;
     const double dx = b == 0 ? dir : 0.0, dy = b == 1 ? dir : 0.0;
     // |p + t d| = R, t > 0; p is inside the column, so the root is real and positive.
     const double pd = px * dx + py * dy, pp = px * px + py * py;
     const double t = -pd + std::sqrt(std::max(0.0, pd * pd - pp + column.radius * column.radius));
-    return std::clamp(t / mac.h[b], 0.5, 1.0);
+    return std::clamp(t / mac.spacing(b), 0.5, 1.0);  // a column needs a uniform grid
   }
 
   // Interstitial velocity along axis a at face-grid index (i, j, k) where any index may lie up to
   // two layers outside the face grid. The first ghost layer past a wall or inlet is the quadratic
   // extrapolation through the wall value and the two interior values,
   //   u_g = (8 u_w - 6 u_1 + u_2) / 3,
-  // so the wall shear is second order (exact for a parabolic profile); the second layer, which
-  // only limiters read, is the linear mirror 2 u_w - u_2.
+  // so the wall shear is second order (exact for a parabolic profile); on a stretched axis the
+  // same parabola through the wall and the two interior values at their own distances, read at
+  // the mirror of the first. The second layer, which only limiters read, is the linear mirror
+  // 2 u_w - u_2.
   double velocity(int a, std::array<int, 3> ijk) const {
     {
       int& x = ijk[a];
@@ -124,12 +127,35 @@ struct FlowState {
       };
       if (f.kind == BoundaryKind::Wall || f.kind == BoundaryKind::Inlet) {
         const double uw = f.kind == BoundaryKind::Wall ? f.wall_velocity[a] : 0.0;
-        if (dist == 1) return (8.0 * uw - 6.0 * at(inner1) + at(inner2)) / 3.0;
+        if (dist == 1) {
+          if (mac.uniform) return (8.0 * uw - 6.0 * at(inner1) + at(inner2)) / 3.0;
+          const double w1 = mac.h(b, inner1), w2 = mac.h(b, inner2);
+          const double s1 = 0.5 * w1, s2 = w1 + 0.5 * w2, x = -0.5 * w1;
+          const double l0 = (x - s1) * (x - s2) / (s1 * s2);
+          const double l1 = x * (x - s2) / (s1 * (s1 - s2));
+          const double l2 = x * (x - s1) / (s2 * (s2 - s1));
+          return l0 * uw + l1 * at(inner1) + l2 * at(inner2);
+        }
         return 2.0 * uw - at(inner2);
       }
       return at(dist == 1 ? inner1 : inner2);  // slip, outlet: mirror
     }
     return u[a][mac.face(a, ijk[0], ijk[1], ijk[2])];
+  }
+
+  // Along b, the distances from cell centre i (where the a-faces with b != a sit) to the centres
+  // below and above; past a wall, inlet or outlet the ghost mirrors the boundary cell. For
+  // second differences on a stretched axis: d2u = ((u+ - u)/above - (u - u-)/below) / mean.
+  std::array<double, 2> centre_gaps(int b, int i) const {
+    const int nb = mac.n[b];
+    const bool periodic = bc.periodic(b);
+    return {i == 0 && !periodic ? mac.h(b, 0) : mac.gap(b, i),
+            i == nb - 1 && !periodic ? mac.h(b, nb - 1) : mac.gap(b, i + 1)};
+  }
+  // The same for the a-face at p and its neighbours along b (along a: the cells either side).
+  std::array<double, 2> face_gaps(int a, const std::array<int, 3>& p, int b) const {
+    if (b != a) return centre_gaps(b, p[b]);
+    return {mac.h(a, p[a] > 0 ? p[a] - 1 : mac.n[a] - 1), mac.h(a, p[a] < mac.n[a] ? p[a] : 0)};
   }
 
   // Does the momentum equation move this face, or does a boundary prescribe it?

@@ -17,7 +17,6 @@ void VansSolver::assemble(const FaceField& coefficient) {
   std::vector<Eigen::Triplet<double, int>> t;
   t.reserve(7 * n + 1);
   for (int a = 0; a < 3; ++a) {
-    const double ah = mac_.face_area(a) / mac_.h[a];
     const auto d = mac_.face_dims(a);
     for (int k = 0; k < d[2]; ++k)
       for (int j = 0; j < d[1]; ++j)
@@ -28,7 +27,7 @@ void VansSolver::assemble(const FaceField& coefficient) {
           if (state_.solved_face(a, r[a])) {
             if (--l[a] < 0) l[a] += mac_.n[a];
             const int cl = int(mac_.cell(l[0], l[1], l[2])), cr = int(mac_.cell(r[0], r[1], r[2]));
-            const double kf = ah / coefficient[a][f];
+            const double kf = mac_.area_over_gap(a, r) / coefficient[a][f];
             t.emplace_back(cl, cl, kf);
             t.emplace_back(cr, cr, kf);
             t.emplace_back(cl, cr, -kf);
@@ -36,8 +35,11 @@ void VansSolver::assemble(const FaceField& coefficient) {
           } else if (!bc_.periodic(a)) {
             const int side = r[a] == 0 ? 0 : 1;
             if (bc_.face(a, side).kind != BoundaryKind::Outlet) continue;
+            const double area = mac_.face_area(a, r);
             if (side == 1) --r[a];
             const int c = int(mac_.cell(r[0], r[1], r[2]));
+            // The outlet's pressure is set on the face, half a cell from the centre.
+            const double ah = mac_.uniform ? area / mac_.spacing(a) : area / mac_.h(a, r[a]);
             t.emplace_back(c, c, 2.0 * ah / coefficient[a][f]);
           }
         }
@@ -48,12 +50,13 @@ void VansSolver::assemble(const FaceField& coefficient) {
   // diagonal of the fluid cells' scale keeps the matrix definite (its q stays 0: its right-hand
   // side is 0).
   size_t pinned = 0;
+  const double scale = mac_.area_over_gap(0, {0, 0, 0});
   for (size_t c = 0; c < n; ++c)
     if (state_.solid_cell(c)) {
-      t.emplace_back(int(c), int(c), mac_.face_area(0) / mac_.h[0]);
+      t.emplace_back(int(c), int(c), scale);
       if (pinned == c) ++pinned;
     }
-  if (!bc_.has_outlet()) t.emplace_back(int(pinned), int(pinned), mac_.face_area(0) / mac_.h[0]);
+  if (!bc_.has_outlet()) t.emplace_back(int(pinned), int(pinned), scale);
   matrix_.resize(Eigen::Index(n), Eigen::Index(n));
   matrix_.setFromTriplets(t.begin(), t.end());
   pressure_solver_->set_matrix(matrix_);
@@ -62,7 +65,7 @@ void VansSolver::assemble(const FaceField& coefficient) {
 }
 
 void VansSolver::project(double dt, const std::vector<double>& eps_start) {
-  const double rho = state_.density, v = mac_.cell_volume();
+  const double rho = state_.density;
   if (!matrix_valid_ || semi_implicit_) {
     assemble(coefficient_);
     assembled_dt_ = dt;
@@ -70,11 +73,10 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
   // Outward flux sum of eps u and its scale, per cell.
   auto divergence = [&](std::vector<double>& div, std::vector<double>* scale) {
     for (size_t c = 0; c < div.size(); ++c) {
-      div[c] = v * (state_.eps[c] - eps_start[c]) / dt;
+      div[c] = mac_.volume(c) * (state_.eps[c] - eps_start[c]) / dt;
       if (scale) (*scale)[c] = std::abs(div[c]);
     }
     for (int a = 0; a < 3; ++a) {
-      const double area = mac_.face_area(a);
       const auto d = mac_.face_dims(a);
       for (int k = 0; k < d[2]; ++k)
         for (int j = 0; j < d[1]; ++j)
@@ -82,7 +84,7 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
             std::array<int, 3> r{i, j, k}, l{i, j, k};
             if (bc_.periodic(a) && r[a] == mac_.n[a]) continue;  // the copy of layer 0
             const size_t f = mac_.face(a, i, j, k);
-            const double flux = state_.eps_face[a][f] * state_.u[a][f] * area;
+            const double flux = state_.eps_face[a][f] * state_.u[a][f] * mac_.face_area(a, r);
             if (--l[a] < 0) l[a] = bc_.periodic(a) ? mac_.n[a] - 1 : -1;
             if (l[a] >= 0) {
               const size_t cl = mac_.cell(l[0], l[1], l[2]);
@@ -104,12 +106,14 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
     rhs_[Eigen::Index(c)] = state_.solid_cell(c) ? 0.0 : -div[c];
   for_each_outlet_face(bc_, mac_, [&](int a, int side, std::array<int, 3> p) {
     if (state_.closed_face(a, p)) return;
-    const double ah = mac_.face_area(a) / mac_.h[a];
     Eigen::Vector3d x;
-    for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? p[b] : p[b] + 0.5) * mac_.h[b];
+    const auto at = mac_.face_position(a, p);
+    for (int b = 0; b < 3; ++b) x[b] = lo_[b] + at[size_t(b)];
     const double pb = bc_.outlet_pressure() - rho * g_hydro_.dot(x - lo_);
     const double c = coefficient_[a][mac_.face(a, p[0], p[1], p[2])];
+    const double area = mac_.face_area(a, p);
     if (side == 1) --p[a];
+    const double ah = mac_.uniform ? area / mac_.spacing(a) : area / mac_.h(a, p[a]);
     rhs_[Eigen::Index(mac_.cell(p[0], p[1], p[2]))] += 2.0 * ah / c * dt * pb / rho;
   });
   if (!bc_.has_outlet()) {
@@ -139,7 +143,6 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
   // u = u* - grad q / (eps_f c_f), the gradient one-sided at a pressure outlet.
   for (int a = 0; a < 3; ++a) {
     const auto d = mac_.face_dims(a);
-    const double h = mac_.h[a];
     for (int k = 0; k < d[2]; ++k)
       for (int j = 0; j < d[1]; ++j)
         for (int i = 0; i < d[0]; ++i) {
@@ -150,17 +153,19 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
             if (--l[a] < 0) l[a] += mac_.n[a];
             const double grad = (q_[Eigen::Index(mac_.cell(r[0], r[1], r[2]))] -
                                  q_[Eigen::Index(mac_.cell(l[0], l[1], l[2]))]) /
-                                h;
+                                (mac_.uniform ? mac_.spacing(a) : mac_.gap(a, r[a]));
             state_.u[a][f] -= grad / (state_.eps_face[a][f] * coefficient_[a][f]);
           } else if (!bc_.periodic(a)) {
             const int side = r[a] == 0 ? 0 : 1;
             if (bc_.face(a, side).kind != BoundaryKind::Outlet) continue;
             Eigen::Vector3d x;
-            for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? r[b] : r[b] + 0.5) * mac_.h[b];
+            const auto at = mac_.face_position(a, r);
+            for (int b = 0; b < 3; ++b) x[b] = lo_[b] + at[size_t(b)];
             const double qb = dt / rho * (bc_.outlet_pressure() - rho * g_hydro_.dot(x - lo_));
             if (side == 1) --r[a];
             const double qc = q_[Eigen::Index(mac_.cell(r[0], r[1], r[2]))];
-            const double grad = side == 1 ? (qb - qc) / (0.5 * h) : (qc - qb) / (0.5 * h);
+            const double half = 0.5 * mac_.h(a, r[a]);
+            const double grad = side == 1 ? (qb - qc) / half : (qc - qb) / half;
             state_.u[a][f] -= grad / (state_.eps_face[a][f] * coefficient_[a][f]);
           }
         }
@@ -193,13 +198,12 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
   for (int a = 0; a < 3; ++a) {
     if (bc_.periodic(a)) continue;
     const auto d = mac_.face_dims(a);
-    const double area = mac_.face_area(a);
     for (int k = 0; k < d[2]; ++k)
       for (int j = 0; j < d[1]; ++j)
         for (int i = 0; i < d[0]; ++i) {
           const std::array<int, 3> p{i, j, k};
           const size_t f = mac_.face(a, i, j, k);
-          const double flux = state_.eps_face[a][f] * state_.u[a][f] * area;
+          const double flux = state_.eps_face[a][f] * state_.u[a][f] * mac_.face_area(a, p);
           if (p[a] == 0) {
             out -= flux;
             if (bc_.face(a, 0).kind == BoundaryKind::Inlet) in += flux;

@@ -42,6 +42,13 @@ VansSolver::VansSolver(const scene::Scene& s)
   reads_particles_ =
       scheme != "one_way" && std::count(active.begin(), active.end(), "particle_coupling") > 0;
   semi_implicit_ = scheme == "semi_implicit";
+  // The particles' porosity, forces and the column's cut cells are on equal cells.
+  if (!mac_.uniform && (reads_particles_ || state_.column.active))
+    s.fail("domain.core_cells",
+           std::string("a stretched grid is for resolved flows without particles or column: "
+                       "this scene has ") +
+               (state_.column.active ? "a column (walls.cylinder_radius)"
+                                     : "particle_coupling in fluid.effects"));
   if (state_.column.active && reads_particles_) {
     column_shares_ = true;
     inlet_scale_ = share_inlet_scale_;
@@ -59,7 +66,8 @@ VansSolver::VansSolver(const scene::Scene& s)
   size_t outlet_faces = 0;
   for_each_outlet_face(bc_, mac_, [&](int a, int, const std::array<int, 3>& p) {
     Eigen::Vector3d x;
-    for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? p[b] : p[b] + 0.5) * mac_.h[b];
+    const auto at = mac_.face_position(a, p);
+    for (int b = 0; b < 3; ++b) x[b] = lo_[b] + at[size_t(b)];
     outlet_sum += bc_.outlet_pressure() - state_.density * g_hydro_.dot(x - lo_);
     ++outlet_faces;
   });
@@ -122,7 +130,7 @@ void VansSolver::build_column(const scene::Scene& s) {
   for (int j = 0; j < mac_.n[1]; ++j)
     for (int i = 0; i < mac_.n[0]; ++i) open_faces += !m.solid[mac_.cell(i, j, 0)];
   staircase_inlet_scale_ =
-      std::numbers::pi * m.radius * m.radius / (double(open_faces) * mac_.face_area(2));
+      std::numbers::pi * m.radius * m.radius / (double(open_faces) * mac_.face_area(2, {0, 0, 0}));
   share_inlet_scale_ = std::numbers::pi * m.radius * m.radius / cells->open_area();
   inlet_scale_ = staircase_inlet_scale_;
   if (cells->unplaced_area() > 0.0)
@@ -154,7 +162,8 @@ void VansSolver::set_velocity(const std::function<Eigen::Vector3d(const Eigen::V
         for (int i = 0; i < d[0]; ++i) {
           const std::array<int, 3> p{i, j, k};
           Eigen::Vector3d x;
-          for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? p[b] : p[b] + 0.5) * mac_.h[b];
+          const auto at = mac_.face_position(a, p);
+          for (int b = 0; b < 3; ++b) x[b] = lo_[b] + at[size_t(b)];
           state_.u[a][mac_.face(a, i, j, k)] = field(x)[a];
         }
   }
@@ -163,9 +172,14 @@ void VansSolver::set_velocity(const std::function<Eigen::Vector3d(const Eigen::V
 
 double VansSolver::fluid_volume() const {
   double v = 0.0;
+  if (!mac_.uniform) {
+    for (size_t c = 0; c < state_.eps.size(); ++c)
+      if (!state_.solid_cell(c)) v += state_.eps[c] * mac_.volume(c);
+    return v;
+  }
   for (size_t c = 0; c < state_.eps.size(); ++c)
     if (!state_.solid_cell(c)) v += state_.eps[c];
-  return v * mac_.cell_volume();
+  return v * mac_.uniform_cell_volume();
 }
 
 void VansSolver::set_porosity(const std::vector<double>& eps) {
@@ -234,7 +248,7 @@ double VansSolver::stable_dt() const {
       if (mac_.n[a] == 1) continue;
       double umax = 0.0;
       for (double v : state_.u[a]) umax = std::max(umax, std::abs(v));
-      rate += umax / mac_.h[a];
+      rate += umax / mac_.min_width(a);
     }
   double extra = 0.0;
   for (const auto& e : effects_) extra += e->extra_diffusivity();
@@ -242,7 +256,7 @@ double VansSolver::stable_dt() const {
     const double eps_min = *std::min_element(state_.eps.begin(), state_.eps.end());
     const double nu = (viscous ? state_.viscosity / (state_.density * eps_min) : 0.0) + extra;
     for (int a = 0; a < 3; ++a)
-      if (mac_.n[a] > 1) rate += 2.0 * nu / (mac_.h[a] * mac_.h[a]);
+      if (mac_.n[a] > 1) rate += 2.0 * nu / (mac_.min_width(a) * mac_.min_width(a));
   }
   return rate > 0.0 ? cfl_ / rate : std::numeric_limits<double>::infinity();
 }
@@ -256,7 +270,7 @@ Eigen::Vector3d VansSolver::advance(double interval, const ParticleView& given,
     std::vector<double> u;
     velocity_field(u);
     non_drag_force_.assign(p.force_on_fluid, p.force_on_fluid + 3 * mac_.cells());
-    const double v = mac_.cell_volume();
+    const double v = mac_.uniform_cell_volume();  // particles need a uniform grid
     for (size_t c = 0; c < mac_.cells(); ++c)
       for (int a = 0; a < 3; ++a)
         non_drag_force_[3 * c + a] += p.beta[c] * v * (u[3 * c + a] - p.solid_velocity[3 * c + a]);
@@ -290,7 +304,7 @@ Eigen::Vector3d VansSolver::advance(double interval, const ParticleView& given,
     initial_fluid_volume_ = fluid_volume();  // the beads were there from the start
   }
   for (auto& e : effects_) e->begin_interval(p);
-  const double domain_volume = mac_.cell_volume() * double(mac_.cells());
+  const double domain_volume = mac_.domain_volume();
   const Eigen::Vector3d source_density = momentum_source / (interval * domain_volume);
   const Eigen::Vector3d body = body_force_;
   body_force_ += source_density;
@@ -353,7 +367,7 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
   double cfl = 0.0;
   for (int a = 0; a < 3; ++a)
     if (mac_.n[a] > 1)
-      for (double v : state_.u[a]) cfl = std::max(cfl, std::abs(v) * dt / mac_.h[a]);
+      for (double v : state_.u[a]) cfl = std::max(cfl, std::abs(v) * dt / mac_.min_width(a));
   max_cfl_ = std::max(max_cfl_, cfl);
   state_.time += dt;
   apply_boundary_velocities(state_.u, state_.time);
@@ -361,7 +375,7 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
   if (has_beta && dt != assembled_dt_) matrix_valid_ = false;
   project(dt, eps_start);
   if (semi_implicit_) {
-    const double v = mac_.cell_volume();
+    const double v = mac_.uniform_cell_volume();
     for_each_solved_face(state_, [&](int a, int, int, int, size_t f) {
       interval_drag_impulse_[a] -=
           (terms_.beta[a][f] * state_.u[a][f] - terms_.beta_us[a][f]) * v * dt;
@@ -394,24 +408,26 @@ void VansSolver::fields(std::vector<double>& velocity,
   const double rho = state_.density;
   // Gradient of p' on the a-face (i, j, k); at a wall or inlet, that of the next interior face.
   auto face_gradient = [&](int a, std::array<int, 3> r) {
-    const double h = mac_.h[a];
     if (r[a] == mac_.n[a] && bc_.periodic(a)) r[a] = 0;
     if (!state_.solved_face(a, r[a])) {
       const int side = r[a] == 0 ? 0 : 1;
       if (bc_.face(a, side).kind == BoundaryKind::Outlet) {
         Eigen::Vector3d x;
-        for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? r[b] : r[b] + 0.5) * mac_.h[b];
+        const auto at = mac_.face_position(a, r);
+        for (int b = 0; b < 3; ++b) x[b] = lo_[b] + at[size_t(b)];
         const double pb = bc_.outlet_pressure() - rho * g_hydro_.dot(x - lo_);
         if (side == 1) --r[a];
         const double pc = pressure_[mac_.cell(r[0], r[1], r[2])];
-        return side == 1 ? (pb - pc) / (0.5 * h) : (pc - pb) / (0.5 * h);
+        const double half = 0.5 * mac_.h(a, r[a]);
+        return side == 1 ? (pb - pc) / half : (pc - pb) / half;
       }
       r[a] = side == 0 ? 1 : mac_.n[a] - 1;
     }
     auto l = r;
     if (--l[a] < 0) l[a] += mac_.n[a];
     if (r[a] == mac_.n[a]) r[a] = 0;
-    return (pressure_[mac_.cell(r[0], r[1], r[2])] - pressure_[mac_.cell(l[0], l[1], l[2])]) / h;
+    return (pressure_[mac_.cell(r[0], r[1], r[2])] - pressure_[mac_.cell(l[0], l[1], l[2])]) /
+           mac_.gap(a, r[a]);
   };
   for (int k = 0; k < mac_.n[2]; ++k)
     for (int j = 0; j < mac_.n[1]; ++j)

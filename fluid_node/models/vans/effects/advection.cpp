@@ -4,7 +4,10 @@
 // on each face's control volume. The transported velocity at a control-volume face is
 // reconstructed from the upwind side, either first-order upwind or second order with the van
 // Leer limiter (TVD, so no new extrema appear): phi_f = phi_C + psi(r)(phi_D - phi_C)/2,
-// r = (phi_C - phi_U)/(phi_D - phi_C), psi(r) = (r + |r|)/(1 + |r|).
+// r = (phi_C - phi_U)/(phi_D - phi_C), psi(r) = (r + |r|)/(1 + |r|). On a stretched axis the
+// control volume's lengths and face fluxes are the cells' own; the reconstruction keeps the
+// uniform weights, an error of the order of the growth ratio less one (below 0.3) times the
+// limited slope.
 #include <cmath>
 
 #include "common/scene.hpp"
@@ -32,7 +35,10 @@ class Advection final : public FluidEffect {
         double fp, fm;
         const double mp = mass_flux(s, a, b, p, fp);
         const double mm = mass_flux(s, a, b, pm, fm);
-        net += (mp * (fp - u0) - mm * (fm - u0)) / s.mac.h[b];
+        // The control volume of an a-face spans centre to centre along a and one cell across.
+        const double length =
+            s.mac.uniform ? s.mac.spacing(b) : (b == a ? s.mac.gap(a, p[a]) : s.mac.h(b, p[b]));
+        net += (mp * (fp - u0) - mm * (fm - u0)) / length;
       }
       t.acceleration[a][f] -= net / s.eps_face[a][f];
       ++evaluations;
@@ -72,7 +78,12 @@ class Advection final : public FluidEffect {
         c0[b] = (c0[b] % m.n[b] + m.n[b]) % m.n[b];
         c1[b] = (c1[b] % m.n[b] + m.n[b]) % m.n[b];
       }
-      mass = 0.5 * (superficial(s, b, c0) + superficial(s, b, c1));
+      if (m.uniform) {
+        mass = 0.5 * (superficial(s, b, c0) + superficial(s, b, c1));
+      } else {  // each side's b-face covers half its cell's width of the control volume's face
+        const double w0 = m.h(a, c0[a]), w1 = m.h(a, c1[a]);
+        mass = (w0 * superficial(s, b, c0) + w1 * superficial(s, b, c1)) / (w0 + w1);
+      }
     }
     if (on_boundary) {
       const FaceBoundary& fb = s.bc.face(b, side);

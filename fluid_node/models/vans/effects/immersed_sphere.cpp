@@ -60,10 +60,9 @@ class ImmersedSphere final : public FluidEffect {
   void add_terms(const FlowState& s, MomentumTerms& t) override {
     if (!ready_) build(s);
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
-    const double v = s.mac.cell_volume();
     for (const auto& p : faces_) {
       t.beta[p.axis][p.face] += p.beta;
-      f[p.axis] += p.beta * s.u[p.axis][p.face] * v;
+      f[p.axis] += p.beta * s.u[p.axis][p.face] * p.volume;
     }
     force_ = mirror_ * f;
     face_evaluations_ += faces_.size();
@@ -93,6 +92,7 @@ class ImmersedSphere final : public FluidEffect {
     int axis;
     size_t face;
     double beta;
+    double volume;  // of the face's control volume, m^3
   };
 
   // Which faces the penalty stops. On the MAC grid a stopped face holds u = 0 at its centre and
@@ -108,11 +108,12 @@ class ImmersedSphere final : public FluidEffect {
   //   smooth   beta in proportion to the covered fraction chi of the control volume (8^3 sample
   //            points); with eta this small any chi > 0 stops a face almost fully, so the sphere
   //            grows by about h/2.
+  // On a stretched grid the control volume runs from the centre below to the centre above along
+  // the face's axis and over its cell across, so it need not be centred on the face.
   void build(const FlowState& s) {
     const MacLayout& m = s.mac;
     const double r = 0.5 * d_;
     constexpr int kSub = 8;
-    const double h_min = std::min({m.h[0], m.h[1], m.h[2]});
     for (int a = 0; a < 3; ++a) {
       const auto dims = m.face_dims(a);
       for (int k = 0; k < dims[2]; ++k)
@@ -120,10 +121,25 @@ class ImmersedSphere final : public FluidEffect {
           for (int i = 0; i < dims[0]; ++i) {
             const std::array<int, 3> p{i, j, k};
             if (!s.solved_face(a, p[a])) continue;
-            Eigen::Vector3d x;
-            for (int b = 0; b < 3; ++b) x[b] = lo_[b] + (b == a ? p[b] : p[b] + 0.5) * m.h[b];
-            const Eigen::Vector3d half(0.5 * m.h[0], 0.5 * m.h[1], 0.5 * m.h[2]);
-            if ((x - centre_).norm() > r + half.norm()) continue;
+            Eigen::Vector3d x, below, size;
+            const auto at = m.face_position(a, p);
+            for (int b = 0; b < 3; ++b) x[b] = lo_[b] + at[size_t(b)];
+            for (int b = 0; b < 3; ++b) {
+              if (b != a) {
+                size[b] = m.h(b, p[b]);
+                below[b] = 0.5 * size[b];
+              } else {
+                const double w_lo = m.h(a, p[a] > 0 ? p[a] - 1 : m.n[a] - 1);
+                const double w_hi = m.h(a, p[a] < m.n[a] ? p[a] : 0);
+                below[b] = 0.5 * w_lo;
+                size[b] = 0.5 * (w_lo + w_hi);
+              }
+            }
+            const Eigen::Vector3d half = m.uniform ? Eigen::Vector3d(0.5 * size) : below;
+            const Eigen::Vector3d reach = (size - half).cwiseMax(half);
+            const double volume = m.uniform ? m.uniform_cell_volume() : size.prod();
+            const double h_min = size.minCoeff();
+            if ((x - centre_).norm() > r + reach.norm()) continue;
             double chi = 0.0;
             if (mask_ == "centred") {
               chi = (x - centre_).norm() < r + 0.5 * h_min ? 1.0 : 0.0;
@@ -134,8 +150,8 @@ class ImmersedSphere final : public FluidEffect {
                   for (int si = 0; si < kSub; ++si) {
                     const Eigen::Vector3d y =
                         x - half +
-                        Eigen::Vector3d((si + 0.5) * m.h[0], (sj + 0.5) * m.h[1],
-                                        (sk + 0.5) * m.h[2]) /
+                        Eigen::Vector3d((si + 0.5) * size[0], (sj + 0.5) * size[1],
+                                        (sk + 0.5) * size[2]) /
                             kSub;
                     inside += (y - centre_).squaredNorm() < r * r;
                   }
@@ -143,7 +159,7 @@ class ImmersedSphere final : public FluidEffect {
               if (mask_ == "inner") chi = chi >= 0.5 ? 1.0 : 0.0;
             }
             if (chi == 0.0) continue;
-            faces_.push_back({a, m.face(a, i, j, k), rho_ * chi / eta_});
+            faces_.push_back({a, m.face(a, i, j, k), rho_ * chi / eta_, volume});
           }
     }
     ready_ = true;

@@ -30,7 +30,7 @@ class ParticleCoupling final : public FluidEffect {
 
   void add_terms(const FlowState& s, MomentumTerms& t) override {
     if (one_way_ || view_.force_on_fluid == nullptr) return;
-    const double inv_v = 1.0 / s.mac.cell_volume();
+    const double inv_v = 1.0 / s.mac.uniform_cell_volume();  // particles need a uniform grid
     const bool implicit =
         semi_implicit_ && view_.beta != nullptr && view_.solid_velocity != nullptr;
     uint64_t evaluations = 0;

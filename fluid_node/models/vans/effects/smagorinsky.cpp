@@ -26,12 +26,17 @@ class Smagorinsky final : public FluidEffect {
   void add_terms(const FlowState& s, MomentumTerms& t) override {
     const MacLayout& m = s.mac;
     if (nu_cell_.size() != m.cells()) nu_cell_.assign(m.cells(), 0.0);
-    double volume = 1.0;
     int dims = 0;
-    for (int b = 0; b < 3; ++b)
-      if (m.n[b] > 1) volume *= m.h[b], ++dims;
-    const double delta = std::pow(volume, 1.0 / std::max(1, dims));
-    const double c2 = (cs_ * delta) * (cs_ * delta);
+    for (int b = 0; b < 3; ++b) dims += m.n[b] > 1;
+    // Delta per cell: a stretched grid's cells differ.
+    auto c2_of = [&](const std::array<int, 3>& q) {
+      double volume = 1.0;
+      for (int b = 0; b < 3; ++b)
+        if (m.n[b] > 1) volume *= m.h(b, q[b]);
+      const double delta = std::pow(volume, 1.0 / std::max(1, dims));
+      return (cs_ * delta) * (cs_ * delta);
+    };
+    const double c2_uniform = c2_of({0, 0, 0});
     // Velocity component a at the centre of cell q (q may be up to one layer outside the grid: the
     // boundary ghosts of FlowState::velocity).
     auto centre = [&](int a, std::array<int, 3> q) {
@@ -51,12 +56,17 @@ class Smagorinsky final : public FluidEffect {
               if (a == b) {
                 auto q1 = q;
                 ++q1[a];
-                g[a][b] = (s.velocity(a, q1) - s.velocity(a, q)) / m.h[b];
+                g[a][b] = (s.velocity(a, q1) - s.velocity(a, q)) / m.h(b, q[b]);
               } else {
                 auto qm = q, qp = q;
                 --qm[b];
                 ++qp[b];
-                g[a][b] = (centre(a, qp) - centre(a, qm)) / (2.0 * m.h[b]);
+                if (m.uniform) {
+                  g[a][b] = (centre(a, qp) - centre(a, qm)) / (2.0 * m.spacing(b));
+                } else {  // the central difference over the two neighbouring centres
+                  const auto gaps = s.centre_gaps(b, q[b]);
+                  g[a][b] = (centre(a, qp) - centre(a, qm)) / (gaps[0] + gaps[1]);
+                }
               }
             }
           double ss = 0.0;
@@ -65,7 +75,7 @@ class Smagorinsky final : public FluidEffect {
               const double sab = 0.5 * (g[a][b] + g[b][a]);
               ss += sab * sab;
             }
-          const double nu = c2 * std::sqrt(2.0 * ss);
+          const double nu = (m.uniform ? c2_uniform : c2_of(q)) * std::sqrt(2.0 * ss);
           nu_cell_[m.cell(i, j, k)] = nu;
           nu_max_ = std::max(nu_max_, nu);
         }
@@ -96,7 +106,15 @@ class Smagorinsky final : public FluidEffect {
         --pm[b];
         ++pp[b];
         const double nm = 0.5 * (nu0 + nu_face(a, pm)), np = 0.5 * (nu0 + nu_face(a, pp));
-        div += (np * (s.velocity(a, pp) - u0) - nm * (u0 - s.velocity(a, pm))) / (m.h[b] * m.h[b]);
+        if (m.uniform) {
+          div += (np * (s.velocity(a, pp) - u0) - nm * (u0 - s.velocity(a, pm))) /
+                 (m.spacing(b) * m.spacing(b));
+        } else {
+          const auto gaps = s.face_gaps(a, p, b);
+          div +=
+              (np * (s.velocity(a, pp) - u0) / gaps[1] - nm * (u0 - s.velocity(a, pm)) / gaps[0]) /
+              (0.5 * (gaps[0] + gaps[1]));
+        }
       }
       t.acceleration[a][f] += div;
       ++evaluations;

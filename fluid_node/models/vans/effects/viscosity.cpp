@@ -2,7 +2,8 @@
 // divergence-free uniform-porosity flow, is left out as in most CFD-DEM codes):
 //   model B:  (1 / (rho eps)) div(mu grad u)
 //   model A:  (1 / (rho eps)) div(eps mu grad u)
-// discretised with the 7-point Laplacian on the MAC faces; wall ghosts give second order at walls.
+// discretised with the 7-point Laplacian on the MAC faces (on a stretched axis, the three-point
+// second difference at the faces' own distances); wall ghosts give second order at walls.
 // Next to a column mask the ghost is linear through the true wall position.
 #include "common/scene.hpp"
 #include "fluid_node/models/vans/fluid_effect.hpp"
@@ -17,8 +18,9 @@ class Viscosity final : public FluidEffect {
 
   void add_terms(const FlowState& s, MomentumTerms& t) override {
     const bool model_a = s.model == VansModel::A;
-    std::array<double, 3> inv_h2;
-    for (int b = 0; b < 3; ++b) inv_h2[b] = 1.0 / (s.mac.h[b] * s.mac.h[b]);
+    std::array<double, 3> inv_h2{};
+    if (s.mac.uniform)
+      for (int b = 0; b < 3; ++b) inv_h2[b] = 1.0 / (s.mac.spacing(b) * s.mac.spacing(b));
     uint64_t evaluations = 0;
     for_each_solved_face(s, [&](int a, int i, int j, int k, size_t f) {
       const std::array<int, 3> p{i, j, k};
@@ -37,8 +39,15 @@ class Viscosity final : public FluidEffect {
           if (s.closed_face(a, pm)) um = u0 * (1.0 - 1.0 / s.wall_fraction(a, p, b, -1));
           if (s.closed_face(a, pp)) up = u0 * (1.0 - 1.0 / s.wall_fraction(a, p, b, +1));
         }
+        // A stretched axis: the three-point second difference at the faces' own distances
+        // (exact for a parabola, as the uniform one).
+        std::array<double, 2> gaps{};
+        if (!s.mac.uniform) gaps = s.face_gaps(a, p, b);
         if (!model_a) {
-          lap += (up - 2.0 * u0 + um) * inv_h2[b];
+          if (s.mac.uniform)
+            lap += (up - 2.0 * u0 + um) * inv_h2[b];
+          else
+            lap += ((up - u0) / gaps[1] - (u0 - um) / gaps[0]) / (0.5 * (gaps[0] + gaps[1]));
           continue;
         }
         double eps_m, eps_p;
@@ -55,7 +64,11 @@ class Viscosity final : public FluidEffect {
                       ? eps0
                       : 0.5 * (eps0 + s.eps_face[a][s.mac.face(a, pp[0], pp[1], pp[2])]);
         }
-        lap += (eps_p * (up - u0) - eps_m * (u0 - um)) * inv_h2[b];
+        if (s.mac.uniform)
+          lap += (eps_p * (up - u0) - eps_m * (u0 - um)) * inv_h2[b];
+        else
+          lap += (eps_p * (up - u0) / gaps[1] - eps_m * (u0 - um) / gaps[0]) /
+                 (0.5 * (gaps[0] + gaps[1]));
       }
       t.acceleration[a][f] += s.viscosity / (s.density * eps0) * lap;
       ++evaluations;
