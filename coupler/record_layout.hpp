@@ -8,7 +8,8 @@
 //   /                    attributes run_id, scheme, record_every (u64), format ("coflux-run 1")
 //   /scene               attributes canonical (resolved TOML), original (the text as read),
 //                        source (file name), hash (u64, FNV-1a of canonical)
-//   /grid                attributes lo [3], hi [3] (m), cells [3] (u64), hash (u64)
+//   /grid                attributes lo [3], hi [3] (m), cells [3] (u64), hash (u64); on a stretched
+//                        grid also x_faces, y_faces, z_faces [cells + 1] (m)
 //   /steps/step          [S] u64      coupling step k of each recorded row
 //   /steps/time          [S]          t_k (s)
 //   /fields/fluid/velocity           [S, C, 3]  interstitial u_f (m/s)

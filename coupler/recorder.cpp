@@ -54,6 +54,9 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
   g.set_attribute("cells", std::vector<uint64_t>{uint64_t(grid.n[0]), uint64_t(grid.n[1]),
                                                  uint64_t(grid.n[2])});
   g.set_attribute("hash", std::vector<uint64_t>{grid.hash()});
+  if (grid.stretched())  // face coordinates per axis, m (domain.core_*)
+    for (int a = 0; a < 3; ++a)
+      g.set_attribute(std::string(1, char('x' + a)) + "_faces", grid.faces[size_t(a)]);
 
   const uint64_t c = grid.cells();
   h5::Group steps = root.create_group("steps");

@@ -57,12 +57,22 @@ std::string xdmf_text(const XdmfRecord& r) {
   for (size_t s = 0; s < r.times.size(); ++s) {
     x << "<Grid Name=\"fields_" << s << "\" GridType=\"Uniform\">\n<Time Value=\"" << r.times[s]
       << "\"/>\n"
-      << "<Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nz + 1 << " " << ny + 1 << " "
-      << nx + 1 << "\"/>\n"
-      << "<Geometry GeometryType=\"ORIGIN_DXDYDZ\">"
-      << "<DataItem Dimensions=\"3\" Format=\"XML\">" << r.grid.lo.z() << " " << r.grid.lo.y()
-      << " " << r.grid.lo.x() << "</DataItem><DataItem Dimensions=\"3\" Format=\"XML\">" << h.z()
-      << " " << h.y() << " " << h.x() << "</DataItem></Geometry>\n";
+      << "<Topology TopologyType=\"" << (r.grid.stretched() ? "3DRectMesh" : "3DCoRectMesh")
+      << "\" Dimensions=\"" << nz + 1 << " " << ny + 1 << " " << nx + 1 << "\"/>\n";
+    if (r.grid.stretched()) {  // a stretched grid: each axis's face coordinates
+      x << "<Geometry GeometryType=\"VXVYVZ\">";
+      for (const auto& f : r.grid.faces) {
+        x << "<DataItem Dimensions=\"" << f.size() << "\" Format=\"XML\">";
+        for (size_t i = 0; i < f.size(); ++i) x << (i ? " " : "") << f[i];
+        x << "</DataItem>";
+      }
+      x << "</Geometry>\n";
+    } else {
+      x << "<Geometry GeometryType=\"ORIGIN_DXDYDZ\">"
+        << "<DataItem Dimensions=\"3\" Format=\"XML\">" << r.grid.lo.z() << " " << r.grid.lo.y()
+        << " " << r.grid.lo.x() << "</DataItem><DataItem Dimensions=\"3\" Format=\"XML\">" << h.z()
+        << " " << h.y() << " " << h.x() << "</DataItem></Geometry>\n";
+    }
     const struct {
       const char* name;
       const char* path;

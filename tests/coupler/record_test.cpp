@@ -138,6 +138,34 @@ TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
   EXPECT_EQ(refs, kSteps * (4 + 3));
 }
 
+// A stretched grid (domain.core_*) records its face coordinates, and run.xdmf describes it as a
+// rectilinear mesh on them, so that ParaView puts the fields where the cells are.
+TEST(Record, AStretchedGridRecordsItsFacesAndTheXdmfPlacesTheCellsOnThem) {
+  const std::string out = fresh_dir("record_stretched");
+  const auto r =
+      run({source("launch/scenes/sphere_drag.toml"), "--set", "scene.duration=0.003", "--set",
+           "output.record_every=1", "--set", "domain.cells=[16,16,36]", "--set",
+           "domain.core_lo=[0.0,0.0,3.25e-3]", "--set", "domain.core_hi=[0.75e-3,0.75e-3,4.75e-3]",
+           "--set", "domain.core_cells=[6,6,12]"},
+          out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const File f = File::open_read(out + "/run.h5");
+  const Group grid = f.root().open_group("grid");
+  const auto z = grid.double_attribute("z_faces");
+  ASSERT_EQ(z.size(), 37u);
+  EXPECT_EQ(z.front(), 0.0);
+  EXPECT_EQ(z.back(), 12e-3);
+  // The core's cells, 1/8 mm, somewhere in the middle; the end cells are the coarsest.
+  double smallest = 1.0;
+  for (size_t i = 1; i < z.size(); ++i) smallest = std::min(smallest, z[i] - z[i - 1]);
+  EXPECT_NEAR(smallest, 0.125e-3, 1e-12);
+  EXPECT_GT(z.back() - z[z.size() - 2], 2 * smallest);
+  const std::string xdmf = read_file(out + "/run.xdmf");
+  EXPECT_NE(xdmf.find("TopologyType=\"3DRectMesh\" Dimensions=\"37 17 17\""), std::string::npos);
+  EXPECT_NE(xdmf.find("GeometryType=\"VXVYVZ\""), std::string::npos);
+  EXPECT_NE(xdmf.find("<DataItem Dimensions=\"37\" Format=\"XML\">0 "), std::string::npos);
+}
+
 TEST(Record, RecordEveryThinsTheFieldsButKeepsEveryBalance) {
   const std::string out = fresh_dir("record-every");
   const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.1",

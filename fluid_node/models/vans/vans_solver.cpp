@@ -88,6 +88,11 @@ VansSolver::VansSolver(const scene::Scene& s)
   apply_boundary_velocities(state_.u, 0.0);
   rhs_.setZero(Eigen::Index(mac_.cells()));
   q_.setZero(Eigen::Index(mac_.cells()));
+  if (!mac_.uniform)
+    for (int a = 0; a < 3; ++a)
+      spdlog::info("vans: stretched grid along {}: {} cells from {:.4g} to {:.4g} m", "xyz"[a],
+                   mac_.n[a], mac_.min_width(a),
+                   *std::max_element(mac_.width[a].begin(), mac_.width[a].end()));
   std::string names;
   for (const auto& n : active) names += (names.empty() ? "" : ", ") + n;
   spdlog::info("vans: model {}, pressure solver {}, effects [{}]",
