@@ -7,18 +7,23 @@
 # for OpenFOAM; both stages of --coarse-first for coflux).
 #   coflux    build/bin/sphere_drag_bench on launch/scenes/sphere_drag.toml (the vans solver of
 #             `coflux run`, alone, stopped when C_D changes by less than 1e-3 over 2 d/U):
-#             moderate (8 cells per d) and fine (16 per d, started from its own 8-per-d flow);
+#             moderate (8 cells per d) and fine (16 per d, started from its own 8-per-d flow) on
+#             the uniform grid, and stretched_moderate / stretched_fine: the same cells per d in a
+#             core 1.5 d long around the sphere (0.75 d from its axis), growing outside it
+#             (domain.core_*, by 1.18 and 1.10 per cell), 16x16x36 and 31x31x69 cells;
 #   openfoam  bench/openfoam_sphere/make_case.sh: blockMesh + snappyHexMesh (searchableSphere,
 #             3 prism layers), simpleFoam to residuals 1e-5, moderate (~8 cells per d) and fine
 #             (~16).
-# Environment: COFLUX_BUILD (default build), VARIANTS (default "moderate fine"), RES (default
+# Environment: COFLUX_BUILD (default build), COFLUX_VARIANTS (default "moderate fine
+# stretched_moderate stretched_fine"), OPENFOAM_VARIANTS (default "moderate fine"), RES (default
 # "20 100"), CODES (default "coflux openfoam"), NPROCS for OpenFOAM (default 1).
 # The Debian package openfoam (1912) is installed with apt-get when missing (needs root).
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/bench-results/sphere_vs_openfoam.csv}
 build=${COFLUX_BUILD:-$root/build}
-variants=${VARIANTS:-moderate fine}
+variants_coflux=${COFLUX_VARIANTS:-moderate fine stretched_moderate stretched_fine}
+variants_openfoam=${OPENFOAM_VARIANTS:-moderate fine}
 res=${RES:-20 100}
 codes=${CODES:-coflux openfoam}
 nprocs=${NPROCS:-1}
@@ -40,7 +45,14 @@ run_coflux() { # variant re
     --set "coupling.interval=$dt" --set "scene.duration=$(awk -v u="$u" 'BEGIN { print 30e-3 / u }')"
   variant=$1 re=$2
   shift 2
-  if [ "$variant" = fine ]; then set -- "$@" --set "domain.cells=[64,64,192]" --coarse-first; fi
+  core="--set domain.core_lo=[0.0,0.0,3.25e-3] --set domain.core_hi=[0.75e-3,0.75e-3,4.75e-3]"
+  case $variant in
+    fine) set -- "$@" --set "domain.cells=[64,64,192]" --coarse-first ;;
+    stretched_moderate)
+      set -- "$@" $core --set "domain.cells=[16,16,36]" --set "domain.core_cells=[6,6,12]" ;;
+    stretched_fine)
+      set -- "$@" $core --set "domain.cells=[31,31,69]" --set "domain.core_cells=[12,12,24]" ;;
+  esac
   log=$work/coflux-$variant-$re.log
   "$build/bin/sphere_drag_bench" "$root/launch/scenes/sphere_drag.toml" "$@" > "$log" 2>&1
   r=$(grep '^result' "$log")
@@ -81,6 +93,7 @@ run_openfoam() { # variant re
 for code in $codes; do
   [ "$code" = openfoam ] && openfoam_env simpleFoam
   for re in $res; do
+    if [ "$code" = coflux ]; then variants=$variants_coflux; else variants=$variants_openfoam; fi
     for v in $variants; do
       "run_$code" "$v" "$re"
     done

@@ -1,6 +1,7 @@
 #pragma once
 // Builds a scene for the vans solver alone (no DDS): the sections every scene needs plus the
 // fluid keys a test sets, written as TOML lines ("boundary_z_hi = \"outlet\"").
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -29,5 +30,41 @@ struct VansScene {
     return scene::Scene::load_text(t, name + ".toml");
   }
 };
+
+inline constexpr double kSphereD = 1e-3;  // m
+
+// The fixed sphere of the drag tests: 1 mm in water at Re = 1000 U; cells per diameter n, box
+// half-width w d (quarter) or the full box, lengths in d upstream and downstream.
+inline VansScene sphere_box(double re, int n, double w, double up, double down, bool quarter) {
+  VansScene sc;
+  const double u = re * 1e-3;
+  const double x0 = quarter ? 0.0 : -w * kSphereD;
+  auto num = [](double x) { return std::to_string(x); };
+  sc.lo = "[" + num(x0) + ", " + num(x0) + ", 0.0]";
+  sc.hi =
+      "[" + num(w * kSphereD) + ", " + num(w * kSphereD) + ", " + num((up + down) * kSphereD) + "]";
+  const int nx = int(std::lround((quarter ? 1 : 2) * w * n)),
+            nz = int(std::lround((up + down) * n));
+  sc.cells = "[" + std::to_string(nx) + ", " + std::to_string(nx) + ", " + std::to_string(nz) + "]";
+  sc.gravity = "[0.0, 0.0, 0.0]";
+  sc.interval = 1e-3;
+  sc.fluid = {"effects = [\"advection\", \"viscosity\", \"immersed_sphere\"]",
+              "velocity = [0.0, 0.0, " + num(u) + "]",
+              "inlet_velocity = " + num(u),
+              "boundary_x_lo = \"slip\"",
+              "boundary_y_lo = \"slip\"",
+              "boundary_x_hi = \"slip\"",
+              "boundary_y_hi = \"slip\"",
+              "boundary_z_lo = \"inlet\"",
+              "boundary_z_hi = \"outlet\"",
+              "sphere_centre = [0.0, 0.0, " + num(up * kSphereD) + "]",
+              "sphere_diameter = " + num(kSphereD),
+              "sphere_mask = \"inner\"",
+              "pressure_solver = \"multigrid\"",
+              "pressure_tolerance = 1e-10",
+              "[output]",
+              "metrics = [\"drag_force\", \"drag_coefficient\", \"reynolds\"]"};
+  return sc;
+}
 
 }  // namespace coflux::fluid::test

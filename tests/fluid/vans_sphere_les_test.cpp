@@ -20,41 +20,6 @@
 namespace coflux::fluid::vans {
 namespace {
 
-constexpr double kD = 1e-3;  // m
-
-// A sphere of 1 mm in water at Re = 1000 U; cells per diameter n, box half-width w d (quarter)
-// or the full box, lengths in d upstream and downstream.
-test::VansScene sphere_box(double re, int n, double w, double up, double down, bool quarter) {
-  test::VansScene sc;
-  const double u = re * 1e-3;
-  const double x0 = quarter ? 0.0 : -w * kD;
-  auto num = [](double x) { return std::to_string(x); };
-  sc.lo = "[" + num(x0) + ", " + num(x0) + ", 0.0]";
-  sc.hi = "[" + num(w * kD) + ", " + num(w * kD) + ", " + num((up + down) * kD) + "]";
-  const int nx = int(std::lround((quarter ? 1 : 2) * w * n)),
-            nz = int(std::lround((up + down) * n));
-  sc.cells = "[" + std::to_string(nx) + ", " + std::to_string(nx) + ", " + std::to_string(nz) + "]";
-  sc.gravity = "[0.0, 0.0, 0.0]";
-  sc.interval = 1e-3;
-  sc.fluid = {"effects = [\"advection\", \"viscosity\", \"immersed_sphere\"]",
-              "velocity = [0.0, 0.0, " + num(u) + "]",
-              "inlet_velocity = " + num(u),
-              "boundary_x_lo = \"slip\"",
-              "boundary_y_lo = \"slip\"",
-              "boundary_x_hi = \"slip\"",
-              "boundary_y_hi = \"slip\"",
-              "boundary_z_lo = \"inlet\"",
-              "boundary_z_hi = \"outlet\"",
-              "sphere_centre = [0.0, 0.0, " + num(up * kD) + "]",
-              "sphere_diameter = " + num(kD),
-              "sphere_mask = \"inner\"",
-              "pressure_solver = \"multigrid\"",
-              "pressure_tolerance = 1e-10",
-              "[output]",
-              "metrics = [\"drag_force\", \"drag_coefficient\", \"reynolds\"]"};
-  return sc;
-}
-
 double drag_after(const test::VansScene& sc, double t, double* re = nullptr) {
   VansSolver solver(sc.build("sphere"));
   for (double s = 0; s < t * (1 - 1e-9); s += 1e-3)
@@ -66,8 +31,8 @@ double drag_after(const test::VansScene& sc, double t, double* re = nullptr) {
 
 TEST(VansImmersedSphere, QuarterBoxWithMirrorPlanesEqualsTheFullBox) {
   // 4 cells per diameter, 1 d/U into the start-up (the comparison needs no steady state).
-  const double quarter = drag_after(sphere_box(20, 4, 1.5, 1.5, 3, true), 0.05);
-  const double full = drag_after(sphere_box(20, 4, 1.5, 1.5, 3, false), 0.05);
+  const double quarter = drag_after(test::sphere_box(20, 4, 1.5, 1.5, 3, true), 0.05);
+  const double full = drag_after(test::sphere_box(20, 4, 1.5, 1.5, 3, false), 0.05);
   std::printf("C_D after 1 d/U: quarter box %.9f, full box %.9f\n", quarter, full);
   EXPECT_GT(quarter, 1.0);
   // Two different linear systems, each solved to 1e-10 relative residual: 1e-6 is wide.
@@ -76,7 +41,7 @@ TEST(VansImmersedSphere, QuarterBoxWithMirrorPlanesEqualsTheFullBox) {
 
 TEST(VansImmersedSphere, DragCoefficientAtRe20OnACheapMesh) {
   double re = 0;
-  const double cd = drag_after(sphere_box(20, 4, 2, 2, 4, true), 0.4, &re);
+  const double cd = drag_after(test::sphere_box(20, 4, 2, 2, 4, true), 0.4, &re);
   const double standard = 24.0 / re * (1 + 0.1935 * std::pow(re, 0.6305));  // 20 <= Re <= 260
   std::printf("Re %.3g: C_D %.4f, standard curve %.4f, error %+.1f%%\n", re, cd, standard,
               100 * (cd / standard - 1));

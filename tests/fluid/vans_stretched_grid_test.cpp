@@ -55,34 +55,16 @@ TEST(GradedAxis, SpansTheDomainWithAUniformCoreAndOneGrowthPerSide) {
   }
 }
 
+// The cheap drag test's box (vans_sphere_les_test) at Re 20 and 8 cells per diameter: a quarter
+// box 2 d wide, 2 d upstream and 4 d downstream; stretched, the same 8 per d in a core 0.75 d
+// around the sphere's quarter and 1.5 d along the flow, growing outside it.
 test::VansScene sphere_box(bool stretched) {
-  // Re 20 (1 mm, 0.02 m/s), a quarter box 2 d wide, 2 d upstream and 4 d downstream: the cheap
-  // test's box of vans_sphere_les_test, at 8 cells per diameter.
-  test::VansScene sc;
-  sc.lo = "[0.0, 0.0, 0.0]";
-  sc.hi = "[0.002, 0.002, 0.006]";
-  sc.cells = stretched ? "[12, 12, 29]" : "[16, 16, 48]";
-  if (stretched)  // the core: 0.75 d around the sphere's quarter, 1.5 d along the flow
+  test::VansScene sc = test::sphere_box(20, 8, 2, 2, 4, true);
+  if (stretched) {
+    sc.cells = "[12, 12, 29]";
     sc.domain = {"core_lo = [0.0, 0.0, 0.00125]", "core_hi = [0.00075, 0.00075, 0.00275]",
                  "core_cells = [6, 6, 12]"};
-  sc.gravity = "[0.0, 0.0, 0.0]";
-  sc.interval = 1e-3;
-  sc.fluid = {"effects = [\"advection\", \"viscosity\", \"immersed_sphere\"]",
-              "velocity = [0.0, 0.0, 0.02]",
-              "inlet_velocity = 0.02",
-              "boundary_x_lo = \"slip\"",
-              "boundary_y_lo = \"slip\"",
-              "boundary_x_hi = \"slip\"",
-              "boundary_y_hi = \"slip\"",
-              "boundary_z_lo = \"inlet\"",
-              "boundary_z_hi = \"outlet\"",
-              "sphere_centre = [0.0, 0.0, 0.002]",
-              "sphere_diameter = 0.001",
-              "sphere_mask = \"inner\"",
-              "pressure_solver = \"multigrid\"",
-              "pressure_tolerance = 1e-10",
-              "[output]",
-              "metrics = [\"drag_force\", \"drag_coefficient\", \"reynolds\"]"};
+  }
   return sc;
 }
 
