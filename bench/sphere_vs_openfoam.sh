@@ -40,7 +40,7 @@ line() { # code variant re cd wall
 
 run_coflux() { # variant re
   u=$(awk -v re="$2" 'BEGIN { printf "%.6g", re * 1e-3 }')
-  dt=$(awk -v re="$2" 'BEGIN { printf "%.3g", re > 50 ? 5e-4 : 1e-3 }')
+  dt=$(awk -v re="$2" 'BEGIN { printf "%.3g", (re > 50 ? 5e-4 : 1e-3) }')
   set -- "$1" "$2" --set "fluid.inlet_velocity=$u" --set "fluid.velocity=[0.0,0.0,$u]" \
     --set "coupling.interval=$dt" --set "scene.duration=$(awk -v u="$u" 'BEGIN { print 30e-3 / u }')"
   variant=$1 re=$2
