@@ -42,9 +42,8 @@ struct MacLayout {
             uniform ? (i + 0.5) * s[a] : 0.5 * (f[size_t(i)] + f[size_t(i) + 1]);
       auto& d = centre_gap[a];
       d.resize(size_t(n[a]) + 1);
-      for (int i = 1; i < n[a]; ++i)
-        d[size_t(i)] = uniform ? s[a] : 0.5 * (w[size_t(i) - 1] + w[size_t(i)]);
-      d.front() = d.back() = uniform ? s[a] : 0.5 * (w.front() + w.back());
+      for (int i = 1; i < n[a]; ++i) d[size_t(i)] = 0.5 * (w[size_t(i) - 1] + w[size_t(i)]);
+      d.front() = d.back() = 0.5 * (w.front() + w.back());  // exactly h when uniform
     }
   }
   size_t cells() const { return size_t(n[0]) * n[1] * n[2]; }
@@ -79,7 +78,7 @@ struct MacLayout {
                    : face_x[0].back() * face_x[1].back() * face_x[2].back();
   }
   // Area of the a-face at face-grid index p (the widths of its cell along the other two axes).
-  // The uniform grid's is written as it always was (V / h_a), so that its runs stay bit for bit.
+  // The uniform grid's is written as it always was (V / h_a), so that its arithmetic is unchanged.
   double face_area(int a, const std::array<int, 3>& p) const {
     if (uniform) return uniform_cell_volume() / spacing(a);
     const int b = (a + 1) % 3, c = (a + 2) % 3;
@@ -87,7 +86,7 @@ struct MacLayout {
   }
   // The pressure matrix's coefficient of an interior a-face: its area over the centres' distance.
   double area_over_gap(int a, const std::array<int, 3>& p) const {
-    return face_area(a, p) / (uniform ? spacing(a) : gap(a, p[a]));
+    return face_area(a, p) / gap(a, p[a]);
   }
   // Length along a of the momentum control volume of the a-face at index i (centre to centre).
   double gap(int a, int i) const { return centre_gap[a][size_t(i)]; }

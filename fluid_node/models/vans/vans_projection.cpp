@@ -39,7 +39,7 @@ void VansSolver::assemble(const FaceField& coefficient) {
             if (side == 1) --r[a];
             const int c = int(mac_.cell(r[0], r[1], r[2]));
             // The outlet's pressure is set on the face, half a cell from the centre.
-            const double ah = mac_.uniform ? area / mac_.spacing(a) : area / mac_.h(a, r[a]);
+            const double ah = area / mac_.h(a, r[a]);
             t.emplace_back(c, c, 2.0 * ah / coefficient[a][f]);
           }
         }
@@ -113,7 +113,7 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
     const double c = coefficient_[a][mac_.face(a, p[0], p[1], p[2])];
     const double area = mac_.face_area(a, p);
     if (side == 1) --p[a];
-    const double ah = mac_.uniform ? area / mac_.spacing(a) : area / mac_.h(a, p[a]);
+    const double ah = area / mac_.h(a, p[a]);
     rhs_[Eigen::Index(mac_.cell(p[0], p[1], p[2]))] += 2.0 * ah / c * dt * pb / rho;
   });
   if (!bc_.has_outlet()) {
@@ -153,7 +153,7 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
             if (--l[a] < 0) l[a] += mac_.n[a];
             const double grad = (q_[Eigen::Index(mac_.cell(r[0], r[1], r[2]))] -
                                  q_[Eigen::Index(mac_.cell(l[0], l[1], l[2]))]) /
-                                (mac_.uniform ? mac_.spacing(a) : mac_.gap(a, r[a]));
+                                mac_.gap(a, r[a]);
             state_.u[a][f] -= grad / (state_.eps_face[a][f] * coefficient_[a][f]);
           } else if (!bc_.periodic(a)) {
             const int side = r[a] == 0 ? 0 : 1;

@@ -36,8 +36,7 @@ class Advection final : public FluidEffect {
         const double mp = mass_flux(s, a, b, p, fp);
         const double mm = mass_flux(s, a, b, pm, fm);
         // The control volume of an a-face spans centre to centre along a and one cell across.
-        const double length =
-            s.mac.uniform ? s.mac.spacing(b) : (b == a ? s.mac.gap(a, p[a]) : s.mac.h(b, p[b]));
+        const double length = b == a ? s.mac.gap(a, p[a]) : s.mac.h(b, p[b]);
         net += (mp * (fp - u0) - mm * (fm - u0)) / length;
       }
       t.acceleration[a][f] -= net / s.eps_face[a][f];

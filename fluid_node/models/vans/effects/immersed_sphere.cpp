@@ -135,9 +135,9 @@ class ImmersedSphere final : public FluidEffect {
                 size[b] = 0.5 * (w_lo + w_hi);
               }
             }
-            const Eigen::Vector3d half = m.uniform ? Eigen::Vector3d(0.5 * size) : below;
+            const Eigen::Vector3d& half = below;  // the face's offset from the box's lower corner
             const Eigen::Vector3d reach = (size - half).cwiseMax(half);
-            const double volume = m.uniform ? m.uniform_cell_volume() : size.prod();
+            const double volume = size.prod();
             const double h_min = size.minCoeff();
             if ((x - centre_).norm() > r + reach.norm()) continue;
             double chi = 0.0;

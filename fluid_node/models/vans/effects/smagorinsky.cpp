@@ -61,12 +61,9 @@ class Smagorinsky final : public FluidEffect {
                 auto qm = q, qp = q;
                 --qm[b];
                 ++qp[b];
-                if (m.uniform) {
-                  g[a][b] = (centre(a, qp) - centre(a, qm)) / (2.0 * m.spacing(b));
-                } else {  // the central difference over the two neighbouring centres
-                  const auto gaps = s.centre_gaps(b, q[b]);
-                  g[a][b] = (centre(a, qp) - centre(a, qm)) / (gaps[0] + gaps[1]);
-                }
+                // The central difference over the two neighbouring centres (2 h when uniform).
+                const auto gaps = s.centre_gaps(b, q[b]);
+                g[a][b] = (centre(a, qp) - centre(a, qm)) / (gaps[0] + gaps[1]);
               }
             }
           double ss = 0.0;
