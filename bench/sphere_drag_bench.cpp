@@ -81,35 +81,40 @@ int main(int argc, char** argv) {
     };
     coflux::fluid::vans::VansSolver solver(s);
     if (coarse_first) {
-      const auto n = s.get_int3("domain.cells");
+      // Half the cells per axis; on a stretched grid half the core's too, so that the coarse
+      // stage has the same core at half its cells per diameter.
+      auto half = [](const std::array<int64_t, 3>& n) {
+        return "[" + std::to_string(n[0] / 2) + "," + std::to_string(n[1] / 2) + "," +
+               std::to_string(n[2] / 2) + "]";
+      };
       auto coarse_sets = sets;
-      coarse_sets.push_back("domain.cells=[" + std::to_string(n[0] / 2) + "," +
-                            std::to_string(n[1] / 2) + "," + std::to_string(n[2] / 2) + "]");
+      coarse_sets.push_back("domain.cells=" + half(s.get_int3("domain.cells")));
+      if (s.has("domain.core_cells"))
+        coarse_sets.push_back("domain.core_cells=" + half(s.get_int3("domain.core_cells")));
       const auto sc = coflux::scene::Scene::load_file(file, coarse_sets);
       coflux::fluid::vans::VansSolver coarse(sc);
-      std::printf("coarse stage on %lld x %lld x %lld cells\n", (long long)n[0] / 2,
-                  (long long)n[1] / 2, (long long)n[2] / 2);
+      const auto& cm = coarse.state().mac;
+      std::printf("coarse stage on %d x %d x %d cells\n", cm.n[0], cm.n[1], cm.n[2]);
       const Settled c = settle_drag(coarse, sc, settle, 0.0);
       std::printf("coarse result cd=%.6g t=%.4g wall_s=%.1f\n", c.cd, c.t, wall());
-      // Trilinear interpolation of the coarse cell-centre velocity, clamped at the boundaries.
+      // Trilinear interpolation between the coarse cell centres (uniform or stretched), clamped
+      // at the boundaries.
       std::vector<double> u, gp;
       coarse.fields(u, gp);
-      const coflux::Grid g = [&] {
-        coflux::Grid x;
-        x.lo = sc.get_vec3("domain.lo");
-        x.hi = sc.get_vec3("domain.hi");
-        const auto c3 = sc.get_int3("domain.cells");
-        for (int a = 0; a < 3; ++a) x.n[a] = int(c3[a]);
-        return x;
-      }();
-      const Eigen::Vector3d h = g.spacing();
+      const Eigen::Vector3d lo = sc.get_vec3("domain.lo");
       solver.set_velocity([&](const Eigen::Vector3d& x) {
         int i0[3];
         double w[3];
         for (int a = 0; a < 3; ++a) {
-          const double q = std::clamp((x[a] - g.lo[a]) / h[a] - 0.5, 0.0, g.n[a] - 1.0);
-          i0[a] = std::min(int(q), std::max(0, g.n[a] - 2));
-          w[a] = g.n[a] > 1 ? q - i0[a] : 0.0;
+          const auto& xc = cm.centre_x[size_t(a)];
+          const double q = x[a] - lo[a];
+          const int n = cm.n[a];
+          const int hi = int(std::upper_bound(xc.begin(), xc.end(), q) - xc.begin());
+          i0[a] = std::clamp(hi - 1, 0, std::max(0, n - 2));
+          w[a] = n > 1 ? std::clamp(
+                             (q - xc[size_t(i0[a])]) / (xc[size_t(i0[a]) + 1] - xc[size_t(i0[a])]),
+                             0.0, 1.0)
+                       : 0.0;
         }
         Eigen::Vector3d v = Eigen::Vector3d::Zero();
         for (int c = 0; c < 8; ++c) {
@@ -117,10 +122,10 @@ int main(int argc, char** argv) {
           double wt = 1.0;
           for (int a = 0; a < 3; ++a) {
             const int bit = (c >> a) & 1;
-            id[a] = std::min(i0[a] + bit, g.n[a] - 1);
+            id[a] = std::min(i0[a] + bit, cm.n[a] - 1);
             wt *= bit ? w[a] : 1.0 - w[a];
           }
-          const size_t cell = g.index(id[0], id[1], id[2]);
+          const size_t cell = cm.cell(id[0], id[1], id[2]);
           for (int a = 0; a < 3; ++a) v[a] += wt * u[3 * cell + a];
         }
         return v;

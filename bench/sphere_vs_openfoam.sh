@@ -10,7 +10,8 @@
 #             moderate (8 cells per d) and fine (16 per d, started from its own 8-per-d flow) on
 #             the uniform grid, and stretched_moderate / stretched_fine: the same cells per d in a
 #             core 1.5 d long around the sphere (0.75 d from its axis), growing outside it
-#             (domain.core_*, by 1.18 and 1.10 per cell), 16x16x36 and 31x31x69 cells;
+#             (domain.core_*, by 1.18 and 1.10 per cell), 16x16x36 and 31x31x69 cells (the fine
+#             one started from its own flow at half the cells);
 #   openfoam  bench/openfoam_sphere/make_case.sh: blockMesh + snappyHexMesh (searchableSphere,
 #             3 prism layers), simpleFoam to residuals 1e-5, moderate (~8 cells per d) and fine
 #             (~16).
@@ -51,7 +52,8 @@ run_coflux() { # variant re
     stretched_moderate)
       set -- "$@" $core --set "domain.cells=[16,16,36]" --set "domain.core_cells=[6,6,12]" ;;
     stretched_fine)
-      set -- "$@" $core --set "domain.cells=[31,31,69]" --set "domain.core_cells=[12,12,24]" ;;
+      set -- "$@" $core --set "domain.cells=[31,31,69]" --set "domain.core_cells=[12,12,24]" \
+        --coarse-first ;;
   esac
   log=$work/coflux-$variant-$re.log
   "$build/bin/sphere_drag_bench" "$root/launch/scenes/sphere_drag.toml" "$@" > "$log" 2>&1
