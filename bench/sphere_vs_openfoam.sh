@@ -11,7 +11,10 @@
 #             the uniform grid, and stretched_moderate / stretched_fine: the same cells per d in a
 #             core 1.5 d long around the sphere (0.75 d from its axis), growing outside it
 #             (domain.core_*, by 1.18 and 1.10 per cell), 16x16x36 and 31x31x69 cells (the fine
-#             one started from its own flow at half the cells);
+#             one started from its own flow at half the cells); box24_moderate / box24_fine:
+#             the paper's box (24 d wide and long, the sphere in its middle) stretched about the
+#             same core, 18x18x36 and 42x42x84 cells, with the interpolated wall
+#             (fluid.sphere_mask = "interpolated");
 #   openfoam  bench/openfoam_sphere/make_case.sh: blockMesh + snappyHexMesh (searchableSphere,
 #             3 prism layers), simpleFoam to residuals 1e-5, moderate (~8 cells per d) and fine
 #             (~16).
@@ -54,6 +57,15 @@ run_coflux() { # variant re
     stretched_fine)
       set -- "$@" $core --set "domain.cells=[31,31,69]" --set "domain.core_cells=[12,12,24]" \
         --coarse-first ;;
+    box24_*)
+      set -- "$@" --set "domain.hi=[12.0e-3,12.0e-3,24.0e-3]" \
+        --set "fluid.sphere_centre=[0.0,0.0,12.0e-3]" --set 'fluid.sphere_mask="interpolated"' \
+        --set "domain.core_lo=[0.0,0.0,11.25e-3]" --set "domain.core_hi=[0.75e-3,0.75e-3,12.75e-3]"
+      case $variant in
+        box24_moderate) set -- "$@" --set "domain.cells=[18,18,36]" --set "domain.core_cells=[6,6,12]" ;;
+        box24_fine) set -- "$@" --set "domain.cells=[42,42,84]" --set "domain.core_cells=[12,12,24]" \
+          --coarse-first ;;
+      esac ;;
   esac
   log=$work/coflux-$variant-$re.log
   "$build/bin/sphere_drag_bench" "$root/launch/scenes/sphere_drag.toml" "$@" > "$log" 2>&1

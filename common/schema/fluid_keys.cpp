@@ -93,8 +93,10 @@ void add_fluid_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& ke
           Key("fluid.sphere_mask", K::String,
               "immersed_sphere: which faces the penalty stops: control volume at least half "
               "inside (inner), centre within R + h/2 (centred), or beta in proportion to the "
-              "covered fraction (smooth)")
-              .one_of({"inner", "centred", "smooth"})
+              "covered fraction (smooth); or centre inside, with the fluid faces beside them held "
+              "at "
+              "the profile through the true wall (interpolated)")
+              .one_of({"inner", "centred", "smooth", "interpolated"})
               .or_default(R"("inner")"),
           // smagorinsky: the eddy viscosity (C_s Delta)^2 |S| of large-eddy simulation.
           Key("fluid.smagorinsky_constant", K::Double, "smagorinsky: the model constant C_s")

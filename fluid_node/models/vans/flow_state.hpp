@@ -34,6 +34,16 @@ struct ColumnMask {
   std::array<std::vector<uint8_t>, 3> closed;  // per face
 };
 
+// A face an effect holds at a target velocity after the explicit update (direct forcing); the
+// projection then moves it like any fluid face. force_density is what holding it took,
+// rho eps (target - u_predicted) / dt in N/m^3, filled in by the substep.
+struct HeldFace {
+  int axis;
+  size_t face;
+  double target;
+  double force_density = 0.0;
+};
+
 struct FlowState {
   explicit FlowState(const MacLayout& m, const Boundaries& b)
       : mac(m),
@@ -56,6 +66,9 @@ struct FlowState {
   std::vector<double> eps;                       // porosity at the cells
   Eigen::Vector3d lo = Eigen::Vector3d::Zero();  // domain corner, m
   ColumnMask column;
+  // The faces held in the last substep, in the order the effects held them, with the force each
+  // took (an effect reads its reaction from here in the next substep).
+  std::vector<HeldFace> held;
 
   bool solid_cell(size_t c) const { return column.active && column.solid[c]; }
   bool closed_face(int a, size_t f) const { return column.active && column.closed[a][f]; }

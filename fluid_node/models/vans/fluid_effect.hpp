@@ -30,11 +30,13 @@ struct MomentumTerms {
   void clear() {
     for (auto* f : {&acceleration, &force, &beta, &beta_us})
       for (auto& v : *f) std::fill(v.begin(), v.end(), 0.0);
+    held.clear();
   }
-  FaceField acceleration;  // m/s^2
-  FaceField force;         // N/m^3
-  FaceField beta;          // kg/(m^3 s), implicit drag coefficient
-  FaceField beta_us;       // beta * solid velocity, N/m^3
+  FaceField acceleration;      // m/s^2
+  FaceField force;             // N/m^3
+  FaceField beta;              // kg/(m^3 s), implicit drag coefficient
+  FaceField beta_us;           // beta * solid velocity, N/m^3
+  std::vector<HeldFace> held;  // faces set to a target after the update (no beta on them)
 };
 
 class FluidEffect {

@@ -361,6 +361,12 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
     state_.u[a][f] = u;
     has_beta = has_beta || c != 1.0;
   });
+  for (auto& h : terms_.held) {
+    h.force_density =
+        rho * state_.eps_face[h.axis][h.face] * (h.target - state_.u[h.axis][h.face]) / dt;
+    state_.u[h.axis][h.face] = h.target;
+  }
+  state_.held = terms_.held;
   // An outlet face moves with the face inside it, drag included, so that the pressure drop of a
   // bed reaches the outlet unchanged.
   for_each_outlet_face(bc_, mac_, [&](int a, int side, const std::array<int, 3>& p) {

@@ -13,6 +13,17 @@
 // through the sphere's centre is a mirror plane (symmetry): the sphere's other half, outside the
 // domain, feels the same, so the reported force counts each such plane twice.
 //
+// With fluid.sphere_mask = "interpolated" the wall is not a staircase: faces whose centre lies
+// inside are stopped as above, and each fluid face next to one (the forcing layer) is held, after
+// the momentum update, at the parabola through the true wall (u = 0) and the next two fluid faces
+// out along the grid line most normal to the surface, taken at the face's own distance delta to
+// the surface along that line (direct forcing by reconstruction, Fadlun et al. 2000; the linear
+// profile through one face drags 4-5 % more at 8 cells per d, its error at the wall being first
+// order where the boundary layer curves). Where the line leaves the domain after one face, the
+// linear profile is used. The forcing layer gets no penalty in the pressure matrix: the
+// projection moves it as fluid, which keeps every cell's divergence reachable; the force counts
+// what holding it took.
+//
 // Metrics: drag_force (N, along the inflow, +z for an inlet on z_lo), drag_coefficient
 // F / (rho U^2 pi d^2 / 8) and reynolds rho U d / mu, U = fluid.inlet_velocity (the free stream).
 #include <algorithm>
@@ -64,6 +75,14 @@ class ImmersedSphere final : public FluidEffect {
       t.beta[p.axis][p.face] += p.beta;
       f[p.axis] += p.beta * s.u[p.axis][p.face] * p.volume;
     }
+    // The forcing layer: the reaction to what holding it took last substep (the solver keeps the
+    // held faces in the order they were given, and this is the only effect that holds any).
+    for (size_t q = 0; q < forcing_.size() && q < s.held.size(); ++q)
+      f[forcing_[q].axis] -= s.held[q].force_density * forcing_[q].volume;
+    for (const auto& p : forcing_)
+      t.held.push_back(
+          {p.axis, p.face,
+           p.weight * s.u[p.axis][p.neighbour] + p.weight2 * s.u[p.axis][p.neighbour2]});
     force_ = mirror_ * f;
     face_evaluations_ += faces_.size();
     ++calls_;
@@ -82,6 +101,7 @@ class ImmersedSphere final : public FluidEffect {
   nlohmann::json counters() const override {
     auto c = FluidEffect::counters();
     c["penalised_faces"] = faces_.size();
+    c["forcing_faces"] = forcing_.size();
     c["force"] = {force_.x(), force_.y(), force_.z()};
     c["mirror_factor"] = mirror_;
     return c;
@@ -93,6 +113,15 @@ class ImmersedSphere final : public FluidEffect {
     size_t face;
     double beta;
     double volume;  // of the face's control volume, m^3
+  };
+  struct ForcingFace {
+    int axis;
+    size_t face;
+    size_t neighbour;       // the fluid face out along the line
+    double weight;          // target = weight * u(neighbour) + weight2 * u(neighbour2)
+    double volume;          // m^3
+    size_t neighbour2 = 0;  // the next one out (weight2 = 0: the linear profile)
+    double weight2 = 0.0;
   };
 
   // Which faces the penalty stops. On the MAC grid a stopped face holds u = 0 at its centre and
@@ -107,9 +136,26 @@ class ImmersedSphere final : public FluidEffect {
   //            true sphere (docs/sphere-drag.md): the staircase's extra wetted area counts too;
   //   smooth   beta in proportion to the covered fraction chi of the control volume (8^3 sample
   //            points); with eta this small any chi > 0 stops a face almost fully, so the sphere
-  //            grows by about h/2.
+  //            grows by about h/2;
+  //   interpolated  stop a face whose centre is inside; hold each fluid face next to one at the
+  //            profile through the true wall (see the top).
   // On a stretched grid the control volume runs from the centre below to the centre above along
   // the face's axis and over its cell across, so it need not be centred on the face.
+  static void control_volume(const MacLayout& m, int a, const std::array<int, 3>& p,
+                             Eigen::Vector3d& below, Eigen::Vector3d& size) {
+    for (int b = 0; b < 3; ++b) {
+      if (b != a) {
+        size[b] = m.h(b, p[b]);
+        below[b] = 0.5 * size[b];
+      } else {
+        const double w_lo = m.h(a, p[a] > 0 ? p[a] - 1 : m.n[a] - 1);
+        const double w_hi = m.h(a, p[a] < m.n[a] ? p[a] : 0);
+        below[b] = 0.5 * w_lo;
+        size[b] = 0.5 * (w_lo + w_hi);
+      }
+    }
+  }
+
   void build(const FlowState& s) {
     const MacLayout& m = s.mac;
     const double r = 0.5 * d_;
@@ -124,24 +170,16 @@ class ImmersedSphere final : public FluidEffect {
             Eigen::Vector3d x, below, size;
             const auto at = m.face_position(a, p);
             for (int b = 0; b < 3; ++b) x[b] = lo_[b] + at[size_t(b)];
-            for (int b = 0; b < 3; ++b) {
-              if (b != a) {
-                size[b] = m.h(b, p[b]);
-                below[b] = 0.5 * size[b];
-              } else {
-                const double w_lo = m.h(a, p[a] > 0 ? p[a] - 1 : m.n[a] - 1);
-                const double w_hi = m.h(a, p[a] < m.n[a] ? p[a] : 0);
-                below[b] = 0.5 * w_lo;
-                size[b] = 0.5 * (w_lo + w_hi);
-              }
-            }
+            control_volume(m, a, p, below, size);
             const Eigen::Vector3d& half = below;  // the face's offset from the box's lower corner
             const Eigen::Vector3d reach = (size - half).cwiseMax(half);
             const double volume = size.prod();
             const double h_min = size.minCoeff();
             if ((x - centre_).norm() > r + reach.norm()) continue;
             double chi = 0.0;
-            if (mask_ == "centred") {
+            if (mask_ == "interpolated") {
+              chi = (x - centre_).norm() < r ? 1.0 : 0.0;
+            } else if (mask_ == "centred") {
               chi = (x - centre_).norm() < r + 0.5 * h_min ? 1.0 : 0.0;
             } else {
               int inside = 0;
@@ -162,7 +200,74 @@ class ImmersedSphere final : public FluidEffect {
             faces_.push_back({a, m.face(a, i, j, k), rho_ * chi / eta_, volume});
           }
     }
+    if (mask_ == "interpolated") add_forcing_layer(s);
     ready_ = true;
+  }
+
+  // The fluid faces with a stopped face beside them (along any axis), each held at the profile
+  // through the wall along the grid line of the largest normal component.
+  void add_forcing_layer(const FlowState& s) {
+    const MacLayout& m = s.mac;
+    const double r = 0.5 * d_;
+    std::array<std::vector<char>, 3> stopped;
+    for (int a = 0; a < 3; ++a) stopped[a].assign(m.faces(a), 0);
+    for (const auto& p : faces_) stopped[p.axis][p.face] = 1;
+    const size_t n_stopped = faces_.size();
+    for (size_t q = 0; q < n_stopped; ++q) {
+      const int a = faces_[q].axis;
+      const auto dims = m.face_dims(a);
+      const size_t f0 = faces_[q].face;
+      const std::array<int, 3> p0{int(f0 % size_t(dims[0])),
+                                  int(f0 / size_t(dims[0]) % size_t(dims[1])),
+                                  int(f0 / (size_t(dims[0]) * size_t(dims[1])))};
+      for (int b = 0; b < 3; ++b)
+        for (int side : {-1, 1}) {
+          auto p = p0;
+          p[b] += side;
+          if (p[b] < 0 || p[b] >= dims[b] || !s.solved_face(a, p[a])) continue;
+          const size_t f = m.face(a, p[0], p[1], p[2]);
+          if (stopped[a][f]) continue;
+          stopped[a][f] = 2;  // taken into the forcing layer once
+          add_forcing_face(s, a, p, r);
+        }
+    }
+  }
+
+  void add_forcing_face(const FlowState& s, int a, const std::array<int, 3>& p, double r) {
+    const MacLayout& m = s.mac;
+    const auto dims = m.face_dims(a);
+    Eigen::Vector3d x;
+    const auto at = m.face_position(a, p);
+    for (int b = 0; b < 3; ++b) x[b] = lo_[b] + at[size_t(b)];
+    const Eigen::Vector3d rel = x - centre_;
+    int b = -1;
+    for (int c = 0; c < 3; ++c)
+      if (m.n[c] > 1 && (b < 0 || std::abs(rel[c]) > std::abs(rel[b]))) b = c;
+    const int side = rel[b] >= 0 ? 1 : -1;
+    auto q = p;
+    q[b] += side;
+    if (q[b] < 0 || q[b] >= dims[b] || !s.solved_face(a, q[a])) return;  // no fluid beyond
+    const double across2 = rel.squaredNorm() - rel[b] * rel[b];
+    // Distance back to the surface along the line (the normal distance if the line misses it).
+    const double delta =
+        across2 < r * r ? std::abs(rel[b]) - std::sqrt(r * r - across2) : rel.norm() - r;
+    const double gap = std::abs(m.face_position(a, q)[size_t(b)] - at[size_t(b)]);
+    Eigen::Vector3d below, size;
+    control_volume(m, a, p, below, size);
+    ForcingFace face{a, m.face(a, p[0], p[1], p[2]), m.face(a, q[0], q[1], q[2]),
+                     delta / (delta + gap), size.prod()};
+    auto q2 = q;
+    q2[b] += side;
+    if (q2[b] >= 0 && q2[b] < dims[b] && s.solved_face(a, q2[a])) {
+      // The parabola through the wall (0), u_n at y1 and u_n2 at y2, taken at y = delta.
+      const double y = delta, y1 = delta + gap,
+                   y2 = y1 + std::abs(m.face_position(a, q2)[size_t(b)] -
+                                      m.face_position(a, q)[size_t(b)]);
+      face.weight = y * (y - y2) / (y1 * (y1 - y2));
+      face.neighbour2 = m.face(a, q2[0], q2[1], q2[2]);
+      face.weight2 = y * (y - y1) / (y2 * (y2 - y1));
+    }
+    forcing_.push_back(face);
   }
 
   Eigen::Vector3d centre_;
@@ -173,6 +278,7 @@ class ImmersedSphere final : public FluidEffect {
   std::string mask_;
   bool ready_ = false;
   std::vector<PenalisedFace> faces_;
+  std::vector<ForcingFace> forcing_;
   Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
 };
 
