@@ -243,6 +243,10 @@ int run_scene(const RunRequest& req) {
   std::vector<std::string> coupler_args{"--out", out, "--progress"};
   coupler_args.insert(coupler_args.end(), checkpoint_args.begin(), checkpoint_args.end());
   ChildProcess coupler(argv_of("coupler", coupler_args), copt);
+  // The nodes share the coupler's host: a lapse of its lease is then told from its death by the
+  // kernel (msgs/node_link.cpp), so a coupler starved of CPU on a loaded machine is waited for.
+  for (SpawnOptions* o : {&fopt, &dopt})
+    o->env["COFLUX_COUPLER_PID"] = std::to_string(coupler.pid());
   auto node_argv = [&](const std::string& node, SpawnOptions& o) {
     if (!req.stand_in || req.stand_in->node != node) return argv_of(node, checkpoint_args);
     o.stdout_file = out + "/" + req.stand_in->program + ".log";

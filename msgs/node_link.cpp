@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstdlib>
 
 #include "msgs/local_process.hpp"
 #include "msgs/validate.hpp"
@@ -90,6 +91,11 @@ void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<
   announce(NodeState::ready, first_step);
 }
 
+int NodeLink::coupler_pid_from_env() {
+  const char* v = std::getenv("COFLUX_COUPLER_PID");
+  return v ? std::atoi(v) : 0;
+}
+
 void NodeLink::check_coupler() {
   if (interrupted()) throw LinkError("interrupted");
   if (!coupler_seen_) return;
@@ -98,12 +104,28 @@ void NodeLink::check_coupler() {
   // nodes without such grace, so a dead node is still noticed within the lease.
   if (commands_.alive_writers() > 0) {
     coupler_lapsed_since_.reset();
+    coupler_lapse_reported_ = false;
     return;
   }
   const auto now = std::chrono::steady_clock::now();
   if (!coupler_lapsed_since_) coupler_lapsed_since_ = now;
-  if (now - *coupler_lapsed_since_ > kCouplerGrace)
-    throw LinkError("the coupler is gone (its liveliness lapsed and did not come back)");
+  if (now - *coupler_lapsed_since_ <= kCouplerGrace) return;
+  // Started by `coflux run` beside the coupler: the kernel knows whether it is dead or only
+  // starved (a niced run beside full-priority work can sit off the CPU for seconds).
+  if (coupler_pid_ > 0) {
+    if (local_process_state(coupler_pid_) != ProcessState::gone) {
+      if (!coupler_lapse_reported_)
+        spdlog::warn(
+            "the coupler's liveliness lapsed over {} s ago but its process {} is alive "
+            "(off the CPU?): waiting for it",
+            kCouplerGrace.count() / 1000.0, coupler_pid_);
+      coupler_lapse_reported_ = true;
+      return;
+    }
+    throw LinkError("the coupler (pid " + std::to_string(coupler_pid_) +
+                    ") is gone: its liveliness lapsed and the process has exited");
+  }
+  throw LinkError("the coupler is gone (its liveliness lapsed and did not come back)");
 }
 
 StepCommand NodeLink::next_command(uint64_t expected, std::chrono::milliseconds timeout) {

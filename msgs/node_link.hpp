@@ -78,6 +78,10 @@ class NodeLink {
   double solver_s_ = 0.0, exchange_solver_s_ = 0.0;
   static constexpr std::chrono::milliseconds kCouplerGrace{2000};
   std::optional<std::chrono::steady_clock::time_point> coupler_lapsed_since_;
+  // The coupler's pid when the launcher started this node beside it (COFLUX_COUPLER_PID), else 0.
+  int coupler_pid_ = coupler_pid_from_env();
+  bool coupler_lapse_reported_ = false;
+  static int coupler_pid_from_env();
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 

@@ -143,5 +143,38 @@ TEST(Faults, StoppedNodeIsNoticedAndNamed) {
   EXPECT_NE(r.summary.value("error", "").find("dem_node"), std::string::npos) << r.summary.dump(2);
 }
 
+TEST(Faults, ACouplerHeldOffTheCpuLongerThanItsLeaseIsWaitedFor) {
+  // A niced run beside full-priority work can leave the coupler off the CPU for seconds: its DDS
+  // lease (0.5 s) lapses and the nodes' grace (2 s) runs out. The nodes were started beside it by
+  // `coflux run`, so they ask the kernel, find it alive, and wait; the run then completes as if
+  // nothing had happened. (SIGSTOP holds it off the CPU for 4 s, as starvation would.)
+  const std::string out = fresh_dir("faults-coupler-starved");
+  auto launcher =
+      start_run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=20",
+                 "--set", "fluid.velocity=[0.0, 0.0, 0.25]", "--set", "output.record_every=0"},
+                out);
+  const auto t0 = steady_clock::now();
+  while (!std::filesystem::exists(out + "/processes.json") &&
+         steady_clock::now() - t0 < seconds(20))
+    std::this_thread::sleep_for(milliseconds(10));
+  while (read_file(out + "/coupler.log").find("dem_node ready") == std::string::npos &&
+         steady_clock::now() - t0 < seconds(40))
+    std::this_thread::sleep_for(milliseconds(20));
+  std::this_thread::sleep_for(milliseconds(500));
+  const pid_t coupler = read_json(out + "/processes.json")["coupler"].get<int>();
+  ASSERT_EQ(::kill(coupler, SIGSTOP), 0);
+  std::this_thread::sleep_for(seconds(4));
+  ASSERT_EQ(::kill(coupler, SIGCONT), 0);
+  const auto r = finish_run(*launcher, out, seconds(120));
+  EXPECT_EQ(r.exit_code, 0) << r.summary.dump(2);
+  EXPECT_EQ(r.summary.value("status", ""), "ok") << r.summary.dump(2);
+  // The nodes did see the lapse outlast their grace (the test held the coupler off long enough
+  // to matter), and waited.
+  for (const char* log : {"/fluid_node.log", "/dem_node.log"})
+    EXPECT_NE(read_file(out + log).find("process " + std::to_string(coupler) + " is alive"),
+              std::string::npos)
+        << log;
+}
+
 }  // namespace
 }  // namespace coflux::test
