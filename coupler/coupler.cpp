@@ -387,7 +387,9 @@ void Coupler::progress(uint64_t k, uint64_t n, double t, bool last) {
   if (!last && now - last_progress_ < milliseconds(500)) return;
   last_progress_ = now;
   const double wall = duration<double>(now - start_).count();
-  const double eta = k > 0 ? wall / double(k) * double(n - k) : 0.0;
+  // From the steps this process has run: a resumed run's earlier steps took none of its wall.
+  const uint64_t done = k > first_step_ ? k - first_step_ : 0;
+  const double eta = done > 0 ? wall / double(done) * double(n - k) : 0.0;
   if (opt_.progress) {
     std::printf("progress step %llu/%llu t=%.6g s wall=%.1f s eta=%.1f s\n", (unsigned long long)k,
                 (unsigned long long)n, t, wall, eta);
