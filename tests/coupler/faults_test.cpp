@@ -108,25 +108,32 @@ TEST(Faults, NodeStuckPastTheStepDeadlineIsNamed) {
   EXPECT_LT(duration<double>(steady_clock::now() - started).count(), 30.0);
 }
 
+// The settling sphere in rising water (the bead stays in the tank for the whole run), started
+// and waited for until the coupler has both nodes ready and is stepping: a node stopped before
+// its ready status was seen would only meet the ready timeout.
+std::unique_ptr<launch::ChildProcess> start_stepping_sphere(int duration_s,
+                                                            const std::string& out) {
+  auto launcher = start_run({source("launch/scenes/settling_sphere.toml"), "--set",
+                             "scene.duration=" + std::to_string(duration_s), "--set",
+                             "fluid.velocity=[0.0, 0.0, 0.25]", "--set", "output.record_every=0"},
+                            out);
+  const auto t0 = steady_clock::now();
+  while (!std::filesystem::exists(out + "/processes.json") &&
+         steady_clock::now() - t0 < seconds(20))
+    std::this_thread::sleep_for(milliseconds(10));
+  while (read_file(out + "/coupler.log").find("dem_node ready") == std::string::npos &&
+         steady_clock::now() - t0 < seconds(40))
+    std::this_thread::sleep_for(milliseconds(20));
+  std::this_thread::sleep_for(milliseconds(500));
+  return launcher;
+}
+
 TEST(Faults, StoppedNodeIsNoticedAndNamed) {
   // SIGSTOP freezes every thread of dem_node, its DDS lease too: the coupler learns of it by
   // the lapsed liveliness (0.5 s lease) before the step deadline, and names the node. (Rising
   // water keeps the bead in the tank for the 30 s the run would last.)
   const std::string out = fresh_dir("faults-sigstop");
-  auto launcher =
-      start_run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=30",
-                 "--set", "fluid.velocity=[0.0, 0.0, 0.25]", "--set", "output.record_every=0"},
-                out);
-  const auto t0 = steady_clock::now();
-  while (!std::filesystem::exists(out + "/processes.json") &&
-         steady_clock::now() - t0 < seconds(20))
-    std::this_thread::sleep_for(milliseconds(10));
-  // Stopped before its ready status was seen, the node would only meet the ready timeout: wait
-  // until the coupler has both nodes ready and is stepping.
-  while (read_file(out + "/coupler.log").find("dem_node ready") == std::string::npos &&
-         steady_clock::now() - t0 < seconds(40))
-    std::this_thread::sleep_for(milliseconds(20));
-  std::this_thread::sleep_for(milliseconds(500));
+  auto launcher = start_stepping_sphere(30, out);
   const auto procs = read_json(out + "/processes.json");
   const pid_t dem = procs["dem_node"].get<int>();
   ASSERT_EQ(::kill(dem, SIGSTOP), 0);
@@ -149,18 +156,7 @@ TEST(Faults, ACouplerHeldOffTheCpuLongerThanItsLeaseIsWaitedFor) {
   // `coflux run`, so they ask the kernel, find it alive, and wait; the run then completes as if
   // nothing had happened. (SIGSTOP holds it off the CPU for 4 s, as starvation would.)
   const std::string out = fresh_dir("faults-coupler-starved");
-  auto launcher =
-      start_run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=20",
-                 "--set", "fluid.velocity=[0.0, 0.0, 0.25]", "--set", "output.record_every=0"},
-                out);
-  const auto t0 = steady_clock::now();
-  while (!std::filesystem::exists(out + "/processes.json") &&
-         steady_clock::now() - t0 < seconds(20))
-    std::this_thread::sleep_for(milliseconds(10));
-  while (read_file(out + "/coupler.log").find("dem_node ready") == std::string::npos &&
-         steady_clock::now() - t0 < seconds(40))
-    std::this_thread::sleep_for(milliseconds(20));
-  std::this_thread::sleep_for(milliseconds(500));
+  auto launcher = start_stepping_sphere(20, out);
   const pid_t coupler = read_json(out + "/processes.json")["coupler"].get<int>();
   ASSERT_EQ(::kill(coupler, SIGSTOP), 0);
   std::this_thread::sleep_for(seconds(4));
