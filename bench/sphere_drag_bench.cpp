@@ -133,9 +133,10 @@ int main(int argc, char** argv) {
     }
     const Settled r = settle_drag(solver, s, settle, wall());
     const auto counters = solver.report()["counters"];
-    std::printf("pressure solve: %.1f CPU s, %llu iterations\n",
+    std::printf("pressure solve: %.1f CPU s, %llu iterations; implicit sweeps %llu\n",
                 counters["pressure_cpu_s"].get<double>(),
-                counters["pressure_iterations"].get<unsigned long long>());
+                counters["pressure_iterations"].get<unsigned long long>(),
+                counters["implicit_sweeps"].get<unsigned long long>());
     std::printf("result re=%.4g cd=%.6g force=%.6g t=%.4g wall_s=%.1f cells=%zu substeps=%llu\n",
                 r.re, r.cd, r.force, r.t, wall(), solver.state().eps.size(), r.substeps);
   } catch (const std::exception& e) {  // a bad scene or override: its message names the key

@@ -14,7 +14,10 @@
 #             one started from its own flow at half the cells); box24_moderate / box24_fine:
 #             the paper's box (24 d wide and long, the sphere in its middle) stretched about the
 #             same core, 18x18x36 and 42x42x84 cells, with the interpolated wall
-#             (fluid.sphere_mask = "interpolated");
+#             (fluid.sphere_mask = "interpolated"), substeps at 0.9 of the explicit bound (C_D
+#             -0.3% at 8 per d: the forcing layer's slip grows with the step) and the pressure
+#             solved to 1e-5 (C_D unchanged to six digits: the warm-started solve of a settled
+#             flow starts converged);
 #   openfoam  bench/openfoam_sphere/make_case.sh: blockMesh + snappyHexMesh (searchableSphere,
 #             3 prism layers), simpleFoam to residuals 1e-5, moderate (~8 cells per d) and fine
 #             (~16).
@@ -60,6 +63,7 @@ run_coflux() { # variant re
     box24_*)
       set -- "$@" --set "domain.hi=[12.0e-3,12.0e-3,24.0e-3]" \
         --set "fluid.sphere_centre=[0.0,0.0,12.0e-3]" --set 'fluid.sphere_mask="interpolated"' \
+        --set fluid.cfl=0.9 --set fluid.pressure_tolerance=1e-5 \
         --set "domain.core_lo=[0.0,0.0,11.25e-3]" --set "domain.core_hi=[0.75e-3,0.75e-3,12.75e-3]"
       case $variant in
         box24_moderate) set -- "$@" --set "domain.cells=[18,18,36]" --set "domain.core_cells=[6,6,12]" ;;

@@ -44,6 +44,14 @@ void add_fluid_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& ke
               .gt(0)
               .le(1)
               .or_default("0.5"),
+          // Implicit: backward Euler for the viscous term (Jacobi sweeps with the exact diagonal),
+          // so the substep is bound by advection alone; for resolved flows at low Re, whose
+          // explicit step is the viscous limit h^2 / (12 nu). Not with particles or a column.
+          Key("fluid.viscous_scheme", K::String,
+              "time stepping of the viscous term: explicit, or implicit (backward Euler; resolved "
+              "flows without particles or column)")
+              .one_of({"explicit", "implicit"})
+              .or_default(R"("explicit")"),
           Key("fluid.pressure_solver", K::String, "pressure Poisson solver")
               .one_of({"cg", "cg_jacobi", "multigrid"})
               .or_default(R"("cg")"),

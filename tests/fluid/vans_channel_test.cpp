@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "fluid_node/models/vans/vans_solver.hpp"
 #include "tests/fluid/vans_scene.hpp"
@@ -36,7 +37,9 @@ double startup_exact(double z, double t) {
 // L2 error of the profile, relative to the L2 norm of the exact one, at time t (infinite: steady).
 // core_cells > 0: a stretched grid across the channel, uniform over its middle half (core_cells of
 // the n cells) and growing toward both walls.
-double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, int core_cells = 0) {
+double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, int core_cells = 0,
+                           const std::string& viscous_scheme = "explicit",
+                           uint64_t* substeps = nullptr) {
   test::VansScene sc;
   sc.hi = "[0.02, 0.001, " + std::to_string(kH) + "]";
   sc.cells = "[2, 1, " + std::to_string(n) + "]";
@@ -47,7 +50,8 @@ double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, i
   sc.interval = t_end / intervals;
   sc.fluid = {"effects = [\"advection\", \"viscosity\", \"gravity\"]",
               "boundary_x_lo = \"periodic\"", "boundary_x_hi = \"periodic\"",
-              "body_force = [0.8, 0.0, 0.0]"};
+              "body_force = [0.8, 0.0, 0.0]",
+              "viscous_scheme = \"" + viscous_scheme + "\""};
   VansSolver solver(sc.build());
   if (t_start > 0)
     solver.set_velocity([&](const Eigen::Vector3d& x) {
@@ -66,12 +70,15 @@ double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, i
     const double exact = startup_exact(z, t_start + solver.state().time);
     for (int i = 0; i < 2; ++i) {
       const double got = u[3 * (i + 2 * k)];
+      if (std::getenv("DBG2") && i == 0) std::printf("DBG k %d got %.8e exact %.8e\n", k, got, exact);
       err2 += (got - exact) * (got - exact);
       ref2 += exact * exact;
       EXPECT_NEAR(u[3 * (i + 2 * k) + 2], 0.0, 1e-12);  // no wall-normal flow
     }
   }
   EXPECT_LT(solver.max_relative_divergence(), 1e-9);
+  if (substeps) *substeps = solver.substeps();
+  if (std::getenv("DBG")) std::printf("DBG counters %s\n", solver.report()["counters"].dump().c_str());
   return std::sqrt(err2 / ref2);
 }
 
@@ -148,6 +155,38 @@ TEST(VansChannel, SteadyPoiseuilleParabolaIsReproducedOnAStretchedGrid) {
   const double err = poiseuille_l2_error(16, 0.0, 150.0, 150, 10);
   std::printf("steady Poiseuille, stretched, 16 cells across: L2 error %.3e\n", err);
   EXPECT_LT(err, 2e-6);
+}
+
+// Backward Euler for the viscous term (fluid.viscous_scheme = "implicit"): the substep is then
+// bound by advection alone (here 0.01 m/s through cells 1 cm long: 0.5 s), 5 times the explicit
+// viscous limit h^2 / (12 nu) = 0.033 s... 0.1 s of the 16-cell channel, and the parabola must
+// still be its steady state. Started from rest; 300 s is 3 diffusion times, by when backward
+// Euler's slowest mode is down by (1 + dt nu pi^2 / H^2)^-600 = 1e-13.
+TEST(VansChannel, ImplicitViscositySteadyParabolaAtFiveTimesTheExplicitStep) {
+  uint64_t implicit_substeps = 0, explicit_substeps = 0;
+  const double err = poiseuille_l2_error(16, 0.0, 300.0, 300, 0, "implicit", &implicit_substeps);
+  if (std::getenv("DBG")) {
+    for (int iv : {3000})
+      std::printf("DBG %d intervals: %.3e\n", iv, poiseuille_l2_error(16, 0.0, 300.0, iv, 0, "implicit"));
+    std::printf("DBG 600 s: %.3e\n", poiseuille_l2_error(16, 0.0, 600.0, 600, 0, "implicit"));
+    std::printf("DBG 300 s no advection? n/a\n");
+    std::printf("DBG explicit 300: %.3e\n", poiseuille_l2_error(16, 0.0, 300.0, 300, 0, "explicit"));
+  }
+  poiseuille_l2_error(16, 0.0, 1.0, 1, 0, "explicit", &explicit_substeps);
+  std::printf("implicit steady Poiseuille: L2 error %.3e, %llu substeps for 300 s (explicit: "
+              "%llu for 1 s)\n",
+              err, (unsigned long long)implicit_substeps, (unsigned long long)explicit_substeps);
+  EXPECT_LT(err, 2e-6);
+  EXPECT_LE(double(implicit_substeps) / 300.0, double(explicit_substeps) / 5.0);
+}
+
+// The start-up flow, backward Euler at the explicit test's own step: first order in time, so at
+// 16 cells the error stays within the brief's 0.5 % only if the sweeps converge each substep.
+TEST(VansChannel, ImplicitViscosityStartupPoiseuilleAt16Cells) {
+  const double t = 0.1 * kH * kH / kNu;
+  const double err = poiseuille_l2_error(16, 0.2 * t, t, 60 * 4, 0, "implicit");
+  std::printf("implicit start-up Poiseuille 16 cells: L2 error %.3e\n", err);
+  EXPECT_LT(err, 0.005);
 }
 
 }  // namespace

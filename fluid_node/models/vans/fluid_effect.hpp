@@ -49,6 +49,11 @@ class FluidEffect {
   virtual void begin_interval(const ParticleView&) {}
   // Adds this effect's terms, evaluated on the state at the start of the substep.
   virtual void add_terms(const FlowState& state, MomentumTerms& terms) = 0;
+  // An effect the solver takes implicitly (backward Euler) adds nothing in add_terms; the solver
+  // asks it instead, for trial states, for the acceleration it would add (linear in the velocity,
+  // with the boundary values held).
+  virtual bool implicit() const { return false; }
+  virtual void add_implicit(const FlowState&, FaceField& /*acceleration*/) {}
   // The gravity whose hydrostatic pressure rho*g.x the solver carries analytically (zero unless
   // this is the gravity effect).
   virtual Eigen::Vector3d hydrostatic_gravity() const { return Eigen::Vector3d::Zero(); }

@@ -49,6 +49,19 @@ VansSolver::VansSolver(const scene::Scene& s)
                        "this scene has ") +
                (state_.column.active ? "a column (walls.cylinder_radius)"
                                      : "particle_coupling in fluid.effects"));
+  for (auto& e : effects_)
+    if (e->implicit()) implicit_effect_ = e.get();
+  if (implicit_effect_ && (reads_particles_ || state_.column.active))
+    s.fail(
+        "fluid.viscous_scheme",
+        std::string("the implicit viscous step is for resolved flows without particles or "
+                    "column (its diagonal is taken once, for a fixed porosity): this scene has ") +
+            (state_.column.active ? "a column (walls.cylinder_radius)"
+                                  : "particle_coupling in fluid.effects"));
+  if (implicit_effect_)
+    for (auto* f : {&implicit_rhs_, &implicit_c_, &implicit_diag_, &implicit_acc_, &implicit_next_,
+                    &implicit_shift_})
+      *f = make_face_field(mac_);
   if (state_.column.active && reads_particles_) {
     column_shares_ = true;
     inlet_scale_ = share_inlet_scale_;
@@ -246,7 +259,9 @@ void VansSolver::apply_boundary_velocities(FaceField& u, double t) const {
 double VansSolver::stable_dt() const {
   const auto active = active_effects();
   const bool advection = std::count(active.begin(), active.end(), "advection") > 0;
-  const bool viscous = std::count(active.begin(), active.end(), "viscosity") > 0;
+  // An implicit viscosity sets no bound.
+  const bool viscous =
+      std::count(active.begin(), active.end(), "viscosity") > 0 && implicit_effect_ == nullptr;
   double rate = 0.0;  // 1/s: the explicit terms' largest eigenvalue bound
   if (advection)
     for (int a = 0; a < 3; ++a) {
@@ -347,6 +362,7 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
   for (auto& e : effects_) e->add_terms(state_, terms_);
   const double rho = state_.density;
   bool has_beta = false;
+  if (implicit_effect_) implicit_start_ = state_.u;
   for_each_solved_face(state_, [&](int a, int, int, int, size_t f) {
     const double rho_eps = rho * state_.eps_face[a][f];
     double u = state_.u[a][f] +
@@ -361,6 +377,7 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
     state_.u[a][f] = u;
     has_beta = has_beta || c != 1.0;
   });
+  if (implicit_effect_) solve_implicit(dt);
   for (auto& h : terms_.held) {
     h.force_density =
         rho * state_.eps_face[h.axis][h.face] * (h.target - state_.u[h.axis][h.face]) / dt;
@@ -393,6 +410,102 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
     });
   }
   ++substeps_;
+}
+
+void VansSolver::implicit_diagonal() {
+  // L is linear with the boundary values held; with every boundary value zero it is A u. Its
+  // stencil reaches one face along each axis (the wall parabola's second value included), so
+  // the faces of one parity of i + j + k are never each other's neighbours: A applied to the
+  // indicator of one parity gives, on those faces, A's diagonal.
+  FaceField saved = state_.u;
+  for (int parity = 0; parity < 2; ++parity) {
+    for (int a = 0; a < 3; ++a) std::fill(state_.u[a].begin(), state_.u[a].end(), 0.0);
+    for_each_solved_face(state_, [&](int a, int i, int j, int k, size_t f) {
+      state_.u[a][f] = (i + j + k) % 2 == parity ? 1.0 : 0.0;
+    });
+    for (int a = 0; a < 3; ++a) std::fill(implicit_acc_[a].begin(), implicit_acc_[a].end(), 0.0);
+    implicit_effect_->add_implicit(state_, implicit_acc_);
+    for_each_solved_face(state_, [&](int a, int i, int j, int k, size_t f) {
+      if ((i + j + k) % 2 == parity) implicit_diag_[a][f] = -implicit_acc_[a][f];
+    });
+  }
+  state_.u = std::move(saved);
+  implicit_diag_ready_ = true;
+}
+
+void VansSolver::solve_implicit(double dt) {
+  if (!implicit_diag_ready_) implicit_diagonal();
+  apply_boundary_velocities(state_.u, state_.time + dt);  // backward Euler: the new boundary
+  for (int a = 0; a < 3; ++a) held_mask_[a].assign(state_.u[a].size(), 0);
+  for (const auto& h : terms_.held) held_mask_[h.axis][h.face] = 1;
+  // state_.u holds rhs / c of the explicit update. The sweeps start from the velocity the substep
+  // started from, which a settled flow already solves (as the pressure's warm start); the held
+  // faces sit at their targets while the others relax, so their neighbours see the wall they
+  // stand for.
+  //
+  // Incremental: the sweeps solve for w = u - dt G, G the last pressure's correction as the
+  // projection applies it (grad p / (rho eps c)), and G is added back before the projection. The
+  // settled flow is then the steady state of the equations whatever dt: without it the split
+  // leaves dt L G in the steady momentum balance, an O(dt) error.
+  const double to_q = dt / state_.density;
+  double umax = 0.0;
+  for_each_solved_face(state_, [&](int a, int i, int j, int k, size_t f) {
+    std::array<int, 3> r{i, j, k}, l{i, j, k};
+    if (--l[a] < 0) l[a] += mac_.n[a];
+    const double grad =
+        to_q * (pressure_[mac_.cell(r[0], r[1], r[2])] - pressure_[mac_.cell(l[0], l[1], l[2])]) /
+        mac_.gap(a, r[a]);
+    implicit_shift_[a][f] = grad / (state_.eps_face[a][f] * coefficient_[a][f]);
+    implicit_c_[a][f] = coefficient_[a][f] * state_.share_face[a][f];
+    implicit_rhs_[a][f] = implicit_c_[a][f] * (state_.u[a][f] - implicit_shift_[a][f]);
+    umax = std::max(umax, std::abs(state_.u[a][f]));
+    state_.u[a][f] = implicit_start_[a][f] - implicit_shift_[a][f];
+  });
+  for (const auto& h : terms_.held)
+    state_.u[h.axis][h.face] = h.target - implicit_shift_[h.axis][h.face];
+  constexpr int kMaxSweeps = 200;
+  // Converged when a sweep changes the velocity by 1e-6 of what the first sweep did (the step's
+  // own increment, so that an unfinished solve cannot stall a slowly settling flow), or by
+  // 1e-13 of the largest velocity.
+  const double floor = 1e-13 * std::max(umax, 1e-300);
+  double first = -1.0, tol = floor;
+  bool converged = false;
+  for (int sweep = 0; sweep < kMaxSweeps && !converged; ++sweep) {
+    for (int a = 0; a < 3; ++a) std::fill(implicit_acc_[a].begin(), implicit_acc_[a].end(), 0.0);
+    implicit_effect_->add_implicit(state_, implicit_acc_);
+    double change = 0.0;
+    implicit_next_ = state_.u;
+    for_each_solved_face(state_, [&](int a, int, int, int, size_t f) {
+      if (held_mask_[a][f]) return;
+      const double d = implicit_diag_[a][f], u = state_.u[a][f];
+      const double next =
+          (implicit_rhs_[a][f] + dt * (implicit_acc_[a][f] + d * u)) / (implicit_c_[a][f] + dt * d);
+      change = std::max(change, std::abs(next - u));
+      implicit_next_[a][f] = next;
+    });
+    std::swap(state_.u, implicit_next_);
+    ++implicit_sweeps_;
+    if (first < 0.0) {
+      first = change;
+      tol = std::max(floor, 1e-6 * first);
+    }
+    converged = change <= tol;
+  }
+  if (!converged) ++implicit_unconverged_;
+  // What a held face would have become unheld: its explicit update plus the implicit term at the
+  // converged neighbours (the hold's force counts the difference).
+  if (!terms_.held.empty()) {
+    for (int a = 0; a < 3; ++a) std::fill(implicit_acc_[a].begin(), implicit_acc_[a].end(), 0.0);
+    implicit_effect_->add_implicit(state_, implicit_acc_);
+    for (const auto& h : terms_.held)
+      state_.u[h.axis][h.face] =
+          (implicit_rhs_[h.axis][h.face] + dt * implicit_acc_[h.axis][h.face]) /
+              implicit_c_[h.axis][h.face] +
+          implicit_shift_[h.axis][h.face];
+  }
+  for_each_solved_face(state_, [&](int a, int, int, int, size_t f) {
+    if (!held_mask_[a][f]) state_.u[a][f] += implicit_shift_[a][f];
+  });
 }
 
 void VansSolver::velocity_field(std::vector<double>& velocity) const {
@@ -483,6 +596,8 @@ nlohmann::json VansSolver::report() const {
         {"unconverged_pressure_solves", unconverged_},
         {"max_relative_divergence", max_divergence_},
         {"max_cfl", max_cfl_},
+        {"implicit_sweeps", implicit_sweeps_},
+        {"unconverged_implicit_solves", implicit_unconverged_},
         {"inlet_volume", inlet_volume_},
         {"net_outflow_volume", outflow_volume_},
         {"fluid_volume_change", fluid_volume() - initial_fluid_volume_},

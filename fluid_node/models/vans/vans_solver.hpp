@@ -99,6 +99,11 @@ class VansSolver final : public FluidModel {
   void set_porosity(const std::vector<double>& eps_new);
   double stable_dt() const;
   void substep(double dt, const std::vector<double>& eps_start, const std::vector<double>& eps_end);
+  // Backward Euler for the implicit effect (fluid.viscous_scheme = "implicit"): solves
+  // (c - dt L) u = rhs, rhs = c u of the explicit update, by Jacobi sweeps with L's own diagonal,
+  // the held faces fixed at their targets.
+  void solve_implicit(double dt);
+  void implicit_diagonal();
   void apply_boundary_velocities(FaceField& u, double t) const;
   void project(double dt, const std::vector<double>& eps_start);
   void assemble(const FaceField& coefficient);
@@ -128,6 +133,12 @@ class VansSolver final : public FluidModel {
   std::vector<double> non_drag_force_;  // semi_implicit: F_pf less its explicit drag, N per cell
   std::vector<double> eps_prev_;        // porosity at the start of the interval
   FaceField coefficient_;               // c_f of the last assembly
+  FluidEffect* implicit_effect_ = nullptr;  // the viscosity when fluid.viscous_scheme = implicit
+  FaceField implicit_rhs_, implicit_c_, implicit_diag_, implicit_acc_, implicit_next_,
+      implicit_start_, implicit_shift_;
+  std::vector<char> held_mask_[3];
+  bool implicit_diag_ready_ = false;
+  uint64_t implicit_sweeps_ = 0, implicit_unconverged_ = 0;
   bool matrix_valid_ = false;
   SparseMatrix matrix_;
   Eigen::VectorXd rhs_, q_;

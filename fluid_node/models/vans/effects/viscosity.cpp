@@ -13,10 +13,16 @@ namespace {
 
 class Viscosity final : public FluidEffect {
  public:
-  explicit Viscosity(const scene::Scene&) {}
+  explicit Viscosity(const scene::Scene& s)
+      : implicit_(s.get_string("fluid.viscous_scheme") == "implicit") {}
   const char* name() const override { return "viscosity"; }
+  bool implicit() const override { return implicit_; }
 
   void add_terms(const FlowState& s, MomentumTerms& t) override {
+    if (!implicit_) add_implicit(s, t.acceleration);
+  }
+
+  void add_implicit(const FlowState& s, FaceField& acceleration) override {
     const bool model_a = s.model == VansModel::A;
     std::array<double, 3> inv_h2{};
     if (s.mac.uniform)
@@ -70,12 +76,15 @@ class Viscosity final : public FluidEffect {
           lap += (eps_p * (up - u0) / gaps[1] - eps_m * (u0 - um) / gaps[0]) /
                  (0.5 * (gaps[0] + gaps[1]));
       }
-      t.acceleration[a][f] += s.viscosity / (s.density * eps0) * lap;
+      acceleration[a][f] += s.viscosity / (s.density * eps0) * lap;
       ++evaluations;
     });
     face_evaluations_ += evaluations;
     ++calls_;
   }
+
+ private:
+  bool implicit_;
 };
 
 }  // namespace
