@@ -50,8 +50,7 @@ double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, i
   sc.interval = t_end / intervals;
   sc.fluid = {"effects = [\"advection\", \"viscosity\", \"gravity\"]",
               "boundary_x_lo = \"periodic\"", "boundary_x_hi = \"periodic\"",
-              "body_force = [0.8, 0.0, 0.0]",
-              "viscous_scheme = \"" + viscous_scheme + "\""};
+              "body_force = [0.8, 0.0, 0.0]", "viscous_scheme = \"" + viscous_scheme + "\""};
   VansSolver solver(sc.build());
   if (t_start > 0)
     solver.set_velocity([&](const Eigen::Vector3d& x) {
@@ -70,7 +69,6 @@ double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, i
     const double exact = startup_exact(z, t_start + solver.state().time);
     for (int i = 0; i < 2; ++i) {
       const double got = u[3 * (i + 2 * k)];
-      if (std::getenv("DBG2") && i == 0) std::printf("DBG k %d got %.8e exact %.8e\n", k, got, exact);
       err2 += (got - exact) * (got - exact);
       ref2 += exact * exact;
       EXPECT_NEAR(u[3 * (i + 2 * k) + 2], 0.0, 1e-12);  // no wall-normal flow
@@ -78,7 +76,6 @@ double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, i
   }
   EXPECT_LT(solver.max_relative_divergence(), 1e-9);
   if (substeps) *substeps = solver.substeps();
-  if (std::getenv("DBG")) std::printf("DBG counters %s\n", solver.report()["counters"].dump().c_str());
   return std::sqrt(err2 / ref2);
 }
 
@@ -158,24 +155,19 @@ TEST(VansChannel, SteadyPoiseuilleParabolaIsReproducedOnAStretchedGrid) {
 }
 
 // Backward Euler for the viscous term (fluid.viscous_scheme = "implicit"): the substep is then
-// bound by advection alone (here 0.01 m/s through cells 1 cm long: 0.5 s), 5 times the explicit
-// viscous limit h^2 / (12 nu) = 0.033 s... 0.1 s of the 16-cell channel, and the parabola must
-// still be its steady state. Started from rest; 300 s is 3 diffusion times, by when backward
-// Euler's slowest mode is down by (1 + dt nu pi^2 / H^2)^-600 = 1e-13.
+// bound by advection alone (0.01 m/s through cells 1 cm long: 0.5 s at cfl 0.5), over 5 times
+// the explicit step of the 16-cell channel, cfl / (2 nu / h^2 + u / h_x) = 0.08 s, and the
+// parabola must still be its steady state to the sweeps' tolerance. Started from rest; 300 s is
+// 3 diffusion times, by when backward Euler's slowest mode is down by
+// (1 + dt nu pi^2 / H^2)^-600 = 1e-13.
 TEST(VansChannel, ImplicitViscositySteadyParabolaAtFiveTimesTheExplicitStep) {
   uint64_t implicit_substeps = 0, explicit_substeps = 0;
   const double err = poiseuille_l2_error(16, 0.0, 300.0, 300, 0, "implicit", &implicit_substeps);
-  if (std::getenv("DBG")) {
-    for (int iv : {3000})
-      std::printf("DBG %d intervals: %.3e\n", iv, poiseuille_l2_error(16, 0.0, 300.0, iv, 0, "implicit"));
-    std::printf("DBG 600 s: %.3e\n", poiseuille_l2_error(16, 0.0, 600.0, 600, 0, "implicit"));
-    std::printf("DBG 300 s no advection? n/a\n");
-    std::printf("DBG explicit 300: %.3e\n", poiseuille_l2_error(16, 0.0, 300.0, 300, 0, "explicit"));
-  }
   poiseuille_l2_error(16, 0.0, 1.0, 1, 0, "explicit", &explicit_substeps);
-  std::printf("implicit steady Poiseuille: L2 error %.3e, %llu substeps for 300 s (explicit: "
-              "%llu for 1 s)\n",
-              err, (unsigned long long)implicit_substeps, (unsigned long long)explicit_substeps);
+  std::printf(
+      "implicit steady Poiseuille: L2 error %.3e, %llu substeps for 300 s (explicit: "
+      "%llu for 1 s)\n",
+      err, (unsigned long long)implicit_substeps, (unsigned long long)explicit_substeps);
   EXPECT_LT(err, 2e-6);
   EXPECT_LE(double(implicit_substeps) / 300.0, double(explicit_substeps) / 5.0);
 }
@@ -187,6 +179,24 @@ TEST(VansChannel, ImplicitViscosityStartupPoiseuilleAt16Cells) {
   const double err = poiseuille_l2_error(16, 0.2 * t, t, 60 * 4, 0, "implicit");
   std::printf("implicit start-up Poiseuille 16 cells: L2 error %.3e\n", err);
   EXPECT_LT(err, 0.005);
+}
+
+// Its diagonal is taken once, for a fixed porosity: a scene whose porosity moves with particles
+// is refused at start, naming the key.
+TEST(VansChannel, ImplicitViscosityIsRefusedWithParticleCoupling) {
+  test::VansScene sc;
+  sc.hi = "[0.01, 0.01, 0.02]";
+  sc.cells = "[4, 4, 8]";
+  sc.fluid = {"effects = [\"viscosity\", \"gravity\", \"particle_coupling\"]",
+              "boundary_z_lo = \"inlet\"", "boundary_z_hi = \"outlet\"",
+              "viscous_scheme = \"implicit\""};
+  try {
+    VansSolver solver(sc.build("implicit_bed"));
+    FAIL() << "an implicit viscous step with particle coupling must be refused";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("fluid.viscous_scheme"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("particle_coupling"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -170,19 +170,7 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
           }
         }
   }
-  for (int a = 0; a < 3; ++a) {
-    if (!bc_.periodic(a)) continue;
-    const auto d = mac_.face_dims(a);
-    for (int k = 0; k < d[2]; ++k)
-      for (int j = 0; j < d[1]; ++j)
-        for (int i = 0; i < d[0]; ++i) {
-          std::array<int, 3> p{i, j, k};
-          if (p[a] != mac_.n[a]) continue;
-          auto q = p;
-          q[a] = 0;
-          state_.u[a][mac_.face(a, i, j, k)] = state_.u[a][mac_.face(a, q[0], q[1], q[2])];
-        }
-  }
+  copy_periodic_faces(state_.u);
 
   // What is left of the continuity equation, and what crossed the boundaries.
   std::vector<double> scale(mac_.cells());
@@ -217,6 +205,23 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
   inlet_volume_ += in * dt;
   outflow_volume_ += out * dt;
   dt_last_ = dt;
+}
+
+// The last face layer of a periodic axis is the image of the first.
+void VansSolver::copy_periodic_faces(FaceField& u) const {
+  for (int a = 0; a < 3; ++a) {
+    if (!bc_.periodic(a)) continue;
+    const auto d = mac_.face_dims(a);
+    for (int k = 0; k < d[2]; ++k)
+      for (int j = 0; j < d[1]; ++j)
+        for (int i = 0; i < d[0]; ++i) {
+          std::array<int, 3> p{i, j, k};
+          if (p[a] != mac_.n[a]) continue;
+          auto q = p;
+          q[a] = 0;
+          u[a][mac_.face(a, i, j, k)] = u[a][mac_.face(a, q[0], q[1], q[2])];
+        }
+  }
 }
 
 }  // namespace coflux::fluid::vans

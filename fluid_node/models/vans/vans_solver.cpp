@@ -484,6 +484,10 @@ void VansSolver::solve_implicit(double dt) {
       implicit_next_[a][f] = next;
     });
     std::swap(state_.u, implicit_next_);
+    // The faces the stencils read but the sweeps do not move follow the ones they do (a stale
+    // periodic image would settle the flow 0.25% off at dt = 0.5 s in the channel test).
+    apply_boundary_velocities(state_.u, state_.time + dt);
+    copy_periodic_faces(state_.u);
     ++implicit_sweeps_;
     if (first < 0.0) {
       first = change;

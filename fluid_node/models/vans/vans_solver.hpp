@@ -105,6 +105,7 @@ class VansSolver final : public FluidModel {
   void solve_implicit(double dt);
   void implicit_diagonal();
   void apply_boundary_velocities(FaceField& u, double t) const;
+  void copy_periodic_faces(FaceField& u) const;
   void project(double dt, const std::vector<double>& eps_start);
   void assemble(const FaceField& coefficient);
 
