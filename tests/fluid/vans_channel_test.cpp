@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "fluid_node/models/vans/vans_solver.hpp"
 #include "tests/fluid/vans_scene.hpp"
@@ -36,7 +37,9 @@ double startup_exact(double z, double t) {
 // L2 error of the profile, relative to the L2 norm of the exact one, at time t (infinite: steady).
 // core_cells > 0: a stretched grid across the channel, uniform over its middle half (core_cells of
 // the n cells) and growing toward both walls.
-double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, int core_cells = 0) {
+double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, int core_cells = 0,
+                           const std::string& viscous_scheme = "explicit",
+                           uint64_t* substeps = nullptr) {
   test::VansScene sc;
   sc.hi = "[0.02, 0.001, " + std::to_string(kH) + "]";
   sc.cells = "[2, 1, " + std::to_string(n) + "]";
@@ -47,7 +50,7 @@ double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, i
   sc.interval = t_end / intervals;
   sc.fluid = {"effects = [\"advection\", \"viscosity\", \"gravity\"]",
               "boundary_x_lo = \"periodic\"", "boundary_x_hi = \"periodic\"",
-              "body_force = [0.8, 0.0, 0.0]"};
+              "body_force = [0.8, 0.0, 0.0]", "viscous_scheme = \"" + viscous_scheme + "\""};
   VansSolver solver(sc.build());
   if (t_start > 0)
     solver.set_velocity([&](const Eigen::Vector3d& x) {
@@ -72,6 +75,7 @@ double poiseuille_l2_error(int n, double t_start, double t_end, int intervals, i
     }
   }
   EXPECT_LT(solver.max_relative_divergence(), 1e-9);
+  if (substeps) *substeps = solver.substeps();
   return std::sqrt(err2 / ref2);
 }
 
@@ -148,6 +152,51 @@ TEST(VansChannel, SteadyPoiseuilleParabolaIsReproducedOnAStretchedGrid) {
   const double err = poiseuille_l2_error(16, 0.0, 150.0, 150, 10);
   std::printf("steady Poiseuille, stretched, 16 cells across: L2 error %.3e\n", err);
   EXPECT_LT(err, 2e-6);
+}
+
+// Backward Euler for the viscous term (fluid.viscous_scheme = "implicit"): the substep is then
+// bound by advection alone (0.01 m/s through cells 1 cm long: 0.5 s at cfl 0.5), over 5 times
+// the explicit step of the 16-cell channel, cfl / (2 nu / h^2 + u / h_x) = 0.08 s, and the
+// parabola must still be its steady state to the sweeps' tolerance. Started from rest; 300 s is
+// 3 diffusion times, by when backward Euler's slowest mode is down by
+// (1 + dt nu pi^2 / H^2)^-600 = 1e-13.
+TEST(VansChannel, ImplicitViscositySteadyParabolaAtFiveTimesTheExplicitStep) {
+  uint64_t implicit_substeps = 0, explicit_substeps = 0;
+  const double err = poiseuille_l2_error(16, 0.0, 300.0, 300, 0, "implicit", &implicit_substeps);
+  poiseuille_l2_error(16, 0.0, 1.0, 1, 0, "explicit", &explicit_substeps);
+  std::printf(
+      "implicit steady Poiseuille: L2 error %.3e, %llu substeps for 300 s (explicit: "
+      "%llu for 1 s)\n",
+      err, (unsigned long long)implicit_substeps, (unsigned long long)explicit_substeps);
+  EXPECT_LT(err, 2e-6);
+  EXPECT_LE(double(implicit_substeps) / 300.0, double(explicit_substeps) / 5.0);
+}
+
+// The start-up flow, backward Euler at the explicit test's own step: first order in time, so at
+// 16 cells the error stays within the brief's 0.5 % only if the sweeps converge each substep.
+TEST(VansChannel, ImplicitViscosityStartupPoiseuilleAt16Cells) {
+  const double t = 0.1 * kH * kH / kNu;
+  const double err = poiseuille_l2_error(16, 0.2 * t, t, 60 * 4, 0, "implicit");
+  std::printf("implicit start-up Poiseuille 16 cells: L2 error %.3e\n", err);
+  EXPECT_LT(err, 0.005);
+}
+
+// Its diagonal is taken once, for a fixed porosity: a scene whose porosity moves with particles
+// is refused at start, naming the key.
+TEST(VansChannel, ImplicitViscosityIsRefusedWithParticleCoupling) {
+  test::VansScene sc;
+  sc.hi = "[0.01, 0.01, 0.02]";
+  sc.cells = "[4, 4, 8]";
+  sc.fluid = {"effects = [\"viscosity\", \"gravity\", \"particle_coupling\"]",
+              "boundary_z_lo = \"inlet\"", "boundary_z_hi = \"outlet\"",
+              "viscous_scheme = \"implicit\""};
+  try {
+    VansSolver solver(sc.build("implicit_bed"));
+    FAIL() << "an implicit viscous step with particle coupling must be refused";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("fluid.viscous_scheme"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("particle_coupling"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
