@@ -73,17 +73,4 @@ inline void set_fluid_key(VansScene& sc, const std::string& key, const std::stri
     if (l.rfind(key + " =", 0) == 0) l = key + " = " + value;
 }
 
-// The cheap drag tests' box (sphere_box(20, 8, 2, 2, 4, true): a quarter box 2 d wide, 2 d
-// upstream and 4 d downstream) stretched: 8 cells per d in a core 0.75 d around the sphere's
-// quarter and 1.5 d along the flow, growing outside it. The sphere may move along the flow by
-// `shift` (m) inside its core.
-inline VansScene stretched_sphere_box(double shift = 0.0) {
-  VansScene sc = sphere_box(20, 8, 2, 2, 4, true);
-  sc.cells = "[12, 12, 29]";
-  sc.domain = {"core_lo = [0.0, 0.0, 0.00125]", "core_hi = [0.00075, 0.00075, 0.00275]",
-               "core_cells = [6, 6, 12]"};
-  set_fluid_key(sc, "sphere_centre", "[0.0, 0.0, " + std::to_string(2 * kSphereD + shift) + "]");
-  return sc;
-}
-
 }  // namespace coflux::fluid::test

@@ -55,10 +55,17 @@ TEST(GradedAxis, SpansTheDomainWithAUniformCoreAndOneGrowthPerSide) {
   }
 }
 
-// The cheap drag test's box (vans_sphere_les_test) at Re 20 and 8 cells per diameter, uniform or
-// stretched (test::stretched_sphere_box).
+// The cheap drag test's box (vans_sphere_les_test) at Re 20 and 8 cells per diameter: a quarter
+// box 2 d wide, 2 d upstream and 4 d downstream; stretched, the same 8 per d in a core 0.75 d
+// around the sphere's quarter and 1.5 d along the flow, growing outside it.
 test::VansScene sphere_box(bool stretched) {
-  return stretched ? test::stretched_sphere_box() : test::sphere_box(20, 8, 2, 2, 4, true);
+  test::VansScene sc = test::sphere_box(20, 8, 2, 2, 4, true);
+  if (stretched) {
+    sc.cells = "[12, 12, 29]";
+    sc.domain = {"core_lo = [0.0, 0.0, 0.00125]", "core_hi = [0.00075, 0.00075, 0.00275]",
+                 "core_cells = [6, 6, 12]"};
+  }
+  return sc;
 }
 
 struct SphereRun {
