@@ -127,8 +127,22 @@ int resume_run(const std::string& run_dir, RunRequest req) {
     const std::string scene_file = (fs::path(step_dir) / "scene.toml").string();
     std::ofstream(scene_file) << c.header.scene_text;
     const auto sc = scene::Scene::load_file(scene_file);
-    if (sc.hash() != c.header.scene_hash)
-      throw std::runtime_error(step_dir + ": the stored scene does not reproduce its hash");
+    if (sc.hash() != c.header.scene_hash) {
+      // Most often another build: one that knows a key the checkpoint's did not fills in its
+      // default, and the resolved scene (and its hash) changes. Name what differs.
+      std::string added;
+      std::istringstream now(sc.canonical_text());
+      const std::string stored = "\n" + c.header.scene_text + "\n";
+      for (std::string line; std::getline(now, line);)
+        if (!line.empty() && stored.find("\n" + line + "\n") == std::string::npos)
+          added += (added.empty() ? "" : ", ") + line;
+      throw std::runtime_error(
+          step_dir + ": the stored scene does not reproduce its hash" +
+          (added.empty() ? std::string()
+                         : " (this build resolves it with lines the checkpoint's build did not "
+                           "write: " +
+                               added + "); resume it with the build that wrote the checkpoint"));
+    }
     req.scene_file = scene_file;
     // Keep the logs of the run that stopped beside the new ones.
     for (const char* log : {"coupler.log", "fluid_node.log", "dem_node.log"}) {
