@@ -60,6 +60,9 @@ struct ParticleFields {
   Vec3 force_on_particles{};
   uint32_t particle_count = 0;
   double solid_volume = 0.0;
+  // Set on receipt when the sample's cell span (coflux.idl) cannot be laid out on its grid: the
+  // reason validation refuses it with.
+  std::string malformed;
 };
 
 struct ParticleSnapshot {

@@ -69,6 +69,7 @@ std::string check(const ParticleFields& m, const Expected& e) {
   if (m.header.run_id != e.run_id) return check(m.header, e);
   if (m.cells != e.cells)
     return "cells = " + std::to_string(m.cells) + ", the grid has " + std::to_string(e.cells);
+  if (!m.malformed.empty()) return m.malformed;
   if (auto r = check_array("porosity", m.porosity, e.cells); !r.empty()) return r;
   for (size_t i = 0; i < m.porosity.size(); ++i)
     if (m.porosity[i] < 0.0 || m.porosity[i] > 1.0)

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "coflux.h"
+#include "msgs/cell_span.hpp"
 #include "msgs/messages.hpp"
 
 namespace coflux::msgs {
@@ -22,6 +23,15 @@ inline void borrow(const std::vector<double>& v, dds_sequence_double& seq) {
   seq._buffer = const_cast<double*>(v.data());
   seq._length = seq._maximum = static_cast<uint32_t>(v.size());
   seq._release = false;
+}
+// The cells of `span` of a whole-grid array with `per` values per cell. An empty array (left out)
+// and a malformed one go as they are: the receiver's validation names what is wrong with it.
+inline void borrow_span(const std::vector<double>& v, unsigned per, uint32_t cells, CellSpan span,
+                        dds_sequence_double& seq) {
+  borrow(v, seq);
+  if (v.size() != size_t{per} * cells) return;
+  seq._buffer += size_t{per} * span.first;
+  seq._length = seq._maximum = per * span.count;
 }
 inline void own(const dds_sequence_double& seq, std::vector<double>& v) {
   v.assign(seq._buffer, seq._buffer + seq._length);
@@ -122,10 +132,17 @@ struct WireTraits<ParticleFields> {
   static void to_wire(const ParticleFields& m, Wire& w) {
     wire::to_wire(m.header, w.header);
     w.cells = m.cells;
-    wire::borrow(m.porosity, w.porosity);
-    wire::borrow(m.solid_velocity, w.solid_velocity);
-    wire::borrow(m.force_on_fluid, w.force_on_fluid);
-    wire::borrow(m.beta, w.beta);
+    const wire::SpanArray arrays[] = {{&m.porosity, 1, 1.0},
+                                      {&m.solid_velocity, 3, 0.0},
+                                      {&m.force_on_fluid, 3, 0.0},
+                                      {&m.beta, 1, 0.0}};
+    const wire::CellSpan span = wire::occupied_span(arrays, std::size(arrays), m.cells);
+    w.first_cell = span.first;
+    w.span_cells = span.count;
+    wire::borrow_span(m.porosity, 1, m.cells, span, w.porosity);
+    wire::borrow_span(m.solid_velocity, 3, m.cells, span, w.solid_velocity);
+    wire::borrow_span(m.force_on_fluid, 3, m.cells, span, w.force_on_fluid);
+    wire::borrow_span(m.beta, 1, m.cells, span, w.beta);
     wire::copy3(m.force_on_particles, w.force_on_particles);
     w.particle_count = m.particle_count;
     w.solid_volume = m.solid_volume;
@@ -133,10 +150,29 @@ struct WireTraits<ParticleFields> {
   static void from_wire(const Wire& w, ParticleFields& m) {
     wire::from_wire(w.header, m.header);
     m.cells = w.cells;
-    wire::own(w.porosity, m.porosity);
-    wire::own(w.solid_velocity, m.solid_velocity);
-    wire::own(w.force_on_fluid, m.force_on_fluid);
-    wire::own(w.beta, m.beta);
+    m.malformed.clear();
+    const wire::CellSpan span{w.first_cell, w.span_cells};
+    if (uint64_t{span.first} + span.count > w.cells || (w.cells > 0 && span.count == 0)) {
+      m.malformed = "cell span [" + std::to_string(span.first) + ", " +
+                    std::to_string(uint64_t{span.first} + span.count) + ") is not inside the " +
+                    std::to_string(w.cells) + " cells";
+    } else if (span.count == w.cells) {  // whole-grid: as it came, for validation to judge
+      wire::own(w.porosity, m.porosity);
+      wire::own(w.solid_velocity, m.solid_velocity);
+      wire::own(w.force_on_fluid, m.force_on_fluid);
+      wire::own(w.beta, m.beta);
+    } else {
+      auto lay_out = [&](const char* name, const dds_sequence_double& seq, unsigned per,
+                         double empty, std::vector<double>& out) {
+        const std::string why =
+            wire::expand(seq._buffer, seq._length, span, w.cells, per, empty, out);
+        if (!why.empty() && m.malformed.empty()) m.malformed = std::string(name) + ": " + why;
+      };
+      lay_out("porosity", w.porosity, 1, 1.0, m.porosity);
+      lay_out("solid_velocity", w.solid_velocity, 3, 0.0, m.solid_velocity);
+      lay_out("force_on_fluid", w.force_on_fluid, 3, 0.0, m.force_on_fluid);
+      lay_out("beta", w.beta, 1, 0.0, m.beta);
+    }
     wire::copy3(w.force_on_particles, m.force_on_particles);
     m.particle_count = w.particle_count;
     m.solid_volume = w.solid_volume;

@@ -14,6 +14,11 @@ add_executable(sample_validation_test sample_validation_test.cpp)
 target_link_libraries(sample_validation_test PRIVATE coflux_msgs GTest::gtest_main)
 gtest_discover_tests(sample_validation_test)
 
+add_executable(cell_span_test cell_span_test.cpp)
+# The wire layer is private to msgs/; this test reaches into it to see what crosses the bus.
+target_link_libraries(cell_span_test PRIVATE coflux_msgs coflux_wire_idl CycloneDDS::ddsc GTest::gtest_main)
+gtest_discover_tests(cell_span_test)
+
 add_executable(dem_solver_test dem_solver_test.cpp)
 target_link_libraries(dem_solver_test PRIVATE coflux_dem coflux_process GTest::gtest_main)
 target_compile_definitions(dem_solver_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
