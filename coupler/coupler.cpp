@@ -477,6 +477,9 @@ int Coupler::run() {
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
+    // The split of the steps that did run (it would read as a negative overhead otherwise).
+    if (timing_.loop_s == 0.0 && steps_done_ > first_step_)
+      timing_.loop_s = std::chrono::duration<double>(steady_clock::now() - start_).count();
     try {
       stop_nodes(steps_done_);
     } catch (const std::exception&) {

@@ -148,6 +148,11 @@ TEST(Faults, StoppedNodeIsNoticedAndNamed) {
   EXPECT_LT(noticed_s, 5.0);
   EXPECT_EQ(r.summary.value("status", ""), "error");
   EXPECT_NE(r.summary.value("error", "").find("dem_node"), std::string::npos) << r.summary.dump(2);
+  // The steps that ran before the stop are timed as a finished run's are: the loop's wall time
+  // holds the solvers' critical path and the rest.
+  const auto& t = r.summary["timing"];
+  EXPECT_GT(t.value("loop_s", 0.0), 0.0) << t.dump(2);
+  EXPECT_GE(t.value("overhead_s", -1.0), 0.0) << t.dump(2);
 }
 
 TEST(Faults, ACouplerHeldOffTheCpuLongerThanItsLeaseIsWaitedFor) {
