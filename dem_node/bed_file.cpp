@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "common/h5/checkpoint_file.hpp"
 #include "common/h5/file.hpp"
 #include "common/scene.hpp"
 
@@ -22,14 +23,47 @@ void write_bed(const std::string& path, const Particles& p) {
   f.flush();
 }
 
-InitialState read_bed(const std::string& path) {
+namespace {
+
+struct BedArrays {
+  std::vector<double> x, y, z, vx, vy, vz, diameter;
+};
+
+// A dem_node checkpoint (RUN/checkpoints/step_K/dem.h5): its particles where they were at t_K,
+// so a run can start from another's bed at that moment (another drag law, say). What is not a
+// position, a velocity or a size is left behind: spins, contact histories, the solver's clock.
+BedArrays bed_of_checkpoint(const std::string& path) {
+  const auto c = checkpoint::read(path);
+  if (c.header.role != "dem")
+    throw std::runtime_error(path + " is a " + c.header.role +
+                             " checkpoint; a bed comes from a dem checkpoint (dem.h5)");
+  const StateBlock& s = c.state;
+  return {s.reals_of("particles.x"),       s.reals_of("particles.y"),  s.reals_of("particles.z"),
+          s.reals_of("particles.vx"),      s.reals_of("particles.vy"), s.reals_of("particles.vz"),
+          s.reals_of("particles.diameter")};
+}
+
+BedArrays bed_of_file(const std::string& path) {
   const h5::File f = h5::File::open_read(path);
+  if (!f.root().has("particles")) {
+    if (f.root().has("state")) return bed_of_checkpoint(path);
+    throw std::runtime_error(path +
+                             " has neither /particles (a bed, particles.save_file) nor "
+                             "/state (a dem_node checkpoint)");
+  }
   const h5::Group g = f.root().open_group("particles");
-  const auto x = g.read_array_double("x"), y = g.read_array_double("y"),
-             z = g.read_array_double("z"), vx = g.read_array_double("vx"),
-             vy = g.read_array_double("vy"), vz = g.read_array_double("vz");
+  return {g.read_array_double("x"),       g.read_array_double("y"),  g.read_array_double("z"),
+          g.read_array_double("vx"),      g.read_array_double("vy"), g.read_array_double("vz"),
+          g.read_array_double("diameter")};
+}
+
+}  // namespace
+
+InitialState read_bed(const std::string& path) {
+  const BedArrays b = bed_of_file(path);
+  const auto &x = b.x, &y = b.y, &z = b.z, &vx = b.vx, &vy = b.vy, &vz = b.vz;
   InitialState st;
-  st.diameters = g.read_array_double("diameter");
+  st.diameters = b.diameter;
   const size_t n = x.size();
   for (size_t len : {y.size(), z.size(), vx.size(), vy.size(), vz.size(), st.diameters.size()})
     if (len != n)

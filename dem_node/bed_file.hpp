@@ -17,8 +17,10 @@ namespace coflux::dem {
 // Writes (truncating) `path`. Throws h5::Error naming the call and the object on failure.
 void write_bed(const std::string& path, const Particles& p);
 
-// Reads a bed written by write_bed (positions, velocities and diameters). Throws h5::Error when
-// the file or an array is missing, std::runtime_error when the arrays' lengths differ.
+// Reads a bed written by write_bed, or the particles of a dem_node checkpoint (dem.h5) at its step
+// (positions, velocities and diameters: a new run from another run's bed at that moment). Throws
+// h5::Error when the file or an array is missing, std::runtime_error when the arrays' lengths
+// differ or the file is neither.
 InitialState read_bed(const std::string& path);
 
 // When the scene has particles.save_file, writes the bed there (relative to the scene file, as

@@ -132,6 +132,26 @@ TEST(DefaultScene, EmbeddedDefaultIsTheShippedFile) {
   EXPECT_NE(changed.hash(), embedded.hash());
 }
 
+TEST(ShippedScenes, EveryOneLoadsAgainstTheSchema) {
+  // A misspelt key or a value out of range in a scene the docs tell users to run is found here,
+  // not an hour into the run.
+  size_t loaded = 0;
+  for (const char* dir : {"/launch/scenes", "/bench/scenes"})
+    for (const auto& e : std::filesystem::directory_iterator(kSourceDir + dir)) {
+      if (e.path().extension() != ".toml") continue;
+      SCOPED_TRACE(e.path().string());
+      try {
+        const Scene s = Scene::load_file(e.path().string());
+        EXPECT_FALSE(s.get_string("scene.name").empty());
+        EXPECT_GT(s.get_double("scene.duration"), 0.0);
+        ++loaded;
+      } catch (const SceneError& x) {
+        ADD_FAILURE() << x.what();
+      }
+    }
+  EXPECT_GE(loaded, 16u);  // the scenes shipped when this test was written
+}
+
 // ---------------------------------------------------------------------------------------------
 // Canonical text and hash
 

@@ -70,7 +70,8 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .ge(1)
               .le(100000000),
           Key("particles.file", K::String,
-              "file: CSV of x,y,z[,vx,vy,vz] per particle, or an .h5 bed (particles.save_file), "
+              "file: CSV of x,y,z[,vx,vy,vz] per particle, an .h5 bed (particles.save_file) or a "
+              "dem_node checkpoint (RUN/checkpoints/step_K/dem.h5: that run's bed at t_K), "
               "relative to the scene"),
           Key("particles.save_file", K::String,
               "HDF5 file (.h5, relative to the scene) dem_node writes the particles to at the end "

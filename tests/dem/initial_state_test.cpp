@@ -1,5 +1,6 @@
 // Initial states: a random pour places non-overlapping beads in the column, bottom layers first;
-// a bed saved to HDF5 by particles.save_file starts the next run bit for bit; a lattice fills
+// a bed saved to HDF5 by particles.save_file, or a dem_node checkpoint of another run (another drag
+// law, say), starts the next run bit for bit; a lattice fills
 // the 42.3 mm column from the bottom up with non-overlapping beads inside the wall and the domain;
 // a CSV bed is read back exactly; bad input is refused naming the key (and the file line).
 #include "dem_node/initial_state.hpp"
@@ -12,9 +13,12 @@
 #include <fstream>
 #include <numbers>
 
+#include "common/h5/checkpoint_file.hpp"
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
+#include "common/state_block.hpp"
 #include "dem_node/bed_file.hpp"
+#include "dem_node/checkpoint.hpp"
 #include "dem_node/dem_solver.hpp"
 #include "tests/dem/pour_column_scene.hpp"
 
@@ -218,6 +222,59 @@ TEST(InitialState, Hdf5BedSavedByOneRunStartsTheNextExactly) {
     FAIL() << "expected a refusal";
   } catch (const scene::SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("particles.file"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(InitialState, AnotherRunsDemCheckpointStartsANewRunFromItsBed) {
+  // The 97 mm column's runs at m·n = 2.8 and 3.2 start from the m·n = 3.0 run's fluidized bed:
+  // the new run (another law, so another scene) takes the particles as they were at t_K.
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("coflux-ckbed-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string scene_path = (dir / "scene.toml").string();
+  {
+    std::ofstream f(scene_path);
+    f << kColumn;
+  }
+  const auto first =
+      scene::Scene::load_file(scene_path, {"particles.count=500", "dem.effects=[\"gravity\"]"});
+  DemSolver a(first, grid_from_scene(first));
+  for (int i = 0; i < 3; ++i) a.advance(1e-4);
+  write_checkpoint((dir / "step_000000003").string(), first, grid_from_scene(first), "run-a", 3,
+                   3e-4, a);
+
+  const auto second = scene::Scene::load_file(
+      scene_path,
+      {"particles.init=\"file\"", "particles.file=\"step_000000003/dem.h5\"", "drag.mn=2.8"});
+  DemSolver b(second, grid_from_scene(second));
+  const auto& p = a.particles();
+  const auto& q = b.particles();
+  ASSERT_EQ(q.size(), 500u);
+  for (size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(q.x[i], p.x[i]) << i;
+    ASSERT_EQ(q.y[i], p.y[i]) << i;
+    ASSERT_EQ(q.z[i], p.z[i]) << i;
+    ASSERT_EQ(q.vz[i], p.vz[i]) << i;
+    ASSERT_EQ(q.diameter[i], p.diameter[i]) << i;
+  }
+  EXPECT_LT(p.vz[0], 0.0);  // falling: the velocities came along
+
+  // The fluid's checkpoint is not a bed, and says so.
+  StateBlock fluid_state;
+  fluid_state.put_real("solver.time", 0.0);
+  checkpoint::write((dir / "step_000000003").string(),
+                    {"fluid", 3, 3e-4, first.hash(), 0, first.canonical_text(), "run-a"},
+                    fluid_state);
+  try {
+    initial_state(
+        scene::Scene::load_file(
+            scene_path, {"particles.init=\"file\"", "particles.file=\"step_000000003/fluid.h5\""}),
+        grid_from_scene(second));
+    FAIL() << "expected a refusal";
+  } catch (const scene::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("a bed comes from a dem checkpoint"), std::string::npos)
+        << e.what();
   }
   std::filesystem::remove_all(dir);
 }
