@@ -29,8 +29,8 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
       path_((std::filesystem::path(out_dir) / "run.h5").string()),
       grid_(grid),
       every_(uint64_t(scene.get_int("output.record_every"))),
-      dense_(deflate_if(scene.get_string("output.compression") == "all")),
-      sparse_(deflate_if(scene.get_string("output.compression") != "none")),
+      compression_(deflate_if(scene.get_string("output.compression") == "all")),
+      skip_empty_(scene.get_string("output.compression") != "none"),
       file_(resume ? h5::File::open_write(path_) : h5::File::create(path_)) {
   if (resume) {
     reopen(scene, run_id, *resume);
@@ -64,23 +64,25 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
   sets_.emplace("/steps/time", steps.create_rows_double("time", {}));
   h5::Group fields = root.create_group("fields");
   h5::Group fl = fields.create_group("fluid");
-  sets_.emplace("/fields/fluid/velocity", fl.create_rows_double("velocity", {c, 3}, dense_));
+  sets_.emplace("/fields/fluid/velocity", fl.create_rows_double("velocity", {c, 3}, compression_));
   // The optional arrays only when the run's exchange carries them (common/exchanged_fields.hpp).
   const ExchangedFields x = exchanged_fields(scene);
   if (x.pressure_gradient)
     sets_.emplace("/fields/fluid/pressure_gradient",
-                  fl.create_rows_double("pressure_gradient", {c, 3}, dense_));
+                  fl.create_rows_double("pressure_gradient", {c, 3}, compression_));
   sets_.emplace("/fields/fluid/density", fl.create_rows_double("density", {}));
   sets_.emplace("/fields/fluid/viscosity", fl.create_rows_double("viscosity", {}));
   h5::Group pf = fields.create_group("particles");
-  sets_.emplace("/fields/particles/porosity", pf.create_rows_double("porosity", {c}, sparse_));
+  sets_.emplace("/fields/particles/porosity",
+                pf.create_rows_double("porosity", {c}, compression_, empty(1.0)));
   if (x.implicit_drag)
     sets_.emplace("/fields/particles/solid_velocity",
-                  pf.create_rows_double("solid_velocity", {c, 3}, sparse_));
+                  pf.create_rows_double("solid_velocity", {c, 3}, compression_, empty(0.0)));
   sets_.emplace("/fields/particles/force_on_fluid",
-                pf.create_rows_double("force_on_fluid", {c, 3}, sparse_));
+                pf.create_rows_double("force_on_fluid", {c, 3}, compression_, empty(0.0)));
   if (x.implicit_drag)
-    sets_.emplace("/fields/particles/beta", pf.create_rows_double("beta", {c}, sparse_));
+    sets_.emplace("/fields/particles/beta",
+                  pf.create_rows_double("beta", {c}, compression_, empty(0.0)));
   sets_.emplace("/fields/particles/force_on_particles",
                 pf.create_rows_double("force_on_particles", {3}));
   sets_.emplace("/fields/particles/particle_count", pf.create_rows_u64("particle_count", {}));
@@ -150,11 +152,12 @@ h5::Dataset& Recorder::set(const std::string& path) {
   return it->second;
 }
 
-void Recorder::create_particle_sets(uint64_t n) {
+void Recorder::create_particle_sets(uint64_t n, double bead_size) {
   h5::Group p = file_.root().open_group("particles");
-  sets_.emplace(kParticleSets[0], p.create_rows_double("position", {n, 3}, dense_));
-  sets_.emplace(kParticleSets[1], p.create_rows_double("velocity", {n, 3}, dense_));
-  sets_.emplace(kParticleSets[2], p.create_rows_double("diameter", {n}, sparse_));
+  sets_.emplace(kParticleSets[0], p.create_rows_double("position", {n, 3}, compression_));
+  sets_.emplace(kParticleSets[1], p.create_rows_double("velocity", {n, 3}, compression_));
+  sets_.emplace(kParticleSets[2],
+                p.create_rows_double("diameter", {n}, compression_, empty(bead_size)));
   sets_.emplace(kParticleSets[3], p.create_rows_u64("count", {1}));
   particle_count_ = n;
 }
@@ -176,7 +179,7 @@ void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields
   if (snap && snap->count > 0) {
     // Rows are as wide as the first snapshot: particles are removed at outlets, never inserted.
     // A row of fewer particles holds them first and NaN after; /particles/count says how many.
-    if (!particles_recorded_) create_particle_sets(snap->count);
+    if (!particles_recorded_) create_particle_sets(snap->count, snap->diameter.at(0));
     if (snap->count > particle_count_)
       throw h5::Error(path_ + ": the particle count grew from " + std::to_string(particle_count_) +
                       " to " + std::to_string(snap->count) + "; the record's rows hold " +

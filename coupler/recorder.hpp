@@ -47,16 +47,23 @@ class Recorder {
   // Datasets by path ("/fields/fluid/velocity"); the particle ones are made at the first snapshot,
   // when the particle count is known.
   h5::Dataset& set(const std::string& path);
-  void create_particle_sets(uint64_t particles);
+  // `bead_size`: the first particle's diameter, the value most of a diameter row holds.
+  void create_particle_sets(uint64_t particles, double bead_size);
   void reopen(const scene::Scene& scene, const std::string& run_id, const StateBlock& resume);
 
   std::string out_dir_, path_;
   Grid grid_;
   uint64_t every_;
-  // How the fields of every cell or particle are stored (output.compression): deflate costs
-  // ~20 ms per MB of dense doubles (positions, velocities, the fluid's fields) for a 15-25% gain,
-  // ~2 ms per MB of the sparse ones (porosity, solid velocity, forces, beta, diameter) for 60%+.
-  h5::Compression dense_, sparse_;
+  // How the fields of every cell or particle are stored (output.compression). Deflate costs
+  // ~20 ms per MB of dense doubles (positions, velocities, the fluid's fields) for a 15-25% gain.
+  // The sparse ones (porosity, solid velocity, forces, beta, diameter) are mostly one value: the
+  // pieces of a row that hold only it are not written (h5::Group::create_rows_double's `empty`),
+  // which costs nothing where deflating them cost ~2 ms per MB, and the rest deflates poorly.
+  h5::Compression compression_;
+  bool skip_empty_;
+  std::optional<double> empty(double value) const {
+    return skip_empty_ ? std::optional<double>(value) : std::nullopt;
+  }
   h5::File file_;
   std::map<std::string, h5::Dataset> sets_;
   std::vector<double> recorded_times_;

@@ -1,5 +1,8 @@
 #include "common/h5/dataset.hpp"
 
+#include <algorithm>
+#include <bit>
+
 namespace coflux::h5 {
 
 Dataset::Dataset(Id id, std::string path) : id_(std::move(id)), path_(std::move(path)) {
@@ -15,6 +18,50 @@ Dataset::Dataset(Id id, std::string path) : id_(std::move(id)), path_(std::move(
     row_shape_.push_back(dims[size_t(i)]);
     row_size_ *= dims[size_t(i)];
   }
+  // An empty value is the user-defined fill value of a double dataset chunked in row pieces; a
+  // record written before there were any (one chunk a row, no fill value) has none.
+  Id plist(H5Dget_create_plist(id_.get()), H5Pclose, path_ + ": H5Dget_create_plist");
+  H5D_fill_value_t defined;
+  check(H5Pfill_value_defined(plist.get(), &defined), path_ + ": H5Pfill_value_defined");
+  Id type(H5Dget_type(id_.get()), H5Tclose, path_ + ": H5Dget_type");
+  if (defined == H5D_FILL_VALUE_USER_DEFINED && rank >= 2 &&
+      H5Tequal(type.get(), H5T_IEEE_F64LE) > 0 && H5Pget_layout(plist.get()) == H5D_CHUNKED) {
+    std::vector<hsize_t> chunk(static_cast<size_t>(rank));
+    check(H5Pget_chunk(plist.get(), rank, chunk.data()), path_ + ": H5Pget_chunk");
+    double fill = 0.0;
+    check(H5Pget_fill_value(plist.get(), H5T_NATIVE_DOUBLE, &fill), path_ + ": H5Pget_fill_value");
+    if (chunk[0] == 1) empty_ = fill, piece_ = chunk[1];
+  }
+}
+
+uint64_t Dataset::select_nonempty_pieces(const double* values, uint64_t row, hid_t file_space,
+                                         hid_t mem_space) const {
+  const uint64_t n0 = row_shape_[0], per = row_size_ / n0;  // values per index of dimension 1
+  const uint64_t empty_bits = std::bit_cast<uint64_t>(*empty_);
+  uint64_t selected = 0;
+  check(H5Sselect_none(file_space), path_ + ": H5Sselect_none");
+  check(H5Sselect_none(mem_space), path_ + ": H5Sselect_none");
+  for (uint64_t lo = 0; lo < n0; lo += piece_) {
+    const uint64_t hi = std::min(n0, lo + piece_);
+    bool empty = true;
+    for (uint64_t v = lo * per; v < hi * per && empty; ++v)
+      empty = std::bit_cast<uint64_t>(values[v]) == empty_bits;
+    if (empty) continue;
+    std::vector<hsize_t> fstart{row, lo}, mstart{0, lo}, count{1, hi - lo};
+    for (size_t i = 1; i < row_shape_.size(); ++i) {
+      fstart.push_back(0);
+      mstart.push_back(0);
+      count.push_back(row_shape_[i]);
+    }
+    check(H5Sselect_hyperslab(file_space, H5S_SELECT_OR, fstart.data(), nullptr, count.data(),
+                              nullptr),
+          path_ + ": H5Sselect_hyperslab");
+    check(H5Sselect_hyperslab(mem_space, H5S_SELECT_OR, mstart.data(), nullptr, count.data(),
+                              nullptr),
+          path_ + ": H5Sselect_hyperslab");
+    ++selected;
+  }
+  return selected;
 }
 
 uint64_t Dataset::rows() const { return rows_; }
@@ -36,10 +83,19 @@ void Dataset::append_raw(const void* values, uint64_t n, hid_t mem_type) {
   }
   check(H5Dset_extent(id_.get(), dims.data()), path_ + ": H5Dset_extent");
   Id file_space(H5Dget_space(id_.get()), H5Sclose, path_ + ": H5Dget_space");
+  Id mem_space = memory_space(1);
+  if (empty_ && mem_type == H5T_NATIVE_DOUBLE) {
+    const auto pieces = select_nonempty_pieces(static_cast<const double*>(values), rows_,
+                                               file_space.get(), mem_space.get());
+    if (pieces > 0)
+      check(H5Dwrite(id_.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, values),
+            path_ + ": H5Dwrite");
+    ++rows_;
+    return;
+  }
   check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
                             nullptr),
         path_ + ": H5Sselect_hyperslab");
-  Id mem_space = memory_space(1);
   check(H5Dwrite(id_.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, values),
         path_ + ": H5Dwrite");
   ++rows_;

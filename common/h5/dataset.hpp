@@ -5,6 +5,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,11 +49,20 @@ class Dataset {
   Id memory_space(uint64_t rows) const;  // `rows` rows of row_shape(), packed
   void read_raw(uint64_t first, uint64_t count, void* out, hid_t mem_type) const;
 
+  // Selects, in `file_space` (row `row`) and `mem_space` (one row), the chunks of the row that
+  // hold anything but the empty value; returns how many.
+  uint64_t select_nonempty_pieces(const double* values, uint64_t row, hid_t file_space,
+                                  hid_t mem_space) const;
+
   Id id_;
   std::string path_;
   std::vector<uint64_t> row_shape_;
   uint64_t row_size_ = 1;
   uint64_t rows_ = 0;
+  // Set when the dataset was created with an empty value (Group::create_rows_double): then rows
+  // are chunked in pieces of `piece_` along their first dimension, and empty pieces not written.
+  std::optional<double> empty_;
+  uint64_t piece_ = 0;
 };
 
 }  // namespace coflux::h5

@@ -1,5 +1,7 @@
 #include "common/h5/file.hpp"
 
+#include <algorithm>
+
 #include "common/h5/dataset.hpp"
 
 namespace coflux::h5 {
@@ -31,9 +33,22 @@ std::vector<hsize_t> chunk_of(const std::vector<uint64_t>& row_shape, size_t val
   return chunk;
 }
 
+// An empty-valued dataset's chunk: one row, cut along its first dimension into ~32 KiB pieces.
+constexpr uint64_t kEmptyChunkBytes = 32768;
+
+std::vector<hsize_t> piecewise_chunk_of(const std::vector<uint64_t>& row_shape,
+                                        size_t value_bytes) {
+  std::vector<hsize_t> chunk = chunk_of(row_shape, value_bytes);
+  if (chunk[0] != 1 || row_shape.empty()) return chunk;  // small rows: as any other
+  uint64_t rest = value_bytes;
+  for (size_t i = 1; i < row_shape.size(); ++i) rest *= row_shape[i];
+  chunk[1] = hsize_t(std::clamp<uint64_t>(kEmptyChunkBytes / rest, 1, row_shape[0]));
+  return chunk;
+}
+
 Dataset create_rows(hid_t parent, const std::string& path, const std::string& name,
                     const std::vector<uint64_t>& row_shape, hid_t file_type, size_t value_bytes,
-                    Compression compression) {
+                    Compression compression, std::optional<double> empty = std::nullopt) {
   std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED};
   for (auto d : row_shape) {
     if (d == 0) throw Error(join(path, name) + ": a row dimension is zero");
@@ -44,8 +59,11 @@ Dataset create_rows(hid_t parent, const std::string& path, const std::string& na
   Id space(H5Screate_simple(int(dims.size()), dims.data(), maxdims.data()), H5Sclose,
            full + ": H5Screate_simple");
   Id plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, full + ": H5Pcreate");
-  const auto chunk = chunk_of(row_shape, value_bytes);
+  const auto chunk =
+      empty ? piecewise_chunk_of(row_shape, value_bytes) : chunk_of(row_shape, value_bytes);
   check(H5Pset_chunk(plist.get(), int(chunk.size()), chunk.data()), full + ": H5Pset_chunk");
+  if (empty)
+    check(H5Pset_fill_value(plist.get(), H5T_NATIVE_DOUBLE, &*empty), full + ": H5Pset_fill_value");
   if (chunk[0] == 1 && compression == Compression::deflate) {
     check(H5Pset_shuffle(plist.get()), full + ": H5Pset_shuffle");
     check(H5Pset_deflate(plist.get(), 1), full + ": H5Pset_deflate");
@@ -134,8 +152,9 @@ bool Group::has(const std::string& name) const {
 }
 
 Dataset Group::create_rows_double(const std::string& name, const std::vector<uint64_t>& row_shape,
-                                  Compression compression) {
-  return create_rows(id(), path_, name, row_shape, H5T_IEEE_F64LE, sizeof(double), compression);
+                                  Compression compression, std::optional<double> empty) {
+  return create_rows(id(), path_, name, row_shape, H5T_IEEE_F64LE, sizeof(double), compression,
+                     empty);
 }
 
 Dataset Group::create_rows_u64(const std::string& name, const std::vector<uint64_t>& row_shape) {

@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,8 +60,15 @@ class Group {
 
   // An extendible dataset of `row_shape` rows (e.g. {cells, 3}), zero rows at first, chunked;
   // rows of 4 KiB and more are one row a chunk, compressed unless told otherwise.
+  //
+  // With an `empty` value (a field that is mostly one value: porosity 1 where there are no
+  // particles, zero force), a large row is cut into chunks of about 32 KiB along its first
+  // dimension and a chunk that holds only `empty` (bit for bit) is never written: HDF5 reads it
+  // back as the dataset's fill value, `empty`, so every reader (h5py, ParaView) sees the whole
+  // row, and the empty water above a bed costs neither bytes nor compression time.
   Dataset create_rows_double(const std::string& name, const std::vector<uint64_t>& row_shape,
-                             Compression compression = Compression::deflate);
+                             Compression compression = Compression::deflate,
+                             std::optional<double> empty = std::nullopt);
   Dataset create_rows_u64(const std::string& name, const std::vector<uint64_t>& row_shape);
   Dataset open_dataset(const std::string& name) const;
 

@@ -24,11 +24,13 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
           // before step K, K a multiple of this; `coflux run --resume RUN_DIR` continues from the
           // latest complete one.
           // Measured on the 20,000-bead bench (2 MB a step): deflating everything costs 32 ms a
-          // step for a file 61% of the raw size; "sparse" 4 ms for 75%; "none" 1.4 ms for 100%.
+          // step for a file 61% of the raw size; deflating the sparse fields cost 4 ms for 75%.
           Key("output.compression", K::String,
-              "which recorded fields are deflate-compressed: \"sparse\" (those mostly zero or "
-              "one: porosity, solid velocity, forces, beta, diameters), \"all\" (also positions, "
-              "velocities and the fluid's fields: smallest file, ~8x the CPU), \"none\"")
+              "how recorded fields are stored: \"sparse\" (the fields that are mostly one value, "
+              "porosity 1, zero forces, solid velocity and beta, one bead size, skip the 32 KiB "
+              "pieces of a row that hold only it; HDF5 reads them back as that value), \"all\" "
+              "(also deflate-compress every field: smallest file, ~8x the CPU), \"none\" (every "
+              "row whole and raw)")
               .one_of({"sparse", "all", "none"})
               .or_default("\"sparse\""),
           Key("output.checkpoint_every", K::Int,

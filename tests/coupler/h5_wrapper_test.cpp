@@ -31,6 +31,55 @@ int filters_of(const std::string& file, const std::string& path) {
   return H5Pget_nfilters(plist.get());
 }
 
+uint64_t storage_bytes(const std::string& file, const std::string& path) {
+  File f = File::open_read(file);
+  Id ds(H5Dopen2(f.root().id(), path.c_str(), H5P_DEFAULT), H5Dclose, path);
+  return H5Dget_storage_size(ds.get());
+}
+
+TEST(H5Wrapper, PiecesOfARowThatHoldOnlyTheEmptyValueAreNotWrittenAndReadBackAsIt) {
+  // A bed's porosity in the bottom fifth of a 20,000-cell column: the water above (and the
+  // -0.0, which is not the empty value's bits) must come back exactly, for the bottom's bytes only.
+  const std::string path = temp_path("empty-pieces");
+  const uint64_t cells = 20000;
+  std::vector<double> bed(cells, 1.0), none(cells, 1.0), moved(cells, 1.0);
+  for (uint64_t c = 0; c < cells / 5; ++c) bed[c] = 0.4 + 1e-6 * double(c);
+  bed[cells - 1] = -0.0;
+  for (uint64_t c = cells / 2; c < cells / 2 + 10; ++c) moved[c] = 0.5;
+  {
+    File f = File::create(path);
+    Dataset d = f.root().create_rows_double("porosity", {cells}, Compression::none, 1.0);
+    Dataset full = f.root().create_rows_double("whole", {cells}, Compression::none);
+    d.append(bed);
+    d.append(none);
+    full.append(bed);
+    full.append(none);
+    f.flush();
+  }
+  const uint64_t sparse = storage_bytes(path, "porosity"), whole = storage_bytes(path, "whole");
+  EXPECT_EQ(whole, 2 * cells * sizeof(double));
+  // The bed's 4,000 cells lie in the first 4,096-cell piece, the -0.0 in the last; the empty row
+  // and the 14,000 cells of water between take nothing.
+  EXPECT_EQ(sparse, 2 * 4096 * sizeof(double));
+  {
+    // Reopened, as a resumed run's record is: the empty value comes from the file.
+    File f = File::open_write(path);
+    Dataset d = f.root().open_dataset("porosity");
+    d.truncate(1);
+    d.append(moved);
+    f.flush();
+  }
+  File f = File::open_read(path);
+  const Dataset d = f.root().open_dataset("porosity");
+  ASSERT_EQ(d.rows(), 2u);
+  std::vector<double> back;
+  d.read_row(0, back);
+  EXPECT_EQ(std::memcmp(back.data(), bed.data(), cells * sizeof(double)), 0);
+  EXPECT_TRUE(std::signbit(back[cells - 1]));
+  d.read_row(1, back);
+  EXPECT_EQ(back, moved);
+}
+
 TEST(H5Wrapper, RowsAndAttributesReadBackBitForBit) {
   const std::string path = temp_path("roundtrip");
   // Values whose last bits matter: a lossy or converting path would change them.
