@@ -56,7 +56,7 @@ int echo_side(const std::string& run, uint32_t cells, int exchanges) {
   ParticleFields p = make_particles(run, cells);
   for (int k = 0; k < exchanges; ++k) {
     bool got = false;
-    const Expected e{run, uint64_t(k), kGridHash, cells, {}};
+    const Expected e{run, uint64_t(k), kGridHash, cells, {}, {}};
     if (!wait_until(bus, seconds(60), [&] {
           for (auto& s : in.take())
             if (s.valid && check(s.data, e).empty()) got = true;
@@ -82,7 +82,7 @@ std::vector<double> fluid_side(const std::string& run, uint32_t cells, int excha
   std::vector<double> ms;
   for (int k = 0; k < exchanges; ++k) {
     f.header.step = uint64_t(k);
-    const Expected e{run, uint64_t(k), kGridHash, cells, {}};
+    const Expected e{run, uint64_t(k), kGridHash, cells, {}, {}};
     const auto t0 = steady_clock::now();
     out.write(f);
     bool got = false;

@@ -80,11 +80,9 @@ namespace {
 msgs::Expected expected_for(uint64_t sample_step, uint64_t lo, uint64_t hi,
                             const std::string& run_id, uint64_t grid_hash, uint32_t cells,
                             const ExchangedFields& fields) {
-  return {run_id,
-          sample_step < lo   ? lo
-          : sample_step > hi ? hi
-                             : sample_step,
-          grid_hash, cells, fields};
+  return {run_id,    sample_step < lo ? lo : sample_step > hi ? hi : sample_step,
+          grid_hash, cells,
+          fields,    {}};
 }
 }  // namespace
 

@@ -24,7 +24,9 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
       checkpoints_(std::move(checkpoints)),
       exchanged_(exchanged_fields(scene)),
       fields_out_(bus),
-      fluid_in_(bus) {
+      fluid_in_(bus),
+      request_out_(bus) {
+  request_.header = {bus.run_id(), ~uint64_t{0}, 0.0, grid_.hash(), scene.hash()};
   if (solver_.reads_pressure_gradient() && !exchanged_.pressure_gradient)
     throw std::logic_error(
         "dem_node: an active effect reads the fluid's pressure gradient, which this scene's "
@@ -44,8 +46,8 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
 
 bool DemNode::receive_fluid(uint64_t step, milliseconds deadline, msgs::FluidFields& in,
                             bool stop_ends) {
-  const msgs::Expected expect{link_.bus().run_id(), step, grid_.hash(), uint32_t(grid_.cells()),
-                              exchanged_};
+  const msgs::Expected expect{link_.bus().run_id(),    step,       grid_.hash(),
+                              uint32_t(grid_.cells()), exchanged_, needed(step)};
   bool got = false;
   auto take = [&] { return got = msgs::take_checked(fluid_in_, expect, "FluidFields", in) || got; };
   const std::string what = "FluidFields for step " + std::to_string(step);
@@ -87,6 +89,14 @@ void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) 
     copies_due_ = true;
   }
   timing_.publish_s += since(tp);
+}
+
+void DemNode::request_fluid_cells(uint64_t step) {
+  const auto cells = solver_.fluid_cells_read();
+  if (!cells) return;
+  request_.header.step = step;
+  request_.cells = {cells->first, cells->second};
+  request_out_.write(request_);
 }
 
 void DemNode::post_record_copies() {
@@ -194,6 +204,11 @@ void DemNode::run() {
     solver_.prepare_coupling();
     timing_.prepare_s += since(t0);
     timing_.solver_s += since(t0);
+    if (!semi_implicit && k + 1 < steps) {
+      t0 = steady_clock::now();
+      request_fluid_cells(k + 1);
+      timing_.publish_s += since(t0);
+    }
     t0 = steady_clock::now();
     post_record_copies();
     timing_.publish_s += since(t0);

@@ -56,6 +56,15 @@ class DemNode {
   std::unique_ptr<msgs::RecordCopy<msgs::ParticleSnapshot>> snapshot_out_;
   msgs::Subscriber<msgs::FluidFields> fluid_in_;
   msgs::ParticleSnapshot snapshot_;
+  // The cells the next exchange reads from the fluid, asked for once the particles have moved
+  // (explicit and one_way; semi_implicit reads u_f(t_k + dt) at two positions of the particles).
+  // A request that comes too late costs nothing: the fluid then sends every cell.
+  msgs::Publisher<msgs::FieldRequest> request_out_;
+  msgs::FieldRequest request_;
+  void request_fluid_cells(uint64_t step);
+  msgs::CellRange needed(uint64_t step) const {
+    return request_.header.step == step ? request_.cells : msgs::CellRange{};
+  }
 };
 
 }  // namespace coflux::dem

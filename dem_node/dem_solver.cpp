@@ -272,6 +272,14 @@ void DemSolver::prepare_coupling() {
   prepared_ = true;
 }
 
+std::optional<std::pair<uint32_t, uint32_t>> DemSolver::fluid_cells_read() {
+  prepare_coupling();
+  if (needs_ & kNeedVorticity) return std::nullopt;
+  if (weights_.cell.empty()) return std::pair<uint32_t, uint32_t>{0, 1};  // no particle: nothing
+  const auto [lo, hi] = std::minmax_element(weights_.cell.begin(), weights_.cell.end());
+  return std::pair<uint32_t, uint32_t>{*lo, *hi - *lo + 1};
+}
+
 namespace {
 // OpenMP's thread count for the parallel regions that name none (the fluid-force effects'), for
 // the life of the scope.

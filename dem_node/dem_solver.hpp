@@ -65,6 +65,11 @@ class DemSolver {
   // path; couple() does it itself when it was not called.
   void prepare_coupling();
   const CellSums& couple(const FluidView& fluid);
+  // The cells of the fluid's arrays the next couple() reads, as (first, count): the span of the
+  // cells its coupling weights touch (prepared by prepare_coupling(), which it calls). Empty when
+  // an effect reads further than those (the Saffman lift's vorticity takes neighbours, across
+  // periodic sides too): then it reads every cell.
+  std::optional<std::pair<uint32_t, uint32_t>> fluid_cells_read();
   // semi_implicit coupling (DESIGN.md "One coupling step"): after couple() with u_f(t_k) has given
   // the fluid eps, u_s and beta, recomputes every particle's fluid force from the fluid's
   // u_f(t_k + dt) with the same kernel weights and porosity, and the cell sums of those forces

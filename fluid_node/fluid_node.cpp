@@ -22,11 +22,26 @@ FluidNode::FluidNode(msgs::Bus& bus, const scene::Scene& scene, msgs::Checkpoint
       checkpoints_(std::move(checkpoints)),
       fields_out_(bus),
       particles_in_(bus),
+      requests_in_(bus),
       pressure_drop_(scene) {
   if (scene.get_int("output.record_every") > 0)
     record_out_ = std::make_unique<msgs::RecordCopy<msgs::FluidFields>>(bus);
   spdlog::info("fluid model '{}' on {}x{}x{} cells, {} coupling", model_->name(), grid_.n[0],
                grid_.n[1], grid_.n[2], scene.get_string("coupling.scheme"));
+}
+
+msgs::CellRange FluidNode::requested_cells(uint64_t step) {
+  msgs::CellRange cells;  // every cell, unless the DEM asked for fewer in time
+  const msgs::Expected e{link_.bus().run_id(), step, grid_.hash(), uint32_t(grid_.cells()), {}, {}};
+  for (auto& s : requests_in_.take()) {
+    if (!s.valid || (s.data.header.run_id == e.run_id && s.data.header.step < step)) continue;
+    if (auto why = msgs::check(s.data, e); !why.empty()) {
+      spdlog::warn("refused FieldRequest: {}", why);
+      continue;
+    }
+    cells = s.data.cells;
+  }
+  return cells;
 }
 
 void FluidNode::run() {
@@ -69,6 +84,7 @@ void FluidNode::run() {
   double solver_s = 0;
   // Where the node's wall time goes, for the coupling-overhead benchmark's breakdown.
   double advance_s = 0, fields_s = 0, publish_s = 0, wait_s = 0;
+  uint64_t partial_sends = 0, cells_sent = 0;  // FluidFields that carried only the requested cells
 
   // one_way: the fluid ignores the particles, so its model sees no particle at all (eps = 1, no
   // force, no drag coefficient); the ParticleFields are still awaited and checked, to keep the
@@ -91,7 +107,10 @@ void FluidNode::run() {
     const auto t1 = steady_clock::now();
     solver_s += duration<double>(t1 - t0).count();
     fields_s += duration<double>(t1 - t0).count();
+    out.sent = requested_cells(step);
+    if (!out.sent.all()) ++partial_sends, cells_sent += out.sent.count;
     fields_out_.write(out);
+    out.sent = {};
     if (record_out_ && step % record_every == 0) record_out_->post(out);
     publish_s += duration<double>(steady_clock::now() - t1).count();
   };
@@ -112,8 +131,8 @@ void FluidNode::run() {
     // (the state it is computed from is the same either way).
     if (k == first) publish(k, cmd.header.time);
 
-    const msgs::Expected expect{link_.bus().run_id(), k, grid_.hash(), uint32_t(grid_.cells()),
-                                exchanged};
+    const msgs::Expected expect{link_.bus().run_id(),    k,         grid_.hash(),
+                                uint32_t(grid_.cells()), exchanged, {}};
     bool got = false;
     link_.wait(
         [&] {
@@ -147,6 +166,10 @@ void FluidNode::run() {
                       {"publish_s", publish_s},
                       {"wait_s", wait_s}};
   report["model"] = model_->name();
+  // How many of its FluidFields carried only the cells the DEM asked for, and how many a time.
+  report["timing"]["requested_sends"] = partial_sends;
+  report["timing"]["mean_cells_requested"] =
+      partial_sends ? double(cells_sent) / double(partial_sends) : 0.0;
   if (record_out_) record_out_->flush();  // the coupler's record is complete before "done"
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
 }

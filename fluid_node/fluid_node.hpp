@@ -31,6 +31,10 @@ class FluidNode {
   // The coupler's copy of the recorded steps' fields; absent when the scene records nothing.
   std::unique_ptr<msgs::RecordCopy<msgs::FluidFields>> record_out_;
   msgs::Subscriber<msgs::ParticleFields> particles_in_;
+  // The DEM's FieldRequest: the cells its next exchange reads, the only ones FluidFields then
+  // carries to it (the coupler's record copy carries every cell).
+  msgs::Subscriber<msgs::FieldRequest> requests_in_;
+  msgs::CellRange requested_cells(uint64_t step);
   PressureDropProbe pressure_drop_;
 };
 

@@ -143,8 +143,8 @@ void ReplayNode::run() {
     if (k >= rec_.rows() || k >= rec_.balance_rows())
       throw std::runtime_error("the recording ends at step " + std::to_string(rec_.rows()) +
                                "; the coupler asks for step " + std::to_string(k));
-    const msgs::Expected expect{bus.run_id(), k, grid.hash(), uint32_t(grid.cells()),
-                                exchanged_fields(scene_)};
+    const msgs::Expected expect{
+        bus.run_id(), k, grid.hash(), uint32_t(grid.cells()), exchanged_fields(scene_), {}};
     auto receive = [&](auto& sub, auto& into, const char* what) {
       bool got = false;
       link_.wait([&] { return got = msgs::take_checked(*sub, expect, what, into) || got; },

@@ -195,6 +195,7 @@ uint32_t Subscriber<T>::alive_writers() const {
 COFLUX_INSTANTIATE(Scene)
 COFLUX_INSTANTIATE(StepCommand)
 COFLUX_INSTANTIATE(FluidFields)
+COFLUX_INSTANTIATE(FieldRequest)
 COFLUX_INSTANTIATE(ParticleFields)
 COFLUX_INSTANTIATE(ParticleSnapshot)
 COFLUX_INSTANTIATE(NodeStatus)

@@ -49,6 +49,12 @@ inline CellSpan occupied_span(const SpanArray* arrays, size_t n, uint32_t cells)
   return {lo, hi - lo};
 }
 
+inline std::string span_outside(CellSpan s, uint32_t cells) {
+  return "cell span [" + std::to_string(s.first) + ", " +
+         std::to_string(uint64_t{s.first} + s.count) + ") is not inside the " +
+         std::to_string(cells) + " cells";
+}
+
 // The whole-grid array from the span of it the wire carried; "" or why it cannot be laid out.
 inline std::string expand(const double* span, uint32_t length, CellSpan s, uint32_t cells,
                           unsigned per, double empty, std::vector<double>& out) {

@@ -41,6 +41,16 @@ struct StepCommand {
   Vec3 momentum_source{};
 };
 
+// Cells [first, first + count) of the grid; count 0: every cell.
+struct CellRange {
+  uint32_t first = 0;
+  uint32_t count = 0;
+  bool all() const { return count == 0; }
+  bool covers(const CellRange& r) const {
+    return all() || (!r.all() && r.first >= first && r.first + r.count <= first + count);
+  }
+};
+
 struct FluidFields {
   Header header;
   uint32_t cells = 0;
@@ -48,6 +58,16 @@ struct FluidFields {
   double viscosity = 0.0;
   std::vector<double> velocity;           // 3 per cell
   std::vector<double> pressure_gradient;  // 3 per cell
+  // Writing: the cells the peer asked for (FieldRequest), the only ones that cross the bus.
+  // Received: the cells that did; the arrays are whole-grid, NaN in the cells that were not sent.
+  CellRange sent;
+  // Set on receipt when the sample's span cannot be laid out on its grid: why it is refused.
+  std::string malformed;
+};
+
+struct FieldRequest {
+  Header header;
+  CellRange cells;
 };
 
 struct ParticleFields {

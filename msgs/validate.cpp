@@ -1,17 +1,21 @@
 #include "msgs/validate.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace coflux::msgs {
 
 namespace {
 
-std::string check_array(const char* name, const std::vector<double>& v, size_t expected_len) {
+// `from`, `to`: the values that must be finite (a FluidFields sample carries only some cells).
+std::string check_array(const char* name, const std::vector<double>& v, size_t expected_len,
+                        size_t from = 0, size_t to = SIZE_MAX) {
   if (v.size() != expected_len)
     return std::string(name) + " has " + std::to_string(v.size()) + " values, expected " +
            std::to_string(expected_len);
-  for (size_t i = 0; i < v.size(); ++i)
+  for (size_t i = from; i < std::min(to, v.size()); ++i)
     if (!std::isfinite(v[i]))
       return std::string(name) + "[" + std::to_string(i) + "] is not finite (" +
              std::to_string(v[i]) + ")";
@@ -26,9 +30,9 @@ std::string check_finite3(const char* name, const Vec3& v) {
 
 // An optional array is as long as the grid asks when the scene's exchange carries it, and empty
 // when it does not (common/exchanged_fields.hpp).
-std::string check_optional(const char* name, const std::vector<double>& v, size_t len,
-                           bool carried) {
-  if (carried || v.empty()) return check_array(name, v, carried ? len : 0);
+std::string check_optional(const char* name, const std::vector<double>& v, size_t len, bool carried,
+                           size_t from = 0, size_t to = SIZE_MAX) {
+  if (carried || v.empty()) return check_array(name, v, carried ? len : 0, from, to);
   return std::string(name) + " has " + std::to_string(v.size()) +
          " values, expected none (this scene's exchange does not carry it)";
 }
@@ -57,12 +61,32 @@ std::string check(const FluidFields& m, const Expected& e) {
   if (!(std::isfinite(m.density) && m.density > 0)) return "fluid density is not a positive number";
   if (!(std::isfinite(m.viscosity) && m.viscosity > 0))
     return "fluid viscosity is not a positive number";
-  if (auto r = check_array("velocity", m.velocity, 3 * size_t{e.cells}); !r.empty()) return r;
+  if (!m.malformed.empty()) return m.malformed;
+  auto range = [](const CellRange& r) {
+    return r.all() ? std::string("every cell")
+                   : "cells [" + std::to_string(r.first) + ", " +
+                         std::to_string(uint64_t{r.first} + r.count) + ")";
+  };
+  if (!m.sent.covers(e.needed))
+    return "carries " + range(m.sent) + ", the particles need " + range(e.needed);
+  const size_t from = m.sent.all() ? 0 : 3 * size_t{m.sent.first},
+               to = m.sent.all() ? SIZE_MAX : from + 3 * size_t{m.sent.count};
+  if (auto r = check_array("velocity", m.velocity, 3 * size_t{e.cells}, from, to); !r.empty())
+    return r;
   if (auto r = check_optional("pressure_gradient", m.pressure_gradient, 3 * size_t{e.cells},
-                              e.fields.pressure_gradient);
+                              e.fields.pressure_gradient, from, to);
       !r.empty())
     return r;
   return check(m.header, e);
+}
+
+std::string check(const FieldRequest& m, const Expected& e) {
+  if (auto r = check(m.header, e); !r.empty()) return r;
+  if (m.cells.all() || uint64_t{m.cells.first} + m.cells.count > e.cells)
+    return "cells [" + std::to_string(m.cells.first) + ", " +
+           std::to_string(uint64_t{m.cells.first} + m.cells.count) + ") are not a span of the " +
+           std::to_string(e.cells) + " cells";
+  return {};
 }
 
 std::string check(const ParticleFields& m, const Expected& e) {

@@ -16,12 +16,16 @@ struct Expected {
   uint64_t grid_hash = 0;
   uint32_t cells = 0;
   ExchangedFields fields;  // the optional arrays: full when carried, empty when not
+  // The cells a FluidFields sample must carry: those the DEM asked for (FieldRequest), or all.
+  CellRange needed;
 };
 
 std::string check(const Header& h, const Expected& e);
 std::string check(const FluidFields& m, const Expected& e);
 std::string check(const ParticleFields& m, const Expected& e);
 std::string check(const StepCommand& m, const Expected& e);
+// A request names a span inside the grid; Expected::cells is the grid's.
+std::string check(const FieldRequest& m, const Expected& e);
 // `particles` is the count the snapshot must have (the DEM's particle count); Expected::cells is
 // not used.
 std::string check(const ParticleSnapshot& m, const Expected& e, uint32_t particles);

@@ -4,6 +4,8 @@
 // never released by us); reading copies out of Cyclone's loaned sample.
 #include <algorithm>
 #include <cstring>
+#include <limits>
+#include <tuple>
 
 #include "coflux.h"
 #include "msgs/cell_span.hpp"
@@ -110,16 +112,55 @@ struct WireTraits<FluidFields> {
     w.cells = m.cells;
     w.density = m.density;
     w.viscosity = m.viscosity;
-    wire::borrow(m.velocity, w.velocity);
-    wire::borrow(m.pressure_gradient, w.pressure_gradient);
+    const bool part = !m.sent.all() && uint64_t{m.sent.first} + m.sent.count <= m.cells;
+    const wire::CellSpan span =
+        part ? wire::CellSpan{m.sent.first, m.sent.count} : wire::CellSpan{0, m.cells};
+    w.first_cell = span.first;
+    w.span_cells = span.count;
+    wire::borrow_span(m.velocity, 3, m.cells, span, w.velocity);
+    wire::borrow_span(m.pressure_gradient, 3, m.cells, span, w.pressure_gradient);
   }
   static void from_wire(const Wire& w, FluidFields& m) {
     wire::from_wire(w.header, m.header);
     m.cells = w.cells;
     m.density = w.density;
     m.viscosity = w.viscosity;
-    wire::own(w.velocity, m.velocity);
-    wire::own(w.pressure_gradient, m.pressure_gradient);
+    m.malformed.clear();
+    const wire::CellSpan span{w.first_cell, w.span_cells};
+    m.sent = {span.first, span.count == w.cells ? 0u : span.count};
+    if (uint64_t{span.first} + span.count > w.cells || (w.cells > 0 && span.count == 0)) {
+      m.malformed = wire::span_outside(span, w.cells);
+    } else if (span.count == w.cells) {  // whole-grid: as it came, for validation to judge
+      wire::own(w.velocity, m.velocity);
+      wire::own(w.pressure_gradient, m.pressure_gradient);
+    } else {
+      // The cells not sent are NaN: whatever reads one by mistake is refused, never silently fed.
+      constexpr double unsent = std::numeric_limits<double>::quiet_NaN();
+      for (auto [name, seq, out] :
+           {std::tuple{"velocity", &w.velocity, &m.velocity},
+            std::tuple{"pressure_gradient", &w.pressure_gradient, &m.pressure_gradient}}) {
+        const std::string why =
+            wire::expand(seq->_buffer, seq->_length, span, w.cells, 3, unsent, *out);
+        if (!why.empty() && m.malformed.empty()) m.malformed = std::string(name) + ": " + why;
+      }
+    }
+  }
+};
+
+template <>
+struct WireTraits<FieldRequest> {
+  using Wire = coflux_wire_FieldRequest;
+  static constexpr const char* topic_name = "coflux_FieldRequest";
+  static constexpr QosProfile profile = QosProfile::lockstep;
+  static const dds_topic_descriptor_t* descriptor() { return &coflux_wire_FieldRequest_desc; }
+  static void to_wire(const FieldRequest& m, Wire& w) {
+    wire::to_wire(m.header, w.header);
+    w.first_cell = m.cells.first;
+    w.span_cells = m.cells.count;
+  }
+  static void from_wire(const Wire& w, FieldRequest& m) {
+    wire::from_wire(w.header, m.header);
+    m.cells = {w.first_cell, w.span_cells};
   }
 };
 
@@ -153,9 +194,7 @@ struct WireTraits<ParticleFields> {
     m.malformed.clear();
     const wire::CellSpan span{w.first_cell, w.span_cells};
     if (uint64_t{span.first} + span.count > w.cells || (w.cells > 0 && span.count == 0)) {
-      m.malformed = "cell span [" + std::to_string(span.first) + ", " +
-                    std::to_string(uint64_t{span.first} + span.count) + ") is not inside the " +
-                    std::to_string(w.cells) + " cells";
+      m.malformed = wire::span_outside(span, w.cells);
     } else if (span.count == w.cells) {  // whole-grid: as it came, for validation to judge
       wire::own(w.porosity, m.porosity);
       wire::own(w.solid_velocity, m.solid_velocity);

@@ -15,7 +15,7 @@ namespace coflux::msgs {
 namespace {
 
 constexpr uint32_t kCells = 1000;
-const Expected kExpect{"run-a", 3, 0x42, kCells, {}};
+const Expected kExpect{"run-a", 3, 0x42, kCells, {}, {}};
 
 // A bed in the bottom of a column: particles in cells [120, 380), water above and below.
 ParticleFields bed(bool implicit_drag) {
@@ -64,7 +64,8 @@ TEST(CellSpan, ABedCrossesAsItsOccupiedCellsAndArrivesBitForBit) {
     EXPECT_TRUE(same_bits(x.received.solid_velocity, sent.solid_velocity));
     EXPECT_TRUE(same_bits(x.received.beta, sent.beta));
     EXPECT_EQ(x.received.particle_count, 500u);
-    EXPECT_EQ(check(x.received, {"run-a", 3, 0x42, kCells, {.implicit_drag = implicit_drag}}), "");
+    EXPECT_EQ(check(x.received, {"run-a", 3, 0x42, kCells, {.implicit_drag = implicit_drag}, {}}),
+              "");
   }
 }
 
@@ -112,6 +113,43 @@ TEST(CellSpan, ASpanThatDoesNotFitItsGridOrItsArraysIsRefusedWithAReason) {
   ParticleFields sent = bed(false);
   sent.porosity.resize(3);
   EXPECT_EQ(check(OverTheWire(sent).received, kExpect), "porosity has 3 values, expected 1000");
+}
+
+FluidFields column_flow() {
+  FluidFields m;
+  m.header = {"run-a", 3, 6e-4, 0x42, 7};
+  m.cells = kCells;
+  m.density = 1000;
+  m.viscosity = 1e-3;
+  m.velocity.resize(3 * kCells);
+  for (uint32_t i = 0; i < 3 * kCells; ++i) m.velocity[i] = 1e-3 * std::sin(0.01 * i);
+  return m;
+}
+
+TEST(CellSpan, FluidFieldsCarryOnlyTheCellsTheDemAskedForAndNoneItDidNot) {
+  FluidFields sent = column_flow();
+  sent.sent = {120, 260};
+  coflux_wire_FluidFields wire{};
+  WireTraits<FluidFields>::to_wire(sent, wire);
+  EXPECT_EQ(wire.velocity._length, 780u);
+  FluidFields got;
+  WireTraits<FluidFields>::from_wire(wire, got);
+  ASSERT_EQ(got.velocity.size(), 3u * kCells);
+  EXPECT_EQ(std::memcmp(got.velocity.data() + 360, sent.velocity.data() + 360, 780 * 8), 0);
+  EXPECT_TRUE(std::isnan(got.velocity[359]) && std::isnan(got.velocity[1140]));
+  Expected e{"run-a", 3, 0x42, kCells, {.pressure_gradient = false}, {130, 200}};
+  EXPECT_EQ(check(got, e), "");
+  e.needed = {100, 200};  // more than it carries
+  EXPECT_EQ(check(got, e), "carries cells [120, 380), the particles need cells [100, 300)");
+  e.needed = {};  // every cell (the coupler's record, or a DEM that asked for none)
+  EXPECT_EQ(check(got, e), "carries cells [120, 380), the particles need every cell");
+
+  sent.sent = {};  // the record copy: every cell
+  WireTraits<FluidFields>::to_wire(sent, wire);
+  WireTraits<FluidFields>::from_wire(wire, got);
+  EXPECT_TRUE(got.sent.all());
+  EXPECT_EQ(got.velocity, sent.velocity);
+  EXPECT_EQ(check(got, e), "");
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 namespace coflux::msgs {
 namespace {
 
-const Expected kExpect{"run-a", 7, 0xabcdef, 4, {}};
+const Expected kExpect{"run-a", 7, 0xabcdef, 4, {}, {}};
 
 ParticleFields good_particles() {
   ParticleFields m;
