@@ -90,12 +90,10 @@ int main(int argc, char** argv) {
         phase("dem", "publish_s"));
     // FieldRequest: the fluid's fields carried only the cells the DEM's exchange reads when its
     // request was there in time.
-    std::printf(
-        "  fluid fields sent   %.0f of %llu steps as the %.0f cells the DEM asked for (of %s)\n",
-        phase("fluid", "requested_sends"),
-        static_cast<unsigned long long>(s.value("steps", uint64_t(0))),
-        phase("fluid", "mean_cells_requested"),
-        s["counters"]["fluid"].value("cells", nlohmann::json(0)).dump().c_str());
+    std::printf("  fluid fields sent   %.0f of %llu steps as the %.0f cells the DEM asked for\n",
+                phase("fluid", "requested_sends"),
+                static_cast<unsigned long long>(s.value("steps", uint64_t(0))),
+                phase("fluid", "mean_cells_requested"));
     // The record is written on a thread of its own: "waiting for the record" is what it cost the
     // loop, the thread's busy time what it cost the machine.
     const double record_busy = s.contains("record") ? s["record"].value("thread_busy_s", 0.0) : 0.0;
