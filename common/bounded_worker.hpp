@@ -56,6 +56,24 @@ class BoundedWorker {
     changed_.notify_all();
   }
 
+  // As push_copy, without the copy when a handled item is spare: `item` goes to the queue and gets
+  // the spare's buffers back, holding what that earlier item held. For a caller that overwrites
+  // its item before every push (a side's record copies, 1.4 MB a step for the 20,000-bead bench).
+  void push_swap(T& item) {
+    std::unique_lock lock = wait_for_room();
+    if (spare_.empty()) {
+      lock.unlock();
+      push_copy(item);
+      return;
+    }
+    T slot = std::move(spare_.back());
+    spare_.pop_back();
+    std::swap(slot, item);
+    queue_.push_back(std::move(slot));
+    lock.unlock();
+    changed_.notify_all();
+  }
+
   // Returns once every pushed item is handled.
   void drain() {
     std::unique_lock lock(m_);

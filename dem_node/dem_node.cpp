@@ -101,8 +101,8 @@ void DemNode::request_fluid_cells(uint64_t step) {
 
 void DemNode::post_record_copies() {
   if (!copies_due_) return;
-  record_out_->post(out_);
-  snapshot_out_->post(snapshot_);
+  record_out_->post_swapping(out_);         // exchange() rebuilds it
+  snapshot_out_->post_swapping(snapshot_);  // take_snapshot() rebuilds it
   copies_due_ = false;
 }
 

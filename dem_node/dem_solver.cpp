@@ -234,11 +234,13 @@ void DemSolver::prepare_coupling() {
   std::vector<double>& solid = sums_.porosity;  // holds solid volume until the end of this block
   std::fill(solid.begin(), solid.end(), 0.0);
   sums_.solid_volume = 0.0;
+  uint32_t lo = UINT32_MAX, hi = 0;
   if (implicit_drag_sums_) {
     std::fill(sums_.solid_velocity.begin(), sums_.solid_velocity.end(), 0.0);
     for (size_t i = 0; i < n; ++i)
       for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
         const size_t c = weights_.cell[e];
+        lo = std::min(lo, weights_.cell[e]), hi = std::max(hi, weights_.cell[e]);
         const double v = weights_.weight[e] * p_.volume[i];
         solid[c] += v;
         sums_.solid_velocity[3 * c] += v * p_.vx[i];
@@ -252,8 +254,12 @@ void DemSolver::prepare_coupling() {
         const double v = weights_.weight[e] * p_.volume[i];
         solid[weights_.cell[e]] += v;
         sums_.solid_volume += v;
+        lo = std::min(lo, weights_.cell[e]), hi = std::max(hi, weights_.cell[e]);
       }
   }
+  // Every cell a weight names, zero weights too (the fluid's value there is still read).
+  cells_read_ = {lo, hi};
+
   porosity_clamps_last_ = 0;
   for (size_t c = 0; c < nc; ++c) {
     cell_solid_[c] = solid[c];
@@ -276,8 +282,8 @@ std::optional<std::pair<uint32_t, uint32_t>> DemSolver::fluid_cells_read() {
   prepare_coupling();
   if (needs_ & kNeedVorticity) return std::nullopt;
   if (weights_.cell.empty()) return std::pair<uint32_t, uint32_t>{0, 1};  // no particle: nothing
-  const auto [lo, hi] = std::minmax_element(weights_.cell.begin(), weights_.cell.end());
-  return std::pair<uint32_t, uint32_t>{*lo, *hi - *lo + 1};
+  return std::pair<uint32_t, uint32_t>{cells_read_.first,
+                                       cells_read_.second - cells_read_.first + 1};
 }
 
 namespace {

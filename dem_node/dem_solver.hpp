@@ -133,7 +133,8 @@ class DemSolver {
   std::vector<double> thread_sums_;     // per exchange thread: force_on_fluid (3 per cell), beta
   bool implicit_drag_sums_ = true;      // sums_ carries solid_velocity and beta
   bool coupled_ = false;                // couple() ran since the last advance()
-  bool prepared_ = false;               // prepare_coupling() ran since the particles last moved
+  std::pair<uint32_t, uint32_t> cells_read_{0, 0};  // lowest and highest cell a weight names
+  bool prepared_ = false;  // prepare_coupling() ran since the particles last moved
 
   Grid grid_;
   Particles p_;

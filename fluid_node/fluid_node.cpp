@@ -111,7 +111,8 @@ void FluidNode::run() {
     if (!out.sent.all()) ++partial_sends, cells_sent += out.sent.count;
     fields_out_.write(out);
     out.sent = {};
-    if (record_out_ && step % record_every == 0) record_out_->post(out);
+    // publish() rebuilds `out` before its next write.
+    if (record_out_ && step % record_every == 0) record_out_->post_swapping(out);
     publish_s += duration<double>(steady_clock::now() - t1).count();
   };
 

@@ -28,6 +28,10 @@ class RecordCopy {
 
   uint32_t matched_readers() const { return pub_.matched_readers(); }
   void post(const T& msg) { worker_.push_copy(msg); }
+  // As post, trading buffers with a recycled slot instead of copying into it: `msg` then holds an
+  // earlier posted copy, so the caller must write every part of it that changes before its next
+  // use (the nodes rebuild their samples each step; run id, grid and sizes stay as they were).
+  void post_swapping(T& msg) { worker_.push_swap(msg); }
   void flush() { worker_.drain(); }
 
  private:

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -81,6 +83,37 @@ TEST(DemSolver, CellSumsAreEqualAndOppositeToParticleForces) {
   double solid_from_eps = 0;
   for (double e : sums.porosity) solid_from_eps += (1.0 - e) * g.cell_volume();
   EXPECT_NEAR(solid_from_eps, vp, 1e-12 * vp);
+}
+
+TEST(DemSolver, TheExchangeReadsTheFluidOnlyInTheCellsItSaysItReads) {
+  // The DEM asks the fluid for fluid_cells_read() only (FieldRequest) and gets NaN elsewhere: a
+  // read outside that span would turn a force into NaN. Kernel weights reach the neighbours.
+  std::ostringstream pos;
+  pos << "particles.positions=[";
+  for (int i = 0; i < 40; ++i)
+    pos << (i ? "," : "") << "[" << 0.03 + 0.001 * i << ",0.05," << 0.3 + 0.002 * i << "]";
+  pos << "]";
+  for (const char* model : {"kernel", "centre", "divided"}) {
+    const auto s = settling({pos.str(), std::string("dem.porosity_model=\"") + model + "\""});
+    const Grid g = grid_from_scene(s);
+    DemSolver solver(s, g);
+    const auto read = solver.fluid_cells_read();
+    ASSERT_TRUE(read.has_value()) << model;
+    const uint32_t lo = read->first, hi = read->first + read->second;
+    EXPECT_LT(read->second, g.cells() / 4) << model;  // the bead column, not the tank
+    std::vector<double> u(3 * g.cells(), std::numeric_limits<double>::quiet_NaN()), gp = u;
+    for (size_t c = lo; c < hi; ++c)
+      for (int a = 0; a < 3; ++a)
+        u[3 * c + a] = a == 2 ? 0.05 : 0.0, gp[3 * c + a] = a == 2 ? -9810.0 : 0.0;
+    const CellSums& sums = solver.couple({u.data(), gp.data(), 1000.0, 1e-3});
+    EXPECT_TRUE(std::isfinite(sums.force_on_particles.norm())) << model;
+    EXPECT_GT(sums.force_on_particles.z(), 0.0) << model;  // the upflow drags the beads up
+  }
+  // The Saffman lift's vorticity differentiates the fluid across neighbours and periodic sides:
+  // that one reads every cell.
+  DemSolver lifted(settling({pos.str(), "dem.effects=[\"gravity\", \"drag\", \"saffman_lift\"]"}),
+                   grid_from_scene(settling()));
+  EXPECT_FALSE(lifted.fluid_cells_read().has_value());
 }
 
 TEST(DemSolver, BeadSettlesToTheTerminalVelocityOfItsDragLaw) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -39,6 +40,39 @@ TEST(BoundedWorker, RecycledCopiesCarryTheirOwnContent) {
   w.drain();
   ASSERT_EQ(sums.size(), 200u);
   for (int i = 0; i < 200; ++i) EXPECT_EQ(sums[i], double(i) * (1000 + i)) << i;
+}
+
+TEST(BoundedWorker, SwappedItemsArriveWholeAndTheCallerGetsAnEarlierOnesBuffersBack) {
+  // push_swap trades the caller's buffers for a handled item's: the handler sees exactly what
+  // was pushed, and the caller's item, once a spare existed, holds an earlier pushed item (whose
+  // buffers it reuses: no allocation once warm).
+  std::vector<double> sums;
+  BoundedWorker<std::vector<double>> w(
+      2,
+      [&](std::vector<double>& v) {
+        double s = 0;
+        for (double x : v) s += x;
+        sums.push_back(s);
+      },
+      true);
+  std::vector<double> v;
+  size_t reused = 0;
+  for (int i = 0; i < 300; ++i) {
+    if (!v.empty()) {
+      // An earlier item's content, never a later one's, nor a torn mix.
+      const double first = v.front();
+      EXPECT_LT(first, double(i));
+      EXPECT_EQ(v.size(), size_t(1000 + first));
+      EXPECT_TRUE(std::all_of(v.begin(), v.end(), [&](double x) { return x == first; }));
+      ++reused;
+    }
+    v.assign(size_t(1000 + i), double(i));
+    w.push_swap(v);
+  }
+  w.drain();
+  ASSERT_EQ(sums.size(), 300u);
+  for (int i = 0; i < 300; ++i) EXPECT_EQ(sums[i], double(i) * (1000 + i)) << i;
+  EXPECT_GT(reused, 0u);
 }
 
 TEST(BoundedWorker, AFailingHandlerStopsTheWorkAndTheCallerHearsWhy) {
