@@ -59,7 +59,7 @@ void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<
   // A coupler that refuses the run (its peer's scene differs, say) stops it before this node is
   // ready, and may be gone by then: its stop, or its disappearance, ends the wait.
   bool matched = false;
-  const Expected e{bus_.run_id(), first_step, grid_hash_, 0, {}};
+  const Expected e{bus_.run_id(), first_step, grid_hash_, 0, {}, {}};
   const bool ok = wait_until(bus_, timeout, [&] {
     if (interrupted()) throw LinkError("interrupted before the run started");
     for (auto& s : commands_.take()) {
@@ -130,11 +130,15 @@ void NodeLink::check_coupler() {
 
 StepCommand NodeLink::next_command(uint64_t expected, std::chrono::milliseconds timeout) {
   std::optional<StepCommand> found;
-  const Expected e{bus_.run_id(), expected, grid_hash_, 0, {}};
+  const Expected e{bus_.run_id(), expected, grid_hash_, 0, {}, {}};
   auto take = [&] {
     for (auto& s : commands_.take()) {
       if (!s.valid) continue;
-      if (auto why = check(s.data, e); !why.empty()) {
+      // A stop of this run ends it whatever step it names: a coupler interrupted while this node
+      // was already a step further names the steps it saw done.
+      Expected for_this = e;
+      if (s.data.command == Command::stop) for_this.step = s.data.header.step;
+      if (auto why = check(s.data, for_this); !why.empty()) {
         spdlog::warn("dropped a StepCommand: {}", why);
         continue;
       }
