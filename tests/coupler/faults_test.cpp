@@ -155,6 +155,24 @@ TEST(Faults, StoppedNodeIsNoticedAndNamed) {
   EXPECT_GE(t.value("overhead_s", -1.0), 0.0) << t.dump(2);
 }
 
+TEST(Faults, CtrlCStopsTheRunAndEveryNodeEndsOnTheCouplersStop) {
+  // Ctrl-C reaches the launcher, which tells the coupler; the coupler stops the nodes, naming the
+  // steps it saw done. A node already a step further must take that stop too, and end as a
+  // finished run's nodes do (exit 0), not by finding the coupler gone.
+  const std::string out = fresh_dir("faults-ctrl-c");
+  auto launcher = start_stepping_sphere(30, out);
+  const auto sent = steady_clock::now();
+  ASSERT_EQ(::kill(launcher->pid(), SIGINT), 0);
+  const auto r = finish_run(*launcher, out, seconds(30));
+  EXPECT_LT(duration<double>(steady_clock::now() - sent).count(), 10.0);
+  EXPECT_EQ(r.summary.value("status", ""), "error");
+  EXPECT_EQ(r.summary.value("error", ""), "interrupted by the user") << r.summary.dump(2);
+  EXPECT_EQ(r.summary["exit_codes"].value("fluid_node", -1), 0)
+      << read_file(out + "/fluid_node.log");
+  EXPECT_EQ(r.summary["exit_codes"].value("dem_node", -1), 0) << read_file(out + "/dem_node.log");
+  EXPECT_GT(r.summary.value("steps", 0), 0);
+}
+
 TEST(Faults, ACouplerHeldOffTheCpuLongerThanItsLeaseIsWaitedFor) {
   // A niced run beside full-priority work can leave the coupler off the CPU for seconds: its DDS
   // lease (0.5 s) lapses and the nodes' grace (2 s) runs out. The nodes were started beside it by
