@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <stdexcept>
 #include <vector>
 
@@ -21,17 +22,19 @@ TEST(BoundedWorker, HandlesEveryItemInOrderThroughAShallowQueue) {
   for (int i = 0; i < 5000; ++i) ASSERT_EQ(seen[i], i);
 }
 
+// A handler that notes the sum of each item it handles, in order.
+std::function<void(std::vector<double>&)> summing_into(std::vector<double>& sums) {
+  return [&sums](std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    sums.push_back(s);
+  };
+}
+
 TEST(BoundedWorker, RecycledCopiesCarryTheirOwnContent) {
   // push_copy assigns into a handled item's buffers: each copy must still hold what was pushed.
   std::vector<double> sums;
-  BoundedWorker<std::vector<double>> w(
-      3,
-      [&](std::vector<double>& v) {
-        double s = 0;
-        for (double x : v) s += x;
-        sums.push_back(s);
-      },
-      true);
+  BoundedWorker<std::vector<double>> w(3, summing_into(sums), true);
   std::vector<double> v;
   for (int i = 0; i < 200; ++i) {
     v.assign(size_t(1000 + i), double(i));  // the length changes too
@@ -47,14 +50,7 @@ TEST(BoundedWorker, SwappedItemsArriveWholeAndTheCallerGetsAnEarlierOnesBuffersB
   // was pushed, and the caller's item, once a spare existed, holds an earlier pushed item (whose
   // buffers it reuses: no allocation once warm).
   std::vector<double> sums;
-  BoundedWorker<std::vector<double>> w(
-      2,
-      [&](std::vector<double>& v) {
-        double s = 0;
-        for (double x : v) s += x;
-        sums.push_back(s);
-      },
-      true);
+  BoundedWorker<std::vector<double>> w(2, summing_into(sums), true);
   std::vector<double> v;
   size_t reused = 0;
   for (int i = 0; i < 300; ++i) {

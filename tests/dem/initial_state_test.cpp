@@ -140,7 +140,6 @@ TEST(InitialState, CsvBedIsReadBackExactly) {
         << e.what();
     EXPECT_NE(std::string(e.what()).find("particles.file"), std::string::npos) << e.what();
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(InitialState, ListWithoutPositionsIsRefused) {
@@ -185,15 +184,38 @@ TEST(InitialState, PourPlacesBeadsApartInsideTheColumnBottomUp) {
   }
 }
 
-TEST(InitialState, Hdf5BedSavedByOneRunStartsTheNextExactly) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("coflux-h5bed-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string scene_path = (dir / "scene.toml").string();
-  {
-    std::ofstream f(scene_path);
-    f << kColumn;
+// The same beads, bit for bit: where, how fast, how big and how heavy.
+void expect_same_bed(const Particles& q, const Particles& p) {
+  ASSERT_EQ(q.size(), p.size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(q.x[i], p.x[i]) << i;
+    ASSERT_EQ(q.y[i], p.y[i]) << i;
+    ASSERT_EQ(q.z[i], p.z[i]) << i;
+    ASSERT_EQ(q.vx[i], p.vx[i]) << i;
+    ASSERT_EQ(q.vz[i], p.vz[i]) << i;
+    ASSERT_EQ(q.diameter[i], p.diameter[i]) << i;
+    ASSERT_EQ(q.mass[i], p.mass[i]) << i;
   }
+}
+
+// kColumn written to a folder of its own, so that files named relative to the scene land there.
+struct ColumnSceneDir {
+  std::filesystem::path dir;
+  std::string scene_path;
+  explicit ColumnSceneDir(const std::string& name)
+      : dir(std::filesystem::temp_directory_path() /
+            ("coflux-" + name + "-" + std::to_string(::getpid()))),
+        scene_path((dir / "scene.toml").string()) {
+    std::filesystem::create_directories(dir);
+    std::ofstream(scene_path) << kColumn;
+  }
+  ~ColumnSceneDir() { std::filesystem::remove_all(dir); }
+};
+
+TEST(InitialState, Hdf5BedSavedByOneRunStartsTheNextExactly) {
+  const ColumnSceneDir at("h5bed");
+  const auto& dir = at.dir;
+  const std::string& scene_path = at.scene_path;
   const auto first = scene::Scene::load_file(
       scene_path,
       {"particles.count=500", "particles.save_file=\"bed.h5\"", "dem.effects=[\"gravity\"]"});
@@ -205,14 +227,7 @@ TEST(InitialState, Hdf5BedSavedByOneRunStartsTheNextExactly) {
       scene::Scene::load_file(scene_path, {"particles.init=\"file\"", "particles.file=\"bed.h5\""});
   DemSolver b(second, grid_from_scene(second));
   const auto& p = a.particles();
-  const auto& q = b.particles();
-  ASSERT_EQ(q.size(), 500u);
-  for (size_t i = 0; i < p.size(); ++i) {
-    ASSERT_EQ(q.x[i], p.x[i]) << i;
-    ASSERT_EQ(q.z[i], p.z[i]) << i;
-    ASSERT_EQ(q.vz[i], p.vz[i]) << i;
-    ASSERT_EQ(q.mass[i], p.mass[i]) << i;
-  }
+  expect_same_bed(b.particles(), p);
   EXPECT_NE(p.vz[0], 0.0);
 
   try {
@@ -223,20 +238,14 @@ TEST(InitialState, Hdf5BedSavedByOneRunStartsTheNextExactly) {
   } catch (const scene::SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("particles.file"), std::string::npos) << e.what();
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(InitialState, AnotherRunsDemCheckpointStartsANewRunFromItsBed) {
   // The 97 mm column's runs at m·n = 2.8 and 3.2 start from the m·n = 3.0 run's fluidized bed:
   // the new run (another law, so another scene) takes the particles as they were at t_K.
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("coflux-ckbed-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string scene_path = (dir / "scene.toml").string();
-  {
-    std::ofstream f(scene_path);
-    f << kColumn;
-  }
+  const ColumnSceneDir at("ckbed");
+  const auto& dir = at.dir;
+  const std::string& scene_path = at.scene_path;
   const auto first =
       scene::Scene::load_file(scene_path, {"particles.count=500", "dem.effects=[\"gravity\"]"});
   DemSolver a(first, grid_from_scene(first));
@@ -249,15 +258,7 @@ TEST(InitialState, AnotherRunsDemCheckpointStartsANewRunFromItsBed) {
       {"particles.init=\"file\"", "particles.file=\"step_000000003/dem.h5\"", "drag.mn=2.8"});
   DemSolver b(second, grid_from_scene(second));
   const auto& p = a.particles();
-  const auto& q = b.particles();
-  ASSERT_EQ(q.size(), 500u);
-  for (size_t i = 0; i < p.size(); ++i) {
-    ASSERT_EQ(q.x[i], p.x[i]) << i;
-    ASSERT_EQ(q.y[i], p.y[i]) << i;
-    ASSERT_EQ(q.z[i], p.z[i]) << i;
-    ASSERT_EQ(q.vz[i], p.vz[i]) << i;
-    ASSERT_EQ(q.diameter[i], p.diameter[i]) << i;
-  }
+  expect_same_bed(b.particles(), p);
   EXPECT_LT(p.vz[0], 0.0);  // falling: the velocities came along
 
   // The fluid's checkpoint is not a bed, and says so.
@@ -276,7 +277,6 @@ TEST(InitialState, AnotherRunsDemCheckpointStartsANewRunFromItsBed) {
     EXPECT_NE(std::string(e.what()).find("a bed comes from a dem checkpoint"), std::string::npos)
         << e.what();
   }
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
