@@ -1,8 +1,9 @@
 #pragma once
-// Private to msgs/: ParticleFields crosses the bus as the span of cells that hold particles
-// (coflux.idl). The trimming is exact: a cell is left out only if every array holds its empty
-// value bit for bit (porosity 1.0, +0.0 elsewhere), so the receiver's expanded sample is the
-// sender's, and a NaN or any stray value keeps its cell in the span for validation to see.
+// Private to msgs/: the per-cell arrays cross the bus as a span of cells (coflux.idl).
+// ParticleFields sends the span of cells that hold particles. The trimming is exact: a cell is
+// left out only if every array holds its empty value bit for bit (porosity 1.0, +0.0 elsewhere),
+// so the receiver's expanded sample is the sender's, and a NaN or any stray value keeps its cell
+// in the span for validation to see. FluidFields sends the span the DEM asked for (FieldRequest).
 #include <bit>
 #include <cstdint>
 #include <string>

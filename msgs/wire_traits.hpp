@@ -134,7 +134,8 @@ struct WireTraits<FluidFields> {
       wire::own(w.velocity, m.velocity);
       wire::own(w.pressure_gradient, m.pressure_gradient);
     } else {
-      // The cells not sent are NaN: whatever reads one by mistake is refused, never silently fed.
+      // The cells not sent are NaN: a force computed from one by mistake is NaN, and the fluid's
+      // validation refuses it; nothing is silently fed a made-up value.
       constexpr double unsent = std::numeric_limits<double>::quiet_NaN();
       for (auto [name, seq, out] :
            {std::tuple{"velocity", &w.velocity, &m.velocity},
