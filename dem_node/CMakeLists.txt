@@ -32,7 +32,7 @@ add_library(coflux_dem OBJECT
   checkpoint.cpp
 )
 target_include_directories(coflux_dem PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(coflux_dem PUBLIC coflux_common coflux_h5 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+target_link_libraries(coflux_dem PUBLIC coflux_common coflux_h5 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX spdlog::spdlog)
 
 add_executable(dem_node main.cpp dem_node.cpp)
 target_link_libraries(dem_node PRIVATE coflux_dem coflux_msgs)

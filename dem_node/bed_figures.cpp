@@ -53,6 +53,21 @@ double BedFigures::uniform_height(const Particles& p) const {
   return 2.0 * sum / double(p.size());
 }
 
+void BedFigures::save_state(StateBlock& s) const {
+  if (!active_) return;
+  height_.save_state(s, "figures.bed_height.");
+  porosity_.save_state(s, "figures.bed_porosity.");
+  uniform_.save_state(s, "figures.bed_height_uniform.");
+}
+
+bool BedFigures::load_state(const StateBlock& s) {
+  if (!active_) return true;
+  const bool h = height_.load_state(s, "figures.bed_height.");
+  const bool e = porosity_.load_state(s, "figures.bed_porosity.");
+  const bool u = uniform_.load_state(s, "figures.bed_height_uniform.");
+  return h && e && u;
+}
+
 void BedFigures::sample(double time, const Particles& p) {
   if (!active_) return;
   const double h = bed_height(p);

@@ -34,6 +34,11 @@ class BedFigures {
   double uniform_height(const Particles& p) const;  // m
   void sample(double time, const Particles& p);
   void report(nlohmann::json& metrics) const;
+  // The samples, for a checkpoint: a resumed run averages the same ones as one that never stopped.
+  void save_state(StateBlock& s) const;
+  // False when the figures are on and the checkpoint holds no samples (written before
+  // checkpoints kept them): the averages then cover only the steps after the resume.
+  bool load_state(const StateBlock& s);
 
  private:
   double floor_ = 0.0, area_ = 0.0;

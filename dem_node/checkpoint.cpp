@@ -1,5 +1,7 @@
 #include "dem_node/checkpoint.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <array>
 
 #include "common/h5/checkpoint_file.hpp"
@@ -129,6 +131,7 @@ void DemSolver::save_state(StateBlock& s) const {
   // Effects by position and name: the scene (same hash) builds the same list in the same order.
   for (size_t i = 0; i < effects_.size(); ++i)
     effects_[i]->save_state(s, "effects." + std::to_string(i) + "." + effects_[i]->name() + ".");
+  bed_.save_state(s);
 }
 
 void DemSolver::load_state(const StateBlock& s) {
@@ -154,6 +157,11 @@ void DemSolver::load_state(const StateBlock& s) {
   intervals_ = c[0], substeps_done_ = c[1], porosity_clamps_ = c[2], porosity_clamps_last_ = c[3];
   for (size_t i = 0; i < effects_.size(); ++i)
     effects_[i]->load_state(s, "effects." + std::to_string(i) + "." + effects_[i]->name() + ".");
+  if (!bed_.load_state(s))
+    spdlog::warn(
+        "the checkpoint holds no samples of the bed's figures (written before checkpoints "
+        "kept them): metrics.bed_height and bed_porosity average only the steps after "
+        "the resume");
   coupled_ = false;
   prepared_ = false;
 }

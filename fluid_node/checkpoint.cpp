@@ -1,5 +1,7 @@
 #include "fluid_node/checkpoint.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include "common/h5/checkpoint_file.hpp"
 #include "common/state_block.hpp"
 
@@ -15,9 +17,10 @@ void FluidModel::load_state(const StateBlock&) {
 
 std::string write_checkpoint(const std::string& step_dir, const scene::Scene& scene,
                              const Grid& grid, const std::string& run_id, uint64_t step,
-                             double time, const FluidModel& model) {
+                             double time, const FluidModel& model, const PressureDropProbe& probe) {
   StateBlock s;
   model.save_state(s);
+  probe.save_state(s);
   s.put_real("fluid.density", model.density());
   s.put_real("fluid.viscosity", model.viscosity());
   return checkpoint::write(
@@ -26,12 +29,17 @@ std::string write_checkpoint(const std::string& step_dir, const scene::Scene& sc
 }
 
 uint64_t restore_checkpoint(const std::string& step_dir, const scene::Scene& scene,
-                            const Grid& grid, FluidModel& model) {
+                            const Grid& grid, FluidModel& model, PressureDropProbe& probe) {
   const std::string file = checkpoint::file_in(step_dir, "fluid");
   const auto c = checkpoint::read(file);
   checkpoint::check_matches(file, c.header, "fluid", scene.hash(), grid.hash());
   try {
     model.load_state(c.state);
+    if (!probe.load_state(c.state))
+      spdlog::warn(
+          "{} holds no pressure-drop samples (written before checkpoints kept them): "
+          "metrics.pressure_drop and v_mf average only the steps after step {}",
+          file, c.header.step);
   } catch (const StateError& e) {
     throw StateError(file + ": " + e.what());
   }

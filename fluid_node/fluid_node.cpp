@@ -55,7 +55,7 @@ void FluidNode::run() {
   checkpoints_.check(scene_, "fluid_node");
   uint64_t first = 0;
   if (!checkpoints_.resume.empty()) {
-    first = restore_checkpoint(checkpoints_.resume, scene_, grid_, *model_);
+    first = restore_checkpoint(checkpoints_.resume, scene_, grid_, *model_, pressure_drop_);
     spdlog::info("resumed from {} at step {}", checkpoints_.resume, first);
   }
   link_.handshake(
@@ -123,7 +123,7 @@ void FluidNode::run() {
     if (cmd.command == msgs::Command::checkpoint)
       write_checkpoint(
           (std::filesystem::path(checkpoints_.dir) / checkpoint::step_dir_name(k)).string(), scene_,
-          grid_, link_.bus().run_id(), k, cmd.header.time, *model_);
+          grid_, link_.bus().run_id(), k, cmd.header.time, *model_, pressure_drop_);
 
     // u_f(t_k) went out at the end of the previous step (or goes out here, for the first one, also
     // of a resumed run), and u_f(t_k + dt) goes out after the advance, with the step number k + 1

@@ -52,7 +52,16 @@ double PressureDropProbe::pressure_drop(const std::vector<double>& gp) const {
 }
 
 void PressureDropProbe::sample(double time, const std::vector<double>& gp) {
-  if (active_) history_.add(time, pressure_drop(gp));
+  if (!active_ || (!history_.empty() && time <= history_.last_time())) return;
+  history_.add(time, pressure_drop(gp));
+}
+
+void PressureDropProbe::save_state(StateBlock& s) const {
+  if (active_) history_.save_state(s, "figures.pressure_drop.");
+}
+
+bool PressureDropProbe::load_state(const StateBlock& s) {
+  return !active_ || history_.load_state(s, "figures.pressure_drop.");
 }
 
 void PressureDropProbe::report(nlohmann::json& m) const {

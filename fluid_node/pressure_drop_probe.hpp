@@ -31,9 +31,15 @@ class PressureDropProbe {
   bool active() const { return active_; }
   // pressure_gradient: 3 per cell, Pa/m, as in FluidFields.
   double pressure_drop(const std::vector<double>& pressure_gradient) const;
+  // A time already sampled is not sampled again: a resumed run publishes the fields of its first
+  // step once more, and the checkpoint's history holds them.
   void sample(double time, const std::vector<double>& pressure_gradient);
   // Adds the asked-for figures to metrics.
   void report(nlohmann::json& metrics) const;
+  void save_state(StateBlock& s) const;
+  // False when the probe is on and the checkpoint holds no history of it (written before
+  // checkpoints kept them): the averages then cover only the steps after the resume.
+  bool load_state(const StateBlock& s);
 
  private:
   Grid grid_;

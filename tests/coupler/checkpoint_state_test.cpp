@@ -106,8 +106,9 @@ TEST(CheckpointState, VansFluidContinuesBitForBitFromItsCheckpoint) {
   for (int k = 0; k < kBefore + kAfter; ++k) whole->advance(dt, view, source_term);
   for (int k = 0; k < kBefore; ++k) first->advance(dt, view, source_term);
   const std::string dir = fresh_dir("ckpt-fluid");
-  fluid::write_checkpoint(dir, s, g, "test", kBefore, kBefore * dt, *first);
-  EXPECT_EQ(fluid::restore_checkpoint(dir, s, g, *second), uint64_t(kBefore));
+  fluid::PressureDropProbe probe_first(s), probe_second(s);
+  fluid::write_checkpoint(dir, s, g, "test", kBefore, kBefore * dt, *first, probe_first);
+  EXPECT_EQ(fluid::restore_checkpoint(dir, s, g, *second, probe_second), uint64_t(kBefore));
   for (int k = 0; k < kAfter; ++k) second->advance(dt, view, source_term);
   std::vector<double> ua, pa, ub, pb;
   whole->fields(ua, pa);

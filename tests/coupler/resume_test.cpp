@@ -249,7 +249,14 @@ INSTANTIATE_TEST_SUITE_P(
         // neighbour list carried over the checkpoint): kill the DEM side.
         Case{"pour_column",
              {source("launch/scenes/pour_column.toml"), "--set", "scene.duration=0.12"},
-             "dem_node"}),
+             "dem_node"},
+        // The default scene's bed, its figures averaged from the start: the resumed run must
+        // average the samples taken before the checkpoint too (the pressure drop's on the fluid
+        // side, the bed height's on the DEM side), not only those after it.
+        Case{"fluidized_bed",
+             {source("launch/scenes/fluidized_bed_small.toml"), "--set", "scene.duration=0.2",
+              "--set", "output.average_from=0.0", "--set", "output.record_every=1"},
+             "fluid_node"}),
     [](const auto& info) { return info.param.name; });
 
 TEST(Resume, RefusesARunWithoutCheckpointsAndASceneChange) {
