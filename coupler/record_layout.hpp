@@ -15,6 +15,8 @@
 //   /fields/fluid/velocity           [S, C, 3]  interstitial u_f (m/s)
 //   /fields/fluid/pressure_gradient  [S, C, 3]  (Pa/m); only when the particles read it
 //   /fields/fluid/density, viscosity [S]
+//   /fields/fluid/pressure_drop      [S]        (Pa) over the bed, as the fluid measures it for
+//                                               its metrics; NaN when the scene asks for none
 //   /fields/particles/porosity       [S, C]
 //   /fields/particles/solid_velocity [S, C, 3]  (m/s); this and beta only in semi_implicit runs
 //   /fields/particles/force_on_fluid [S, C, 3]  (N per cell)

@@ -72,6 +72,7 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
                   fl.create_rows_double("pressure_gradient", {c, 3}, compression_));
   sets_.emplace("/fields/fluid/density", fl.create_rows_double("density", {}));
   sets_.emplace("/fields/fluid/viscosity", fl.create_rows_double("viscosity", {}));
+  sets_.emplace("/fields/fluid/pressure_drop", fl.create_rows_double("pressure_drop", {}));
   h5::Group pf = fields.create_group("particles");
   sets_.emplace("/fields/particles/porosity",
                 pf.create_rows_double("porosity", {c}, compression_, empty(1.0)));
@@ -169,6 +170,7 @@ void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields
     set("/fields/fluid/pressure_gradient").append(f.pressure_gradient);
   set("/fields/fluid/density").append(f.density);
   set("/fields/fluid/viscosity").append(f.viscosity);
+  set("/fields/fluid/pressure_drop").append(f.pressure_drop);
   set("/fields/particles/porosity").append(p.porosity);
   if (!p.solid_velocity.empty()) set("/fields/particles/solid_velocity").append(p.solid_velocity);
   set("/fields/particles/force_on_fluid").append(p.force_on_fluid);

@@ -100,7 +100,10 @@ void FluidNode::run() {
     out.header.time = time;
     if (computes_gradient) {
       model_->fields(out.velocity, gradient);
-      pressure_drop_.sample(time, gradient);
+      if (pressure_drop_.active()) {
+        out.pressure_drop = pressure_drop_.pressure_drop(gradient);
+        pressure_drop_.sample(time, out.pressure_drop);
+      }
     } else {
       model_->velocity_field(out.velocity);
     }

@@ -51,9 +51,9 @@ double PressureDropProbe::pressure_drop(const std::vector<double>& gp) const {
   return weight > 0.0 ? total / weight : 0.0;
 }
 
-void PressureDropProbe::sample(double time, const std::vector<double>& gp) {
+void PressureDropProbe::sample(double time, double dp) {
   if (!active_ || (!history_.empty() && time <= history_.last_time())) return;
-  history_.add(time, pressure_drop(gp));
+  history_.add(time, dp);
 }
 
 void PressureDropProbe::save_state(StateBlock& s) const {

@@ -33,7 +33,7 @@ class PressureDropProbe {
   double pressure_drop(const std::vector<double>& pressure_gradient) const;
   // A time already sampled is not sampled again: a resumed run publishes the fields of its first
   // step once more, and the checkpoint's history holds them.
-  void sample(double time, const std::vector<double>& pressure_gradient);
+  void sample(double time, double pressure_drop);
   // Adds the asked-for figures to metrics.
   void report(nlohmann::json& metrics) const;
   void save_state(StateBlock& s) const;

@@ -1,6 +1,7 @@
 #include "launch/recording.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "coupler/record_layout.hpp"
 
@@ -78,6 +79,11 @@ void Recording::fluid(uint64_t row, msgs::FluidFields& out) const {
   out.density = scalar.at(0);
   f.open_dataset("viscosity").read_row(row, scalar);
   out.viscosity = scalar.at(0);
+  out.pressure_drop = std::numeric_limits<double>::quiet_NaN();  // a record older than the set
+  if (f.has("pressure_drop")) {
+    f.open_dataset("pressure_drop").read_row(row, scalar);
+    out.pressure_drop = scalar.at(0);
+  }
 }
 
 void Recording::particle_fields(uint64_t row, msgs::ParticleFields& out) const {

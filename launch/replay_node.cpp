@@ -39,7 +39,8 @@ void ReplayNode::note(uint64_t k, const std::string& field, const std::vector<do
     first_ = FirstDifference{k, field + " (length)", 0, double(live.size()), double(rec.size())};
     return;
   }
-  // Bit for bit: equal doubles have equal bytes (no NaN gets past the sample checks).
+  // Bit for bit: equal doubles have equal bytes (the one NaN that gets past the sample checks is
+  // a pressure drop not measured, the same quiet NaN on both sides).
   if (std::memcmp(live.data(), rec.data(), live.size() * sizeof(double)) == 0) return;
   for (size_t i = 0; i < live.size(); ++i)
     if (std::memcmp(&live[i], &rec[i], sizeof(double)) != 0) {
@@ -68,6 +69,7 @@ void ReplayNode::compare(uint64_t k, const msgs::FluidFields& live, const msgs::
   note(k, "pressure_gradient", live.pressure_gradient, rec.pressure_gradient);
   note(k, "density", {live.density}, {rec.density});
   note(k, "viscosity", {live.viscosity}, {rec.viscosity});
+  note(k, "pressure_drop", {live.pressure_drop}, {rec.pressure_drop});
   ++compared_;
 }
 

@@ -3,6 +3,7 @@
 // implementation sees the generated C types, so nothing outside msgs/ includes dds.h.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,9 @@ struct FluidFields {
   double viscosity = 0.0;
   std::vector<double> velocity;           // 3 per cell
   std::vector<double> pressure_gradient;  // 3 per cell
+  // Pa, the bed's, for the record (a run whose particles do not read the gradient does not send
+  // it, and its plots would have none); NaN when the fluid does not measure it.
+  double pressure_drop = std::numeric_limits<double>::quiet_NaN();
   // Writing: the cells the peer asked for (FieldRequest), the only ones that cross the bus.
   // Received: the cells that did; the arrays are whole-grid, NaN in the cells that were not sent.
   CellRange sent;

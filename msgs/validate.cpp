@@ -61,6 +61,7 @@ std::string check(const FluidFields& m, const Expected& e) {
   if (!(std::isfinite(m.density) && m.density > 0)) return "fluid density is not a positive number";
   if (!(std::isfinite(m.viscosity) && m.viscosity > 0))
     return "fluid viscosity is not a positive number";
+  if (std::isinf(m.pressure_drop)) return "pressure_drop is infinite";  // NaN: not measured
   if (!m.malformed.empty()) return m.malformed;
   auto range = [](const CellRange& r) {
     return r.all() ? std::string("every cell")

@@ -112,6 +112,7 @@ struct WireTraits<FluidFields> {
     w.cells = m.cells;
     w.density = m.density;
     w.viscosity = m.viscosity;
+    w.pressure_drop = m.pressure_drop;
     const bool part = !m.sent.all() && uint64_t{m.sent.first} + m.sent.count <= m.cells;
     const wire::CellSpan span =
         part ? wire::CellSpan{m.sent.first, m.sent.count} : wire::CellSpan{0, m.cells};
@@ -125,6 +126,7 @@ struct WireTraits<FluidFields> {
     m.cells = w.cells;
     m.density = w.density;
     m.viscosity = w.viscosity;
+    m.pressure_drop = w.pressure_drop;
     m.malformed.clear();
     const wire::CellSpan span{w.first_cell, w.span_cells};
     m.sent = {span.first, span.count == w.cells ? 0u : span.count};

@@ -101,6 +101,13 @@ TEST(SampleValidation, EachDefectIsRefusedWithItsReason) {
   f = good_fluid();
   f.viscosity = -1;
   EXPECT_NE(check(f, kExpect).find("viscosity"), std::string::npos);
+
+  // The bed's pressure drop may be NaN (not measured), never infinite.
+  f = good_fluid();
+  f.pressure_drop = 850.0;
+  EXPECT_EQ(check(f, kExpect), "");
+  f.pressure_drop = -std::numeric_limits<double>::infinity();
+  EXPECT_NE(check(f, kExpect).find("pressure_drop is infinite"), std::string::npos);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ and metrics.bed_height take it); runs may be sweeps (both branches) or stepped-d
 prints a Markdown table of every point with its error against both references and writes the
 PNG (and, with --csv FILE, the table as CSV)."""
 import argparse
+import json
 import math
 import os
 import sys
@@ -40,11 +41,16 @@ def label_of(run):
 def points(run):
     """Plateau means (U, ΔP, H) of the run, fluidized ones only: a point is kept when its ΔP
     carries at least 95% of the buoyant bed weight (a packed bed's height is its packing's, not the
-    drag law's)."""
+    drag law's). From the record; for a run whose record holds no pressure drop (older builds did
+    not record it under model B), from the per-plateau tables of its summary's metrics, which
+    average every step of the same windows."""
     dp, h = cp.pressure_drop(run), cp.bed_height(run)
-    if dp is None or h is None:
-        raise cp.PlotError(f"{run.dir}: the run recorded no pressure gradient or no particles")
-    up, down = cp.plateau_averages(run, dp, h)
+    if dp is None:
+        up, down = metric_plateaus(run)
+    elif h is None:
+        raise cp.PlotError(f"{run.dir}: the run recorded no particles")
+    else:
+        up, down = cp.plateau_averages(run, dp, h)
     vs = float(run.solid_volume[0]) if run.solid_volume is not None else \
         float(np.sum(math.pi * run.first_diameters ** 3 / 6.0))
     rho_p, rho_f = float(run.key("particles.density")), float(run.key("fluid.density"))
@@ -55,6 +61,25 @@ def points(run):
             if p["u"] > 0 and p["dp"] >= 0.95 * weight:
                 out.append(dict(p, branch=branch))
     return out, vs
+
+
+def metric_plateaus(run):
+    """The summary's metrics.pressure_drop and metrics.bed_height tables as plateau_averages gives
+    them: the fluidization branch up to the largest velocity, the defluidization one from it."""
+    path = os.path.join(run.dir, "summary.json")
+    try:
+        with open(path) as fh:
+            metrics = json.load(fh).get("metrics", {})
+    except (OSError, ValueError):
+        metrics = {}
+    dp, h = metrics.get("pressure_drop"), metrics.get("bed_height")
+    if not isinstance(dp, list) or not isinstance(h, list) or len(dp) != len(h) or not dp:
+        raise cp.PlotError(f"{run.dir}: the run recorded no pressure drop, and {path} holds no "
+                           "per-plateau metrics.pressure_drop and bed_height")
+    rows = [{"u": a["velocity"], "dp": a["pressure_drop"], "h": b["bed_height"]}
+            for a, b in zip(dp, h)]
+    top = int(np.argmax([r["u"] for r in rows]))
+    return rows[:top + 1], rows[top:]
 
 
 def main(argv=None):

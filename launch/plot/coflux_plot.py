@@ -104,6 +104,9 @@ class Run:
             if self.rho_f is None:
                 self.rho_f = np.full(s, float(self.key("fluid.density")))
             self.solid_volume = dataset(f, "/fields/particles/solid_volume", s)
+            # The fluid's own figure (fluid_node/pressure_drop_probe.hpp), NaN where it measured
+            # none: a run whose particles do not read the pressure gradient does not record it.
+            self.recorded_dp = dataset(f, "/fields/fluid/pressure_drop", s)
             self._reduce_rows(f, s)
             self.bal_time = dataset(f, "/balance/time", k)
             self.bal_rel = dataset(f, "/balance/rel_imbalance", k)
@@ -190,9 +193,12 @@ def pressure_drop(run):
     hydrostatic one over the whole height of the domain (the clear water above a bed adds next to
     nothing), for every column of fluid cells, averaged over those columns. g_z is the scene's
     (negative, -9.81 m/s^2, for gravity along -z), so in still water dp/dz = rho_f g_z and
-    Delta P = 0. Pa, one value per recorded step."""
+    Delta P = 0. Pa, one value per recorded step.
+    Without a recorded gradient (under model B the particles do not read it, so it is not sent),
+    the fluid's own measure of the same integral, recorded per step, when it made one."""
     if run.column_excess is None:
-        return None
+        dp = run.recorded_dp
+        return dp if dp is not None and np.isfinite(dp).all() else None
     per_column = -run.column_excess * run.spacing[2]  # [S, ny, nx]
     return per_column[:, run.column_mask()].mean(axis=1)
 

@@ -9,6 +9,7 @@ and the script must find it from the plateau means. (Real sweeps need the 42.3 m
 minutes of run; this checks the arithmetic on the way there.)
 """
 
+import json
 import math
 import os
 import subprocess
@@ -150,6 +151,35 @@ class Sweep(unittest.TestCase):
                 with open(path, "rb") as fh:
                     self.assertEqual(fh.read(8), b"\x89PNG\r\n\x1a\n")
                 self.assertGreater(os.path.getsize(path), 15000, path)
+
+    def test_bed_expansion_takes_the_summary_where_the_record_has_no_pressure_drop(self):
+        sys.path.insert(0, os.path.dirname(SCRIPT))
+        import bed_expansion as be
+        with tempfile.TemporaryDirectory() as d:
+            self.make_run(d)
+            run = cp.Run(d)
+            want, vs = be.points(run)
+            self.assertEqual(len(want), 5)  # fluidized: 1.2, 1.6, 2.0 v_mf up; 1.6, 1.2 down
+            up, down = cp.plateau_averages(run, cp.pressure_drop(run), cp.bed_height(run))
+            rows = [dict(r, branch="fluidization") for r in up] + \
+                [dict(r, branch="defluidization") for r in down[1:]]
+            metrics = {"pressure_drop": [{"velocity": r["u"], "branch": r["branch"],
+                                          "pressure_drop": r["dp"]} for r in rows],
+                       "bed_height": [{"velocity": r["u"], "branch": r["branch"],
+                                       "bed_height": r["h"]} for r in rows]}
+            with h5py.File(os.path.join(d, "run.h5"), "a") as f:
+                del f["fields/fluid/pressure_gradient"]
+            with open(os.path.join(d, "summary.json"), "w") as fh:
+                json.dump({"status": "ok", "metrics": {}}, fh)
+            with self.assertRaisesRegex(cp.PlotError, "no per-plateau metrics.pressure_drop"):
+                be.points(cp.Run(d))
+            with open(os.path.join(d, "summary.json"), "w") as fh:
+                json.dump({"status": "ok", "metrics": metrics}, fh)
+            got, _ = be.points(cp.Run(d))
+            self.assertEqual([(p["branch"], p["u"]) for p in got],
+                             [(p["branch"], p["u"]) for p in want])
+            for a, b in zip(got, want):
+                self.assertEqual((a["dp"], a["h"]), (b["dp"], b["h"]))
 
 
 if __name__ == "__main__":

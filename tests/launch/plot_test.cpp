@@ -133,6 +133,46 @@ TEST(Plot, PressureDropOfStillWaterIsZeroAndMatchesTheRecord) {
   EXPECT_LT(rows.back()[3], 0.95 + radius);  // the bead fell, so the series is not a constant
 }
 
+// The default scene's bed under model B: its beads feel buoyancy from the header's density, so the
+// pressure gradient is neither sent nor recorded, and the plots take the pressure drop the fluid
+// measured and recorded itself. Once the bed is fluidized that drop carries the buoyant bed
+// weight per area (momentum: the fluid holds the bed up), whatever the drag law.
+TEST(Plot, AModelBBedPlotsThePressureDropTheFluidRecorded) {
+  const std::string out = fresh_dir("plot-bed");
+  const auto r = run({source("launch/scenes/fluidized_bed_small.toml"), "--set",
+                      "scene.duration=0.4", "--set", "output.record_every=50"},
+                     out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string csv = out + "/series.csv";
+  const auto t = plot({out, "--csv", csv}, out + "/plot.out");
+  ASSERT_EQ(t.code, 0) << t.output;
+  EXPECT_TRUE(is_sensible_plot(out + "/plots/bed_and_pressure.png"));
+
+  const h5::File f = h5::File::open_read(out + "/run.h5");
+  EXPECT_FALSE(f.root().open_group("fields").open_group("fluid").has("pressure_gradient"));
+  const auto dp = open(f, "fields", "fluid", "pressure_drop").read_all_double();
+  const auto time = f.root().open_group("steps").open_dataset("time").read_all_double();
+  std::string header;
+  const auto rows = read_csv(csv, header);
+  ASSERT_EQ(rows.size(), dp.size());
+  ASSERT_EQ(rows.size(), 40u);
+  // 2,000 beads of 2 mm, rho_p 2442, in water, on the 20 x 20 mm section.
+  const double weight = 2000 * (2442.0 - 1000.0) * 9.81 * M_PI * 8e-9 / 6.0 / 4e-4;
+  double late = 0;
+  int n = 0;
+  for (size_t s = 0; s < rows.size(); ++s) {
+    ASSERT_TRUE(std::isfinite(dp[s])) << "step row " << s;
+    // The CSV prints the shortest digits that read back exactly: the recorded value itself.
+    EXPECT_EQ(rows[s][2], dp[s]) << "row " << s;
+    if (time[s] >= 0.2) late += dp[s], ++n;
+  }
+  late /= n;
+  std::cerr << "recorded pressure drop over 0.2-0.4 s: " << late << " Pa (buoyant weight " << weight
+            << " Pa)\n";
+  // Within 2%, the mark for the fluidized drop (docs/validation.md: +0.3% over 0.5-1 s).
+  EXPECT_NEAR(late / weight, 1.0, 0.02);
+}
+
 TEST(Plot, RefusesFoldersItCannotPlot) {
   const std::string out = fresh_dir("plot-unrecorded");
   const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.01",
