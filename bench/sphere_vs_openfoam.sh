@@ -16,8 +16,9 @@
 #             same core, 18x18x36 and 42x42x84 cells, with the interpolated wall
 #             (fluid.sphere_mask = "interpolated"), substeps at 0.9 of the explicit bound (C_D
 #             -0.3% at 8 per d: the forcing layer's slip grows with the step) and the pressure
-#             solved to 1e-5 (C_D unchanged to six digits: the warm-started solve of a settled
-#             flow starts converged);
+#             solved to 1e-4 (C_D as with 1e-5 to five digits: the warm-started solve of a
+#             nearly settled flow starts nearly converged); box24_9 and box24_14: 9 and 14
+#             cells per d in the core, 20x20x40 and 30x30x60 cells;
 #   openfoam  bench/openfoam_sphere/make_case.sh: blockMesh + snappyHexMesh (searchableSphere,
 #             3 prism layers), simpleFoam to residuals 1e-5, moderate (~8 cells per d) and fine
 #             (~16).
@@ -63,11 +64,23 @@ run_coflux() { # variant re
     box24_*)
       set -- "$@" --set "domain.hi=[12.0e-3,12.0e-3,24.0e-3]" \
         --set "fluid.sphere_centre=[0.0,0.0,12.0e-3]" --set 'fluid.sphere_mask="interpolated"' \
-        --set fluid.cfl=0.9 --set fluid.pressure_tolerance=1e-5 \
-        --set "domain.core_lo=[0.0,0.0,11.25e-3]" --set "domain.core_hi=[0.75e-3,0.75e-3,12.75e-3]"
+        --set fluid.cfl=0.9 --set fluid.pressure_tolerance=1e-4
+      # The core is 1.5 d along the flow and 0.75 d from the axis at 8 and 16 cells per d; at 9
+      # and 14 its width and length are the nearest whole numbers of cells (7 x 14 and 10 x 20).
+      core() {
+        echo "--set domain.core_lo=[0.0,0.0,$(awk -v l="$2" 'BEGIN { printf "%.7g", 12e-3 - l / 2 }')]" \
+          "--set domain.core_hi=[$1,$1,$(awk -v l="$2" 'BEGIN { printf "%.7g", 12e-3 + l / 2 }')]" \
+          "--set domain.core_cells=$3"
+      }
       case $variant in
-        box24_moderate) set -- "$@" --set "domain.cells=[18,18,36]" --set "domain.core_cells=[6,6,12]" ;;
-        box24_fine) set -- "$@" --set "domain.cells=[42,42,84]" --set "domain.core_cells=[12,12,24]" \
+        box24_moderate) set -- "$@" $(core 0.75e-3 1.5e-3 "[6,6,12]") --set "domain.cells=[18,18,36]" ;;
+        box24_9) set -- "$@" $(core 0.7777778e-3 1.5555556e-3 "[7,7,14]") --set "domain.cells=[20,20,40]" ;;
+        box24_14)
+          set -- "$@" $(core 0.7142857e-3 1.4285714e-3 "[10,10,20]") --set "domain.cells=[30,30,60]"
+          # At Re 100 the explicit bound is just above 2e-4 s: two substeps per 4e-4 s interval
+          # instead of three shorter ones per 5e-4 s.
+          [ "$re" -gt 50 ] && set -- "$@" --set coupling.interval=4e-4 ;;
+        box24_fine) set -- "$@" $(core 0.75e-3 1.5e-3 "[12,12,24]") --set "domain.cells=[42,42,84]" \
           --coarse-first ;;
       esac ;;
   esac

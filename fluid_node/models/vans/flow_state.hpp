@@ -104,7 +104,18 @@ struct FlowState {
   // same parabola through the wall and the two interior values at their own distances, read at
   // the mirror of the first. The second layer, which only limiters read, is the linear mirror
   // 2 u_w - u_2.
-  double velocity(int a, std::array<int, 3> ijk) const {
+  double velocity(int a, const std::array<int, 3>& ijk) const {
+    // Most reads are inside the face grid; the ghost rules are kept out of their way (the
+    // stencils' reads were a fifth of a resolved sphere's run).
+    const auto d = mac.face_dims(a);
+    if (unsigned(ijk[0]) < unsigned(d[0]) && unsigned(ijk[1]) < unsigned(d[1]) &&
+        unsigned(ijk[2]) < unsigned(d[2]))
+      return u[a][size_t(ijk[0]) + size_t(d[0]) * (size_t(ijk[1]) + size_t(d[1]) * size_t(ijk[2]))];
+    return ghost_velocity(a, ijk);
+  }
+
+  // velocity() for an index outside the face grid.
+  double ghost_velocity(int a, std::array<int, 3> ijk) const {
     {
       int& x = ijk[a];
       const int nf = mac.n[a];  // faces 0..nf

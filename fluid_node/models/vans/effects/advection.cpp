@@ -30,6 +30,10 @@ class Advection final : public FluidEffect {
       double net = 0.0;
       for (int b = 0; b < 3; ++b) {
         if (s.mac.n[b] == 1) continue;
+        if (interior_along(s, a, b, p)) {
+          net += interior_term(s, a, b, p, f, u0);
+          continue;
+        }
         auto pm = p;
         --pm[b];
         double fp, fm;
@@ -120,6 +124,69 @@ class Advection final : public FluidEffect {
       }
     }
     return mass;
+  }
+
+  // Does the stencil of a-face p along b lie inside the grid: no ghost, wrap or boundary edge?
+  // (Along a the upwind reads go two faces either way; across, two cells, and the fluxes read the
+  // b-faces of the cells p - e_a and p.)
+  static bool interior_along(const FlowState& s, int a, int b, const std::array<int, 3>& p) {
+    if (b == a) return p[a] >= 2 && p[a] <= s.mac.n[a] - 2;
+    return p[a] >= 1 && p[b] >= 2 && p[b] <= s.mac.n[b] - 3;
+  }
+
+  // The transported u_a through the side whose lower a-face is at flat index q, with stride sb
+  // along b: mass_flux()'s upwind reconstruction on flat indices.
+  double upwind(const std::vector<double>& u, size_t q, size_t sb, double mass) const {
+    size_t c = q, d = q + sb, up = q - sb;
+    if (!(mass >= 0)) c = q + sb, d = q, up = q + 2 * sb;
+    const double vc = u[c], vd = u[d];
+    double phi = vc;
+    if (limited_) {
+      const double vu = u[up];
+      const double jump = vd - vc;
+      if (jump != 0.0) {
+        const double r = (vc - vu) / jump;
+        phi += 0.5 * (r + std::abs(r)) / (1.0 + std::abs(r)) * jump;
+      }
+    }
+    return phi;
+  }
+
+  // add_terms()' term along b for a stencil inside the grid: the same arithmetic as mass_flux()
+  // in the same order (so the same bits), on flat indices. Most terms take this way; the general
+  // one, with its boundary and wrap tests on every read, was half of a resolved sphere's run.
+  double interior_term(const FlowState& s, int a, int b, const std::array<int, 3>& p, size_t f,
+                       double u0) const {
+    const MacLayout& m = s.mac;
+    const std::vector<double>& ua = s.u[a];
+    const auto da = m.face_dims(a);
+    const size_t sb = b == 0 ? 1 : b == 1 ? size_t(da[0]) : size_t(da[0]) * size_t(da[1]);
+    double mp, mm, length;
+    if (b == a) {
+      const std::vector<double>& e = s.eps_face[a];
+      mp = 0.5 * (e[f] * ua[f] + e[f + sb] * ua[f + sb]);
+      mm = 0.5 * (e[f - sb] * ua[f - sb] + e[f] * ua[f]);
+      length = m.gap(a, p[a]);
+    } else {
+      // The b-faces at p - e_a and p (below the control volume's edge) and at those + e_b.
+      const auto db = m.face_dims(b);
+      const size_t stride_b[3] = {1, size_t(db[0]), size_t(db[0]) * size_t(db[1])};
+      const size_t g = m.face(b, p[0], p[1], p[2]), ga = stride_b[a], gb = stride_b[b];
+      const std::vector<double>& e = s.eps_face[b];
+      const std::vector<double>& ub = s.u[b];
+      auto sup = [&](size_t x) { return e[x] * ub[x]; };
+      if (m.uniform) {
+        mp = 0.5 * (sup(g - ga + gb) + sup(g + gb));
+        mm = 0.5 * (sup(g - ga) + sup(g));
+      } else {
+        const double w0 = m.h(a, p[a] - 1), w1 = m.h(a, p[a]);
+        mp = (w0 * sup(g - ga + gb) + w1 * sup(g + gb)) / (w0 + w1);
+        mm = (w0 * sup(g - ga) + w1 * sup(g)) / (w0 + w1);
+      }
+      length = m.h(b, p[b]);
+    }
+    const double fp = upwind(ua, f, sb, mp), fm = upwind(ua, f - sb, sb, mm);
+    return (mp * (fp - u0) - mm * (fm - u0)) / length;
   }
 
   static void wrap(const FlowState& s, int a, std::array<int, 3>& q) {

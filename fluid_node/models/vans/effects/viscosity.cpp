@@ -33,6 +33,12 @@ class Viscosity final : public FluidEffect {
       const double u0 = s.u[a][f];
       const double eps0 = s.eps_face[a][f];
       double lap = 0.0;
+      if (interior(s, a, p)) {
+        acceleration[a][f] += s.viscosity / (s.density * eps0) *
+                              interior_laplacian(s, a, p, f, u0, eps0, model_a, inv_h2);
+        ++evaluations;
+        return;
+      }
       for (int b = 0; b < 3; ++b) {
         if (s.mac.n[b] == 1) continue;  // nothing varies along a collapsed axis
         auto pm = p, pp = p;
@@ -84,6 +90,60 @@ class Viscosity final : public FluidEffect {
   }
 
  private:
+  // Do the a-face p's neighbours along every axis lie inside the face grid, away from a column?
+  static bool interior(const FlowState& s, int a, const std::array<int, 3>& p) {
+    if (s.column.active) return false;
+    for (int b = 0; b < 3; ++b) {
+      if (s.mac.n[b] == 1) continue;
+      const int hi = b == a ? s.mac.n[b] - 1 : s.mac.n[b] - 2;
+      if (p[b] < 1 || p[b] > hi) return false;
+    }
+    return true;
+  }
+
+  // add_implicit()'s Laplacian for an interior face, the same arithmetic in the same order, on
+  // flat indices (no ghost or wrap tests on the reads).
+  static double interior_laplacian(const FlowState& s, int a, const std::array<int, 3>& p, size_t f,
+                                   double u0, double eps0, bool model_a,
+                                   const std::array<double, 3>& inv_h2) {
+    const MacLayout& m = s.mac;
+    const std::vector<double>& ua = s.u[a];
+    const auto da = m.face_dims(a);
+    const size_t stride[3] = {1, size_t(da[0]), size_t(da[0]) * size_t(da[1])};
+    double lap = 0.0;
+    for (int b = 0; b < 3; ++b) {
+      if (m.n[b] == 1) continue;
+      const size_t sb = stride[b];
+      const double um = ua[f - sb], up = ua[f + sb];
+      std::array<double, 2> gaps{};
+      if (!m.uniform)
+        gaps = b == a ? std::array<double, 2>{m.h(a, p[a] - 1), m.h(a, p[a])}
+                      : std::array<double, 2>{m.gap(b, p[b]), m.gap(b, p[b] + 1)};
+      if (!model_a) {
+        if (m.uniform)
+          lap += (up - 2.0 * u0 + um) * inv_h2[b];
+        else
+          lap += ((up - u0) / gaps[1] - (u0 - um) / gaps[0]) / (0.5 * (gaps[0] + gaps[1]));
+        continue;
+      }
+      double eps_m, eps_p;
+      if (b == a) {
+        const size_t c = m.cell(p[0], p[1], p[2]);
+        eps_p = s.eps[c];
+        eps_m = s.eps[c - (a == 0 ? 1 : a == 1 ? size_t(m.n[0]) : size_t(m.n[0]) * m.n[1])];
+      } else {
+        eps_m = 0.5 * (eps0 + s.eps_face[a][f - sb]);
+        eps_p = 0.5 * (eps0 + s.eps_face[a][f + sb]);
+      }
+      if (m.uniform)
+        lap += (eps_p * (up - u0) - eps_m * (u0 - um)) * inv_h2[b];
+      else
+        lap += (eps_p * (up - u0) / gaps[1] - eps_m * (u0 - um) / gaps[0]) /
+               (0.5 * (gaps[0] + gaps[1]));
+    }
+    return lap;
+  }
+
   bool implicit_;
 };
 
