@@ -22,15 +22,17 @@
 #   openfoam  bench/openfoam_sphere/make_case.sh: blockMesh + snappyHexMesh (searchableSphere,
 #             3 prism layers), simpleFoam to residuals 1e-5, moderate (~8 cells per d) and fine
 #             (~16).
-# Environment: COFLUX_BUILD (default build), COFLUX_VARIANTS (default "moderate fine
-# stretched_moderate stretched_fine"), OPENFOAM_VARIANTS (default "moderate fine"), RES (default
+# Environment: COFLUX_BUILD (default build), COFLUX_VARIANTS (default "box24_moderate box24_9
+# box24_14 box24_fine": the paper's box, as OpenFOAM's; the 8 d box's "moderate fine
+# stretched_moderate stretched_fine" on request, the uniform fine one taking an hour of CPU at
+# Re 20), OPENFOAM_VARIANTS (default "moderate fine"), RES (default
 # "20 100"), CODES (default "coflux openfoam"), NPROCS for OpenFOAM (default 1).
 # The Debian package openfoam (1912) is installed with apt-get when missing (needs root).
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/bench-results/sphere_vs_openfoam.csv}
 build=${COFLUX_BUILD:-$root/build}
-variants_coflux=${COFLUX_VARIANTS:-moderate fine stretched_moderate stretched_fine}
+variants_coflux=${COFLUX_VARIANTS:-box24_moderate box24_9 box24_14 box24_fine}
 variants_openfoam=${OPENFOAM_VARIANTS:-moderate fine}
 res=${RES:-20 100}
 codes=${CODES:-coflux openfoam}

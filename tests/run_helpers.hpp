@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -19,11 +20,35 @@ inline std::string source(const std::string& rel) {
   return std::string(COFLUX_SOURCE_DIR) + "/" + rel;
 }
 
+// The run folders a test process made. A run's record and checkpoints are up to a few hundred
+// MB, and the suite makes dozens: they go when the process ends with every test passed, and stay
+// (named in the failure's output) for a look when one failed.
+class TestDirs {
+ public:
+  static TestDirs& instance() {
+    static TestDirs dirs;  // made after gtest's UnitTest, so gone before it
+    return dirs;
+  }
+  void add(const std::filesystem::path& d) { dirs_.push_back(d); }
+  ~TestDirs() {
+    const auto* unit = ::testing::UnitTest::GetInstance();
+    if (unit == nullptr || !unit->Passed()) return;
+    for (const auto& d : dirs_) {
+      std::error_code ignored;
+      std::filesystem::remove_all(d, ignored);
+    }
+  }
+
+ private:
+  std::vector<std::filesystem::path> dirs_;
+};
+
 inline std::string fresh_dir(const std::string& name) {
   const auto d = std::filesystem::temp_directory_path() /
                  ("coflux-test-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
+  TestDirs::instance().add(d);
   return d.string();
 }
 
