@@ -133,3 +133,6 @@ for code in $codes; do
   done
 done
 echo "written: $out" >&2
+# The fronts, drawn beside the CSV, and the verdict on them (launch/plot/sphere_front.py).
+/usr/bin/python3 "$root/launch/plot/sphere_front.py" "$out" "${out%.csv}.png" >&2 ||
+  echo "sphere_front.py failed: no plot" >&2
