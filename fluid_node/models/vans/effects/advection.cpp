@@ -113,17 +113,17 @@ class Advection final : public FluidEffect {
       ++c[b];
       up[b] += 2;
     }
-    const double vc = s.velocity(a, c), vd = s.velocity(a, d);
-    phi = vc;
-    if (limited_) {
-      const double vu = s.velocity(a, up);
-      const double jump = vd - vc;
-      if (jump != 0.0) {
-        const double r = (vc - vu) / jump;
-        phi += 0.5 * (r + std::abs(r)) / (1.0 + std::abs(r)) * jump;
-      }
-    }
+    const double vc = s.velocity(a, c);
+    phi = limited_ ? van_leer(vc, s.velocity(a, d), s.velocity(a, up)) : vc;
     return mass;
+  }
+
+  // The face value from the upwind cell vc, the downwind one vd and the one beyond upwind vu.
+  static double van_leer(double vc, double vd, double vu) {
+    const double jump = vd - vc;
+    if (jump == 0.0) return vc;
+    const double r = (vc - vu) / jump;
+    return vc + 0.5 * (r + std::abs(r)) / (1.0 + std::abs(r)) * jump;
   }
 
   // Does the stencil of a-face p along b lie inside the grid: no ghost, wrap or boundary edge?
@@ -139,17 +139,7 @@ class Advection final : public FluidEffect {
   double upwind(const std::vector<double>& u, size_t q, size_t sb, double mass) const {
     size_t c = q, d = q + sb, up = q - sb;
     if (!(mass >= 0)) c = q + sb, d = q, up = q + 2 * sb;
-    const double vc = u[c], vd = u[d];
-    double phi = vc;
-    if (limited_) {
-      const double vu = u[up];
-      const double jump = vd - vc;
-      if (jump != 0.0) {
-        const double r = (vc - vu) / jump;
-        phi += 0.5 * (r + std::abs(r)) / (1.0 + std::abs(r)) * jump;
-      }
-    }
-    return phi;
+    return limited_ ? van_leer(u[c], u[d], u[up]) : u[c];
   }
 
   // add_terms()' term along b for a stencil inside the grid: the same arithmetic as mass_flux()

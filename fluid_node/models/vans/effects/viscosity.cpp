@@ -56,10 +56,7 @@ class Viscosity final : public FluidEffect {
         std::array<double, 2> gaps{};
         if (!s.mac.uniform) gaps = s.face_gaps(a, p, b);
         if (!model_a) {
-          if (s.mac.uniform)
-            lap += (up - 2.0 * u0 + um) * inv_h2[b];
-          else
-            lap += ((up - u0) / gaps[1] - (u0 - um) / gaps[0]) / (0.5 * (gaps[0] + gaps[1]));
+          lap += axis_term(s.mac.uniform, um, u0, up, inv_h2[b], gaps);
           continue;
         }
         double eps_m, eps_p;
@@ -76,11 +73,7 @@ class Viscosity final : public FluidEffect {
                       ? eps0
                       : 0.5 * (eps0 + s.eps_face[a][s.mac.face(a, pp[0], pp[1], pp[2])]);
         }
-        if (s.mac.uniform)
-          lap += (eps_p * (up - u0) - eps_m * (u0 - um)) * inv_h2[b];
-        else
-          lap += (eps_p * (up - u0) / gaps[1] - eps_m * (u0 - um) / gaps[0]) /
-                 (0.5 * (gaps[0] + gaps[1]));
+        lap += axis_term_a(s.mac.uniform, um, u0, up, inv_h2[b], gaps, eps_m, eps_p);
       }
       acceleration[a][f] += s.viscosity / (s.density * eps0) * lap;
       ++evaluations;
@@ -90,6 +83,21 @@ class Viscosity final : public FluidEffect {
   }
 
  private:
+  // One axis's second difference from the neighbours um and up of u0: model B's d2u, and model
+  // A's d(eps du) with eps_m, eps_p at the control volume's faces. inv_h2 on a uniform axis, the
+  // centres' distances below and above (gaps) on a stretched one.
+  static double axis_term(bool uniform, double um, double u0, double up, double inv_h2,
+                          const std::array<double, 2>& gaps) {
+    if (uniform) return (up - 2.0 * u0 + um) * inv_h2;
+    return ((up - u0) / gaps[1] - (u0 - um) / gaps[0]) / (0.5 * (gaps[0] + gaps[1]));
+  }
+  static double axis_term_a(bool uniform, double um, double u0, double up, double inv_h2,
+                            const std::array<double, 2>& gaps, double eps_m, double eps_p) {
+    if (uniform) return (eps_p * (up - u0) - eps_m * (u0 - um)) * inv_h2;
+    return (eps_p * (up - u0) / gaps[1] - eps_m * (u0 - um) / gaps[0]) /
+           (0.5 * (gaps[0] + gaps[1]));
+  }
+
   // Do the a-face p's neighbours along every axis lie inside the face grid, away from a column?
   static bool interior(const FlowState& s, int a, const std::array<int, 3>& p) {
     if (s.column.active) return false;
@@ -120,10 +128,7 @@ class Viscosity final : public FluidEffect {
         gaps = b == a ? std::array<double, 2>{m.h(a, p[a] - 1), m.h(a, p[a])}
                       : std::array<double, 2>{m.gap(b, p[b]), m.gap(b, p[b] + 1)};
       if (!model_a) {
-        if (m.uniform)
-          lap += (up - 2.0 * u0 + um) * inv_h2[b];
-        else
-          lap += ((up - u0) / gaps[1] - (u0 - um) / gaps[0]) / (0.5 * (gaps[0] + gaps[1]));
+        lap += axis_term(m.uniform, um, u0, up, inv_h2[b], gaps);
         continue;
       }
       double eps_m, eps_p;
@@ -135,11 +140,7 @@ class Viscosity final : public FluidEffect {
         eps_m = 0.5 * (eps0 + s.eps_face[a][f - sb]);
         eps_p = 0.5 * (eps0 + s.eps_face[a][f + sb]);
       }
-      if (m.uniform)
-        lap += (eps_p * (up - u0) - eps_m * (u0 - um)) * inv_h2[b];
-      else
-        lap += (eps_p * (up - u0) / gaps[1] - eps_m * (u0 - um) / gaps[0]) /
-               (0.5 * (gaps[0] + gaps[1]));
+      lap += axis_term_a(m.uniform, um, u0, up, inv_h2[b], gaps, eps_m, eps_p);
     }
     return lap;
   }
