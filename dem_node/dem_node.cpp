@@ -23,7 +23,7 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
       link_(bus, msgs::Role::dem, grid_.hash(), scene.hash()),
       checkpoints_(std::move(checkpoints)),
       exchanged_(exchanged_fields(scene)),
-      fields_out_(bus),
+      fields_out_(bus, msgs::Channel::exchange),
       fluid_in_(bus),
       request_out_(bus) {
   request_.header = {bus.run_id(), ~uint64_t{0}, 0.0, grid_.hash(), scene.hash()};
@@ -32,8 +32,7 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
         "dem_node: an active effect reads the fluid's pressure gradient, which this scene's "
         "exchange leaves out (common/exchanged_fields.cpp does not know that effect)");
   if (scene.get_int("output.record_every") > 0) {
-    record_out_ = std::make_unique<msgs::RecordCopy<msgs::ParticleFields>>(bus);
-    snapshot_out_ = std::make_unique<msgs::RecordCopy<msgs::ParticleSnapshot>>(bus);
+    record_out_ = std::make_unique<ParticleRecordCopy>(bus);
   }
   // The fluid waits for the exchange's forces before it can step, so the exchange may take its
   // share of the cores too (the launcher gives each node half).
@@ -81,12 +80,15 @@ void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) 
                              sums.force_on_particles.z()};
   out_.particle_count = uint32_t(solver_.particles().size());
   out_.solid_volume = sums.solid_volume;
-  fields_out_.write(out_);
+  fields_out_.post(out_);  // a copy: out_ is also the record's
+  timing_.fields_write_s += since(tp);
   if (record_every_ > 0 && step % record_every_ == 0) {
+    const auto ts = steady_clock::now();
     // The snapshot is of the particles at t_k, so it is taken now; its copies go out once the
     // step's own work is done (post_record_copies).
     take_snapshot(step, time);
     copies_due_ = true;
+    timing_.snapshot_s += since(ts);
   }
   timing_.publish_s += since(tp);
 }
@@ -101,8 +103,7 @@ void DemNode::request_fluid_cells(uint64_t step) {
 
 void DemNode::post_record_copies() {
   if (!copies_due_) return;
-  record_out_->post_swapping(out_);         // exchange() rebuilds it
-  snapshot_out_->post_swapping(snapshot_);  // take_snapshot() rebuilds it
+  record_out_->post_swapping(out_, snapshot_);  // exchange() and take_snapshot() rebuild them
   copies_due_ = false;
 }
 
@@ -145,8 +146,7 @@ void DemNode::run() {
       ready_timeout,
       [&] {
         return fields_out_.matched_readers() >= 1 && fluid_in_.matched_writers() >= 1 &&
-               (record_every_ == 0 ||
-                (record_out_->matched_readers() >= 1 && snapshot_out_->matched_readers() >= 1));
+               (record_every_ == 0 || record_out_->matched());
       },
       first);
 
@@ -168,6 +168,7 @@ void DemNode::run() {
   for (uint64_t k = first;; ++k) {
     auto tw = steady_clock::now();
     const msgs::StepCommand cmd = link_.next_command(k, deadline);
+    timing_.command_wait_s += since(tw);
     if (cmd.command == msgs::Command::stop) break;
     if (cmd.command == msgs::Command::checkpoint) {
       if (exchanged)
@@ -212,6 +213,7 @@ void DemNode::run() {
     t0 = steady_clock::now();
     post_record_copies();
     timing_.publish_s += since(t0);
+    timing_.copies_s += since(t0);
 
     exchanged = false;
     if (!semi_implicit && k + 1 < steps && !msgs::checkpoint_due(k + 1, first, checkpoint_every)) {
@@ -227,9 +229,9 @@ void DemNode::run() {
   if (const auto saved = save_bed_if_asked(scene_, solver_.particles()); !saved.empty())
     spdlog::info("wrote the final bed to {}", saved);
   post_record_copies();
+  fields_out_.flush();
   if (record_out_) {  // the coupler's record is complete before "done"
     record_out_->flush();
-    snapshot_out_->flush();
   }
   auto report = solver_.report();
   report["solver_s"] = timing_.solver_s;
@@ -237,7 +239,11 @@ void DemNode::run() {
                       {"advance_s", timing_.advance_s},
                       {"prepare_s", timing_.prepare_s},
                       {"publish_s", timing_.publish_s},
-                      {"wait_s", timing_.wait_s}};
+                      {"wait_s", timing_.wait_s},
+                      {"fields_write_s", timing_.fields_write_s},
+                      {"snapshot_s", timing_.snapshot_s},
+                      {"copies_s", timing_.copies_s},
+                      {"command_wait_s", timing_.command_wait_s}};
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
 }
 

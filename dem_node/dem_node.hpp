@@ -5,10 +5,11 @@
 #include "common/grid.hpp"
 #include "common/scene.hpp"
 #include "dem_node/dem_solver.hpp"
+#include "dem_node/particle_record_copy.hpp"
 #include "msgs/bus.hpp"
 #include "msgs/node_link.hpp"
 #include "msgs/node_options.hpp"
-#include "msgs/record_copy.hpp"
+#include "msgs/threaded_publisher.hpp"
 
 namespace coflux::dem {
 
@@ -43,17 +44,21 @@ class DemNode {
   // Where the node's wall time goes (its report's "timing"), for the coupling-overhead bench.
   struct Timing {
     double solver_s = 0, couple_s = 0, advance_s = 0, prepare_s = 0, publish_s = 0, wait_s = 0;
+    // Parts of publish_s (handing ParticleFields to their sender, taking the snapshot, handing
+    // off the record copies) and of wait_s (for the coupler's command).
+    double fields_write_s = 0, snapshot_s = 0, command_wait_s = 0, copies_s = 0;
   } timing_;
   uint64_t record_every_ = 0;
   bool copies_due_ = false;    // the last exchange's record copies are still to be posted
   ExchangedFields exchanged_;  // which optional arrays FluidFields and ParticleFields carry
   msgs::ParticleFields out_;
 
-  msgs::Publisher<msgs::ParticleFields> fields_out_;
+  // Its write (serialization and the loopback sends, ~0.25 ms a step for the 20,000-bead bench)
+  // overlaps the DEM's next step: the fluid, which waits for it, has the other core then.
+  msgs::ThreadedPublisher<msgs::ParticleFields> fields_out_;
   // The coupler's copies of the recorded steps (fields and particle snapshot); absent when the
   // scene records nothing.
-  std::unique_ptr<msgs::RecordCopy<msgs::ParticleFields>> record_out_;
-  std::unique_ptr<msgs::RecordCopy<msgs::ParticleSnapshot>> snapshot_out_;
+  std::unique_ptr<ParticleRecordCopy> record_out_;
   msgs::Subscriber<msgs::FluidFields> fluid_in_;
   msgs::ParticleSnapshot snapshot_;
   // The cells the next exchange reads from the fluid, asked for once the particles have moved
