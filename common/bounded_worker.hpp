@@ -7,6 +7,15 @@
 //
 // With `recycle`, up to `depth` handled items are kept for push_copy() to assign into, so that
 // items holding large buffers (field samples) cost no allocation once the worker is warm.
+//
+// With Placement::off_callers_cpu the worker may run on any CPU the caller may, except the one the
+// caller pushes from. A solver that hands its samples off goes on computing; woken onto its CPU
+// while the other cores are busy, the worker would take that CPU from it until its sends block.
+// Measured on 2 cores (bench/coupling_overhead, 20,000 beads, recorded every step): the DEM's two
+// hand-offs a step cost it 0.07-0.15 s of 300 steps, and 0.02-0.05 s kept off its CPU.
+#include <pthread.h>
+#include <sched.h>
+
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -18,11 +27,18 @@
 
 namespace coflux {
 
+enum class Placement { any, off_callers_cpu };
+
 template <class T>
 class BoundedWorker {
  public:
-  BoundedWorker(size_t depth, std::function<void(T&)> handle, bool recycle = false)
-      : depth_(depth), recycle_(recycle), handle_(std::move(handle)), thread_([this] { work(); }) {}
+  BoundedWorker(size_t depth, std::function<void(T&)> handle, bool recycle = false,
+                Placement placement = Placement::any)
+      : depth_(depth),
+        recycle_(recycle),
+        off_callers_cpu_(placement == Placement::off_callers_cpu),
+        handle_(std::move(handle)),
+        thread_([this] { work(); }) {}
   ~BoundedWorker() {
     {
       std::lock_guard lock(m_);
@@ -92,7 +108,27 @@ class BoundedWorker {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
+  // Called by the pushing thread only; one system call when that thread changed CPU. The worker
+  // keeps to the CPUs it started with (its creator's), less the pusher's.
+  void keep_off_callers_cpu() {
+    if (!off_callers_cpu_) return;
+    const int cpu = sched_getcpu();
+    if (cpu < 0 || cpu == avoided_cpu_) return;
+    if (avoided_cpu_ == -1 &&
+        pthread_getaffinity_np(thread_.native_handle(), sizeof(started_on_), &started_on_) != 0) {
+      avoided_cpu_ = -2;  // cannot tell: left where the kernel puts it
+      return;
+    }
+    if (avoided_cpu_ == -2) return;
+    cpu_set_t others = started_on_;
+    CPU_CLR(cpu, &others);
+    if (CPU_COUNT(&others) == 0) return;
+    if (pthread_setaffinity_np(thread_.native_handle(), sizeof(others), &others) == 0)
+      avoided_cpu_ = cpu;
+  }
+
   std::unique_lock<std::mutex> wait_for_room() {
+    keep_off_callers_cpu();
     std::unique_lock lock(m_);
     changed_.wait(lock, [&] { return queue_.size() < depth_ || failure_; });
     if (failure_) std::rethrow_exception(failure_);
@@ -130,6 +166,9 @@ class BoundedWorker {
 
   const size_t depth_;
   const bool recycle_;
+  const bool off_callers_cpu_;
+  int avoided_cpu_ = -1;  // the pusher's CPU the worker is kept off (-1 none yet, -2 never)
+  cpu_set_t started_on_{};
   std::function<void(T&)> handle_;
   mutable std::mutex m_;
   std::condition_variable changed_;

@@ -21,7 +21,7 @@ class ParticleRecordCopy {
               fields_.write(s.fields);
               snapshot_.write(s.snapshot);
             },
-            true) {}
+            true, Placement::off_callers_cpu) {}
 
   bool matched() const {
     return fields_.matched_readers() >= 1 && snapshot_.matched_readers() >= 1;

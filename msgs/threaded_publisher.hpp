@@ -1,7 +1,8 @@
 #pragma once
 // A Publisher whose writes go out from a thread of its own, in the order they were posted: the
 // caller's thread pays for a copy into a recycled slot (no allocation once warm), or for a swap,
-// instead of the serialization and the loopback sends, and waits only when kDepth samples are
+// instead of the serialization and the loopback sends (on another CPU than its own: see
+// common/bounded_worker.hpp), and waits only when kDepth samples are
 // still unsent. A write that fails stops the thread; the next post() or flush() rethrows it.
 // flush() returns once every posted sample is written.
 #include "common/bounded_worker.hpp"
@@ -17,7 +18,7 @@ class ThreadedPublisher {
   ThreadedPublisher(Bus& bus, Channel channel)
       : pub_(bus, channel),
         worker_(
-            kDepth, [this](T& m) { pub_.write(m); }, true) {}
+            kDepth, [this](T& m) { pub_.write(m); }, true, Placement::off_callers_cpu) {}
 
   uint32_t matched_readers() const { return pub_.matched_readers(); }
   void post(const T& msg) { worker_.push_copy(msg); }

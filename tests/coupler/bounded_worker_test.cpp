@@ -4,6 +4,8 @@
 #include "common/bounded_worker.hpp"
 
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <algorithm>
 #include <functional>
@@ -29,6 +31,29 @@ std::function<void(std::vector<double>&)> summing_into(std::vector<double>& sums
     for (double x : v) s += x;
     sums.push_back(s);
   };
+}
+
+TEST(BoundedWorker, OffTheCallersCpuTheWorkerRunsElsewhere) {
+  cpu_set_t allowed;
+  ASSERT_EQ(sched_getaffinity(0, sizeof(allowed), &allowed), 0);
+  if (CPU_COUNT(&allowed) < 2) GTEST_SKIP() << "one CPU: there is no other to keep the worker on";
+  int caller = 0;
+  while (!CPU_ISSET(caller, &allowed)) ++caller;
+  std::vector<int> cpus;
+  {
+    // Started with every CPU; the caller then held on one, so that the CPU it pushes from is known.
+    BoundedWorker<int> w(
+        2, [&](int&) { cpus.push_back(sched_getcpu()); }, false, Placement::off_callers_cpu);
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(caller, &one);
+    ASSERT_EQ(pthread_setaffinity_np(pthread_self(), sizeof(one), &one), 0);
+    for (int i = 0; i < 200; ++i) w.push(i);
+    w.drain();
+  }
+  pthread_setaffinity_np(pthread_self(), sizeof(allowed), &allowed);
+  ASSERT_EQ(cpus.size(), 200u);
+  for (int c : cpus) EXPECT_NE(c, caller);
 }
 
 TEST(BoundedWorker, RecycledCopiesCarryTheirOwnContent) {
