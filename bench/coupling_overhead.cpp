@@ -91,9 +91,9 @@ int main(int argc, char** argv) {
     // The DEM's share of the two: its path is the longer one in this bench.
     std::printf(
         "  dem's path          handing off its fields %6.3f s, snapshot %6.3f s, record copies "
-        "%6.3f s; waiting for the command %6.3f s\n",
+        "%6.3f s; waiting for the command %6.3f s, for the fluid's fields %6.3f s\n",
         phase("dem", "fields_write_s"), phase("dem", "snapshot_s"), phase("dem", "copies_s"),
-        phase("dem", "command_wait_s"));
+        phase("dem", "command_wait_s"), phase("dem", "wait_s") - phase("dem", "command_wait_s"));
     // FieldRequest: the fluid's fields carried only the cells the DEM's exchange reads when its
     // request was there in time.
     std::printf("  fluid fields sent   %.0f of %llu steps as the %.0f cells the DEM asked for\n",

@@ -25,7 +25,7 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
       exchanged_(exchanged_fields(scene)),
       fields_out_(bus, msgs::Channel::exchange),
       fluid_in_(bus),
-      request_out_(bus) {
+      request_out_(bus, msgs::Channel::exchange) {
   request_.header = {bus.run_id(), ~uint64_t{0}, 0.0, grid_.hash(), scene.hash()};
   if (solver_.reads_pressure_gradient() && !exchanged_.pressure_gradient)
     throw std::logic_error(
@@ -98,7 +98,7 @@ void DemNode::request_fluid_cells(uint64_t step) {
   if (!cells) return;
   request_.header.step = step;
   request_.cells = {cells->first, cells->second};
-  request_out_.write(request_);
+  request_out_.post(request_);
 }
 
 void DemNode::post_record_copies() {
@@ -230,6 +230,7 @@ void DemNode::run() {
     spdlog::info("wrote the final bed to {}", saved);
   post_record_copies();
   fields_out_.flush();
+  request_out_.flush();
   if (record_out_) {  // the coupler's record is complete before "done"
     record_out_->flush();
   }

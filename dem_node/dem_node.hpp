@@ -64,7 +64,8 @@ class DemNode {
   // The cells the next exchange reads from the fluid, asked for once the particles have moved
   // (explicit and one_way; semi_implicit reads u_f(t_k + dt) at two positions of the particles).
   // A request that comes too late costs nothing: the fluid then sends every cell.
-  msgs::Publisher<msgs::FieldRequest> request_out_;
+  // Sent off the DEM's CPU too: a send wakes its receiver from the sender's CPU.
+  msgs::ThreadedPublisher<msgs::FieldRequest> request_out_;
   msgs::FieldRequest request_;
   void request_fluid_cells(uint64_t step);
   msgs::CellRange needed(uint64_t step) const {
