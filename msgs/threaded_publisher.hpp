@@ -1,10 +1,10 @@
 #pragma once
-// A Publisher whose writes go out from a thread of its own, in the order they were posted: the
+// A Publisher whose writes go out from a thread of its own, in the order they were posted. The
 // caller's thread pays for a copy into a recycled slot (no allocation once warm), or for a swap,
-// instead of the serialization and the loopback sends (on another CPU than its own: see
-// common/bounded_worker.hpp), and waits only when kDepth samples are
-// still unsent. A write that fails stops the thread; the next post() or flush() rethrows it.
-// flush() returns once every posted sample is written.
+// instead of the serialization and the loopback sends, which run on another CPU than the
+// caller's (common/bounded_worker.hpp says why). It waits only when kDepth samples are still
+// unsent. A write that fails stops the thread; the next post() or flush() rethrows it. flush()
+// returns once every posted sample is written.
 #include "common/bounded_worker.hpp"
 #include "msgs/bus.hpp"
 
