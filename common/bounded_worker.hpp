@@ -12,7 +12,7 @@
 // creator's), except the one the caller pushes from. A solver that hands its samples off goes on
 // computing; woken onto its CPU while the other cores are busy, the worker would take that CPU from
 // it until its sends block. Measured on 2 cores (bench/coupling_overhead, 20,000 beads, recorded
-// every step): the DEM's two hand-offs a step cost it 0.10-0.15 s of 300 steps, and 0.02-0.05 s
+// every step): the DEM's two hand-offs a step cost it 0.10-0.15 s of 300 steps, and 0.03-0.05 s
 // kept off its CPU.
 #include <pthread.h>
 #include <sched.h>
