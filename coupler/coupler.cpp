@@ -534,7 +534,8 @@ void Coupler::write_result(const std::string& status, const std::string& error) 
                  {"checkpoint_s", timing_.checkpoint_s},
                  {"solver_critical_s", timing_.solver_critical_s},
                  {"overhead_s", overhead},
-                 {"overhead_share", timing_.loop_s > 0 ? overhead / timing_.loop_s : 0.0}};
+                 {"overhead_share", timing_.loop_s > 0 ? overhead / timing_.loop_s : 0.0},
+                 {"wakeups", bus_.wakeups()}};
   nlohmann::json metrics = nlohmann::json::object(), effects = nlohmann::json::object();
   for (auto& [role, rep] : reports_) {
     const std::string side = role == Role::fluid ? "fluid" : "dem";

@@ -24,7 +24,7 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
       checkpoints_(std::move(checkpoints)),
       exchanged_(exchanged_fields(scene)),
       fields_out_(bus, msgs::Channel::exchange),
-      fluid_in_(bus),
+      fluid_in_(bus, msgs::Channel::exchange, msgs::Taking::on_arrival),
       request_out_(bus, msgs::Channel::exchange) {
   request_.header = {bus.run_id(), ~uint64_t{0}, 0.0, grid_.hash(), scene.hash()};
   if (solver_.reads_pressure_gradient() && !exchanged_.pressure_gradient)
@@ -244,7 +244,8 @@ void DemNode::run() {
                       {"fields_write_s", timing_.fields_write_s},
                       {"snapshot_s", timing_.snapshot_s},
                       {"copies_s", timing_.copies_s},
-                      {"command_wait_s", timing_.command_wait_s}};
+                      {"command_wait_s", timing_.command_wait_s},
+                      {"wakeups", link_.bus().wakeups()}};
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
 }
 

@@ -59,6 +59,8 @@ class DemNode {
   // The coupler's copies of the recorded steps (fields and particle snapshot); absent when the
   // scene records nothing.
   std::unique_ptr<ParticleRecordCopy> record_out_;
+  // Taken as they arrive, during the DEM's advance: copying 384 KB a step out of DDS (the bench)
+  // then lies off its path.
   msgs::Subscriber<msgs::FluidFields> fluid_in_;
   msgs::ParticleSnapshot snapshot_;
   // The cells the next exchange reads from the fluid, asked for once the particles have moved

@@ -168,7 +168,8 @@ void FluidNode::run() {
   report["timing"] = {{"advance_s", advance_s},
                       {"fields_s", fields_s},
                       {"publish_s", publish_s},
-                      {"wait_s", wait_s}};
+                      {"wait_s", wait_s},
+                      {"wakeups", link_.bus().wakeups()}};
   report["model"] = model_->name();
   // How many of its FluidFields carried only the cells the DEM asked for, and how many a time.
   report["timing"]["requested_sends"] = partial_sends;

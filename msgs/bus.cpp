@@ -1,9 +1,14 @@
 #include "msgs/bus.hpp"
 
 #include <dds/dds.h>
+#include <dds/ddsi/ddsi_serdata.h>
 
 #include <algorithm>
 #include <cstring>
+#include <exception>
+#include <iterator>
+#include <mutex>
+#include <thread>
 
 #include "coflux.h"
 #include "msgs/wire_traits.hpp"
@@ -99,9 +104,46 @@ Bus::~Bus() {
   if (participant_ > 0) dds_delete(participant_);
 }
 
+namespace {
+// What a waitset attachment is: a reader's status (its liveliness), its read condition, or the
+// guard condition of a Subscriber whose thread takes its samples. The attachment's argument is the
+// entity's handle, tagged.
+constexpr dds_attach_t kReadConditionTag = dds_attach_t{1} << 40, kGuardTag = dds_attach_t{1} << 41;
+constexpr uint32_t kUnread =
+    DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE;
+}  // namespace
+
 bool Bus::wait(std::chrono::milliseconds timeout) {
-  const dds_return_t n = dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(timeout.count()));
+  dds_attach_t triggered[16];
+  const dds_return_t n =
+      dds_waitset_wait(waitset_, triggered, std::size(triggered), DDS_MSECS(timeout.count()));
   check(n, "dds_waitset_wait");
+  // A condition stays triggered until what triggered it is consumed, and a wait that does not
+  // consume it (one for another topic, the handshake's) would then spin on a core the solvers
+  // share. So each wakes the waits once: a liveliness change is read here (the counts
+  // alive_writers() reads are not reset), and samples are marked read (the read conditions see
+  // only unread ones), to be taken by the wait that wants them: every wait asks its predicate
+  // before it blocks.
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, std::size(triggered)); ++i) {
+    if (triggered[i] & kGuardTag) {
+      // A Subscriber's thread took samples (Taking::on_arrival); they wait in its queue.
+      dds_set_guardcondition(dds_entity_t(triggered[i] & ~kGuardTag), false);
+    } else if (triggered[i] & kReadConditionTag) {
+      const auto condition = dds_entity_t(triggered[i] & ~kReadConditionTag);
+      ddsi_serdata* seen[16];
+      dds_sample_info_t info[16];
+      // The mask is explicit: readcdr may not apply the condition's own, and would then return the
+      // same read samples on every call.
+      for (dds_return_t m = dds_return_t(std::size(seen)); m == dds_return_t(std::size(seen));) {
+        m = check(dds_readcdr(condition, seen, std::size(seen), info, kUnread), "dds_readcdr");
+        for (dds_return_t j = 0; j < m; ++j) ddsi_serdata_unref(seen[j]);
+      }
+    } else {
+      dds_liveliness_changed_status_t st;
+      dds_get_liveliness_changed_status(dds_entity_t(triggered[i]), &st);
+    }
+  }
+  if (n > 0) ++wakeups_;
   return n > 0;
 }
 
@@ -133,22 +175,82 @@ uint32_t Publisher<T>::matched_readers() const {
   return st.current_count;
 }
 
+// Taking::on_arrival: a thread waits on a waitset of its own for the reader's samples and takes
+// them as they come; a guard condition on the bus's waitset wakes the bus's waits when it has.
 template <class T>
-Subscriber<T>::Subscriber(Bus& bus, Channel channel) {
+struct Subscriber<T>::Arrivals {
+  int32_t waitset = 0, stop = 0, ready = 0;  // ready is on the bus's waitset
+  std::mutex m;
+  std::vector<Sample<T>> taken;
+  std::exception_ptr failure;
+  std::thread thread;
+};
+
+template <class T>
+Subscriber<T>::Subscriber(Bus& bus, Channel channel, Taking taking) {
   topic_ = make_topic<T>(bus);
   QosPtr qos(make_qos(WireTraits<T>::profile, bus.partition(channel)));
   reader_ =
       check(dds_create_reader(bus.participant(), topic_, qos.get(), nullptr), "dds_create_reader");
-  read_condition_ =
-      check(dds_create_readcondition(reader_, DDS_ANY_STATE), "dds_create_readcondition");
-  check(dds_waitset_attach(bus.waitset(), read_condition_, read_condition_), "dds_waitset_attach");
+  read_condition_ = check(dds_create_readcondition(reader_, kUnread), "dds_create_readcondition");
   check(dds_set_status_mask(reader_, DDS_LIVELINESS_CHANGED_STATUS), "dds_set_status_mask");
   status_condition_ = reader_;
   check(dds_waitset_attach(bus.waitset(), reader_, reader_), "dds_waitset_attach");
+  if (taking == Taking::on_take) {
+    check(dds_waitset_attach(bus.waitset(), read_condition_, read_condition_ | kReadConditionTag),
+          "dds_waitset_attach");
+    return;
+  }
+  arrivals_ = std::make_unique<Arrivals>();
+  Arrivals& a = *arrivals_;
+  a.waitset = check(dds_create_waitset(bus.participant()), "dds_create_waitset");
+  check(dds_waitset_attach(a.waitset, read_condition_, 0), "dds_waitset_attach");
+  a.stop = check(dds_create_guardcondition(bus.participant()), "dds_create_guardcondition");
+  check(dds_waitset_attach(a.waitset, a.stop, a.stop), "dds_waitset_attach");
+  a.ready = check(dds_create_guardcondition(bus.participant()), "dds_create_guardcondition");
+  check(dds_waitset_attach(bus.waitset(), a.ready, a.ready | kGuardTag), "dds_waitset_attach");
+  a.thread = std::thread([this, &a] {
+    try {
+      for (;;) {
+        check(dds_waitset_wait(a.waitset, nullptr, 0, DDS_INFINITY), "dds_waitset_wait");
+        bool stopping = false;
+        check(dds_read_guardcondition(a.stop, &stopping), "dds_read_guardcondition");
+        if (stopping) return;
+        auto samples = take_from_reader();
+        if (samples.empty()) continue;
+        std::lock_guard lock(a.m);
+        for (auto& s : samples) a.taken.push_back(std::move(s));
+        dds_set_guardcondition(a.ready, true);  // under the lock: take() resets it with the queue
+      }
+    } catch (...) {
+      std::lock_guard lock(a.m);
+      a.failure = std::current_exception();
+      dds_set_guardcondition(a.ready, true);
+    }
+  });
+}
+
+template <class T>
+Subscriber<T>::~Subscriber() {
+  if (!arrivals_) return;
+  dds_set_guardcondition(arrivals_->stop, true);
+  arrivals_->thread.join();
 }
 
 template <class T>
 std::vector<Sample<T>> Subscriber<T>::take() {
+  if (!arrivals_) return take_from_reader();
+  Arrivals& a = *arrivals_;
+  std::vector<Sample<T>> out;
+  std::lock_guard lock(a.m);
+  if (a.failure) std::rethrow_exception(a.failure);
+  out.swap(a.taken);
+  dds_set_guardcondition(a.ready, false);
+  return out;
+}
+
+template <class T>
+std::vector<Sample<T>> Subscriber<T>::take_from_reader() {
   std::vector<Sample<T>> out;
   constexpr size_t kBatch = 16;
   void* buf[kBatch];

@@ -53,6 +53,9 @@ class Bus {
   // Blocks until a subscriber of this bus has a sample or a liveliness change, or the timeout
   // passes; returns false on timeout.
   bool wait(std::chrono::milliseconds timeout);
+  // How often wait() returned because a condition held: about one per sample or liveliness change
+  // (a wait that spun would count thousands a step).
+  uint64_t wakeups() const { return wakeups_; }
 
   int32_t participant() const { return participant_; }
   int32_t waitset() const { return waitset_; }
@@ -61,6 +64,7 @@ class Bus {
   std::string run_id_;
   int32_t participant_ = 0;
   int32_t waitset_ = 0;
+  uint64_t wakeups_ = 0;
 };
 
 template <class T>
@@ -78,10 +82,24 @@ class Publisher {
   int32_t writer_ = 0;
 };
 
+// When a Subscriber's samples are copied out of DDS (deserialized into the C++ types). `on_take`:
+// by take(), on the caller's thread. `on_arrival`: by a thread of its own as soon as each arrives;
+// take() then only hands over what that thread holds. For a large sample that arrives while its
+// reader still computes (the DEM's FluidFields, 384 KB for the bench's 8,000 cells, arrive during
+// its advance): the copies then leave the solver's path. The thread may run on any CPU: kept off
+// the reader's, it waited for the busy one when the reader itself was waiting for the sample
+// (bench/coupling_overhead: the DEM's wait for the fluid's fields 0.18-0.22 s, against 0.08-0.15 s
+// unplaced).
+enum class Taking { on_take, on_arrival };
+
 template <class T>
 class Subscriber {
  public:
-  explicit Subscriber(Bus& bus, Channel channel = Channel::exchange);
+  explicit Subscriber(Bus& bus, Channel channel = Channel::exchange,
+                      Taking taking = Taking::on_take);
+  ~Subscriber();
+  Subscriber(const Subscriber&) = delete;
+  Subscriber& operator=(const Subscriber&) = delete;
   // Takes every sample waiting, in arrival order.
   std::vector<Sample<T>> take();
   uint32_t matched_writers() const;
@@ -94,6 +112,9 @@ class Subscriber {
   int32_t reader_ = 0;
   int32_t read_condition_ = 0;
   int32_t status_condition_ = 0;
+  std::vector<Sample<T>> take_from_reader();
+  struct Arrivals;  // Taking::on_arrival's thread and what it took
+  std::unique_ptr<Arrivals> arrivals_;
 };
 
 // Blocks (on the bus's waitset) until `ready()` is true or the timeout passes.

@@ -19,6 +19,11 @@ add_executable(cell_span_test cell_span_test.cpp)
 target_link_libraries(cell_span_test PRIVATE coflux_msgs coflux_wire_idl CycloneDDS::ddsc GTest::gtest_main)
 gtest_discover_tests(cell_span_test)
 
+# The bus's waits over real DDS, in one process.
+add_executable(bus_wait_test bus_wait_test.cpp)
+target_link_libraries(bus_wait_test PRIVATE coflux_msgs GTest::gtest_main)
+gtest_discover_tests(bus_wait_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml")
+
 add_executable(dem_solver_test dem_solver_test.cpp)
 target_link_libraries(dem_solver_test PRIVATE coflux_dem coflux_process GTest::gtest_main)
 target_compile_definitions(dem_solver_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"

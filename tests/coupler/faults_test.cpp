@@ -22,11 +22,12 @@ size_t count_of(const std::string& text, const std::string& what) {
 }
 
 TEST(Faults, MalformedSamplesAreRefusedWithAReasonAndNotUsed) {
-  // 10 s (10,000 steps) gives the injector time to join and inject 40 steps' worth; water rising
-  // at 0.25 m/s, just below v_t, keeps the bead from reaching the bottom in that time.
+  // 40 s (40,000 steps, about 8 s of wall time) gives the injector time to join and inject 40
+  // steps' worth; water rising at 0.25 m/s, just below v_t, keeps the bead from reaching the
+  // bottom in that time.
   const std::vector<std::string> scene{source("launch/scenes/settling_sphere.toml"),
                                        "--set",
-                                       "scene.duration=10",
+                                       "scene.duration=40",
                                        "--set",
                                        "fluid.velocity=[0.0, 0.0, 0.25]",
                                        "--set",

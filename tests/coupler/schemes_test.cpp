@@ -16,6 +16,21 @@ double expected_terminal_velocity() {
   return paper_terminal_velocity(d, 2442, 1000, 1e-3, 9.81, eps, 4.7);
 }
 
+// Every wait blocks until a sample or a liveliness change it has not seen: a process wakes a few
+// times a step (its command, the peer's fields, the statuses and record copies the coupler takes).
+// A wait that spun on a condition nobody consumed (a sample another wait takes later, a liveliness
+// change at the handshake) woke tens to hundreds of times a step before msgs::Bus::wait consumed
+// them; 20 a step, plus 200 for the start and the end, is well above the first and far below the
+// second.
+void expect_waits_do_not_spin(const nlohmann::json& summary) {
+  const double steps = summary["steps"].get<double>();
+  const auto& t = summary["timing"];
+  for (const auto& [who, wakeups] :
+       {std::pair{"coupler", t["wakeups"]}, std::pair{"fluid", t["fluid"]["wakeups"]},
+        std::pair{"dem", t["dem"]["wakeups"]}})
+    EXPECT_LE(wakeups.get<double>(), 20 * steps + 200) << who << " over " << steps << " steps";
+}
+
 class Scheme : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Scheme, SettlingSphereReachesTerminalVelocityWithBalancedMomentum) {
@@ -32,6 +47,7 @@ TEST_P(Scheme, SettlingSphereReachesTerminalVelocityWithBalancedMomentum) {
   EXPECT_EQ(r.summary["balance"]["enforced"], true);
   // The particles received momentum: an audit of nothing would pass trivially.
   EXPECT_GT(r.summary["balance"]["cum_impulse_particles"][2].get<double>(), 1e-5);
+  expect_waits_do_not_spin(r.summary);
 }
 
 INSTANTIATE_TEST_SUITE_P(TwoWay, Scheme, ::testing::Values("explicit", "semi_implicit"));
