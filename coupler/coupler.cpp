@@ -64,11 +64,15 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
         std::make_unique<Recorder>(opt_.out_dir, scene, grid_from_scene(scene), bus.run_id(),
                                    resumed_ ? &resumed_->state : nullptr));
     // Before the Scene goes out: the nodes wait for these readers before they announce ready.
-    fluid_in_ = std::make_unique<msgs::Subscriber<msgs::FluidFields>>(bus, msgs::Channel::record);
-    particles_in_ =
-        std::make_unique<msgs::Subscriber<msgs::ParticleFields>>(bus, msgs::Channel::record);
-    snapshots_in_ =
-        std::make_unique<msgs::Subscriber<msgs::ParticleSnapshot>>(bus, msgs::Channel::record);
+    // Taken as they arrive: the loop that releases the steps then only picks them up (1.6 MB a
+    // step of copies out of DDS in the 20,000-bead bench).
+    const auto on_arrival = msgs::Taking::on_arrival;
+    fluid_in_ = std::make_unique<msgs::Subscriber<msgs::FluidFields>>(bus, msgs::Channel::record,
+                                                                      on_arrival);
+    particles_in_ = std::make_unique<msgs::Subscriber<msgs::ParticleFields>>(
+        bus, msgs::Channel::record, on_arrival);
+    snapshots_in_ = std::make_unique<msgs::Subscriber<msgs::ParticleSnapshot>>(
+        bus, msgs::Channel::record, on_arrival);
   }
   scene_out_.write({bus.run_id(), scene.source_name(), scene.canonical_text(), scene.hash()});
 }
