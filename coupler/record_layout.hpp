@@ -22,7 +22,8 @@
 //   /fields/particles/force_on_fluid [S, C, 3]  (N per cell)
 //   /fields/particles/beta           [S, C]     (kg/(m^3 s))
 //   /fields/particles/force_on_particles [S, 3] (N), particle_count [S] u64, solid_volume [S] (m^3)
-//   /particles/position  [S, N, 3] (m), velocity [S, N, 3] (m/s), diameter [S, N] (m),
+//   /particles/position  [S, N, 3] (m), velocity [S, N, 3] (m/s), diameter [S, N] (m), 32-bit
+//                        floats (64-bit in records written before 2026-12-18; readers convert),
 //                        count [S, 1] u64: N is the first snapshot's count; particles removed at an
 //                        outlet shorten later rows, which hold count particles first and NaN after
 //   /balance/step        [K] u64, time [K] (s), one row per coupling step, recorded or not:

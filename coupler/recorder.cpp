@@ -155,10 +155,11 @@ h5::Dataset& Recorder::set(const std::string& path) {
 
 void Recorder::create_particle_sets(uint64_t n, double bead_size) {
   h5::Group p = file_.root().open_group("particles");
-  sets_.emplace(kParticleSets[0], p.create_rows_double("position", {n, 3}, compression_));
-  sets_.emplace(kParticleSets[1], p.create_rows_double("velocity", {n, 3}, compression_));
+  // Single precision, as they cross the bus (msgs/coflux.idl says why).
+  sets_.emplace(kParticleSets[0], p.create_rows_float("position", {n, 3}, compression_));
+  sets_.emplace(kParticleSets[1], p.create_rows_float("velocity", {n, 3}, compression_));
   sets_.emplace(kParticleSets[2],
-                p.create_rows_double("diameter", {n}, compression_, empty(bead_size)));
+                p.create_rows_float("diameter", {n}, compression_, empty(bead_size)));
   sets_.emplace(kParticleSets[3], p.create_rows_u64("count", {1}));
   particle_count_ = n;
 }
@@ -186,10 +187,10 @@ void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields
       throw h5::Error(path_ + ": the particle count grew from " + std::to_string(particle_count_) +
                       " to " + std::to_string(snap->count) + "; the record's rows hold " +
                       std::to_string(particle_count_));
-    auto padded = [&](const std::vector<double>& v, size_t per) -> const std::vector<double>& {
+    auto padded = [&](const std::vector<float>& v, size_t per) -> const std::vector<float>& {
       if (snap->count == particle_count_) return v;
       pad_ = v;
-      pad_.resize(per * particle_count_, std::numeric_limits<double>::quiet_NaN());
+      pad_.resize(per * particle_count_, std::numeric_limits<float>::quiet_NaN());
       return pad_;
     };
     set("/particles/position").append(padded(snap->position, 3));
@@ -229,6 +230,7 @@ void Recorder::write_xdmf() const {
   r.times = recorded_times_;
   r.particles = particles_recorded_ ? particle_count_ : 0;
   r.particle_counts = recorded_counts_;
+  if (particles_recorded_) r.particle_precision = int(sets_.at(kParticleSets[0]).value_bytes());
   r.pressure_gradient = sets_.count("/fields/fluid/pressure_gradient") > 0;
   r.implicit_drag = sets_.count("/fields/particles/beta") > 0;
   write_xdmf_file((std::filesystem::path(out_dir_) / "run.xdmf").string(), r);

@@ -70,7 +70,7 @@ class Recorder {
   uint64_t particle_count_ = 0;
   bool particles_recorded_ = false;
   std::vector<uint64_t> recorded_counts_;  // particles in each recorded row
-  std::vector<double> pad_;                // a short snapshot's row, padded
+  std::vector<float> pad_;                 // a short snapshot's row, padded
 };
 
 }  // namespace coflux::coupler

@@ -16,7 +16,7 @@ namespace {
 // particles holds `tail[0]` of them and NaN after).
 std::string row_of(const XdmfRecord& r, const std::string& path, size_t row,
                    const std::vector<uint64_t>& tail, const std::string& shown,
-                   const std::vector<uint64_t>& width = {}) {
+                   const std::vector<uint64_t>& width = {}, int precision = 8) {
   const size_t rows = r.times.size();
   std::ostringstream start, stride, count, dims;
   start << row;
@@ -33,9 +33,8 @@ std::string row_of(const XdmfRecord& r, const std::string& path, size_t row,
   s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << shown << "\" Type=\"HyperSlab\">"
     << "<DataItem Dimensions=\"3 " << tail.size() + 1 << "\" Format=\"XML\">" << start.str() << " "
     << stride.str() << " " << count.str() << "</DataItem>"
-    << "<DataItem Dimensions=\"" << dims.str()
-    << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << r.h5_name << ":" << path
-    << "</DataItem></DataItem>";
+    << "<DataItem Dimensions=\"" << dims.str() << "\" NumberType=\"Float\" Precision=\""
+    << precision << "\" Format=\"HDF\">" << r.h5_name << ":" << path << "</DataItem></DataItem>";
   return s.str();
 }
 
@@ -107,13 +106,16 @@ std::string xdmf_text(const XdmfRecord& r) {
         << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
         << "\" NodesPerElement=\"1\"/>\n"
         << "<Geometry GeometryType=\"XYZ\">"
-        << row_of(r, "/particles/position", s, {here, 3}, n + " 3", {r.particles, 3})
+        << row_of(r, "/particles/position", s, {here, 3}, n + " 3", {r.particles, 3},
+                  r.particle_precision)
         << "</Geometry>\n"
         << "<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">"
-        << row_of(r, "/particles/velocity", s, {here, 3}, n + " 3", {r.particles, 3})
+        << row_of(r, "/particles/velocity", s, {here, 3}, n + " 3", {r.particles, 3},
+                  r.particle_precision)
         << "</Attribute>\n"
         << "<Attribute Name=\"diameter\" AttributeType=\"Scalar\" Center=\"Node\">"
-        << row_of(r, "/particles/diameter", s, {here}, n, {r.particles}) << "</Attribute>\n"
+        << row_of(r, "/particles/diameter", s, {here}, n, {r.particles}, r.particle_precision)
+        << "</Attribute>\n"
         << "</Grid>\n";
     }
     x << "</Grid>\n";

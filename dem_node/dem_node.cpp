@@ -120,11 +120,11 @@ void DemNode::take_snapshot(uint64_t step, double time) {
   snapshot_.velocity.resize(3 * n);
   snapshot_.diameter.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    snapshot_.position[3 * i] = p.x[i], snapshot_.position[3 * i + 1] = p.y[i],
-                           snapshot_.position[3 * i + 2] = p.z[i];
-    snapshot_.velocity[3 * i] = p.vx[i], snapshot_.velocity[3 * i + 1] = p.vy[i],
-                           snapshot_.velocity[3 * i + 2] = p.vz[i];
-    snapshot_.diameter[i] = p.diameter[i];
+    float* x = &snapshot_.position[3 * i];
+    float* v = &snapshot_.velocity[3 * i];
+    x[0] = float(p.x[i]), x[1] = float(p.y[i]), x[2] = float(p.z[i]);
+    v[0] = float(p.vx[i]), v[1] = float(p.vy[i]), v[2] = float(p.vz[i]);
+    snapshot_.diameter[i] = float(p.diameter[i]);
   }
 }
 

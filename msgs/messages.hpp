@@ -92,9 +92,10 @@ struct ParticleFields {
 struct ParticleSnapshot {
   Header header;
   uint32_t count = 0;
-  std::vector<double> position;  // 3 per particle
-  std::vector<double> velocity;  // 3 per particle
-  std::vector<double> diameter;  // 1 per particle
+  // Single precision (coflux.idl says why).
+  std::vector<float> position;  // 3 per particle
+  std::vector<float> velocity;  // 3 per particle
+  std::vector<float> diameter;  // 1 per particle
 };
 
 struct NodeStatus {

@@ -10,7 +10,8 @@ namespace coflux::msgs {
 namespace {
 
 // `from`, `to`: the values that must be finite (a FluidFields sample carries only some cells).
-std::string check_array(const char* name, const std::vector<double>& v, size_t expected_len,
+template <class Real>
+std::string check_array(const char* name, const std::vector<Real>& v, size_t expected_len,
                         size_t from = 0, size_t to = SIZE_MAX) {
   if (v.size() != expected_len)
     return std::string(name) + " has " + std::to_string(v.size()) + " values, expected " +

@@ -38,6 +38,14 @@ inline void borrow_span(const std::vector<double>& v, unsigned per, uint32_t cel
 inline void own(const dds_sequence_double& seq, std::vector<double>& v) {
   v.assign(seq._buffer, seq._buffer + seq._length);
 }
+inline void borrow(const std::vector<float>& v, dds_sequence_float& seq) {
+  seq._buffer = const_cast<float*>(v.data());
+  seq._length = seq._maximum = static_cast<uint32_t>(v.size());
+  seq._release = false;
+}
+inline void own(const dds_sequence_float& seq, std::vector<float>& v) {
+  v.assign(seq._buffer, seq._buffer + seq._length);
+}
 inline void copy3(const Vec3& a, double (&b)[3]) { std::copy(a.begin(), a.end(), b); }
 inline void copy3(const double (&b)[3], Vec3& a) { std::copy(b, b + 3, a.begin()); }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <type_traits>
 
 namespace coflux::h5 {
 
@@ -25,7 +26,8 @@ Dataset::Dataset(Id id, std::string path) : id_(std::move(id)), path_(std::move(
   check(H5Pfill_value_defined(plist.get(), &defined), path_ + ": H5Pfill_value_defined");
   Id type(H5Dget_type(id_.get()), H5Tclose, path_ + ": H5Dget_type");
   if (defined == H5D_FILL_VALUE_USER_DEFINED && rank >= 2 &&
-      H5Tequal(type.get(), H5T_IEEE_F64LE) > 0 && H5Pget_layout(plist.get()) == H5D_CHUNKED) {
+      (H5Tequal(type.get(), H5T_IEEE_F64LE) > 0 || H5Tequal(type.get(), H5T_IEEE_F32LE) > 0) &&
+      H5Pget_layout(plist.get()) == H5D_CHUNKED) {
     std::vector<hsize_t> chunk(static_cast<size_t>(rank));
     check(H5Pget_chunk(plist.get(), rank, chunk.data()), path_ + ": H5Pget_chunk");
     double fill = 0.0;
@@ -34,10 +36,12 @@ Dataset::Dataset(Id id, std::string path) : id_(std::move(id)), path_(std::move(
   }
 }
 
-uint64_t Dataset::select_nonempty_pieces(const double* values, uint64_t row, hid_t file_space,
+template <class Real>
+uint64_t Dataset::select_nonempty_pieces(const Real* values, uint64_t row, hid_t file_space,
                                          hid_t mem_space) const {
   const uint64_t n0 = row_shape_[0], per = row_size_ / n0;  // values per index of dimension 1
-  const uint64_t empty_bits = std::bit_cast<uint64_t>(*empty_);
+  using Bits = std::conditional_t<sizeof(Real) == 8, uint64_t, uint32_t>;
+  const Bits empty_bits = std::bit_cast<Bits>(Real(*empty_));
   uint64_t selected = 0;
   check(H5Sselect_none(file_space), path_ + ": H5Sselect_none");
   check(H5Sselect_none(mem_space), path_ + ": H5Sselect_none");
@@ -45,7 +49,7 @@ uint64_t Dataset::select_nonempty_pieces(const double* values, uint64_t row, hid
     const uint64_t hi = std::min(n0, lo + piece_);
     bool empty = true;
     for (uint64_t v = lo * per; v < hi * per && empty; ++v)
-      empty = std::bit_cast<uint64_t>(values[v]) == empty_bits;
+      empty = std::bit_cast<Bits>(values[v]) == empty_bits;
     if (empty) continue;
     std::vector<hsize_t> fstart{row, lo}, mstart{0, lo}, count{1, hi - lo};
     for (size_t i = 1; i < row_shape_.size(); ++i) {
@@ -66,7 +70,13 @@ uint64_t Dataset::select_nonempty_pieces(const double* values, uint64_t row, hid
 
 uint64_t Dataset::rows() const { return rows_; }
 
+size_t Dataset::value_bytes() const {
+  Id type(H5Dget_type(id_.get()), H5Tclose, path_ + ": H5Dget_type");
+  return H5Tget_size(type.get());
+}
+
 void Dataset::append(const double* values, uint64_t n) { append_raw(values, n, H5T_NATIVE_DOUBLE); }
+void Dataset::append(const float* values, uint64_t n) { append_raw(values, n, H5T_NATIVE_FLOAT); }
 void Dataset::append(const uint64_t* values, uint64_t n) {
   append_raw(values, n, H5T_NATIVE_UINT64);
 }
@@ -84,9 +94,12 @@ void Dataset::append_raw(const void* values, uint64_t n, hid_t mem_type) {
   check(H5Dset_extent(id_.get(), dims.data()), path_ + ": H5Dset_extent");
   Id file_space(H5Dget_space(id_.get()), H5Sclose, path_ + ": H5Dget_space");
   Id mem_space = memory_space(1);
-  if (empty_ && mem_type == H5T_NATIVE_DOUBLE) {
-    const auto pieces = select_nonempty_pieces(static_cast<const double*>(values), rows_,
-                                               file_space.get(), mem_space.get());
+  if (empty_ && (mem_type == H5T_NATIVE_DOUBLE || mem_type == H5T_NATIVE_FLOAT)) {
+    const auto pieces = mem_type == H5T_NATIVE_DOUBLE
+                            ? select_nonempty_pieces(static_cast<const double*>(values), rows_,
+                                                     file_space.get(), mem_space.get())
+                            : select_nonempty_pieces(static_cast<const float*>(values), rows_,
+                                                     file_space.get(), mem_space.get());
     if (pieces > 0)
       check(H5Dwrite(id_.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, values),
             path_ + ": H5Dwrite");
@@ -158,6 +171,11 @@ void Dataset::read_raw(uint64_t first, uint64_t count_rows, void* out, hid_t mem
 void Dataset::read_row(uint64_t row, std::vector<double>& out) const {
   out.resize(row_size_);
   read_raw(row, 1, out.data(), H5T_NATIVE_DOUBLE);
+}
+
+void Dataset::read_row(uint64_t row, std::vector<float>& out) const {
+  out.resize(row_size_);
+  read_raw(row, 1, out.data(), H5T_NATIVE_FLOAT);
 }
 
 void Dataset::read_row(uint64_t row, std::vector<uint64_t>& out) const {

@@ -21,11 +21,14 @@ class Dataset {
   uint64_t rows() const;
   const std::vector<uint64_t>& row_shape() const { return row_shape_; }
   uint64_t row_size() const { return row_size_; }  // values per row
+  size_t value_bytes() const;                      // of a value as stored
 
   // `values` must hold row_size() values, of the dataset's type.
   void append(const double* values, uint64_t n);
+  void append(const float* values, uint64_t n);
   void append(const uint64_t* values, uint64_t n);
   void append(const std::vector<double>& v) { append(v.data(), v.size()); }
+  void append(const std::vector<float>& v) { append(v.data(), v.size()); }
   void append(const std::vector<uint64_t>& v) { append(v.data(), v.size()); }
   void append(double v) { append(&v, 1); }
   void append(uint64_t v) { append(&v, 1); }
@@ -38,6 +41,7 @@ class Dataset {
   void write_row(uint64_t row, const std::vector<double>& values);
 
   void read_row(uint64_t row, std::vector<double>& out) const;
+  void read_row(uint64_t row, std::vector<float>& out) const;
   void read_row(uint64_t row, std::vector<uint64_t>& out) const;
   std::vector<double> read_all_double() const;
   std::vector<uint64_t> read_all_u64() const;
@@ -51,7 +55,8 @@ class Dataset {
 
   // Selects, in `file_space` (row `row`) and `mem_space` (one row), the chunks of the row that
   // hold anything but the empty value; returns how many.
-  uint64_t select_nonempty_pieces(const double* values, uint64_t row, hid_t file_space,
+  template <class Real>
+  uint64_t select_nonempty_pieces(const Real* values, uint64_t row, hid_t file_space,
                                   hid_t mem_space) const;
 
   Id id_;
@@ -59,7 +64,7 @@ class Dataset {
   std::vector<uint64_t> row_shape_;
   uint64_t row_size_ = 1;
   uint64_t rows_ = 0;
-  // Set when the dataset was created with an empty value (Group::create_rows_double): then rows
+  // Set when the dataset was created with an empty value (Group::create_rows_double, _float): rows
   // are chunked in pieces of `piece_` along their first dimension, and empty pieces not written.
   std::optional<double> empty_;
   uint64_t piece_ = 0;

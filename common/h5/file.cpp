@@ -157,6 +157,12 @@ Dataset Group::create_rows_double(const std::string& name, const std::vector<uin
                      empty);
 }
 
+Dataset Group::create_rows_float(const std::string& name, const std::vector<uint64_t>& row_shape,
+                                 Compression compression, std::optional<double> empty) {
+  return create_rows(id(), path_, name, row_shape, H5T_IEEE_F32LE, sizeof(float), compression,
+                     empty);
+}
+
 Dataset Group::create_rows_u64(const std::string& name, const std::vector<uint64_t>& row_shape) {
   return create_rows(id(), path_, name, row_shape, H5T_STD_U64LE, sizeof(uint64_t),
                      Compression::deflate);

@@ -69,6 +69,10 @@ class Group {
   Dataset create_rows_double(const std::string& name, const std::vector<uint64_t>& row_shape,
                              Compression compression = Compression::deflate,
                              std::optional<double> empty = std::nullopt);
+  // As create_rows_double, stored and written in single precision (the particle snapshots).
+  Dataset create_rows_float(const std::string& name, const std::vector<uint64_t>& row_shape,
+                            Compression compression = Compression::deflate,
+                            std::optional<double> empty = std::nullopt);
   Dataset create_rows_u64(const std::string& name, const std::vector<uint64_t>& row_shape);
   Dataset open_dataset(const std::string& name) const;
 

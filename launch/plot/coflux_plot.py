@@ -134,15 +134,16 @@ class Run:
             vel = f["particles/velocity"] if "particles/velocity" in f else None
             rho_p = float(self.key("particles.density"))
             self.z_top, self.r_max, self.kinetic = np.empty(s), np.empty(s), np.empty(s)
-            self.first_diameters = np.asarray(dia[0])
+            self.first_diameters = np.asarray(dia[0], dtype=float)
             for a in range(0, s, rows_per_read):
                 b = min(s, a + rows_per_read)
-                z, d = pos[a:b, :, 2], dia[a:b]
+                # Snapshots are single precision: the sums are taken in double.
+                z, d = np.asarray(pos[a:b, :, 2], dtype=float), np.asarray(dia[a:b], dtype=float)
                 # A removed particle may be recorded as NaN: nan* ignore it.
                 self.z_top[a:b] = np.nanpercentile(z, 99.0, axis=1)
                 self.r_max[a:b] = 0.5 * np.nanmax(d, axis=1)
                 if vel is not None:
-                    v2 = np.sum(np.asarray(vel[a:b]) ** 2, axis=2)
+                    v2 = np.sum(np.asarray(vel[a:b], dtype=float) ** 2, axis=2)
                     self.kinetic[a:b] = np.nansum(0.5 * rho_p * math.pi * d ** 3 / 6.0 * v2, axis=1)
                 else:
                     self.kinetic[a:b] = np.nan

@@ -102,7 +102,8 @@ TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
       else
         EXPECT_EQ(eps[c], 1.0) << "step " << k << " cell " << c;
     }
-    EXPECT_EQ(row(f, "/particles/diameter", k), std::vector<double>{d});
+    // Snapshots are single precision (msgs/coflux.idl), and read back as what was stored.
+    EXPECT_EQ(row(f, "/particles/diameter", k), std::vector<double>{double(float(d))});
 
     // Scheme 3: the cell sums are minus the particle forces (one term: exact).
     const auto fof = row(f, "/fields/particles/force_on_fluid", k),

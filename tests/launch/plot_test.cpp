@@ -95,7 +95,9 @@ TEST(Plot, PressureDropOfStillWaterIsZeroAndMatchesTheRecord) {
   const auto rho = open(f, "fields", "fluid", "density").read_all_double();
   const auto pos = f.root().open_group("particles").open_dataset("position");
   constexpr int nx = 5, ny = 5, nz = 50;
-  constexpr double hz = 1.0 / nz, gz = -9.81, radius = 1e-3;
+  constexpr double hz = 1.0 / nz, gz = -9.81;
+  // The bead's radius as recorded: snapshots are single precision (msgs/coflux.idl).
+  const double radius = double(float(2e-3)) / 2;
   // The hydrostatic head rho_f |g| H, 9810 Pa: the size of the terms the integral cancels, so its
   // round-off is ~1e-16 of it; a sign slip (dp/dz + rho_f g_z) would show as 2 rho_f |g| H.
   const double head = 1000.0 * 9.81 * 1.0;
