@@ -267,7 +267,19 @@ void Coupler::refuse(const std::string& why) {
 void Coupler::handshake() {
   std::set<Role> ready;
   const auto timeout = seconds_key(scene_, "coupling.ready_timeout");
+  // Greetings until both nodes are ready (msgs::Command::hello says why), every 20 ms.
+  msgs::StepCommand hello;
+  hello.header = {bus_.run_id(), first_step_,
+                  double(first_step_) * scene_.get_double("coupling.interval"), grid_hash_,
+                  scene_.hash()};
+  hello.dt = scene_.get_double("coupling.interval");
+  hello.command = msgs::Command::hello;
+  auto greeted_at = steady_clock::now() - seconds(1);
   const bool ok = msgs::wait_until(bus_, timeout, [&] {
+    if (commands_.matched_readers() >= 1 && steady_clock::now() - greeted_at > milliseconds(20)) {
+      commands_.write(hello);
+      greeted_at = steady_clock::now();
+    }
     for (const auto& st : take_status()) {
       if (st.state != NodeState::ready) continue;
       const char* who = msgs::role_name(st.role);

@@ -15,7 +15,11 @@ enum class Role : int32_t { coupler = 0, fluid = 1, dem = 2 };
 enum class NodeState : int32_t { starting = 0, ready = 1, stepped = 2, done = 3, error = 4 };
 // checkpoint: write the state at t_k to the checkpoint folder step_<k>
 // (common/h5/checkpoint_file.hpp) before anything else, then go on as with advance.
-enum class Command : int32_t { advance = 0, checkpoint = 1, stop = 2 };
+// `hello`: the coupler's greeting while it waits for the nodes. A node announces ready only once
+// one reached it: Cyclone drops a reliable writer's data until the reader has its first heartbeat,
+// so the first real command could otherwise wait for the writer's next one (~0.2 s, measured in
+// about one run in four of bench/coupling_overhead).
+enum class Command : int32_t { advance = 0, checkpoint = 1, stop = 2, hello = 3 };
 
 const char* role_name(Role r);  // "coupler", "fluid_node", "dem_node"
 const char* state_name(NodeState s);

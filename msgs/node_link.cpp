@@ -58,7 +58,7 @@ void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<
                          uint64_t first_step) {
   // A coupler that refuses the run (its peer's scene differs, say) stops it before this node is
   // ready, and may be gone by then: its stop, or its disappearance, ends the wait.
-  bool matched = false;
+  bool matched = false, greeted = false;
   const Expected e{bus_.run_id(), first_step, grid_hash_, 0, {}, {}};
   const bool ok = wait_until(bus_, timeout, [&] {
     if (interrupted()) throw LinkError("interrupted before the run started");
@@ -66,6 +66,10 @@ void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<
       if (!s.valid) continue;
       if (auto why = check(s.data, e); !why.empty()) {
         spdlog::warn("dropped a StepCommand: {}", why);
+        continue;
+      }
+      if (s.data.command == Command::hello) {
+        greeted = true;  // the coupler's commands reach this node from now on without delay
         continue;
       }
       if (s.data.command == Command::stop)
@@ -81,7 +85,7 @@ void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<
       if (now - *coupler_lapsed_since_ > kCouplerGrace)
         throw LinkError("the coupler left before the run started (see its log)");
     }
-    return status_.matched_readers() >= 1 && commands_.matched_writers() >= 1 && ready();
+    return status_.matched_readers() >= 1 && commands_.matched_writers() >= 1 && greeted && ready();
   });
   coupler_lapsed_since_.reset();
   if (!ok)
@@ -133,7 +137,7 @@ StepCommand NodeLink::next_command(uint64_t expected, std::chrono::milliseconds 
   const Expected e{bus_.run_id(), expected, grid_hash_, 0, {}, {}};
   auto take = [&] {
     for (auto& s : commands_.take()) {
-      if (!s.valid) continue;
+      if (!s.valid || s.data.command == Command::hello) continue;  // greetings still in flight
       // A stop of this run ends it whatever step it names: a coupler interrupted while this node
       // was already a step further names the steps it saw done.
       Expected for_this = e;
@@ -184,7 +188,7 @@ bool NodeLink::wait_for(const std::function<bool()>& done, std::chrono::millisec
     // for work done ahead, that the run is over.
     bool stopped = false;
     for (auto& s : commands_.take())
-      if (s.valid && s.data.header.run_id == bus_.run_id()) {
+      if (s.valid && s.data.header.run_id == bus_.run_id() && s.data.command != Command::hello) {
         if (s.data.command == Command::stop && stop_fails)
           throw LinkError("the coupler stopped the run while this node waited for " + what);
         stopped = stopped || s.data.command == Command::stop;

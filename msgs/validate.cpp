@@ -133,7 +133,7 @@ std::string check(const StepCommand& m, const Expected& e) {
   if (m.header.step < e.step) return "stale step " + std::to_string(m.header.step);
   if (!(std::isfinite(m.dt) && m.dt > 0)) return "interval dt is not a positive number";
   if (m.command != Command::advance && m.command != Command::checkpoint &&
-      m.command != Command::stop)
+      m.command != Command::stop && m.command != Command::hello)
     return "unknown command " + std::to_string(int(m.command));
   if (auto r = check_finite3("momentum_source", m.momentum_source); !r.empty()) return r;
   return {};
