@@ -104,7 +104,8 @@ TEST(FluidizedBed, DiscBedPressureDropCarriesTheBuoyantWeightOfItsSlab) {
     vel.read_row(row, v);
     ASSERT_EQ(x.size(), 3 * size_t(n));
     for (size_t i = 0; i < size_t(n); ++i) {
-      ASSERT_EQ(x[3 * i + 1], 0.001) << "row " << row << " disc " << i;
+      // Snapshots are single precision (msgs/coflux.idl): the mid-plane as stored.
+      ASSERT_EQ(x[3 * i + 1], double(float(0.001))) << "row " << row << " disc " << i;
       ASSERT_EQ(v[3 * i + 1], 0.0) << "row " << row << " disc " << i;
     }
   }
