@@ -2,12 +2,16 @@
 //   levels   cells merged 2 x 2 x 2 (an axis stops coarsening at one cell), coarse operator
 //            A_c = P^T A P with P the piecewise-constant prolongation, so every level keeps the
 //            variable face coefficients, the outlets and the pinned cell of the fine matrix;
-//   smoother symmetric Gauss-Seidel (forward before the coarse correction, backward after), so
-//            the V-cycle is a symmetric positive definite preconditioner and CG stays CG;
+//   smoother symmetric Gauss-Seidel, one forward sweep before the coarse correction and one
+//            backward after, so the V-cycle is a symmetric positive definite preconditioner and CG
+//            stays CG (two sweeps each way saved one CG iteration in twelve and cost more than it:
+//            bench/fluid_step_bench, the pressure's CPU time per step 0.0201 s against 0.0275 s on
+//            51,200 cells, 0.238 s against 0.314 s on 409,600);
 //   coarsest below 512 cells, solved exactly by sparse Cholesky (LDL^T).
 // Stops at |b - A x| / |b| <= tolerance, the same criterion as the reference path.
 #define EIGEN_DONT_PARALLELIZE  // see pressure_solver_cg.cpp
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -20,8 +24,65 @@ namespace {
 
 using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
+// A level's operator as rows of a fixed width: the diagonal apart, then up to `width` neighbours
+// (six on the 7-point grid and on every coarse level, which P^T A P keeps face-coupled), padded
+// with zero weights on the row's own cell. The sweeps and products then run without the sparse
+// format's row pointers and diagonal test, at a width the compiler knows on the grid (measured,
+// bench/fluid_step_bench, the pressure's CPU time per step on 51,200 cells: Eigen's row-major
+// matrix 0.0356 s, these rows 0.0275 s, with the width of six fixed 0.0175 s after the smoother
+// above went to one sweep each way).
+struct Stencil {
+  int width = 0;
+  std::vector<int> col;     // width per row, in increasing column order (the sparse row's order)
+  std::vector<double> val;  // width per row
+  Eigen::VectorXd diag;
+
+  void assign(const RowMatrix& a) {
+    const Eigen::Index m = a.rows();
+    width = 0;
+    for (Eigen::Index row = 0; row < m; ++row) {
+      int off = 0;
+      for (RowMatrix::InnerIterator it(a, row); it; ++it) off += it.col() != row;
+      width = std::max(width, off);
+    }
+    col.assign(size_t(m) * size_t(width), 0);
+    val.assign(size_t(m) * size_t(width), 0.0);
+    diag.setZero(m);
+    for (Eigen::Index row = 0; row < m; ++row) {
+      size_t slot = size_t(row) * size_t(width);
+      const size_t end = slot + size_t(width);
+      for (RowMatrix::InnerIterator it(a, row); it; ++it)
+        if (it.col() == row)
+          diag[row] = it.value();
+        else
+          col[slot] = int(it.col()), val[slot++] = it.value();
+      for (; slot < end; ++slot) col[slot] = int(row);  // val 0: no weight
+    }
+  }
+
+  // The off-diagonal part of row `row` applied to x; W the width when the compiler should know it.
+  template <int W = 0>
+  double off(Eigen::Index row, const Eigen::VectorXd& x) const {
+    const int w = W ? W : width;
+    const size_t s = size_t(row) * size_t(w);
+    double sum = 0.0;
+    for (int j = 0; j < w; ++j) sum += val[s + size_t(j)] * x[col[s + size_t(j)]];
+    return sum;
+  }
+
+  // y = A x
+  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+    const Eigen::Index m = diag.size();
+    if (width == 6)
+      for (Eigen::Index row = 0; row < m; ++row) y[row] = diag[row] * x[row] + off<6>(row, x);
+    else
+      for (Eigen::Index row = 0; row < m; ++row) y[row] = diag[row] * x[row] + off(row, x);
+  }
+};
+
 struct Level {
-  RowMatrix a;
+  RowMatrix a;  // kept to build the next level and the coarsest factorisation
+  Stencil s;
   Eigen::VectorXd inv_diag, x, b, r;
   std::vector<int> parent;  // coarse cell of each cell (empty on the coarsest level)
   std::array<int, 3> n{};
@@ -64,7 +125,8 @@ class MultigridCg final : public PressureSolver {
     }
     for (auto& l : levels_) {
       const Eigen::Index m = l.a.rows();
-      l.inv_diag = l.a.diagonal().cwiseInverse();
+      l.s.assign(l.a);
+      l.inv_diag = l.s.diag.cwiseInverse();
       l.x.setZero(m);
       l.b.setZero(m);
       l.r.setZero(m);
@@ -80,8 +142,10 @@ class MultigridCg final : public PressureSolver {
       x.setZero();
       return {0, 0.0, true};
     }
-    const RowMatrix& a = levels_[0].a;
-    Eigen::VectorXd r = b - a * x, z(b.size()), p(b.size()), ap(b.size());
+    const Stencil& a = levels_[0].s;
+    Eigen::VectorXd r(b.size()), z(b.size()), p(b.size()), ap(b.size());
+    a.apply(x, r);
+    r = b - r;
     double rel = r.norm() / bnorm;
     if (rel <= tolerance_) return {0, rel, true};
     precondition(r, z);
@@ -89,7 +153,7 @@ class MultigridCg final : public PressureSolver {
     double rz = r.dot(z);
     int it = 0;
     while (it < max_iterations_) {
-      ap.noalias() = a * p;
+      a.apply(p, ap);
       const double alpha = rz / p.dot(ap);
       x += alpha * p;
       r -= alpha * ap;
@@ -112,15 +176,18 @@ class MultigridCg final : public PressureSolver {
   }
 
   // One Gauss-Seidel sweep over the rows, forward or backward.
+  template <int W>
+  static void sweep_width(Level& l, bool forward) {
+    const Eigen::Index m = l.x.size();
+    if (forward)
+      for (Eigen::Index row = 0; row < m; ++row)
+        l.x[row] = (l.b[row] - l.s.off<W>(row, l.x)) * l.inv_diag[row];
+    else
+      for (Eigen::Index row = m - 1; row >= 0; --row)
+        l.x[row] = (l.b[row] - l.s.off<W>(row, l.x)) * l.inv_diag[row];
+  }
   static void sweep(Level& l, bool forward) {
-    const Eigen::Index m = l.a.rows();
-    for (Eigen::Index s = 0; s < m; ++s) {
-      const Eigen::Index row = forward ? s : m - 1 - s;
-      double sum = l.b[row];
-      for (RowMatrix::InnerIterator it(l.a, row); it; ++it)
-        if (it.col() != row) sum -= it.value() * l.x[it.col()];
-      l.x[row] = sum * l.inv_diag[row];
-    }
+    l.s.width == 6 ? sweep_width<6>(l, forward) : sweep_width<0>(l, forward);
   }
 
   void vcycle(size_t k) {
@@ -131,14 +198,13 @@ class MultigridCg final : public PressureSolver {
     }
     l.x.setZero();
     sweep(l, true);
-    sweep(l, true);
-    l.r.noalias() = l.b - l.a * l.x;
+    l.s.apply(l.x, l.r);
+    l.r = l.b - l.r;
     Level& c = levels_[k + 1];
     c.b.setZero();
     for (Eigen::Index i = 0; i < l.r.size(); ++i) c.b[l.parent[size_t(i)]] += l.r[i];
     vcycle(k + 1);
     for (Eigen::Index i = 0; i < l.x.size(); ++i) l.x[i] += c.x[l.parent[size_t(i)]];
-    sweep(l, false);
     sweep(l, false);
   }
 
