@@ -27,7 +27,7 @@ NodeLink::NodeLink(Bus& bus, Role role, uint64_t grid_hash, uint64_t scene_hash)
       role_(role),
       grid_hash_(grid_hash),
       scene_hash_(scene_hash),
-      status_(bus),
+      status_(bus, Channel::exchange),
       commands_(bus) {}
 
 double NodeLink::wall_s() const {
@@ -51,7 +51,8 @@ void NodeLink::announce(NodeState state, uint64_t step, const Vec3& impulse,
   s.report = report;
   s.host = host_;
   s.pid = int32_t(::getpid());
-  status_.write(s);
+  status_.post_swapping(s);
+  if (state != NodeState::stepped) status_.flush();
 }
 
 void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<bool()>& ready,

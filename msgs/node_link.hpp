@@ -15,6 +15,7 @@
 #include "msgs/bus.hpp"
 #include "msgs/local_process.hpp"
 #include "msgs/messages.hpp"
+#include "msgs/threaded_publisher.hpp"
 #include "msgs/validate.hpp"
 
 namespace coflux::msgs {
@@ -71,7 +72,11 @@ class NodeLink {
   Role role_;
   std::string host_ = this_host();  // asked once: every status carries it
   uint64_t grid_hash_, scene_hash_;
-  Publisher<NodeStatus> status_;
+  // "stepped" goes out from a sender thread: written on the node's thread it cost the DEM
+  // 0.17 ms a step before its next exchange (the small write wakes the coupler onto the DEM's CPU;
+  // bench/coupling_overhead, 300 steps: 0.048 s). Every other state is flushed before announce()
+  // returns, so it follows what went before it and is out when a failing node exits.
+  ThreadedPublisher<NodeStatus> status_;
   Subscriber<StepCommand> commands_;
   std::vector<StepCommand> pending_;
   bool coupler_seen_ = false;
