@@ -33,6 +33,7 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
         "exchange leaves out (common/exchanged_fields.cpp does not know that effect)");
   if (scene.get_int("output.record_every") > 0) {
     record_out_ = std::make_unique<ParticleRecordCopy>(bus);
+    snapshots_ = std::make_unique<SnapshotWorker>();
   }
   // The fluid waits for the exchange's forces before it can step, so the exchange may take its
   // share of the cores too (the launcher gives each node half).
@@ -84,8 +85,8 @@ void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) 
   timing_.fields_write_s += since(tp);
   if (record_every_ > 0 && step % record_every_ == 0) {
     const auto ts = steady_clock::now();
-    // The snapshot is of the particles at t_k, so it is taken now; its copies go out once the
-    // step's own work is done (post_record_copies).
+    // The snapshot is of the particles at t_k, so it is taken by now (begun when they got there,
+    // or here); its copies go out once the step's own work is done (post_record_copies).
     take_snapshot(step, time);
     copies_due_ = true;
     timing_.snapshot_s += since(ts);
@@ -103,29 +104,20 @@ void DemNode::request_fluid_cells(uint64_t step) {
 
 void DemNode::post_record_copies() {
   if (!copies_due_) return;
+  snapshots_->wait();
   record_out_->post_swapping(out_, snapshot_);  // exchange() and take_snapshot() rebuild them
   copies_due_ = false;
 }
 
 void DemNode::take_snapshot(uint64_t step, double time) {
-  const Particles& p = solver_.particles();
-  const size_t n = p.size();
   snapshot_.header.run_id = link_.bus().run_id();
   snapshot_.header.grid_hash = grid_.hash();
   snapshot_.header.scene_hash = scene_.hash();
   snapshot_.header.step = step;
   snapshot_.header.time = time;
-  snapshot_.count = uint32_t(n);
-  snapshot_.position.resize(3 * n);
-  snapshot_.velocity.resize(3 * n);
-  snapshot_.diameter.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    float* x = &snapshot_.position[3 * i];
-    float* v = &snapshot_.velocity[3 * i];
-    x[0] = float(p.x[i]), x[1] = float(p.y[i]), x[2] = float(p.z[i]);
-    v[0] = float(p.vx[i]), v[1] = float(p.vy[i]), v[2] = float(p.vz[i]);
-    snapshot_.diameter[i] = float(p.diameter[i]);
-  }
+  // Begun once the particles reached t_k (after the last step's preparation); the first step's
+  // has no earlier moment.
+  if (!snapshots_->pending()) fill_snapshot(solver_.particles(), snapshot_);
 }
 
 void DemNode::run() {
@@ -195,6 +187,12 @@ void DemNode::run() {
     }
 
     auto t0 = steady_clock::now();
+    if (snapshots_) {  // the particles move from here
+      snapshots_->wait();
+      timing_.snapshot_s += since(t0);
+      timing_.publish_s += since(t0);
+      t0 = steady_clock::now();
+    }
     const Eigen::Vector3d impulse = solver_.advance(cmd.dt);
     timing_.advance_s += since(t0);
     timing_.solver_s += since(t0);
@@ -214,6 +212,13 @@ void DemNode::run() {
     post_record_copies();
     timing_.publish_s += since(t0);
     timing_.copies_s += since(t0);
+    if (record_every_ > 0 && k + 1 < steps && (k + 1) % record_every_ == 0) {
+      // The particles are at t_{k+1} and stay there until the next advance.
+      t0 = steady_clock::now();
+      snapshots_->begin(solver_.particles(), snapshot_);
+      timing_.publish_s += since(t0);
+      timing_.snapshot_s += since(t0);
+    }
 
     exchanged = false;
     if (!semi_implicit && k + 1 < steps && !msgs::checkpoint_due(k + 1, first, checkpoint_every)) {

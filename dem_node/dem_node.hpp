@@ -6,6 +6,7 @@
 #include "common/scene.hpp"
 #include "dem_node/dem_solver.hpp"
 #include "dem_node/particle_record_copy.hpp"
+#include "dem_node/snapshot_worker.hpp"
 #include "msgs/bus.hpp"
 #include "msgs/node_link.hpp"
 #include "msgs/node_options.hpp"
@@ -31,7 +32,8 @@ class DemNode {
   // The exchange of step `step`: the fluid forces at the particles from `in`, and the
   // ParticleFields (and snapshot, when recorded) out.
   void exchange(uint64_t step, double time, const msgs::FluidFields& in);
-  // Fills snapshot_ with the particles as they are (not sent yet).
+  // Fills snapshot_ with the particles as they are (not sent yet), or only its header when
+  // snapshots_ has begun its arrays.
   void take_snapshot(uint64_t step, double time);
   // Hands the coupler's copies of the last exchange (ParticleFields and snapshot) to their
   // sender thread. Called once the DEM's step and the next exchange's preparation are done, when
@@ -63,6 +65,7 @@ class DemNode {
   // then lies off its path.
   msgs::Subscriber<msgs::FluidFields> fluid_in_;
   msgs::ParticleSnapshot snapshot_;
+  std::unique_ptr<SnapshotWorker> snapshots_;  // after snapshot_, which it fills; when recording
   // The cells the next exchange reads from the fluid, asked for once the particles have moved
   // (explicit and one_way; semi_implicit reads u_f(t_k + dt) at two positions of the particles).
   // A request that comes too late costs nothing: the fluid then sends every cell.
