@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -222,8 +223,14 @@ std::vector<msgs::NodeStatus> Coupler::take_status() {
   }
   if (watch_processes_) check_local_processes(now);
   if (!lapsed_since_.empty()) {
-    // Every node's writer alive again: the lapse was a stall, not a death.
-    if (status_in_.alive_writers() >= instance_role_.size()) lapsed_since_.clear();
+    // Every node's writer alive again: the lapse was a stall, not a death. Asked only once every
+    // lapse is kLapseSettle old: Cyclone marks the lapsed instance (the invalid sample) before it
+    // lowers the reader's count of alive writers, so a count read at once can still hold the
+    // lapsed writer (seen: a SIGSTOPped DEM taken for a stall, never named, 1 run in ~20 under
+    // load).
+    const bool settled = std::all_of(lapsed_since_.begin(), lapsed_since_.end(),
+                                     [&](const auto& l) { return now - l.second >= kLapseSettle; });
+    if (settled && status_in_.alive_writers() >= instance_role_.size()) lapsed_since_.clear();
     for (const auto& [role, since] : lapsed_since_) {
       if (now - since <= kNodeGrace || reports_.count(role)) continue;
       const char* who = msgs::role_name(role);

@@ -78,7 +78,7 @@ class Coupler {
   // A node on a loaded machine can miss its 0.5 s DDS lease and come back. Its lapse counts as a
   // death once it has lasted kNodeGrace: a killed node is still named within lease + grace, about
   // 1.3 s, inside the 2 s the issue allows; a node that reported an error says why instead.
-  static constexpr std::chrono::milliseconds kNodeGrace{800};
+  static constexpr std::chrono::milliseconds kNodeGrace{800}, kLapseSettle{100};
   std::map<msgs::Role, std::chrono::steady_clock::time_point> lapsed_since_;
   // Each node's host and pid, from its status: a lapse of a node on this host is judged by its
   // process (msgs/local_process.hpp).

@@ -59,18 +59,13 @@ void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<
                          uint64_t first_step) {
   // A coupler that refuses the run (its peer's scene differs, say) stops it before this node is
   // ready, and may be gone by then: its stop, or its disappearance, ends the wait.
-  bool matched = false, greeted = false;
+  bool matched = false;
   const Expected e{bus_.run_id(), first_step, grid_hash_, 0, {}, {}};
   const bool ok = wait_until(bus_, timeout, [&] {
     if (interrupted()) throw LinkError("interrupted before the run started");
-    for (auto& s : commands_.take()) {
-      if (!s.valid) continue;
+    for (auto& s : take_commands()) {
       if (auto why = check(s.data, e); !why.empty()) {
         spdlog::warn("dropped a StepCommand: {}", why);
-        continue;
-      }
-      if (s.data.command == Command::hello) {
-        greeted = true;  // the coupler's commands reach this node from now on without delay
         continue;
       }
       if (s.data.command == Command::stop)
@@ -86,7 +81,8 @@ void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<
       if (now - *coupler_lapsed_since_ > kCouplerGrace)
         throw LinkError("the coupler left before the run started (see its log)");
     }
-    return status_.matched_readers() >= 1 && commands_.matched_writers() >= 1 && greeted && ready();
+    return status_.matched_readers() >= 1 && commands_.matched_writers() >= 1 && greeted_ &&
+           ready();
   });
   coupler_lapsed_since_.reset();
   if (!ok)
@@ -94,6 +90,19 @@ void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<
                     " s (is the coupler running with the same run id and DDS configuration?)");
   coupler_seen_ = true;
   announce(NodeState::ready, first_step);
+}
+
+std::vector<Sample<StepCommand>> NodeLink::take_commands() {
+  auto samples = commands_.take();
+  std::erase_if(samples, [&](const Sample<StepCommand>& s) {
+    if (!s.valid) return true;
+    if (s.data.command != Command::hello) return false;
+    // The coupler's commands reach this node from now on without delay; greetings still in
+    // flight after the handshake are dropped here too.
+    if (s.data.header.run_id == bus_.run_id()) greeted_ = true;
+    return true;
+  });
+  return samples;
 }
 
 int NodeLink::coupler_pid_from_env() {
@@ -137,8 +146,7 @@ StepCommand NodeLink::next_command(uint64_t expected, std::chrono::milliseconds 
   std::optional<StepCommand> found;
   const Expected e{bus_.run_id(), expected, grid_hash_, 0, {}, {}};
   auto take = [&] {
-    for (auto& s : commands_.take()) {
-      if (!s.valid || s.data.command == Command::hello) continue;  // greetings still in flight
+    for (auto& s : take_commands()) {
       // A stop of this run ends it whatever step it names: a coupler interrupted while this node
       // was already a step further names the steps it saw done.
       Expected for_this = e;
@@ -188,8 +196,8 @@ bool NodeLink::wait_for(const std::function<bool()>& done, std::chrono::millisec
     // A stop while waiting means the coupler has given up on this step (another node failed), or,
     // for work done ahead, that the run is over.
     bool stopped = false;
-    for (auto& s : commands_.take())
-      if (s.valid && s.data.header.run_id == bus_.run_id() && s.data.command != Command::hello) {
+    for (auto& s : take_commands())
+      if (s.data.header.run_id == bus_.run_id()) {
         if (s.data.command == Command::stop && stop_fails)
           throw LinkError("the coupler stopped the run while this node waited for " + what);
         stopped = stopped || s.data.command == Command::stop;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "msgs/bus.hpp"
 #include "msgs/local_process.hpp"
@@ -65,6 +66,9 @@ class NodeLink {
 
  private:
   void check_coupler();
+  // The coupler's valid commands, less its greetings (Command::hello), which set greeted_.
+  std::vector<Sample<StepCommand>> take_commands();
+  bool greeted_ = false;
   bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds timeout,
                 const std::string& what, bool stop_fails);
 
