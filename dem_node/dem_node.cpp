@@ -83,7 +83,7 @@ void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) 
   out_.solid_volume = sums.solid_volume;
   fields_out_.post(out_);  // a copy: out_ is also the record's
   timing_.fields_write_s += since(tp);
-  if (record_every_ > 0 && step % record_every_ == 0) {
+  if (recorded(step)) {
     const auto ts = steady_clock::now();
     // The snapshot is of the particles at t_k, so it is taken by now (begun when they got there,
     // or here); its copies go out once the step's own work is done (post_record_copies).
@@ -212,7 +212,7 @@ void DemNode::run() {
     post_record_copies();
     timing_.publish_s += since(t0);
     timing_.copies_s += since(t0);
-    if (record_every_ > 0 && k + 1 < steps && (k + 1) % record_every_ == 0) {
+    if (k + 1 < steps && recorded(k + 1)) {
       // The particles are at t_{k+1} and stay there until the next advance.
       t0 = steady_clock::now();
       snapshots_->begin(solver_.particles(), snapshot_);

@@ -51,6 +51,7 @@ class DemNode {
     double fields_write_s = 0, snapshot_s = 0, command_wait_s = 0, copies_s = 0;
   } timing_;
   uint64_t record_every_ = 0;
+  bool recorded(uint64_t step) const { return record_every_ > 0 && step % record_every_ == 0; }
   bool copies_due_ = false;    // the last exchange's record copies are still to be posted
   ExchangedFields exchanged_;  // which optional arrays FluidFields and ParticleFields carry
   msgs::ParticleFields out_;
