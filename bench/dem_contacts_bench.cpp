@@ -1,7 +1,7 @@
 // DEM contact throughput: wall time per substep of the contact pipeline (neighbour list, pair and
 // wall forces, integration) for N settling 2 mm beads in a walled box, on 1 and 2 threads.
 // Prints one line per (N, threads): microseconds per substep, per particle-substep, contacts and
-// neighbour rebuilds. The 20,000 case is the paper's 42.3 mm bed (REFERENCE.md: about 20,100).
+// neighbour rebuilds. The 20,000 case is the paper's 42.3 mm bed (docs/reference.md: about 20,100).
 //
 //   build/bin/dem_contacts_bench                  # N = 2000 and 20000, Hertz-Mindlin
 //   build/bin/dem_contacts_bench --n 5000 --model linear_spring_dashpot --steps 400

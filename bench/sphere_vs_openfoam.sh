@@ -2,7 +2,7 @@
 # sphere_vs_openfoam.sh [OUT.csv]: the fixed sphere at Re 20 and 100, coflux against OpenFOAM 1912,
 # one CSV line per run to stdout and to OUT.csv (default bench-results/sphere_vs_openfoam.csv):
 #   code,variant,re,cd,rel_error,wall_s
-# rel_error is against the standard drag curve (REFERENCE.md, Clift, Grace & Weber: 24/Re (1 +
+# rel_error is against the standard drag curve (docs/reference.md, Clift, Grace & Weber: 24/Re (1 +
 # 0.1935 Re^0.6305) for 20 <= Re <= 260); wall_s is the wall time of the whole run (mesh included
 # for OpenFOAM; both stages of --coarse-first for coflux).
 #   coflux    build/bin/sphere_drag_bench on launch/scenes/sphere_drag.toml (the vans solver of

@@ -1,5 +1,5 @@
 #pragma once
-// The coupling grid (DESIGN.md): uniform Cartesian cells, cell-centred fields flattened as
+// The coupling grid (docs/protocol.md): uniform Cartesian cells, cell-centred fields flattened as
 // i + nx*(j + ny*k). Its hash travels in every message so that two nodes on different grids are
 // refused before the first exchange. A resolved flow without particles may stretch it per axis
 // (common/graded_axis.hpp): then `faces` holds each axis's face coordinates, and spacing(),

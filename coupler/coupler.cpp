@@ -24,6 +24,15 @@ using msgs::Role;
 namespace {
 const Role kNodes[] = {Role::fluid, Role::dem};
 
+// coupling.balance_tolerance, or the scheme's own: in semi_implicit the fluid takes the drag
+// implicitly on its faces and the particles at their own positions, two discretizations of one
+// force that differ within an interval (docs/protocol.md, "The momentum audit"); there the check
+// catches a lost side or a sign, and the hand-back balances the sum.
+double balance_tolerance(const scene::Scene& s) {
+  if (s.has("coupling.balance_tolerance")) return s.get_double("coupling.balance_tolerance");
+  return s.get_string("coupling.scheme") == "semi_implicit" ? 0.5 : 1e-10;
+}
+
 milliseconds seconds_key(const scene::Scene& s, const char* key) {
   return milliseconds(int64_t(s.get_double(key) * 1000));
 }
@@ -41,7 +50,7 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
       balance_out_(bus),
       status_in_(bus),
       scheme_(scene.get_string("coupling.scheme")),
-      audit_(scheme_ != "one_way") {
+      audit_(scheme_ != "one_way", balance_tolerance(scene)) {
   checkpoint_every_ = uint64_t(scene.get_int("output.checkpoint_every"));
   checkpoint_dir_ = !opt_.checkpoint_dir.empty() ? opt_.checkpoint_dir
                     : opt_.out_dir.empty()       ? std::string()
@@ -290,6 +299,9 @@ void Coupler::handshake() {
     for (const auto& st : take_status()) {
       if (st.state != NodeState::ready) continue;
       const char* who = msgs::role_name(st.role);
+      if (st.protocol_version != msgs::kProtocolVersion)
+        refuse(fmt::format("refusing to start: {} speaks protocol {}, the coupler {}", who,
+                           st.protocol_version, msgs::kProtocolVersion));
       if (st.scene_hash != scene_.hash())
         refuse(
             fmt::format("refusing to start: {} runs scene {:016x} but the coupler has {:016x} (the "
@@ -331,7 +343,9 @@ void Coupler::release(uint64_t k, double t, double dt, const Eigen::Vector3d& so
   commands_.write(cmd);
 }
 
-void Coupler::await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& on_fluid) {
+BalanceAudit::Interval Coupler::await(uint64_t k) {
+  BalanceAudit::Interval got;
+  auto v3 = [](const msgs::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); };
   std::set<Role> stepped;
   std::map<Role, double> step_solver_s, step_exchange_s;
   const auto deadline = seconds_key(scene_, "coupling.step_deadline");
@@ -341,8 +355,14 @@ void Coupler::await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& 
     for (auto& st : take_status()) statuses.push_back(std::move(st));
     for (const auto& st : statuses) {
       if (st.state != NodeState::stepped || st.step != k) continue;
-      const Eigen::Vector3d imp(st.impulse[0], st.impulse[1], st.impulse[2]);
-      (st.role == Role::dem ? on_particles : on_fluid) = imp;
+      if (st.role == Role::dem) {
+        got.particles = v3(st.impulse);
+        got.deferred = v3(st.impulse_deferred);
+      } else {
+        got.fluid = v3(st.impulse);
+        got.boundary = v3(st.impulse_boundary);
+        got.source = v3(st.source_applied);
+      }
       stepped.insert(st.role);
       step_solver_s[st.role] = st.solver_s - timing_.solver_s[st.role];
       timing_.solver_s[st.role] = st.solver_s;
@@ -363,6 +383,28 @@ void Coupler::await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& 
   const double f = step_solver_s[Role::fluid], d = step_solver_s[Role::dem];
   const double x = step_exchange_s[Role::dem];  // the fluid's step starts once this is done
   timing_.solver_critical_s += scheme_ == "semi_implicit" ? f + d : std::max(x + f, d);
+  return got;
+}
+
+void Coupler::check_balance(uint64_t k) const {
+  const bool interval = audit_.interval_exceeded();
+  if (!interval && !audit_.cumulative_exceeded()) return;
+  const auto& i = audit_.last();
+  auto v = [](const Eigen::Vector3d& x) {
+    return fmt::format("({:.9g}, {:.9g}, {:.9g})", x.x(), x.y(), x.z());
+  };
+  if (interval)
+    throw RunFailure(fmt::format(
+        "Newton's third law broken at step {}: the particles took {} N s from the fluid, the "
+        "fluid's equations {} and its boundaries {}; relative imbalance {:.3g} exceeds "
+        "coupling.balance_tolerance = {:.3g}",
+        k, v(i.particles), v(i.fluid), v(i.boundary), audit_.last_rel(), audit_.tolerance()));
+  throw RunFailure(fmt::format(
+      "Newton's third law broken over steps 0 to {}: the particles took {} N s in all, the fluid "
+      "{} (hand-backs included); relative imbalance {:.3g} exceeds coupling.balance_tolerance = "
+      "{:.3g}",
+      k, v(audit_.cum_particles()), v(audit_.cum_fluid()), audit_.cumulative_rel(),
+      audit_.tolerance()));
 }
 
 void Coupler::write_checkpoint_file(uint64_t k, double t) {
@@ -440,8 +482,7 @@ int Coupler::run() {
     auto t0 = steady_clock::now();
     for (uint64_t k = first_step_; k < n; ++k) {
       const double t = double(k) * dt;
-      Eigen::Vector3d on_p, on_f;
-      await(k, on_p, on_f);
+      const BalanceAudit::Interval got = await(k);
       const auto t1 = steady_clock::now();
       // Before the audit takes step k: the checkpoint holds the state at t_k, and every step
       // before k is recorded (the record's length is that of steps < k).
@@ -450,14 +491,19 @@ int Coupler::run() {
         write_checkpoint_file(k, t);
       }
       const auto t2 = steady_clock::now();
-      const Eigen::Vector3d source = audit_.add(on_p, on_f);
+      const Eigen::Vector3d source = audit_.add(got);
       steps_done_ = k + 1;
       sim_time_ = double(k + 1) * dt;
 
       msgs::Balance b;
       b.header = {bus_.run_id(), k, t, grid_hash_, scene_.hash()};
-      b.impulse_particles = {on_p.x(), on_p.y(), on_p.z()};
-      b.impulse_fluid = {on_f.x(), on_f.y(), on_f.z()};
+      auto w3 = [](const Eigen::Vector3d& v) { return msgs::Vec3{v.x(), v.y(), v.z()}; };
+      b.impulse_particles = w3(got.particles);
+      b.impulse_fluid = w3(got.fluid);
+      b.impulse_boundary = w3(got.boundary);
+      b.source_applied = w3(got.source);
+      b.impulse_deferred = w3(got.deferred);
+      b.tolerance = audit_.tolerance();
       b.rel_imbalance = audit_.last_rel();
       b.cum_impulse_particles = {audit_.cum_particles().x(), audit_.cum_particles().y(),
                                  audit_.cum_particles().z()};
@@ -465,6 +511,14 @@ int Coupler::run() {
                              audit_.cum_fluid().z()};
       b.cum_rel_imbalance = audit_.cumulative_rel();
       balance_out_.write(b);
+      if (audit_.interval_exceeded() || audit_.cumulative_exceeded()) {
+        // The step that broke the law is recorded before the run ends on it.
+        if (record_) {
+          pending_.push_back({k, b});
+          wait_records(0);
+        }
+        check_balance(k);
+      }
       // The next step goes out before step k is recorded, without waiting for its fields: the
       // nodes compute while their copies arrive and the record thread compresses and writes, so
       // the record costs wall time only when it falls kRecordLag steps behind.
@@ -534,6 +588,8 @@ void Coupler::write_result(const std::string& status, const std::string& error) 
       {"max_rel_imbalance", audit_.max_rel()},
       {"cumulative_rel_imbalance", audit_.cumulative_rel()},
       {"enforced", audit_.enforcing()},
+      {"tolerance", audit_.tolerance()},
+      {"deferred_at_end", {audit_.deferred().x(), audit_.deferred().y(), audit_.deferred().z()}},
       {"cum_impulse_particles",
        {audit_.cum_particles().x(), audit_.cum_particles().y(), audit_.cum_particles().z()}},
       {"cum_impulse_fluid",

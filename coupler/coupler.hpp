@@ -45,7 +45,10 @@ class Coupler {
   // Sends step k's command (checkpoint: asking both nodes for a checkpoint first).
   void release(uint64_t k, double t, double dt, const Eigen::Vector3d& source, bool checkpoint);
   // Until both nodes have reported step k and its fields for the record are in.
-  void await(uint64_t k, Eigen::Vector3d& on_particles, Eigen::Vector3d& on_fluid);
+  BalanceAudit::Interval await(uint64_t k);
+  // Ends the run (RunFailure) when the audit's last interval or its cumulative exchange is beyond
+  // coupling.balance_tolerance, naming the step and the impulses.
+  void check_balance(uint64_t k) const;
   void write_checkpoint_file(uint64_t k, double t);
   // Takes the nodes' copies of the recorded samples, validated like the nodes do: of a step the
   // record still waits for, up to the one after the last step done.

@@ -27,8 +27,10 @@
 //                        count [S, 1] u64: N is the first snapshot's count; particles removed at an
 //                        outlet shorten later rows, which hold count particles first and NaN after
 //   /balance/step        [K] u64, time [K] (s), one row per coupling step, recorded or not:
-//   /balance/impulse_particles, impulse_fluid, cum_impulse_particles, cum_impulse_fluid [K, 3] (N
-//   s) /balance/rel_imbalance, cum_rel_imbalance [K]
+//   /balance/impulse_particles, impulse_fluid, impulse_boundary, source_applied,
+//            impulse_deferred,
+//            cum_impulse_particles, cum_impulse_fluid [K, 3] (N s), rel_imbalance,
+//            cum_rel_imbalance [K] (docs/protocol.md, "The momentum audit")
 //
 // A resumed run (coflux run --resume) cuts every dataset back to its length at the checkpoint and
 // appends from there; the root attribute `resumed` gets a line per resume ("step K by run ID").

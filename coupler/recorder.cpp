@@ -92,8 +92,8 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
   h5::Group b = root.create_group("balance");
   sets_.emplace("/balance/step", b.create_rows_u64("step", {}));
   sets_.emplace("/balance/time", b.create_rows_double("time", {}));
-  for (const char* n :
-       {"impulse_particles", "impulse_fluid", "cum_impulse_particles", "cum_impulse_fluid"})
+  for (const char* n : {"impulse_particles", "impulse_fluid", "impulse_boundary", "source_applied",
+                        "impulse_deferred", "cum_impulse_particles", "cum_impulse_fluid"})
     sets_.emplace(std::string("/balance/") + n, b.create_rows_double(n, {3}));
   sets_.emplace("/balance/rel_imbalance", b.create_rows_double("rel_imbalance", {}));
   sets_.emplace("/balance/cum_rel_imbalance", b.create_rows_double("cum_rel_imbalance", {}));
@@ -209,6 +209,9 @@ void Recorder::add_balance(const msgs::Balance& b) {
   set("/balance/time").append(b.header.time);
   set("/balance/impulse_particles").append(v3(b.impulse_particles));
   set("/balance/impulse_fluid").append(v3(b.impulse_fluid));
+  set("/balance/impulse_boundary").append(v3(b.impulse_boundary));
+  set("/balance/source_applied").append(v3(b.source_applied));
+  set("/balance/impulse_deferred").append(v3(b.impulse_deferred));
   set("/balance/cum_impulse_particles").append(v3(b.cum_impulse_particles));
   set("/balance/cum_impulse_fluid").append(v3(b.cum_impulse_fluid));
   set("/balance/rel_imbalance").append(b.rel_imbalance);

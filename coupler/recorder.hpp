@@ -1,5 +1,5 @@
 #pragma once
-// The run record (DESIGN.md "Outputs"): every exchanged field at every recorded step, the
+// The run record (README "Running scenes"): every exchanged field at every recorded step, the
 // momentum balance of every step, the scene and the grid, the particle snapshots, in run.h5
 // (layout in record_layout.hpp), with run.xdmf beside it for ParaView. Like rosbag2, it stores
 // what went over the bus without interpreting it; the coupler hands it samples it has validated.

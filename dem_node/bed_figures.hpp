@@ -9,7 +9,7 @@
 //   bed_height_uniform: twice the particles' mean height above the floor: the height of the
 //     uniform bed with the same centre of mass (a uniform bed from 0 to H has its centres' mean at
 //     H / 2). Unlike the quantile it does not count the loose top layer, so it is the figure to
-//     hold against the 1-D balance of a homogeneous bed (REFERENCE.md).
+//     hold against the 1-D balance of a homogeneous bed (docs/reference.md).
 // Sampled once per coupling interval, averaged like the fluid's pressure drop
 // (common/plateaus.hpp): over the second half of a steady run, or of each plateau of a sweep.
 #include <nlohmann/json.hpp>

@@ -197,7 +197,10 @@ void DemNode::run() {
     timing_.advance_s += since(t0);
     timing_.solver_s += since(t0);
     link_.set_solver_s(timing_.solver_s, timing_.couple_s);
-    link_.announce(msgs::NodeState::stepped, k, {impulse.x(), impulse.y(), impulse.z()});
+    const Eigen::Vector3d& later = solver_.deferred_impulse();
+    link_.announce(
+        msgs::NodeState::stepped, k,
+        {{impulse.x(), impulse.y(), impulse.z()}, {}, {}, {later.x(), later.y(), later.z()}});
     // While the fluid still steps: the weights and porosity of the next exchange.
     t0 = steady_clock::now();
     solver_.prepare_coupling();

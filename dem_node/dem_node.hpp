@@ -1,6 +1,6 @@
 #pragma once
 // dem_node binds the particle solver to the bus: one class whose constructor wires the endpoints,
-// and run() the step protocol (DESIGN.md "One coupling step", explicit scheme).
+// and run() the step protocol (docs/protocol.md "One coupling step").
 #include "common/exchanged_fields.hpp"
 #include "common/grid.hpp"
 #include "common/scene.hpp"

@@ -390,7 +390,7 @@ void DemSolver::substep_forces(double h) {
   for (Effect* e : contact_effects_) e->add_contact_force(p_, substep_force_, h);
 }
 
-void DemSolver::kick(double h) {
+Eigen::Vector3d DemSolver::kick(double h) {
   const size_t n = p_.size();
   const double* added = added_mass_.empty() ? nullptr : added_mass_.data();
   auto kick_one = [&](size_t i) {
@@ -404,14 +404,31 @@ void DemSolver::kick(double h) {
     p_.wy[i] += inv_i * substep_force_.ty[i];
     p_.wz[i] += inv_i * substep_force_.tz[i];
   };
+  // The fluid forces' impulse as this kick applies it, particle by particle: the momentum audit's
+  // particle side, summed where it is integrated rather than taken from the exchanged sums.
+  double ix = 0, iy = 0, iz = 0;
   // An OpenMP if() clause still builds a team of one each time, which costs more than a small
   // system's whole loop: branch instead.
   if (n > kParallelParticles) {
-#pragma omp parallel for schedule(static)
-    for (size_t i = 0; i < n; ++i) kick_one(i);
+#pragma omp parallel for schedule(static) reduction(+ : ix, iy, iz)
+    for (size_t i = 0; i < n; ++i) {
+      kick_one(i);
+      ix += fluid_force_.fx[i], iy += fluid_force_.fy[i], iz += fluid_force_.fz[i];
+    }
   } else {
-    for (size_t i = 0; i < n; ++i) kick_one(i);
+    for (size_t i = 0; i < n; ++i) {
+      kick_one(i);
+      ix += fluid_force_.fx[i], iy += fluid_force_.fy[i], iz += fluid_force_.fz[i];
+    }
   }
+  return h * Eigen::Vector3d(ix, iy, iz);
+}
+
+Eigen::Vector3d DemSolver::held_impulse(double h) const {
+  double ix = 0, iy = 0, iz = 0;
+  for (size_t i = 0; i < p_.size(); ++i)
+    ix += fluid_force_.fx[i], iy += fluid_force_.fy[i], iz += fluid_force_.fz[i];
+  return h * Eigen::Vector3d(ix, iy, iz);
 }
 
 void DemSolver::drift(double h) {
@@ -438,8 +455,12 @@ void DemSolver::drift(double h) {
 Eigen::Vector3d DemSolver::advance(double dt) {
   const double h = dt / substeps_;
   // A held bed: the fluid forces of this interval were computed and exchanged in couple(); its
-  // support takes them, and nothing moves.
-  if (fixed_) substeps_done_ += uint64_t(substeps_);
+  // support takes them from the particles, and nothing moves.
+  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
+  if (fixed_) {
+    for (int s = 0; s < substeps_; ++s) impulse += held_impulse(h);
+    substeps_done_ += uint64_t(substeps_);
+  }
   if (!added_mass_.empty()) {
     vx0_ = p_.vx;
     vy0_ = p_.vy;
@@ -451,7 +472,7 @@ Eigen::Vector3d DemSolver::advance(double dt) {
   // interval (Scheme 3); body and contact forces are evaluated every substep.
   for (int s = 0; s < substeps_ && !fixed_; ++s) {
     substep_forces(h);
-    kick(h);
+    impulse += kick(h);
     for (Effect* e : impulse_effects_) e->apply_impulses(p_, h);
     plane_.project(p_);
     drift(h);
@@ -462,14 +483,15 @@ Eigen::Vector3d DemSolver::advance(double dt) {
   bed_.sample(t_, p_);
   coupled_ = false;   // the next refresh_fluid_forces() needs a couple() first
   prepared_ = false;  // the particles moved
-  Eigen::Vector3d impulse = sums_.force_on_particles * dt;
   // The added inertia's share of the fluid force, -m_a dv: on the particles now, on the fluid
   // with the next exchange.
+  deferred_.setZero();
   for (size_t i = 0; i < added_mass_.size(); ++i) {
     const Eigen::Vector3d dp =
         added_mass_[i] *
         Eigen::Vector3d(p_.vx[i] - vx0_[i], p_.vy[i] - vy0_[i], p_.vz[i] - vz0_[i]);
     impulse -= dp;
+    deferred_ -= dp;
     vm_rx_[i] = dp.x() / dt;
     vm_ry_[i] = dp.y() / dt;
     vm_rz_[i] = dp.z() / dt;

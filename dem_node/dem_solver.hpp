@@ -70,7 +70,7 @@ class DemSolver {
   // an effect reads further than those (the Saffman lift's vorticity takes neighbours, across
   // periodic sides too): then it reads every cell.
   std::optional<std::pair<uint32_t, uint32_t>> fluid_cells_read();
-  // semi_implicit coupling (DESIGN.md "One coupling step"): after couple() with u_f(t_k) has given
+  // semi_implicit coupling (docs/protocol.md): after couple() with u_f(t_k) has given
   // the fluid eps, u_s and beta, recomputes every particle's fluid force from the fluid's
   // u_f(t_k + dt) with the same kernel weights and porosity, and the cell sums of those forces
   // (force_on_fluid, force_on_particles); advance() then uses these forces. Precondition: couple()
@@ -78,6 +78,9 @@ class DemSolver {
   const CellSums& refresh_fluid_forces(const FluidView& fluid);
   // Returns the impulse (N s) the fluid forces delivered to the particles over dt.
   Eigen::Vector3d advance(double dt);
+  // Of the last advance()'s impulse, the added mass's share (N s), whose reaction reaches the fluid
+  // only with the next exchange.
+  const Eigen::Vector3d& deferred_impulse() const { return deferred_; }
   // Threads for the exchange (couple(), refresh_fluid_forces()). dem_node gives it the fluid's
   // share of the cores too, as the fluid waits for these forces before it can step; 1 (the
   // default) keeps the serial order of the cell sums.
@@ -117,7 +120,10 @@ class DemSolver {
   // The forces that change every substep (body and contact), at the current state.
   void substep_forces(double h);
   // Velocity (and spin) update by h under the frozen fluid force and the substep forces.
-  void kick(double h);
+  // Returns the impulse (N s) of the fluid forces it gave the particles.
+  Eigen::Vector3d kick(double h);
+  // The same for a held bed, whose support takes the fluid forces.
+  Eigen::Vector3d held_impulse(double h) const;
   // Position update by h at the current velocities.
   void drift(double h);
   // Removes the particles whose centre has crossed an outlet face (an open boundary of the fluid
@@ -172,6 +178,7 @@ class DemSolver {
   // the next exchange (the fluid advances alongside, so it can only take it one interval late).
   std::vector<Effect*> added_mass_effects_;
   std::vector<double> added_mass_, vx0_, vy0_, vz0_, vm_rx_, vm_ry_, vm_rz_;
+  Eigen::Vector3d deferred_ = Eigen::Vector3d::Zero();
   double t_ = 0.0;
   uint64_t intervals_ = 0, substeps_done_ = 0;
   std::vector<std::string> metrics_;

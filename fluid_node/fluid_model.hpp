@@ -27,6 +27,16 @@ struct ParticleView {
   const double* beta = nullptr;            // 1 per cell
 };
 
+// What one interval put into the fluid, as the model's own discretization applied it (N s):
+// the particles' force on the faces the momentum equation solved, the part of that force a
+// boundary took instead (a face the equation does not solve: inlet, outlet, wall, column mask),
+// and the coupler's hand-back. docs/protocol.md, "The momentum audit".
+struct AppliedMomentum {
+  Eigen::Vector3d from_particles = Eigen::Vector3d::Zero();
+  Eigen::Vector3d boundary = Eigen::Vector3d::Zero();
+  Eigen::Vector3d source = Eigen::Vector3d::Zero();
+};
+
 class FluidModel {
  public:
   static constexpr const char* kind = "fluid model";
@@ -40,9 +50,9 @@ class FluidModel {
   // probe reads it (common/exchanged_fields.hpp): the gradient is the costlier half.
   virtual void velocity_field(std::vector<double>& velocity) const = 0;
   // Advance by dt with the particles' forces on the fluid and an extra momentum source (N s over
-  // the interval, the coupler's correction); returns the impulse (N s) the fluid received from
-  // the particles over dt.
-  virtual Eigen::Vector3d advance(double dt, const ParticleView& particles,
+  // the interval, the coupler's correction); returns what the model applied of both over dt,
+  // summed where it applied them.
+  virtual AppliedMomentum advance(double dt, const ParticleView& particles,
                                   const Eigen::Vector3d& momentum_source) = 0;
 
   virtual double density() const = 0;

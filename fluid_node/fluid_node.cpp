@@ -152,7 +152,7 @@ void FluidNode::run() {
                                                  in.force_on_fluid.data(), in.beta.data()};
     const Eigen::Vector3d ms(cmd.momentum_source[0], cmd.momentum_source[1],
                              cmd.momentum_source[2]);
-    const Eigen::Vector3d impulse = model_->advance(cmd.dt, view, ms);
+    const AppliedMomentum applied = model_->advance(cmd.dt, view, ms);
     const auto t1 = steady_clock::now();
     solver_s += duration<double>(t1 - t0).count();
     advance_s += duration<double>(t1 - t0).count();
@@ -160,7 +160,9 @@ void FluidNode::run() {
     // which step published the fields.
     publish(k + 1, double(k + 1) * cmd.dt);
     link_.set_solver_s(solver_s);
-    link_.announce(msgs::NodeState::stepped, k, {impulse.x(), impulse.y(), impulse.z()});
+    auto v3 = [](const Eigen::Vector3d& v) { return msgs::Vec3{v.x(), v.y(), v.z()}; };
+    link_.announce(msgs::NodeState::stepped, k,
+                   {v3(applied.from_particles), v3(applied.boundary), v3(applied.source)});
   }
   auto report = model_->report();
   pressure_drop_.report(report["metrics"]);

@@ -1,6 +1,6 @@
 #pragma once
 // fluid_node binds a fluid model to the bus: one class whose constructor wires the endpoints, and
-// run() the step protocol of the scene's coupling.scheme (DESIGN.md "One coupling step").
+// run() the step protocol of the scene's coupling.scheme (docs/protocol.md "One coupling step").
 #include <memory>
 
 #include "common/grid.hpp"

@@ -34,6 +34,14 @@ int main(int argc, char** argv) {
        "Cyclone DDS configuration (default: launch/cyclonedds-loopback.xml, loopback only)")
       ->check(CLI::ExistingFile);
   r->add_flag("--quiet", run.quiet, "No progress or summary on the terminal");
+  std::string fluid_program, dem_program;
+  auto* fp = r->add_option("--fluid-program", fluid_program,
+                           "A program of your own that takes fluid_node's place (it is given the "
+                           "same arguments; docs/protocol.md says what it must speak)")
+                 ->check(CLI::ExistingFile);
+  r->add_option("--dem-program", dem_program, "The same for dem_node's place")
+      ->check(CLI::ExistingFile)
+      ->excludes(fp);
   std::string resume_dir;
   r->add_option("--resume", resume_dir,
                 "Continue the run in this folder from its latest complete checkpoint (same folder; "
@@ -73,7 +81,14 @@ int main(int argc, char** argv) {
   if (*pl) return coflux::launch::plot_run(plot);
   if (*st) return coflux::launch::run_study(study);
   if (*r && !resume_dir.empty()) return coflux::launch::resume_run(resume_dir, run);
-  if (*r) return coflux::launch::run_scene(run);
+  if (*r) {
+    for (const auto& [node, program] :
+         {std::pair{"fluid_node", fluid_program}, std::pair{"dem_node", dem_program}})
+      if (!program.empty())
+        run.stand_in = coflux::launch::StandIn{
+            node, std::filesystem::absolute(program).string(), {}, /*as_node=*/true};
+    return coflux::launch::run_scene(run);
+  }
   if (*rp) return coflux::launch::replay_run(replay);
   if (*keys) {
     for (const auto& k : coflux::scene::all_keys()) {

@@ -113,16 +113,24 @@ void Recording::snapshot(uint64_t row, msgs::ParticleSnapshot& out) const {
   out.count = uint32_t(out.diameter.size());
 }
 
-msgs::Vec3 Recording::impulse_fluid(uint64_t step) const {
-  std::vector<double> v;
-  file_.root().open_group("balance").open_dataset("impulse_fluid").read_row(step, v);
-  return to3(v);
+msgs::AppliedImpulse Recording::impulse_fluid(uint64_t step) const {
+  const h5::Group b = file_.root().open_group("balance");
+  auto row = [&](const char* name) {
+    std::vector<double> v;
+    b.open_dataset(name).read_row(step, v);
+    return to3(v);
+  };
+  return {row("impulse_fluid"), row("impulse_boundary"), row("source_applied")};
 }
 
-msgs::Vec3 Recording::impulse_particles(uint64_t step) const {
-  std::vector<double> v;
-  file_.root().open_group("balance").open_dataset("impulse_particles").read_row(step, v);
-  return to3(v);
+msgs::AppliedImpulse Recording::impulse_particles(uint64_t step) const {
+  const h5::Group b = file_.root().open_group("balance");
+  auto row = [&](const char* name) {
+    std::vector<double> v;
+    b.open_dataset(name).read_row(step, v);
+    return to3(v);
+  };
+  return {row("impulse_particles"), {}, {}, row("impulse_deferred")};
 }
 
 }  // namespace coflux::launch

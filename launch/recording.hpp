@@ -33,8 +33,8 @@ class Recording {
   void particle_fields(uint64_t row, msgs::ParticleFields& out) const;
   void snapshot(uint64_t row, msgs::ParticleSnapshot& out) const;
   // The impulses each side reported for coupling step `step` (N s).
-  msgs::Vec3 impulse_fluid(uint64_t step) const;
-  msgs::Vec3 impulse_particles(uint64_t step) const;
+  msgs::AppliedImpulse impulse_fluid(uint64_t step) const;
+  msgs::AppliedImpulse impulse_particles(uint64_t step) const;
 
  private:
   // Step and time of recorded row `row`, shared by every sample read back.

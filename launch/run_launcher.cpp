@@ -263,7 +263,8 @@ int run_scene(const RunRequest& req) {
     o->env["COFLUX_COUPLER_PID"] = std::to_string(coupler.pid());
   auto node_argv = [&](const std::string& node, SpawnOptions& o) {
     if (!req.stand_in || req.stand_in->node != node) return argv_of(node, checkpoint_args);
-    o.stdout_file = out + "/" + req.stand_in->program + ".log";
+    o.stdout_file = out + "/" + fs::path(req.stand_in->program).filename().string() + ".log";
+    if (req.stand_in->as_node) return argv_of(req.stand_in->program, checkpoint_args);
     return argv_of(req.stand_in->program, req.stand_in->args);
   };
   ChildProcess fluid(node_argv("fluid_node", fopt), fopt);

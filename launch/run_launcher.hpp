@@ -13,8 +13,11 @@ namespace coflux::launch {
 // same --run-id and scene arguments as the node, then `args`.
 struct StandIn {
   std::string node;     // "fluid_node" or "dem_node"
-  std::string program;  // in bin_dir
+  std::string program;  // in bin_dir, or a path
   std::vector<std::string> args;
+  // A side of the user's own (coflux run --fluid-program): it also gets the node's checkpoint
+  // arguments, as the node would.
+  bool as_node = false;
 };
 
 struct RunRequest {

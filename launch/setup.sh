@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian packages coflux needs (DESIGN.md "Dependencies") when any is missing.
+# Installs the Debian packages coflux needs (README "Quick start (fresh Debian 12)") when any is missing.
 # Safe to run again: it only calls apt-get when dpkg says a package is not installed.
 set -euo pipefail
 

@@ -22,7 +22,7 @@ int32_t check(int32_t rc, const char* what) {
   return rc;
 }
 
-// One QoS profile per topic (DESIGN.md, DDS-NOTES.md): lockstep data is reliable keep-all with a
+// One QoS profile per topic (docs/protocol.md): lockstep data is reliable keep-all with a
 // generous blocking time so a write waits rather than drops; the scene is transient-local so a
 // late joiner gets it; status and commands carry a short automatic liveliness lease so that the
 // death of a node is noticed within about a second.

@@ -1,6 +1,6 @@
 #pragma once
 // The only door to DDS. A Bus is one participant in the run's partition; Publisher<T> and
-// Subscriber<T> are typed endpoints with the QoS profile of their topic (bus_qos.cpp). Solvers
+// Subscriber<T> are typed endpoints with the QoS profile of their topic (bus.cpp). Solvers
 // and nodes include this header and messages.hpp, never dds.h.
 #include <chrono>
 #include <cstdint>

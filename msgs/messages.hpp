@@ -11,6 +11,10 @@ namespace coflux::msgs {
 
 using Vec3 = std::array<double, 3>;
 
+// The wire's version (docs/protocol.md, "Versions"): every Header and NodeStatus carries it, and a
+// sample or node of another version is refused with both numbers.
+inline constexpr uint32_t kProtocolVersion = 2;
+
 enum class Role : int32_t { coupler = 0, fluid = 1, dem = 2 };
 enum class NodeState : int32_t { starting = 0, ready = 1, stepped = 2, done = 3, error = 4 };
 // checkpoint: write the state at t_k to the checkpoint folder step_<k>
@@ -30,6 +34,7 @@ struct Header {
   double time = 0.0;
   uint64_t grid_hash = 0;
   uint64_t scene_hash = 0;
+  uint32_t protocol_version = kProtocolVersion;
 };
 
 struct Scene {
@@ -102,6 +107,14 @@ struct ParticleSnapshot {
   std::vector<float> diameter;  // 1 per particle
 };
 
+// A side's momentum for one interval as its own discretization applied it (NodeStatus).
+struct AppliedImpulse {
+  Vec3 on_equations{};  // N s: on the fluid's solved faces, or on the particles
+  Vec3 boundary{};      // N s of the particles' force a fluid boundary took
+  Vec3 source{};        // N s of the coupler's hand-back the fluid applied
+  Vec3 deferred{};      // N s of on_equations whose reaction reaches the fluid next interval
+};
+
 struct NodeStatus {
   std::string run_id;
   Role role = Role::coupler;
@@ -109,7 +122,14 @@ struct NodeStatus {
   uint64_t step = 0;
   uint64_t grid_hash = 0;
   uint64_t scene_hash = 0;
+  // N s, as each side's discretization applied it this interval (docs/protocol.md, "The momentum
+  // audit"): impulse on its own equations, impulse_boundary what a boundary took instead,
+  // source_applied the hand-back the fluid put in.
   Vec3 impulse{};
+  Vec3 impulse_boundary{};
+  Vec3 source_applied{};
+  Vec3 impulse_deferred{};
+  uint32_t protocol_version = kProtocolVersion;
   double wall_s = 0.0;
   double solver_s = 0.0;
   // The part of solver_s that computed fields the peer's step cannot start without (the DEM's
@@ -125,7 +145,11 @@ struct Balance {
   Header header;
   Vec3 impulse_particles{};
   Vec3 impulse_fluid{};
+  Vec3 impulse_boundary{};
+  Vec3 source_applied{};
+  Vec3 impulse_deferred{};
   double rel_imbalance = 0.0;
+  double tolerance = 0.0;
   Vec3 cum_impulse_particles{};
   Vec3 cum_impulse_fluid{};
   double cum_rel_imbalance = 0.0;

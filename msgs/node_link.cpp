@@ -34,7 +34,7 @@ double NodeLink::wall_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-void NodeLink::announce(NodeState state, uint64_t step, const Vec3& impulse,
+void NodeLink::announce(NodeState state, uint64_t step, const AppliedImpulse& impulse,
                         const std::string& message, const std::string& report) {
   NodeStatus s;
   s.run_id = bus_.run_id();
@@ -43,7 +43,10 @@ void NodeLink::announce(NodeState state, uint64_t step, const Vec3& impulse,
   s.step = step;
   s.grid_hash = grid_hash_;
   s.scene_hash = scene_hash_;
-  s.impulse = impulse;
+  s.impulse = impulse.on_equations;
+  s.impulse_boundary = impulse.boundary;
+  s.source_applied = impulse.source;
+  s.impulse_deferred = impulse.deferred;
   s.wall_s = wall_s();
   s.solver_s = solver_s_;
   s.exchange_solver_s = exchange_solver_s_;

@@ -1,5 +1,5 @@
 #pragma once
-// What every solver node shares in the step protocol (DESIGN.md "One coupling step"), in the
+// What every solver node shares in the step protocol (docs/protocol.md "One coupling step"), in the
 // manner of preCICE's small participant interface: announce a state, wait for the coupler's next
 // command, and wait for a peer's sample while watching that the coupler is still alive and that
 // the user has not pressed Ctrl-C. A node that loses the coupler stops with an error instead of
@@ -35,7 +35,7 @@ class NodeLink {
   NodeLink(Bus& bus, Role role, uint64_t grid_hash, uint64_t scene_hash);
 
   Bus& bus() { return bus_; }
-  void announce(NodeState state, uint64_t step, const Vec3& impulse = {},
+  void announce(NodeState state, uint64_t step, const AppliedImpulse& impulse = {},
                 const std::string& message = {}, const std::string& report = {});
 
   // Until the coupler and `ready()` (the node's own endpoint checks) are matched, then announces

@@ -45,7 +45,7 @@ inline bool checkpoint_due(uint64_t step, uint64_t first_step, uint64_t every) {
 uint64_t coupling_steps(const scene::Scene& s);
 
 // Large field samples: keep glibc from handing out fresh pages for every DDS buffer and from
-// returning them between steps (DDS-NOTES.md: first-touch page faults dominated 32 MiB round
+// returning them between steps (docs/protocol.md: first-touch page faults dominated 32 MiB round
 // trips). Call before the first Bus.
 void tune_allocator_for_large_samples();
 

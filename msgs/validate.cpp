@@ -40,9 +40,16 @@ std::string check_optional(const char* name, const std::vector<double>& v, size_
 
 }  // namespace
 
+std::string version_mismatch(uint32_t theirs) {
+  if (theirs == kProtocolVersion) return {};
+  return "protocol version " + std::to_string(theirs) + " (this side speaks " +
+         std::to_string(kProtocolVersion) + ")";
+}
+
 std::string check(const Header& h, const Expected& e) {
   if (h.run_id != e.run_id)
     return "foreign run id '" + h.run_id + "' (this run is '" + e.run_id + "')";
+  if (auto v = version_mismatch(h.protocol_version); !v.empty()) return v;
   if (h.step < e.step)
     return "stale step " + std::to_string(h.step) + " (expected " + std::to_string(e.step) + ")";
   if (h.step > e.step)
@@ -130,6 +137,7 @@ std::string check(const ParticleSnapshot& m, const Expected& e, uint32_t particl
 
 std::string check(const StepCommand& m, const Expected& e) {
   if (m.header.run_id != e.run_id) return "foreign run id '" + m.header.run_id + "'";
+  if (auto v = version_mismatch(m.header.protocol_version); !v.empty()) return v;
   if (m.header.step < e.step) return "stale step " + std::to_string(m.header.step);
   if (!(std::isfinite(m.dt) && m.dt > 0)) return "interval dt is not a positive number";
   if (m.command != Command::advance && m.command != Command::checkpoint &&

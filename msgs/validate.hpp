@@ -1,6 +1,6 @@
 #pragma once
-// Checks every received sample before a node uses it (DESIGN.md: "Nodes reject a sample with the
-// wrong run id, step, grid hash, array length or a non-finite value, and say why"). Each check
+// Checks every received sample before a node uses it (docs/protocol.md: "Nodes reject a sample with
+// the wrong run id, step, grid hash, array length or a non-finite value, and say why"). Each check
 // returns an empty string for a good sample and the reason otherwise.
 #include <cstdint>
 #include <string>
@@ -20,6 +20,8 @@ struct Expected {
   CellRange needed;
 };
 
+// Empty when `theirs` is this build's kProtocolVersion, else why a peer of it is refused.
+std::string version_mismatch(uint32_t theirs);
 std::string check(const Header& h, const Expected& e);
 std::string check(const FluidFields& m, const Expected& e);
 std::string check(const ParticleFields& m, const Expected& e);

@@ -55,6 +55,7 @@ inline void to_wire(const Header& h, coflux_wire_Header& w) {
   w.time = h.time;
   w.grid_hash = h.grid_hash;
   w.scene_hash = h.scene_hash;
+  w.protocol_version = h.protocol_version;
 }
 inline void from_wire(const coflux_wire_Header& w, Header& h) {
   h.run_id = own(w.run_id);
@@ -62,6 +63,7 @@ inline void from_wire(const coflux_wire_Header& w, Header& h) {
   h.time = w.time;
   h.grid_hash = w.grid_hash;
   h.scene_hash = w.scene_hash;
+  h.protocol_version = w.protocol_version;
 }
 
 }  // namespace wire
@@ -265,6 +267,10 @@ struct WireTraits<NodeStatus> {
     w.grid_hash = m.grid_hash;
     w.scene_hash = m.scene_hash;
     wire::copy3(m.impulse, w.impulse);
+    wire::copy3(m.impulse_boundary, w.impulse_boundary);
+    wire::copy3(m.source_applied, w.source_applied);
+    wire::copy3(m.impulse_deferred, w.impulse_deferred);
+    w.protocol_version = m.protocol_version;
     w.wall_s = m.wall_s;
     w.solver_s = m.solver_s;
     w.exchange_solver_s = m.exchange_solver_s;
@@ -281,6 +287,10 @@ struct WireTraits<NodeStatus> {
     m.grid_hash = w.grid_hash;
     m.scene_hash = w.scene_hash;
     wire::copy3(w.impulse, m.impulse);
+    wire::copy3(w.impulse_boundary, m.impulse_boundary);
+    wire::copy3(w.source_applied, m.source_applied);
+    wire::copy3(w.impulse_deferred, m.impulse_deferred);
+    m.protocol_version = w.protocol_version;
     m.wall_s = w.wall_s;
     m.solver_s = w.solver_s;
     m.exchange_solver_s = w.exchange_solver_s;
@@ -301,7 +311,11 @@ struct WireTraits<Balance> {
     wire::to_wire(m.header, w.header);
     wire::copy3(m.impulse_particles, w.impulse_particles);
     wire::copy3(m.impulse_fluid, w.impulse_fluid);
+    wire::copy3(m.impulse_boundary, w.impulse_boundary);
+    wire::copy3(m.source_applied, w.source_applied);
+    wire::copy3(m.impulse_deferred, w.impulse_deferred);
     w.rel_imbalance = m.rel_imbalance;
+    w.tolerance = m.tolerance;
     wire::copy3(m.cum_impulse_particles, w.cum_impulse_particles);
     wire::copy3(m.cum_impulse_fluid, w.cum_impulse_fluid);
     w.cum_rel_imbalance = m.cum_rel_imbalance;
@@ -310,7 +324,11 @@ struct WireTraits<Balance> {
     wire::from_wire(w.header, m.header);
     wire::copy3(w.impulse_particles, m.impulse_particles);
     wire::copy3(w.impulse_fluid, m.impulse_fluid);
+    wire::copy3(w.impulse_boundary, m.impulse_boundary);
+    wire::copy3(w.source_applied, m.source_applied);
+    wire::copy3(w.impulse_deferred, m.impulse_deferred);
     m.rel_imbalance = w.rel_imbalance;
+    m.tolerance = w.tolerance;
     wire::copy3(w.cum_impulse_particles, m.cum_impulse_particles);
     wire::copy3(w.cum_impulse_fluid, m.cum_impulse_fluid);
     m.cum_rel_imbalance = w.cum_rel_imbalance;

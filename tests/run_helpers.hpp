@@ -1,10 +1,11 @@
 #pragma once
 // Helpers for the integration tests: run the real launcher (which starts the real coupler,
 // fluid_node and dem_node over DDS on loopback) and read what it produced.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -106,9 +107,9 @@ inline RunResult run(const std::vector<std::string>& args, const std::string& ou
   return finish_run(*p, out, timeout);
 }
 
-// Terminal velocity of the paper's drag law, from its formula alone (REFERENCE.md), by bisection
-// on  C_D(Re) pi rho_f d^2 v^2 / 8 * eps^(-mn) = (rho_p - rho_f) g pi d^3 / 6,
-// Re = eps rho_f d v / mu. Written apart from the solver's code on purpose.
+// Terminal velocity of the paper's drag law, from its formula alone (docs/reference.md), by
+// bisection on  C_D(Re) pi rho_f d^2 v^2 / 8 * eps^(-mn) = (rho_p - rho_f) g pi d^3 / 6, Re = eps
+// rho_f d v / mu. Written apart from the solver's code on purpose.
 inline double paper_terminal_velocity(double d, double rho_p, double rho_f, double mu, double g,
                                       double eps, double mn) {
   const double pi = std::numbers::pi;

@@ -60,7 +60,8 @@ TEST(SettlingSphere, ShippedSceneAsItIs) {
   const double eps = 1.0 - std::numbers::pi * 8e-9 / 6.0 / 8e-6;
   const double expected = paper_terminal_velocity(2e-3, 2442, 1000, 1e-3, 9.81, eps, 4.7);
   EXPECT_NEAR(r.summary["metrics"]["terminal_velocity"].get<double>(), expected, 0.005 * expected);
-  // Independent of the drag law: the free-settling value REFERENCE.md quotes for glass in water.
+  // Independent of the drag law: the free-settling value docs/reference.md quotes for glass in
+  // water.
   EXPECT_NEAR(expected, 0.261, 0.002);
 }
 

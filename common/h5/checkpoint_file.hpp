@@ -1,5 +1,5 @@
 #pragma once
-// One side's checkpoint as a self-describing HDF5 file (DESIGN.md "Checkpoints"), written by
+// One side's checkpoint as a self-describing HDF5 file (docs/protocol.md "Checkpoint"), written by
 // fluid_node, dem_node and the coupler into RUN_DIR/checkpoints/step_<K>/<role>.h5:
 //
 //   /          attributes format ("coflux-checkpoint 1"), role ("fluid", "dem", "coupler"),

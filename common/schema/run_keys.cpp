@@ -52,6 +52,12 @@ void add_run_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .gt(0)
               .or_default("60.0")
               .in("s"),
+          Key("coupling.balance_tolerance", K::Double,
+              "largest relative imbalance of the exchanged momentum, per interval and in all, "
+              "before the run ends with an error (default 1e-10; 0.5 in semi_implicit, whose two "
+              "drags are discretized apart: docs/protocol.md, \"The momentum audit\")")
+              .gt(0)
+              .le(1),
 
           Key("gravity.g", K::Vec3, "gravitational acceleration")
               .or_default("[0.0, 0.0, -9.81]")

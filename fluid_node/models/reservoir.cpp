@@ -42,7 +42,9 @@ class Reservoir final : public FluidModel {
       for (int a = 0; a < 3; ++a) velocity[3 * c + a] = u_[a];
   }
 
-  Eigen::Vector3d advance(double dt, const ParticleView& p,
+  // A reservoir solves no momentum equation: the particles' force and the hand-back go to its
+  // far boundary, which holds the flow as prescribed. Both are reported as the boundary's.
+  AppliedMomentum advance(double dt, const ParticleView& p,
                           const Eigen::Vector3d& momentum_source) override {
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
     const size_t n = grid_.cells();
@@ -52,7 +54,10 @@ class Reservoir final : public FluidModel {
     received_ += f * dt;
     corrections_ += momentum_source;
     ++intervals_;
-    return f * dt;
+    AppliedMomentum a;
+    a.boundary = f * dt;
+    a.source = momentum_source;
+    return a;
   }
 
   // Prescribed flow: only the counters of what it received carry over.

@@ -3,7 +3,7 @@
 of one column that differ in the drag law's m·n (or in the law), with the references each is
 judged by:
 
-  * the 1-D homogeneous-bed balance of each run's own drag law (REFERENCE.md): a bead at rest in
+  * the 1-D homogeneous-bed balance of each run's own drag law (docs/reference.md): a bead at rest in
     a uniform bed at superficial velocity U, whose drag at the slip U/ε carries its buoyant
     weight, gives ε(U); a coupled run must land on its own law's curve;
   * Richardson–Zaki, U = v_i ε^n, with Garside & Al-Dibouni's n and the wall correction

@@ -14,7 +14,7 @@ and, when the scene's inlet velocity follows a time table (fluid.inlet_table):
 
 --csv FILE writes the time series it plots (step, t, pressure drop, bed height).
 
-The reference formulas (drag laws, correlations) are written here from REFERENCE.md on purpose,
+The reference formulas (drag laws, correlations) are written here from docs/reference.md on purpose,
 apart from the solver's C++: a plot that reused the solver's code could not show it wrong.
 Debian's python3-h5py, python3-matplotlib and python3-numpy; run with /usr/bin/python3.
 """
@@ -222,7 +222,7 @@ def kinetic_energy(run):
 
 
 # ----------------------------------------------------------------------------------------------
-# Reference curves (REFERENCE.md), written from the formulas
+# Reference curves (docs/reference.md, "Drag laws", "Correlations"), written from the formulas
 
 
 def cd_schiller_naumann(re):
@@ -232,7 +232,7 @@ def cd_schiller_naumann(re):
 
 def drag_force(law, eps, slip, d, rho_f, mu, mn):
     """Drag on a particle at rest in a uniform bed of porosity eps, the fluid's interstitial
-    velocity `slip` (N); each law's formula as its paper gives it (REFERENCE.md)."""
+    velocity `slip` (N); each law's formula as its paper gives it (docs/reference.md)."""
     re = eps * rho_f * d * slip / mu  # particle Reynolds number of the superficial slip
     if law == "paper":
         return cd_schiller_naumann(re) * math.pi * rho_f * d * d * slip * slip / 8.0 * eps ** (-mn)

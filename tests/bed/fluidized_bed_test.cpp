@@ -1,7 +1,7 @@
 // The default scene end to end (real launcher, coupler, vans fluid_node and dem_node over DDS on
 // loopback): a two-way fluidized bed of 2,000 beads. Whatever the drag law, a fluidized bed's
 // pressure drop carries the buoyant weight of its particles per unit area (momentum conservation,
-// REFERENCE.md); the run's time-averaged pressure drop must land within 2% of it. The bed must
+// docs/reference.md); the run's time-averaged pressure drop must land within 2% of it. The bed must
 // also have expanded beyond its packed height and stayed bounded, and the exchanged momentum
 // must balance to round-off.
 #include <gtest/gtest.h>

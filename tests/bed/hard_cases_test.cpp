@@ -242,9 +242,10 @@ TEST(HardCases, ParticlesLeavingThroughTheOutletAreRemovedAndCounted) {
 // how a bed moves, not what holds it up: the mean pressure drop must be that of the same bed
 // without it within 0.1%, and the buoyant weight (10.3 Pa) plus what the box's walls take from the
 // rising water, within 3% (the walls' share is 2.3% of so light a bed: 10.51 Pa both ways when
-// tried). The fluid takes each interval's reaction of the added inertia with the next exchange, so
-// what is unbalanced at the end is that last interval's share of N. (Eleven substeps: the lighter
-// bead's Hertz contact is shorter, 0.19 ms at 1 m/s.)
+// tried). The fluid takes each interval's reaction of the added inertia with the next exchange,
+// and the DEM says so (NodeStatus.impulse_deferred): the audit balances every interval to
+// round-off, and only the last interval's reaction is still owed at the end. (Eleven substeps: the
+// lighter bead's Hertz contact is shorter, 0.19 ms at 1 m/s.)
 TEST(HardCases, LightBeadsWithVirtualMassFluidizeStably) {
   auto light = [](bool virtual_mass) {
     return run({kBed, "--set", "particles.density=1050", "--set",
@@ -272,8 +273,9 @@ TEST(HardCases, LightBeadsWithVirtualMassFluidizeStably) {
   EXPECT_GT(r.summary["effects"]["dem"]["virtual_mass"]["calls"].get<uint64_t>(), 0u);
   EXPECT_LT(fluid_volume_slip(r.summary), 1e-6);
   const auto& b = r.summary["balance"];
-  EXPECT_LE(b["cumulative_rel_imbalance"].get<double>(),
-            2.0 * b["max_rel_imbalance"].get<double>() / 5000);
+  EXPECT_LE(b["max_rel_imbalance"].get<double>(), 1e-10);
+  EXPECT_LE(b["cumulative_rel_imbalance"].get<double>(), 1e-10);
+  EXPECT_GT(std::abs(b["deferred_at_end"][2].get<double>()), 0.0);
 }
 
 }  // namespace

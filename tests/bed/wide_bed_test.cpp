@@ -1,6 +1,6 @@
 // A wall-free fluidized bed (launch/scenes/wide_bed_periodic.toml: periodic in x and y for the
-// fluid and the particles) against REFERENCE.md's 1-D balance of the same drag law. With no walls
-// to lean on, a bead at rest in the mean carries its buoyant weight by drag alone at the slip
+// fluid and the particles) against docs/reference.md's 1-D balance of the same drag law. With no
+// walls to lean on, a bead at rest in the mean carries its buoyant weight by drag alone at the slip
 // U / eps, so the bed's porosity is the root of F_drag(eps, U / eps) = V_p (rho_p - rho_f) g and
 // its height H = N V_p / (A (1 - eps)). The run's bed_height_uniform (twice the beads' mean
 // height) must land within 3% of that H at four velocities, for the paper's law (m n = 3.0) and

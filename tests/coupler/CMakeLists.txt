@@ -46,3 +46,15 @@ endforeach()
 add_executable(bounded_worker_test bounded_worker_test.cpp)
 target_link_libraries(bounded_worker_test PRIVATE coflux_common GTest::gtest_main)
 gtest_discover_tests(bounded_worker_test)
+
+# The momentum audit's own test: a fluid_node that drops a known share of the particles' force.
+add_executable(leaky_fluid_node leaky_fluid_node.cpp ${CMAKE_SOURCE_DIR}/fluid_node/fluid_node.cpp)
+target_link_libraries(leaky_fluid_node PRIVATE coflux_fluid coflux_msgs)
+target_compile_definitions(leaky_fluid_node PRIVATE COFLUX_DROPPED_SHARE=1e-3)
+add_executable(audit_test audit_test.cpp)
+target_link_libraries(audit_test PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(audit_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
+                                              COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(audit_test coflux coupler fluid_node dem_node leaky_fluid_node)
+gtest_discover_tests(audit_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+                     DISCOVERY_TIMEOUT 30)

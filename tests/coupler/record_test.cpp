@@ -111,8 +111,10 @@ TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
     double sum_z = 0;
     for (size_t c = 0; c < fof.size() / 3; ++c) sum_z += fof[3 * c + 2];
     EXPECT_EQ(sum_z, -fp[2]);
-    // The DEM's impulse of the interval is its recorded force times dt, as the coupler audited it.
-    EXPECT_EQ(row(f, "/balance/impulse_particles", k)[2], fp[2] * kDt);
+    // The DEM's impulse of the interval is summed by its integrator, substep by substep, apart
+    // from the exchanged sums: the recorded force times dt, to round-off.
+    EXPECT_NEAR(row(f, "/balance/impulse_particles", k)[2], fp[2] * kDt,
+                1e-13 * std::abs(fp[2] * kDt));
   }
   const auto cum = row(f, "/balance/cum_impulse_particles", kSteps - 1);
   EXPECT_EQ(cum[2], r.summary["balance"]["cum_impulse_particles"][2].get<double>());

@@ -5,7 +5,7 @@
 // The paper's box, 24 d wide (a quarter: 12 d by 12 d, 24 d along the flow, the sphere in its
 // middle, slip sides), stretched: 8 cells per d in a core 0.75 d around the sphere's quarter and
 // 1.5 d along the flow, 18 x 18 x 36 cells in all. Re 20 from the free stream, 10 d/U of flow.
-// The standard drag curve (REFERENCE.md) gives C_D = 2.735; the staircase (inner) mask on this
+// The standard drag curve (docs/reference.md) gives C_D = 2.735; the staircase (inner) mask on this
 // grid settles at 2.557 (-6.5%), the interpolated wall at 2.795 (+2.2%; sphere_drag_bench, and
 // 2.788 on the finer far field of 23 x 23 x 46 cells).
 #include <gtest/gtest.h>
@@ -19,7 +19,7 @@
 namespace coflux::fluid::vans {
 namespace {
 
-constexpr double kStandardCurveRe20 = 2.735;  // REFERENCE.md's standard drag curve
+constexpr double kStandardCurveRe20 = 2.735;  // docs/reference.md's standard drag curve
 
 TEST(InterpolatedSphereWall, TheDragAt8CellsPerDiameterIsWithin3PercentOfTheStandardCurve) {
   test::VansScene sc = test::sphere_box(20, 8, 12, 12, 12, true);

@@ -5,7 +5,7 @@
 //     normal velocity, the tangential ghost equal to the inner value, zero flux), so the drag must
 //     agree to the pressure solver's tolerance.
 //  2. C_D at Re 20 on a cheap mesh (4 cells per diameter, a box 4 d wide, 8 d/U from the free
-//     stream) against the standard drag curve (REFERENCE.md), inner mask.
+//     stream) against the standard drag curve (docs/reference.md), inner mask.
 //  3. Smagorinsky in a uniform shear u_x = g z: |S| = g exactly on the MAC stencil (linear fields
 //     are differentiated exactly, the wall ghosts are exact for them), so nu_t = (C_s Delta)^2 g;
 //     and div(nu_t grad u) = 0, so the flow does not change.

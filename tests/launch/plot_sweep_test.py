@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """coflux_plot.py's fluidization analysis on a recording made up here with known answers, and its
-reference curves against the numbers REFERENCE.md computed.
+reference curves against the numbers docs/reference.md computed.
 
 The made-up run: a column (cylinder in a box, so the cell mask matters) whose pressure gradient
 holds the packed-bed Ergun drop below v_mf and the buoyant bed weight above, over an inlet table
@@ -38,12 +38,12 @@ class References(unittest.TestCase):
     def test_terminal_velocity_and_garside_n(self):
         vt = cp.terminal_velocity(D, RHO_P, RHO_F, MU, G)
         re_t = RHO_F * D * vt / MU
-        self.assertAlmostEqual(vt, 0.261, delta=0.0005)  # REFERENCE.md: 0.261 m/s, Re_t 522
+        self.assertAlmostEqual(vt, 0.261, delta=0.0005)  # docs/reference.md: 0.261 m/s, Re_t 522
         self.assertAlmostEqual(re_t, 522, delta=1.0)
         self.assertAlmostEqual(cp.garside_al_dibouni_n(re_t), 2.78, delta=0.005)
 
     def test_homogeneous_bed_of_the_paper_law(self):
-        # REFERENCE.md: m n = 3.0, eps0 = 0.4, U = 0.05 m/s -> eps ~ 0.59, H ~ 147 mm.
+        # docs/reference.md: m n = 3.0, eps0 = 0.4, U = 0.05 m/s -> eps ~ 0.59, H ~ 147 mm.
         eps = cp.homogeneous_bed_porosity("paper", 0.05, D, RHO_P, RHO_F, MU, G, 3.0)
         self.assertAlmostEqual(eps, 0.59, delta=0.005)
         self.assertAlmostEqual(100 * 0.6 / (1 - eps), 147, delta=1.0)

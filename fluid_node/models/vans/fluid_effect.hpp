@@ -26,17 +26,24 @@ struct MomentumTerms {
       : acceleration(make_face_field(m)),
         force(make_face_field(m)),
         beta(make_face_field(m)),
-        beta_us(make_face_field(m)) {}
+        beta_us(make_face_field(m)),
+        particle_force(make_face_field(m)) {}
   void clear() {
-    for (auto* f : {&acceleration, &force, &beta, &beta_us})
+    for (auto* f : {&acceleration, &force, &beta, &beta_us, &particle_force})
       for (auto& v : *f) std::fill(v.begin(), v.end(), 0.0);
     held.clear();
+    boundary_particle_force.setZero();
   }
   FaceField acceleration;      // m/s^2
   FaceField force;             // N/m^3
   FaceField beta;              // kg/(m^3 s), implicit drag coefficient
   FaceField beta_us;           // beta * solid velocity, N/m^3
   std::vector<HeldFace> held;  // faces set to a target after the update (no beta on them)
+  // The particles' force on the fluid, N/m^3, apart from `force` so that the solver can sum what
+  // its update applied of it (the momentum audit); and the part of it, N, that falls on faces the
+  // equation does not solve, which a boundary takes.
+  FaceField particle_force;
+  Eigen::Vector3d boundary_particle_force = Eigen::Vector3d::Zero();
 };
 
 class FluidEffect {

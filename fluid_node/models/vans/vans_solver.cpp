@@ -281,7 +281,7 @@ double VansSolver::stable_dt() const {
   return rate > 0.0 ? cfl_ / rate : std::numeric_limits<double>::infinity();
 }
 
-Eigen::Vector3d VansSolver::advance(double interval, const ParticleView& given,
+AppliedMomentum VansSolver::advance(double interval, const ParticleView& given,
                                     const Eigen::Vector3d& momentum_source) {
   ParticleView p = given;
   if (semi_implicit_ && reads_particles_ && p.force_on_fluid && p.beta && p.solid_velocity) {
@@ -297,7 +297,6 @@ Eigen::Vector3d VansSolver::advance(double interval, const ParticleView& given,
     p.force_on_fluid = non_drag_force_.data();
   }
   std::vector<double> eps_new(mac_.cells(), 1.0);
-  Eigen::Vector3d explicit_impulse = Eigen::Vector3d::Zero();
   if (reads_particles_) {
     if (p.porosity != nullptr)
       for (size_t c = 0; c < eps_new.size(); ++c) {
@@ -310,13 +309,6 @@ Eigen::Vector3d VansSolver::advance(double interval, const ParticleView& given,
   // The DEM's porosity is the void share of a cell's open volume; the fluid's is of the cell.
   if (column_shares_)
     for (size_t c = 0; c < eps_new.size(); ++c) eps_new[c] *= state_.column.share[c];
-  if (reads_particles_) {
-    if (p.force_on_fluid != nullptr)
-      for (size_t c = 0; c < eps_new.size(); ++c)
-        explicit_impulse +=
-            interval * Eigen::Vector3d(p.force_on_fluid[3 * c], p.force_on_fluid[3 * c + 1],
-                                       p.force_on_fluid[3 * c + 2]);
-  }
   if (intervals_ == 0) {
     eps_prev_ = eps_new;
     set_porosity(eps_new);
@@ -324,11 +316,12 @@ Eigen::Vector3d VansSolver::advance(double interval, const ParticleView& given,
     initial_fluid_volume_ = fluid_volume();  // the beads were there from the start
   }
   for (auto& e : effects_) e->begin_interval(p);
-  const double domain_volume = mac_.domain_volume();
-  const Eigen::Vector3d source_density = momentum_source / (interval * domain_volume);
-  const Eigen::Vector3d body = body_force_;
-  body_force_ += source_density;
+  // The hand-back is spread over the faces the equation solves, so that all of it is applied.
+  const Eigen::Vector3d solved = solved_face_volume();
+  for (int a = 0; a < 3; ++a)
+    source_density_[a] = solved[a] > 0.0 ? momentum_source[a] / (interval * solved[a]) : 0.0;
   interval_drag_impulse_.setZero();
+  applied_ = AppliedMomentum{};
 
   std::vector<double> eps_a(mac_.cells()), eps_b(mac_.cells());
   double tau = 0.0;
@@ -344,13 +337,25 @@ Eigen::Vector3d VansSolver::advance(double interval, const ParticleView& given,
     substep(dt, eps_a, eps_b);
     tau += dt;
   }
-  body_force_ = body;
+  source_density_.setZero();
   eps_prev_ = eps_new;
-  const Eigen::Vector3d impulse = explicit_impulse + interval_drag_impulse_;
-  received_ += impulse;
-  corrections_ += momentum_source;
+  applied_.from_particles += interval_drag_impulse_;
+  received_ += applied_.from_particles + applied_.boundary;
+  corrections_ += applied_.source;
   ++intervals_;
-  return impulse;
+  return applied_;
+}
+
+Eigen::Vector3d VansSolver::solved_face_volume() const {
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  for_each_solved_face(state_, [&](int a, int i, int j, int k, size_t) {
+    v[a] += face_volume(a, {i, j, k});
+  });
+  return v;
+}
+
+double VansSolver::face_volume(int a, const std::array<int, 3>& p) const {
+  return mac_.uniform ? mac_.uniform_cell_volume() : mac_.face_area(a, p) * mac_.gap(a, p[a]);
 }
 
 void VansSolver::step(double dt) { substep(dt, state_.eps, state_.eps); }
@@ -363,10 +368,19 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
   const double rho = state_.density;
   bool has_beta = false;
   if (implicit_effect_) implicit_start_ = state_.u;
-  for_each_solved_face(state_, [&](int a, int, int, int, size_t f) {
+  // What this update applies of the particles' force and of the hand-back is summed here, where it
+  // is applied: the momentum audit's fluid side.
+  Eigen::Vector3d particle_impulse = Eigen::Vector3d::Zero(),
+                  source_impulse = Eigen::Vector3d::Zero();
+  for_each_solved_face(state_, [&](int a, int i, int j, int k, size_t f) {
     const double rho_eps = rho * state_.eps_face[a][f];
+    const double vf = dt * face_volume(a, {i, j, k});
+    particle_impulse[a] += terms_.particle_force[a][f] * vf;
+    source_impulse[a] += source_density_[a] * vf;
     double u = state_.u[a][f] +
-               dt * (terms_.acceleration[a][f] + (terms_.force[a][f] + body_force_[a]) / rho_eps);
+               dt * (terms_.acceleration[a][f] + (terms_.force[a][f] + terms_.particle_force[a][f] +
+                                                  body_force_[a] + source_density_[a]) /
+                                                     rho_eps);
     double c = 1.0;
     if (terms_.beta[a][f] != 0.0) {
       c = 1.0 + dt * terms_.beta[a][f] / rho_eps;
@@ -377,6 +391,9 @@ void VansSolver::substep(double dt, const std::vector<double>& eps_start,
     state_.u[a][f] = u;
     has_beta = has_beta || c != 1.0;
   });
+  applied_.from_particles += particle_impulse;
+  applied_.source += source_impulse;
+  applied_.boundary += dt * terms_.boundary_particle_force;
   if (implicit_effect_) solve_implicit(dt);
   for (auto& h : terms_.held) {
     h.force_density =

@@ -42,7 +42,7 @@ class VansSolver final : public FluidModel {
   const char* name() const override { return "vans"; }
   void fields(std::vector<double>& velocity, std::vector<double>& pressure_gradient) const override;
   void velocity_field(std::vector<double>& velocity) const override;
-  Eigen::Vector3d advance(double dt, const ParticleView& particles,
+  AppliedMomentum advance(double dt, const ParticleView& particles,
                           const Eigen::Vector3d& momentum_source) override;
   double density() const override { return state_.density; }
   double viscosity() const override { return state_.viscosity; }
@@ -148,6 +148,11 @@ class VansSolver final : public FluidModel {
 
   Eigen::Vector3d received_ = Eigen::Vector3d::Zero(), corrections_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d interval_drag_impulse_ = Eigen::Vector3d::Zero();
+  // This interval's hand-back as a force density (N/m^3), and what the interval applied so far.
+  Eigen::Vector3d source_density_ = Eigen::Vector3d::Zero();
+  AppliedMomentum applied_;
+  Eigen::Vector3d solved_face_volume() const;  // m^3 of the solved faces' control volumes, per axis
+  double face_volume(int a, const std::array<int, 3>& p) const;
   double outflow_volume_ = 0.0, inlet_volume_ = 0.0, max_divergence_ = 0.0, last_divergence_ = 0.0,
          max_cfl_ = 0.0;
   // The fluid volume at the first exchange: what it is now plus what left through the boundaries
