@@ -50,11 +50,13 @@ set(COFLUX_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(common)
 add_subdirectory(msgs)
+add_subdirectory(participant)
 add_subdirectory(fluid_node)
 add_subdirectory(dem_node)
 add_subdirectory(coupler)
 add_subdirectory(launch)
 add_subdirectory(bench)
+add_subdirectory(examples)
 
 enable_testing()
 add_subdirectory(tests)

@@ -23,4 +23,4 @@ target_include_directories(coflux_fluid PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(coflux_fluid PUBLIC coflux_common coflux_h5 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX spdlog::spdlog)
 
 add_executable(fluid_node main.cpp fluid_node.cpp)
-target_link_libraries(fluid_node PRIVATE coflux_fluid coflux_msgs)
+target_link_libraries(fluid_node PRIVATE coflux_fluid coflux_participant)

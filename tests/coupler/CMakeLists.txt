@@ -49,7 +49,7 @@ gtest_discover_tests(bounded_worker_test)
 
 # The momentum audit's own test: a fluid_node that drops a known share of the particles' force.
 add_executable(leaky_fluid_node leaky_fluid_node.cpp ${CMAKE_SOURCE_DIR}/fluid_node/fluid_node.cpp)
-target_link_libraries(leaky_fluid_node PRIVATE coflux_fluid coflux_msgs)
+target_link_libraries(leaky_fluid_node PRIVATE coflux_fluid coflux_participant)
 target_compile_definitions(leaky_fluid_node PRIVATE COFLUX_DROPPED_SHARE=1e-3)
 add_executable(audit_test audit_test.cpp)
 target_link_libraries(audit_test PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -57,4 +57,13 @@ target_compile_definitions(audit_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE
                                               COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(audit_test coflux coupler fluid_node dem_node leaky_fluid_node)
 gtest_discover_tests(audit_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+                     DISCOVERY_TIMEOUT 30)
+
+# A side written on the participant library alone (examples/) against the real coupler.
+add_executable(example_side_test example_side_test.cpp)
+target_link_libraries(example_side_test PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(example_side_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
+                                                     COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(example_side_test coflux coupler fluid_node single_particle_dem)
+gtest_discover_tests(example_side_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
                      DISCOVERY_TIMEOUT 30)

@@ -15,9 +15,13 @@
 namespace coflux::test {
 namespace {
 
-const std::vector<std::string> kBed{source("launch/scenes/packed_bed.toml"), "--set",
-                                    "scene.duration=0.01", "--set", "output.average_from=0.005",
-                                    "--set", "output.record_every=1"};
+const std::vector<std::string> kBed{source("launch/scenes/packed_bed.toml"),
+                                    "--set",
+                                    "scene.duration=0.01",
+                                    "--set",
+                                    "output.average_from=0.005",
+                                    "--set",
+                                    "output.record_every=1"};
 
 TEST(Audit, ALeakingFluidIsCaughtAtTheFirstIntervalWithTheFigure) {
   auto args = kBed;
