@@ -50,7 +50,7 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
       balance_out_(bus),
       status_in_(bus),
       scheme_(scene.get_string("coupling.scheme")),
-      audit_(scheme_ != "one_way", balance_tolerance(scene)) {
+      audit_(scheme_ != "one_way" && !opt_.audit_only, balance_tolerance(scene)) {
   checkpoint_every_ = uint64_t(scene.get_int("output.checkpoint_every"));
   checkpoint_dir_ = !opt_.checkpoint_dir.empty() ? opt_.checkpoint_dir
                     : opt_.out_dir.empty()       ? std::string()

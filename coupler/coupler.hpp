@@ -24,6 +24,9 @@ struct CouplerOptions {
   bool progress = false;  // progress lines on stdout for the launcher
   std::string checkpoint_dir;  // empty: OUT_DIR/checkpoints
   std::string resume;          // a checkpoint folder (.../step_<K>) to continue from
+  // The audit reports and hands nothing back, and never ends the run: a replay whose live side
+  // was changed (coflux replay --set), where the recorded side cannot answer the live one.
+  bool audit_only = false;
 };
 
 class RunFailure : public std::runtime_error {

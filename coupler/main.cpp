@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", copt.out_dir,
                  "Folder for coupler.json and the record run.h5 + run.xdmf (created if missing)");
   app.add_flag("--progress", copt.progress, "Print machine-readable progress lines on stdout");
+  app.add_flag("--audit-only", copt.audit_only,
+               "Report the momentum balance without enforcing it (a replay with a changed live "
+               "side, whose recorded side cannot answer it)");
   coflux::msgs::CheckpointOptions ck;
   coflux::msgs::add_checkpoint_options(app, ck);
   CLI11_PARSE(app, argc, argv);

@@ -35,4 +35,4 @@ target_include_directories(coflux_dem PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(coflux_dem PUBLIC coflux_common coflux_h5 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX spdlog::spdlog)
 
 add_executable(dem_node main.cpp dem_node.cpp)
-target_link_libraries(dem_node PRIVATE coflux_dem coflux_msgs)
+target_link_libraries(dem_node PRIVATE coflux_dem coflux_participant)

@@ -20,21 +20,13 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
     : scene_(scene),
       grid_(grid_from_scene(scene)),
       solver_(scene, grid_),
-      link_(bus, msgs::Role::dem, grid_.hash(), scene.hash()),
       checkpoints_(std::move(checkpoints)),
-      exchanged_(exchanged_fields(scene)),
-      fields_out_(bus, msgs::Channel::exchange),
-      fluid_in_(bus, msgs::Channel::exchange, msgs::Taking::on_arrival),
-      request_out_(bus, msgs::Channel::exchange) {
-  request_.header = {bus.run_id(), ~uint64_t{0}, 0.0, grid_.hash(), scene.hash()};
-  if (solver_.reads_pressure_gradient() && !exchanged_.pressure_gradient)
+      participant_(bus, scene, {checkpoints_.dir, /*snapshots=*/true}) {
+  if (solver_.reads_pressure_gradient() && !participant_.exchanged().pressure_gradient)
     throw std::logic_error(
         "dem_node: an active effect reads the fluid's pressure gradient, which this scene's "
         "exchange leaves out (common/exchanged_fields.cpp does not know that effect)");
-  if (scene.get_int("output.record_every") > 0) {
-    record_out_ = std::make_unique<ParticleRecordCopy>(bus);
-    snapshots_ = std::make_unique<SnapshotWorker>();
-  }
+  if (scene.get_int("output.record_every") > 0) snapshots_ = std::make_unique<SnapshotWorker>();
   // The fluid waits for the exchange's forces before it can step, so the exchange may take its
   // share of the cores too (the launcher gives each node half).
   solver_.set_exchange_threads(std::min(2 * omp_get_max_threads(), omp_get_num_procs()));
@@ -44,16 +36,8 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
                effects.empty() ? "none" : effects, scene.get_string("coupling.scheme"));
 }
 
-bool DemNode::receive_fluid(uint64_t step, milliseconds deadline, msgs::FluidFields& in,
-                            bool stop_ends) {
-  const msgs::Expected expect{link_.bus().run_id(),    step,       grid_.hash(),
-                              uint32_t(grid_.cells()), exchanged_, needed(step)};
-  bool got = false;
-  auto take = [&] { return got = msgs::take_checked(fluid_in_, expect, "FluidFields", in) || got; };
-  const std::string what = "FluidFields for step " + std::to_string(step);
-  if (stop_ends) return link_.wait_unless_stopped(take, deadline, what);
-  link_.wait(take, deadline, what);
-  return true;
+bool DemNode::receive_fluid(uint64_t step, msgs::FluidFields& in, bool stop_ends) {
+  return participant_.receive(step, in, stop_ends);
 }
 
 namespace {
@@ -69,11 +53,9 @@ void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) 
   timing_.couple_s += since(t0);
   timing_.solver_s += since(t0);
   const auto tp = steady_clock::now();
-  out_.header.step = step;
-  out_.header.time = time;
   out_.porosity = sums.porosity;
   out_.force_on_fluid = sums.force_on_fluid;
-  if (exchanged_.implicit_drag) {
+  if (participant_.exchanged().implicit_drag) {
     out_.solid_velocity = sums.solid_velocity;
     out_.beta = sums.beta;
   }
@@ -81,14 +63,16 @@ void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) 
                              sums.force_on_particles.z()};
   out_.particle_count = uint32_t(solver_.particles().size());
   out_.solid_volume = sums.solid_volume;
-  fields_out_.post(out_);  // a copy: out_ is also the record's
+  participant_.send(step, time, out_);  // a copy: out_ is also the record's
   timing_.fields_write_s += since(tp);
-  if (recorded(step)) {
+  if (participant_.recorded(step)) {
     const auto ts = steady_clock::now();
     // The snapshot is of the particles at t_k, so it is taken by now (begun when they got there,
     // or here); its copies go out once the step's own work is done (post_record_copies).
     take_snapshot(step, time);
     copies_due_ = true;
+    copies_step_ = step;
+    copies_time_ = time;
     timing_.snapshot_s += since(ts);
   }
   timing_.publish_s += since(tp);
@@ -97,22 +81,18 @@ void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) 
 void DemNode::request_fluid_cells(uint64_t step) {
   const auto cells = solver_.fluid_cells_read();
   if (!cells) return;
-  request_.header.step = step;
-  request_.cells = {cells->first, cells->second};
-  request_out_.post(request_);
+  participant_.request_cells(step, {cells->first, cells->second});
 }
 
 void DemNode::post_record_copies() {
   if (!copies_due_) return;
   snapshots_->wait();
-  record_out_->post_swapping(out_, snapshot_);  // exchange() and take_snapshot() rebuild them
+  // exchange() and take_snapshot() rebuild them
+  participant_.send_record(copies_step_, copies_time_, out_, snapshot_);
   copies_due_ = false;
 }
 
 void DemNode::take_snapshot(uint64_t step, double time) {
-  snapshot_.header.run_id = link_.bus().run_id();
-  snapshot_.header.grid_hash = grid_.hash();
-  snapshot_.header.scene_hash = scene_.hash();
   snapshot_.header.step = step;
   snapshot_.header.time = time;
   // Begun once the particles reached t_k (after the last step's preparation); the first step's
@@ -121,30 +101,16 @@ void DemNode::take_snapshot(uint64_t step, double time) {
 }
 
 void DemNode::run() {
-  const auto ready_timeout =
-      milliseconds(int64_t(scene_.get_double("coupling.ready_timeout") * 1000));
-  const auto deadline = milliseconds(int64_t(scene_.get_double("coupling.step_deadline") * 1000));
+  participant::Participant<msgs::Role::dem>& p = participant_;
   const bool semi_implicit = scene_.get_string("coupling.scheme") == "semi_implicit";
-  record_every_ = uint64_t(scene_.get_int("output.record_every"));
-  // The coupler reads its copies of ParticleFields and the snapshots when it records; volatile
-  // samples written before its reader matched would be lost.
   checkpoints_.check(scene_, "dem_node");
   uint64_t first = 0;
   if (!checkpoints_.resume.empty()) {
     first = restore_checkpoint(checkpoints_.resume, scene_, grid_, solver_);
     spdlog::info("resumed from {} at step {}", checkpoints_.resume, first);
   }
-  link_.handshake(
-      ready_timeout,
-      [&] {
-        return fields_out_.matched_readers() >= 1 && fluid_in_.matched_writers() >= 1 &&
-               (record_every_ == 0 || record_out_->matched());
-      },
-      first);
+  p.initialize(first);
 
-  out_.header.run_id = link_.bus().run_id();
-  out_.header.grid_hash = grid_.hash();
-  out_.header.scene_hash = scene_.hash();
   out_.cells = uint32_t(grid_.cells());
   msgs::FluidFields in;
   bool have_next = false;  // semi_implicit: u_f(t_k) arrived in the previous step
@@ -154,31 +120,27 @@ void DemNode::run() {
   // instead of waiting for the DEM to hear of it. Not before a checkpoint: the checkpoint holds
   // the state before the exchange (the virtual-mass effect keeps the u_f it last saw).
   bool exchanged = false;
-  const auto checkpoint_every = uint64_t(scene_.get_int("output.checkpoint_every"));
-  const uint64_t steps = msgs::coupling_steps(scene_);
+  const uint64_t steps = p.steps();
 
-  for (uint64_t k = first;; ++k) {
-    auto tw = steady_clock::now();
-    const msgs::StepCommand cmd = link_.next_command(k, deadline);
+  auto tw = steady_clock::now();
+  for (participant::Step s; p.advance(s);) {
+    const uint64_t k = s.k;
     timing_.command_wait_s += since(tw);
-    if (cmd.command == msgs::Command::stop) break;
-    if (cmd.command == msgs::Command::checkpoint) {
+    if (s.checkpoint) {
       if (exchanged)
         throw std::logic_error("dem_node: a checkpoint asked for step " + std::to_string(k) +
                                " after its exchange went out (msgs::checkpoint_due disagrees "
                                "with the coupler)");
-      write_checkpoint(
-          (std::filesystem::path(checkpoints_.dir) / checkpoint::step_dir_name(k)).string(), scene_,
-          grid_, link_.bus().run_id(), k, cmd.header.time, solver_);
+      write_checkpoint(p.checkpoint_dir(k), scene_, grid_, p.bus().run_id(), k, s.time, solver_);
     }
-    if (!exchanged && !have_next) receive_fluid(k, deadline, in);
+    if (!exchanged && !have_next) receive_fluid(k, in);
     timing_.wait_s += since(tw);
-    if (!exchanged) exchange(k, cmd.header.time, in);
+    if (!exchanged) exchange(k, s.time, in);
 
     if (semi_implicit) {
       // The fluid advanced with eps, u_s and beta; the particles now take their forces from the
       // fluid's u_f(t_k + dt), which is also the start of the next step.
-      receive_fluid(k + 1, deadline, in);
+      receive_fluid(k + 1, in);
       have_next = true;
       const auto t0 = steady_clock::now();
       solver_.refresh_fluid_forces(
@@ -193,14 +155,13 @@ void DemNode::run() {
       timing_.publish_s += since(t0);
       t0 = steady_clock::now();
     }
-    const Eigen::Vector3d impulse = solver_.advance(cmd.dt);
+    const Eigen::Vector3d impulse = solver_.advance(s.dt);
     timing_.advance_s += since(t0);
     timing_.solver_s += since(t0);
-    link_.set_solver_s(timing_.solver_s, timing_.couple_s);
+    p.set_solver_s(timing_.solver_s, timing_.couple_s);
     const Eigen::Vector3d& later = solver_.deferred_impulse();
-    link_.announce(
-        msgs::NodeState::stepped, k,
-        {{impulse.x(), impulse.y(), impulse.z()}, {}, {}, {later.x(), later.y(), later.z()}});
+    p.complete(
+        k, {{impulse.x(), impulse.y(), impulse.z()}, {}, {}, {later.x(), later.y(), later.z()}});
     // While the fluid still steps: the weights and porosity of the next exchange.
     t0 = steady_clock::now();
     solver_.prepare_coupling();
@@ -215,7 +176,7 @@ void DemNode::run() {
     post_record_copies();
     timing_.publish_s += since(t0);
     timing_.copies_s += since(t0);
-    if (k + 1 < steps && recorded(k + 1)) {
+    if (k + 1 < steps && p.recorded(k + 1)) {
       // The particles are at t_{k+1} and stay there until the next advance.
       t0 = steady_clock::now();
       snapshots_->begin(solver_.particles(), snapshot_);
@@ -224,24 +185,20 @@ void DemNode::run() {
     }
 
     exchanged = false;
-    if (!semi_implicit && k + 1 < steps && !msgs::checkpoint_due(k + 1, first, checkpoint_every)) {
-      tw = steady_clock::now();
+    tw = steady_clock::now();
+    if (!semi_implicit && k + 1 < steps && !p.checkpoint_due(k + 1)) {
       // A stop here is the end of the run (or a failure the next command reports).
-      if (!receive_fluid(k + 1, deadline, in, true)) continue;
+      if (!receive_fluid(k + 1, in, true)) continue;
       timing_.wait_s += since(tw);
       // t_{k+1} as the coupler computes it, (k + 1) dt.
-      exchange(k + 1, double(k + 1) * cmd.dt, in);
+      exchange(k + 1, double(k + 1) * s.dt, in);
       exchanged = true;
+      tw = steady_clock::now();
     }
   }
   if (const auto saved = save_bed_if_asked(scene_, solver_.particles()); !saved.empty())
     spdlog::info("wrote the final bed to {}", saved);
   post_record_copies();
-  fields_out_.flush();
-  request_out_.flush();
-  if (record_out_) {  // the coupler's record is complete before "done"
-    record_out_->flush();
-  }
   auto report = solver_.report();
   report["solver_s"] = timing_.solver_s;
   report["timing"] = {{"couple_s", timing_.couple_s},
@@ -252,9 +209,8 @@ void DemNode::run() {
                       {"fields_write_s", timing_.fields_write_s},
                       {"snapshot_s", timing_.snapshot_s},
                       {"copies_s", timing_.copies_s},
-                      {"command_wait_s", timing_.command_wait_s},
-                      {"wakeups", link_.bus().wakeups()}};
-  link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
+                      {"command_wait_s", timing_.command_wait_s}};
+  p.finalize(std::move(report));
 }
 
 }  // namespace coflux::dem

@@ -60,6 +60,10 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember({"fluid", "dem"}));
   rp->add_option("--out", replay.out_dir, "Output folder (default: runs/replay-<date>-<time>)");
+  rp->add_option("--set", replay.overrides,
+                 "Override a key of the live side, e.g. --set contacts.model=\"hertz_mindlin\" "
+                 "(repeatable)")
+      ->take_all();
   rp->add_flag("--verify", replay.verify,
                "Exit non-zero (3) when a field of the live node differs from the recording, naming "
                "the first");

@@ -36,6 +36,29 @@ std::string default_out_dir() {
 
 }  // namespace
 
+// The keys a replay may change: the live side's own (and what the record keeps). The grid, the
+// clock, the scheme and the recorded side's keys are what the recording was made with.
+void check_live_overrides(const std::vector<std::string>& overrides, const std::string& as) {
+  const std::vector<std::string> live =
+      as == "fluid"
+          ? std::vector<std::string>{"dem.", "drag.", "contacts.", "particles.", "output."}
+          : std::vector<std::string>{"fluid.", "output."};
+  for (const auto& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    bool ok = false;
+    for (const auto& prefix : live) ok = ok || key.rfind(prefix, 0) == 0;
+    if (key == "fluid.model" || key == "fluid.vans_model" || key.rfind("output.record", 0) == 0)
+      ok = false;
+    if (!ok)
+      throw std::runtime_error(
+          "--set " + key + ": a replay as " + as + " may change only the live " +
+          (as == "fluid" ? "particle side's keys (dem., drag., contacts., particles.)"
+                         : "fluid's keys (fluid., not its model)") +
+          " and the outputs; the grid, the clock, the scheme and the recorded side are the "
+          "recording's");
+  }
+}
+
 int replay_run(const ReplayRequest& req) {
   std::string out = req.out_dir.empty() ? default_out_dir() : req.out_dir;
   std::string scene_file;
@@ -64,6 +87,9 @@ int replay_run(const ReplayRequest& req) {
     if (sc.hash() != rec.scene_hash())
       throw std::runtime_error(req.recording +
                                ": the recorded scene does not reproduce its recorded hash");
+    check_live_overrides(req.overrides, req.as);
+    scene::Scene::load_file(scene_file,
+                            req.overrides);  // every key checked before a process starts
   } catch (const std::exception& e) {
     std::cerr << "coflux replay: " << e.what() << "\n";
     return 2;
@@ -77,6 +103,10 @@ int replay_run(const ReplayRequest& req) {
   run.dds_config = req.dds_config;
   run.bin_dir = req.bin_dir;
   run.quiet = req.quiet;
+  // The live side's overrides go to every process, so that their scenes agree; replay_node checks
+  // that its side is the recording's all the same.
+  run.overrides = req.overrides;
+  if (!req.overrides.empty()) run.coupler_args.push_back("--audit-only");
   run.stand_in = StandIn{req.as == "fluid" ? "fluid_node" : "dem_node",
                          "replay_node",
                          {"--recording", fs::absolute(req.recording).string(), "--as", req.as,
@@ -86,10 +116,10 @@ int replay_run(const ReplayRequest& req) {
   json summary = read_json(out + "/summary.json");
   const json verdict = read_json(verdict_file);
   summary["replay"] = verdict;
-  const bool identical = verdict.value("identical", false);
+  const bool identical = verdict.is_object() && verdict.value("identical", false);
   std::ofstream(out + "/summary.json") << summary.dump(2) << "\n";
   if (rc != 0) return rc;
-  if (verdict.is_null()) {
+  if (!verdict.is_object()) {
     std::cerr << "coflux replay: replay_node wrote no verdict; see " << out << "/replay_node.log\n";
     return 1;
   }

@@ -20,9 +20,23 @@ ReplayNode::ReplayNode(msgs::Bus& bus, const scene::Scene& scene, const Recordin
       rec_(rec),
       as_(as),
       link_(bus, as, grid_from_scene(scene).hash(), scene.hash()) {
-  if (scene.hash() != rec.scene_hash())
-    throw std::runtime_error(rec.path() +
-                             ": the scene given does not match the recorded scene's hash");
+  // The live side may run another scene (coflux replay --set), but on the recording's grid, clock
+  // and scheme, with the same arrays exchanged.
+  if (scene.hash() != rec.scene_hash()) {
+    const auto recorded = scene::Scene::load_text(rec.scene_text(), rec.path());
+    auto differs = [&](const char* what) {
+      throw std::runtime_error(rec.path() + ": the scene given has another " + what +
+                               " than the recorded one; a replay keeps the recording's");
+    };
+    if (grid_from_scene(scene).hash() != grid_from_scene(recorded).hash()) differs("grid");
+    if (scene.get_double("coupling.interval") != recorded.get_double("coupling.interval"))
+      differs("coupling.interval");
+    if (scene.get_string("coupling.scheme") != recorded.get_string("coupling.scheme"))
+      differs("coupling.scheme");
+    const ExchangedFields a = exchanged_fields(scene), b = exchanged_fields(recorded);
+    if (a.pressure_gradient != b.pressure_gradient || a.implicit_drag != b.implicit_drag)
+      differs("set of exchanged arrays (an effect that reads the pressure gradient?)");
+  }
   if (rec.record_every() != 1)
     throw std::runtime_error(rec.path() + ": recorded every " + std::to_string(rec.record_every()) +
                              " steps; a replay needs every step (output.record_every = 1)");

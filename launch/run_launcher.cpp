@@ -255,6 +255,7 @@ int run_scene(const RunRequest& req) {
   fs::remove(out + "/coupler.json");
 
   std::vector<std::string> coupler_args{"--out", out, "--progress"};
+  coupler_args.insert(coupler_args.end(), req.coupler_args.begin(), req.coupler_args.end());
   coupler_args.insert(coupler_args.end(), checkpoint_args.begin(), checkpoint_args.end());
   ChildProcess coupler(argv_of("coupler", coupler_args), copt);
   // The nodes share the coupler's host: a lapse of its lease is then told from its death by the

@@ -28,6 +28,7 @@ struct RunRequest {
   std::string bin_dir;     // where coupler, fluid_node and dem_node are
   bool quiet = false;
   std::optional<StandIn> stand_in;
+  std::vector<std::string> coupler_args;  // more arguments for the coupler (--audit-only)
   // A checkpoint folder (RUN_DIR/checkpoints/step_<K>) every process starts from; set by
   // resume_run.
   std::string resume_step_dir;

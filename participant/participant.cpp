@@ -30,18 +30,19 @@ Participant<R>::Participant(msgs::Bus& bus, const scene::Scene& scene, Options o
       deadline_(seconds_key(scene, "coupling.step_deadline")),
       ready_timeout_(seconds_key(scene, "coupling.ready_timeout")),
       link_(bus, R, grid_.hash(), scene.hash()),
-      out_(bus),
+      out_(bus, msgs::Channel::exchange),
       in_(bus, msgs::Channel::exchange,
           R == Role::dem ? msgs::Taking::on_arrival : msgs::Taking::on_take) {
   // The coupler reads its copies when it records; volatile samples written before its reader
   // matched would be lost, so initialize() waits for it.
-  if (record_every_ > 0) record_out_ = std::make_unique<msgs::RecordCopy<Out>>(bus);
+  const bool pair = R == Role::dem && options_.snapshots;
+  if (record_every_ > 0 && !pair) record_out_ = std::make_unique<msgs::RecordCopy<Out>>(bus);
+  if (record_every_ > 0 && pair) record_pair_out_ = std::make_unique<ParticleRecordCopy>(bus);
   if constexpr (R == Role::fluid) {
     requests_in_ = std::make_unique<msgs::Subscriber<msgs::FieldRequest>>(bus);
   } else {
-    requests_out_ = std::make_unique<msgs::Publisher<msgs::FieldRequest>>(bus);
-    if (options_.snapshots && record_every_ > 0)
-      snapshot_out_ = std::make_unique<msgs::RecordCopy<msgs::ParticleSnapshot>>(bus);
+    requests_out_ =
+        std::make_unique<msgs::ThreadedPublisher<msgs::FieldRequest>>(bus, msgs::Channel::exchange);
   }
 }
 
@@ -53,7 +54,7 @@ void Participant<R>::initialize(uint64_t first_step) {
       [&] {
         return out_.matched_readers() >= 1 && in_.matched_writers() >= 1 &&
                (!record_out_ || record_out_->matched_readers() >= 1) &&
-               (!snapshot_out_ || snapshot_out_->matched_readers() >= 1);
+               (!record_pair_out_ || record_pair_out_->matched());
       },
       first_step);
 }
@@ -127,16 +128,27 @@ void Participant<R>::prepare_send(Out& out, uint64_t k, double time) {
 }
 
 template <Role R>
-void Participant<R>::send(uint64_t k, double time, const Out& given) {
-  Out out = given;
-  send_consuming(k, time, out);
+void Participant<R>::send(uint64_t k, double time, Out& out) {
+  if constexpr (R == Role::dem) {
+    // The sender thread takes a copy; `out` stays the caller's (and the record's).
+    prepare_send(out, k, time);
+    out_.post(out);
+    if (record_out_ && recorded(k)) record_out_->post(out);
+  } else {
+    Out copy = out;
+    send_consuming(k, time, copy);
+  }
 }
 
 template <Role R>
 void Participant<R>::send_consuming(uint64_t k, double time, Out& out) {
   prepare_send(out, k, time);
-  out_.write(out);
-  if constexpr (R == Role::fluid) out.sent = {};  // the record's copy carries every cell
+  if constexpr (R == Role::dem) {
+    out_.post(out);
+  } else {
+    out_.write(out);
+    out.sent = {};  // the record's copy carries every cell
+  }
   if (record_out_ && recorded(k)) record_out_->post_swapping(out);
 }
 
@@ -145,16 +157,16 @@ void Participant<R>::request_cells(uint64_t k, msgs::CellRange cells) requires(R
   msgs::FieldRequest r;
   stamp(r.header, k, double(k) * scene_.get_double("coupling.interval"));
   r.cells = cells;
-  requests_out_->write(r);
+  requests_out_->post(r);
   last_request_ = r;
 }
 
 template <Role R>
-void Participant<R>::send_snapshot(uint64_t k, double time,
-                                   msgs::ParticleSnapshot& snapshot) requires(R == Role::dem) {
-  if (!snapshot_out_ || !recorded(k)) return;
+void Participant<R>::send_record(uint64_t k, double time, msgs::ParticleFields& fields,
+                                 msgs::ParticleSnapshot& snapshot) requires(R == Role::dem) {
+  if (!record_pair_out_ || !recorded(k)) return;
   stamp(snapshot.header, k, time);
-  snapshot_out_->post_swapping(snapshot);
+  record_pair_out_->post_swapping(fields, snapshot);
 }
 
 template <Role R>
@@ -164,8 +176,12 @@ void Participant<R>::complete(uint64_t k, const msgs::AppliedImpulse& impulse) {
 
 template <Role R>
 void Participant<R>::finalize(nlohmann::json report) {
+  if constexpr (R == Role::dem) {
+    out_.flush();
+    requests_out_->flush();
+  }
   if (record_out_) record_out_->flush();  // the coupler's record is complete before "done"
-  if (snapshot_out_) snapshot_out_->flush();
+  if (record_pair_out_) record_pair_out_->flush();
   if (!report.contains("timing")) report["timing"] = nlohmann::json::object();
   report["timing"]["wakeups"] = bus_.wakeups();
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());

@@ -29,6 +29,8 @@
 #include "msgs/messages.hpp"
 #include "msgs/node_link.hpp"
 #include "msgs/record_copy.hpp"
+#include "msgs/threaded_publisher.hpp"
+#include "participant/particle_record_copy.hpp"
 
 namespace coflux::participant {
 
@@ -61,7 +63,9 @@ struct Fields<Role::dem> {
 
 struct Options {
   std::string checkpoint_dir;  // where checkpoint_dir(k) lies (--checkpoint-dir)
-  // The particle side also sends the record its particles (ParticleSnapshot) on recorded steps.
+  // The particle side also sends the record its particles (ParticleSnapshot) on recorded steps:
+  // then send() leaves the record's copies to send_record(), which sends the step's fields and
+  // snapshot together, when the side chooses (after its own step, say, off its critical path).
   bool snapshots = false;
 };
 
@@ -84,17 +88,19 @@ class Participant {
   // coupler stops the run, unless `stop_ends`: then returns false on a stop (for work done ahead
   // of a step the coupler may never release).
   bool receive(uint64_t k, In& in, bool stop_ends = false);
-  // Stamps `out` as this side's fields of step k at t_k = time and sends them, with the coupler's
-  // copy on the steps the scene records. The fluid sends only the cells the particle side asked
-  // for. send_consuming may leave `out` empty (it swaps instead of copying).
-  void send(uint64_t k, double time, const Out& out);
+  // Stamps `out`'s header as this side's fields of step k at t_k = time and sends a copy, with
+  // the coupler's copy on the steps the scene records (unless send_record() sends it). The fluid
+  // sends only the cells the particle side asked for. send_consuming may leave `out` holding an
+  // earlier step's sample (it swaps instead of copying).
+  void send(uint64_t k, double time, Out& out);
   void send_consuming(uint64_t k, double time, Out& out);
   // The particle side: the cells its next exchange (of step k) reads from the fluid.
   void request_cells(uint64_t k, msgs::CellRange cells) requires(R == Role::dem);
-  // The particle side: its particles at t_k for the record (recorded steps only;
-  // Options.snapshots).
-  void send_snapshot(uint64_t k, double time,
-                     msgs::ParticleSnapshot& snapshot) requires(R == Role::dem);
+  // The particle side with Options.snapshots: the record's copies of step k (its fields as sent,
+  // its particles at t_k), on recorded steps only. Swaps: both then hold an earlier step's
+  // samples, which the caller rebuilds before their next use.
+  void send_record(uint64_t k, double time, msgs::ParticleFields& fields,
+                   msgs::ParticleSnapshot& snapshot) requires(R == Role::dem);
   // Step k done, with the impulse as this side applied it (docs/protocol.md "The momentum
   // audit"). The status goes out from a sender thread.
   void complete(uint64_t k, const msgs::AppliedImpulse& impulse);
@@ -129,15 +135,17 @@ class Participant {
   uint64_t record_every_ = 0, steps_ = 0, first_step_ = 0, next_ = 0, checkpoint_every_ = 0;
   std::chrono::milliseconds deadline_, ready_timeout_;
   msgs::NodeLink link_;
-  msgs::Publisher<Out> out_;
+  // The particle side's fields and requests go out from sender threads: the fluid waits for them,
+  // and their writes would otherwise take the particle side's CPU (common/bounded_worker.hpp).
+  std::conditional_t<R == Role::dem, msgs::ThreadedPublisher<Out>, msgs::Publisher<Out>> out_;
   msgs::Subscriber<In> in_;
   std::unique_ptr<msgs::RecordCopy<Out>> record_out_;
+  std::unique_ptr<ParticleRecordCopy> record_pair_out_;  // the particle side with snapshots
   // The fluid reads the particle side's cell requests; the particle side sends them.
   std::unique_ptr<msgs::Subscriber<msgs::FieldRequest>> requests_in_;
-  std::unique_ptr<msgs::Publisher<msgs::FieldRequest>> requests_out_;
+  std::unique_ptr<msgs::ThreadedPublisher<msgs::FieldRequest>> requests_out_;
   std::optional<msgs::FieldRequest> last_request_;
   uint64_t partial_sends_ = 0, cells_sent_ = 0;
-  std::unique_ptr<msgs::RecordCopy<msgs::ParticleSnapshot>> snapshot_out_;
 };
 
 extern template class Participant<Role::fluid>;

@@ -22,10 +22,11 @@ struct Replay {
 };
 
 Replay replay(const std::string& recording, const std::string& as, const std::string& out,
-              bool verify = true) {
+              bool verify = true, const std::vector<std::string>& sets = {}) {
   std::vector<std::string> argv{bin("coflux"), "replay", recording, "--as", as,
                                 "--out",       out,      "--quiet"};
   if (verify) argv.push_back("--verify");
+  for (const auto& s : sets) argv.insert(argv.end(), {"--set", s});
   launch::SpawnOptions o;
   std::filesystem::create_directories(out);
   o.stdout_file = out + "/launcher.out";
@@ -157,6 +158,81 @@ TEST_F(ReplayTest, SemiImplicitRecordingIsRefusedBeforeAnyProcessStarts) {
     // Refused by the launcher itself: no node was started, no record written.
     EXPECT_FALSE(std::filesystem::exists(out + "/coupler.log"));
     EXPECT_FALSE(std::filesystem::exists(out + "/run.h5"));
+  }
+}
+
+// A real bed: the default scene (2,000 beads fluidized two-way by the vans fluid) recorded every
+// step for 500 steps. Each live side must reproduce its recorded fields bit for bit against the
+// other side replayed, with the audit holding at its default tolerance; and a replay may change
+// the live side (another contact model), which then departs from the recording after the first
+// exchange, while the audit only reports.
+class ReplayBed : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(fresh_dir("replay-bed-source"));
+    const auto r =
+        run({source("launch/scenes/fluidized_bed_small.toml"), "--set", "scene.duration=0.1",
+             "--set", "output.record_every=1", "--set", "output.average_from=0.05"},
+            *dir_, std::chrono::seconds(300));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    pressure_drop_ = r.summary["metrics"]["pressure_drop"].get<double>();
+  }
+  static std::string recording() { return *dir_ + "/run.h5"; }
+  static std::string* dir_;
+  static double pressure_drop_;
+};
+std::string* ReplayBed::dir_ = nullptr;
+double ReplayBed::pressure_drop_ = 0;
+
+TEST_F(ReplayBed, LiveDemAgainstTheRecordedFluidReproducesItsFieldsBitForBit) {
+  const std::string out = fresh_dir("replay-bed-as-fluid");
+  const auto r = replay(recording(), "fluid", out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.summary["replay"]["identical"], true) << r.summary["replay"].dump();
+  EXPECT_EQ(r.summary["replay"]["steps_compared"], 500);
+  EXPECT_LE(r.summary["balance"]["max_rel_imbalance"].get<double>(), 1e-10);
+  const File a = File::open_read(recording()), b = File::open_read(out + "/run.h5");
+  for (const char* n : {"porosity", "force_on_fluid", "force_on_particles"})
+    EXPECT_TRUE(same_bits(all(a, "particles", n), all(b, "particles", n))) << n;
+  EXPECT_TRUE(
+      same_bits(a.root().open_group("particles").open_dataset("position").read_all_double(),
+                b.root().open_group("particles").open_dataset("position").read_all_double()));
+}
+
+TEST_F(ReplayBed, LiveFluidAgainstTheRecordedDemReproducesItsFieldsBitForBit) {
+  const std::string out = fresh_dir("replay-bed-as-dem");
+  const auto r = replay(recording(), "dem", out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.summary["replay"]["identical"], true) << r.summary["replay"].dump();
+  EXPECT_EQ(r.summary["replay"]["steps_compared"], 500);
+  EXPECT_LE(r.summary["balance"]["max_rel_imbalance"].get<double>(), 1e-10);
+  EXPECT_EQ(r.summary["metrics"]["pressure_drop"].get<double>(), pressure_drop_);
+  const File a = File::open_read(recording()), b = File::open_read(out + "/run.h5");
+  for (const char* n : {"velocity", "pressure_drop"})
+    EXPECT_TRUE(same_bits(all(a, "fluid", n), all(b, "fluid", n))) << n;
+}
+
+TEST_F(ReplayBed, SetChangesTheLiveSideWhichThenDepartsFromTheRecording) {
+  const std::string out = fresh_dir("replay-bed-set");
+  const auto r = replay(recording(), "fluid", out, false,
+                        {"contacts.model=\"linear_spring_dashpot\"", "dem.substeps=30"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.summary["status"], "ok") << r.summary.dump(2);
+  EXPECT_EQ(r.summary["replay"]["identical"], false) << r.summary["replay"].dump();
+  // The first exchange is of the initial lattice, before any contact acts.
+  EXPECT_GE(r.summary["replay"]["first_difference"]["step"].get<int>(), 1);
+  EXPECT_EQ(r.summary["balance"]["enforced"], false);
+  EXPECT_EQ(r.summary["effects"]["dem"]["contacts"]["model"], "linear_spring_dashpot");
+}
+
+TEST_F(ReplayBed, SetOfTheRecordedSideOrTheGridIsRefused) {
+  for (const std::string& set :
+       {std::string("fluid.viscosity=2e-3"), std::string("domain.cells=[4, 4, 12]")}) {
+    const std::string out = fresh_dir("replay-bed-refused");
+    const auto r = replay(recording(), "fluid", out, false, {set});
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("may change only the live particle side's keys"), std::string::npos)
+        << r.output;
   }
 }
 
