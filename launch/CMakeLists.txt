@@ -8,7 +8,7 @@ target_link_libraries(coflux_recording PUBLIC coflux_h5 coflux_msgs)
 
 # replay_node: stands in for fluid_node or dem_node with a recorded run.
 add_executable(replay_node replay_main.cpp replay_node.cpp)
-target_link_libraries(replay_node PRIVATE coflux_recording coflux_msgs coflux_common nlohmann_json::nlohmann_json)
+target_link_libraries(replay_node PRIVATE coflux_recording coflux_participant nlohmann_json::nlohmann_json)
 
 # coflux study: variants, Pareto front, tables (a library for its unit tests); Python plot helpers.
 add_library(coflux_study STATIC study.cpp study_variants.cpp pareto.cpp python_helper.cpp)

@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "common/scene_grid.hpp"
-#include "msgs/record_copy.hpp"
 #include "msgs/validate.hpp"
+#include "participant/participant.hpp"
 
 namespace coflux::launch {
 
@@ -16,10 +16,7 @@ using namespace std::chrono;
 using msgs::Role;
 
 ReplayNode::ReplayNode(msgs::Bus& bus, const scene::Scene& scene, const Recording& rec, Role as)
-    : scene_(scene),
-      rec_(rec),
-      as_(as),
-      link_(bus, as, grid_from_scene(scene).hash(), scene.hash()) {
+    : scene_(scene), rec_(rec), as_(as), bus_(bus) {
   // The live side may run another scene (coflux replay --set), but on the recording's grid, clock
   // and scheme, with the same arrays exchanged.
   if (scene.hash() != rec.scene_hash()) {
@@ -105,104 +102,69 @@ nlohmann::json ReplayNode::verdict() const {
   return j;
 }
 
-void ReplayNode::run() {
-  msgs::Bus& bus = link_.bus();
-  const Grid grid = grid_from_scene(scene_);
-  const auto ready_timeout =
-      milliseconds(int64_t(scene_.get_double("coupling.ready_timeout") * 1000));
-  const auto deadline = milliseconds(int64_t(scene_.get_double("coupling.step_deadline") * 1000));
-  // The coupler records the replayed side's copies too, as it would the node's.
-  const auto record_every = uint64_t(scene_.get_int("output.record_every"));
-  const bool recorded = record_every > 0;
-  auto recorded_step = [&](uint64_t k) { return recorded && k % record_every == 0; };
-  const bool fluid = as_ == Role::fluid;
+void ReplayNode::run() { as_ == Role::fluid ? run_as_fluid(bus_) : run_as_dem(bus_); }
 
-  // The replayed side's endpoints: what it published, and what it read from the live side.
-  std::unique_ptr<msgs::Publisher<msgs::FluidFields>> fluid_out;
-  std::unique_ptr<msgs::Publisher<msgs::ParticleFields>> particles_out;
-  std::unique_ptr<msgs::RecordCopy<msgs::FluidFields>> fluid_copy;
-  std::unique_ptr<msgs::RecordCopy<msgs::ParticleFields>> particles_copy;
-  std::unique_ptr<msgs::RecordCopy<msgs::ParticleSnapshot>> snapshot_out;
-  std::unique_ptr<msgs::Subscriber<msgs::FluidFields>> fluid_in;
-  std::unique_ptr<msgs::Subscriber<msgs::ParticleFields>> particles_in;
-  if (fluid) {
-    fluid_out = std::make_unique<msgs::Publisher<msgs::FluidFields>>(bus);
-    if (recorded) fluid_copy = std::make_unique<msgs::RecordCopy<msgs::FluidFields>>(bus);
-    particles_in = std::make_unique<msgs::Subscriber<msgs::ParticleFields>>(bus);
-  } else {
-    particles_out = std::make_unique<msgs::Publisher<msgs::ParticleFields>>(bus);
-    if (recorded) particles_copy = std::make_unique<msgs::RecordCopy<msgs::ParticleFields>>(bus);
-    if (rec_.has_particles() && recorded)
-      snapshot_out = std::make_unique<msgs::RecordCopy<msgs::ParticleSnapshot>>(bus);
-    fluid_in = std::make_unique<msgs::Subscriber<msgs::FluidFields>>(bus);
-  }
-  link_.handshake(ready_timeout, [&] {
-    if (fluid)
-      return fluid_out->matched_readers() >= 1 && particles_in->matched_writers() >= 1 &&
-             (!fluid_copy || fluid_copy->matched_readers() >= 1);
-    return particles_out->matched_readers() >= 1 && fluid_in->matched_writers() >= 1 &&
-           (!particles_copy || particles_copy->matched_readers() >= 1) &&
-           (!snapshot_out || snapshot_out->matched_readers() >= 1);
-  });
-  spdlog::info("replaying {} from {} ({} recorded steps)", fluid ? "fluid_node" : "dem_node",
-               rec_.path(), rec_.rows());
+void ReplayNode::check_recorded(uint64_t k) const {
+  if (k >= rec_.rows() || k >= rec_.balance_rows())
+    throw std::runtime_error("the recording ends at step " + std::to_string(rec_.rows()) +
+                             "; the coupler asks for step " + std::to_string(k));
+}
 
-  auto stamp = [&](msgs::Header& h, uint64_t k, double t) {
-    h = {bus.run_id(), k, t, grid.hash(), scene_.hash()};
-  };
-  msgs::FluidFields fl, live_fl;
+namespace {
+nlohmann::json replay_report(uint64_t compared, const nlohmann::json& verdict) {
+  return {{"metrics", nlohmann::json::object()},
+          {"effects", nlohmann::json::object()},
+          {"counters", {{"replayed_steps", compared}}},
+          {"replay", verdict}};
+}
+}  // namespace
+
+void ReplayNode::run_as_fluid(msgs::Bus& bus) {
+  participant::Participant<Role::fluid> p(bus, scene_);
+  p.initialize();
+  spdlog::info("replaying fluid_node from {} ({} recorded steps)", rec_.path(), rec_.rows());
+  msgs::FluidFields fl;
   msgs::ParticleFields pf, live_pf;
-  msgs::ParticleSnapshot snap;
-  for (uint64_t k = 0;; ++k) {
-    const msgs::StepCommand cmd = link_.next_command(k, deadline);
-    if (cmd.command == msgs::Command::stop) break;
-    if (k >= rec_.rows() || k >= rec_.balance_rows())
-      throw std::runtime_error("the recording ends at step " + std::to_string(rec_.rows()) +
-                               "; the coupler asks for step " + std::to_string(k));
-    const msgs::Expected expect{
-        bus.run_id(), k, grid.hash(), uint32_t(grid.cells()), exchanged_fields(scene_), {}};
-    auto receive = [&](auto& sub, auto& into, const char* what) {
-      bool got = false;
-      link_.wait([&] { return got = msgs::take_checked(*sub, expect, what, into) || got; },
-                 deadline, std::string(what) + " for step " + std::to_string(k));
-    };
-    if (fluid) {
-      rec_.fluid(k, fl);
-      stamp(fl.header, k, cmd.header.time);
-      fluid_out->write(fl);
-      if (fluid_copy && recorded_step(k)) fluid_copy->post(fl);
-      receive(particles_in, live_pf, "ParticleFields");
-      rec_.particle_fields(k, pf);
-      compare(k, live_pf, pf);
-      link_.announce(msgs::NodeState::stepped, k, rec_.impulse_fluid(k));
-    } else {
-      receive(fluid_in, live_fl, "FluidFields");
-      rec_.fluid(k, fl);
-      compare(k, live_fl, fl);
-      rec_.particle_fields(k, pf);
-      stamp(pf.header, k, cmd.header.time);
-      particles_out->write(pf);
-      if (particles_copy && recorded_step(k)) particles_copy->post(pf);
-      if (snapshot_out && recorded_step(k)) {
-        rec_.snapshot(k, snap);
-        stamp(snap.header, k, cmd.header.time);
-        snapshot_out->post(snap);
-      }
-      link_.announce(msgs::NodeState::stepped, k, rec_.impulse_particles(k));
-    }
-    if (first_ && compared_ == k + 1 && first_->step == k)
-      spdlog::warn("step {}: live {} differs from the record at [{}]: {:.17g} vs {:.17g}", k,
-                   first_->field, first_->index, first_->live, first_->recorded);
+  for (participant::Step s; p.advance(s);) {
+    check_recorded(s.k);
+    rec_.fluid(s.k, fl);
+    p.send_consuming(s.k, s.time, fl);
+    p.receive(s.k, live_pf);
+    rec_.particle_fields(s.k, pf);
+    compare(s.k, live_pf, pf);
+    p.complete(s.k, rec_.impulse_fluid(s.k));
+    if (first_ && compared_ == s.k + 1 && first_->step == s.k)
+      spdlog::warn("step {}: live dem_node differs from the record at {}[{}]: {:.17g} vs {:.17g}",
+                   s.k, first_->field, first_->index, first_->live, first_->recorded);
   }
-  nlohmann::json report = {{"metrics", nlohmann::json::object()},
-                           {"effects", nlohmann::json::object()},
-                           {"counters", {{"replayed_steps", compared_}}},
-                           {"replay", verdict()}};
-  // The coupler's record is complete before "done".
-  if (fluid_copy) fluid_copy->flush();
-  if (particles_copy) particles_copy->flush();
-  if (snapshot_out) snapshot_out->flush();
-  link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
+  p.finalize(replay_report(compared_, verdict()));
+}
+
+void ReplayNode::run_as_dem(msgs::Bus& bus) {
+  // The recorded particles go to the record with the replayed fields, as dem_node sends them.
+  participant::Participant<Role::dem> p(bus, scene_, {"", rec_.has_particles()});
+  p.initialize();
+  spdlog::info("replaying dem_node from {} ({} recorded steps)", rec_.path(), rec_.rows());
+  msgs::FluidFields fl, live_fl;
+  msgs::ParticleFields pf;
+  msgs::ParticleSnapshot snap;
+  for (participant::Step s; p.advance(s);) {
+    check_recorded(s.k);
+    p.receive(s.k, live_fl);
+    rec_.fluid(s.k, fl);
+    compare(s.k, live_fl, fl);
+    rec_.particle_fields(s.k, pf);
+    p.send(s.k, s.time, pf);
+    if (rec_.has_particles() && p.recorded(s.k)) {
+      rec_.snapshot(s.k, snap);
+      p.send_record(s.k, s.time, pf, snap);
+    }
+    p.complete(s.k, rec_.impulse_particles(s.k));
+    if (first_ && compared_ == s.k + 1 && first_->step == s.k)
+      spdlog::warn("step {}: live fluid_node differs from the record at {}[{}]: {:.17g} vs {:.17g}",
+                   s.k, first_->field, first_->index, first_->live, first_->recorded);
+  }
+  p.finalize(replay_report(compared_, verdict()));
 }
 
 }  // namespace coflux::launch

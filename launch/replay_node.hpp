@@ -36,11 +36,15 @@ class ReplayNode {
   void compare(uint64_t k, const Live& live, const Live& recorded);
   void note(uint64_t k, const std::string& field, const std::vector<double>& live,
             const std::vector<double>& rec);
+  // The replayed side's loop, on the participant library as every side's.
+  void run_as_fluid(msgs::Bus& bus);
+  void run_as_dem(msgs::Bus& bus);
+  void check_recorded(uint64_t k) const;
 
   const scene::Scene& scene_;
   const Recording& rec_;
   msgs::Role as_;
-  msgs::NodeLink link_;
+  msgs::Bus& bus_;
   uint64_t compared_ = 0;
   std::optional<FirstDifference> first_;
 };
