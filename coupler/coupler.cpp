@@ -139,9 +139,10 @@ void Coupler::take_fields() {
 bool Coupler::have_fields(uint64_t k) const {
   if (!record_ || !record_->recorder().records(k)) return true;
   if (!fluid_by_step_.count(k) || !particles_by_step_.count(k)) return false;
-  // The snapshot must be there too, unless the DEM side publishes none (a replayed DEM whose
-  // recording had no particles).
-  return snapshot_by_step_.count(k) || snapshots_in_->matched_writers() == 0;
+  // The snapshot must be there too on the steps whose particles are recorded, unless the DEM side
+  // publishes none (a replayed DEM whose recording had no particles, a side of one's own).
+  return !record_->recorder().records_snapshot(k) || snapshot_by_step_.count(k) ||
+         snapshots_in_->matched_writers() == 0;
 }
 
 void Coupler::flush_records() {

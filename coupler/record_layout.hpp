@@ -1,11 +1,14 @@
 #pragma once
 // The layout of run.h5, the record of one run, shared by the writer (coupler/recorder.hpp) and
 // the readers (coflux replay, the tests). S is the number of recorded steps (one row each, every
-// output.record_every coupling steps), K the number of coupling steps done, C the grid's cells,
-// N the particles; 3-vectors are the last dimension. The optional arrays are recorded only when
-// the run's exchange carries them (common/exchanged_fields.hpp).
+// output.record_every coupling steps), P the number of particle snapshots (every
+// output.snapshot_every steps, on recorded steps: common/record_cadence.hpp), K the number of
+// coupling steps done, C the grid's cells, N the particles; 3-vectors are the last dimension. The
+// optional arrays are recorded only when the run's exchange carries them
+// (common/exchanged_fields.hpp).
 //
-//   /                    attributes run_id, scheme, record_every (u64), format ("coflux-run 1")
+//   /                    attributes run_id, scheme, record_every, snapshot_every (u64), format
+//                        ("coflux-run 1")
 //   /scene               attributes canonical (resolved TOML), original (the text as read),
 //                        source (file name), hash (u64, FNV-1a of canonical)
 //   /grid                attributes lo [3], hi [3] (m), cells [3] (u64), hash (u64); on a stretched
@@ -22,10 +25,11 @@
 //   /fields/particles/force_on_fluid [S, C, 3]  (N per cell)
 //   /fields/particles/beta           [S, C]     (kg/(m^3 s))
 //   /fields/particles/force_on_particles [S, 3] (N), particle_count [S] u64, solid_volume [S] (m^3)
-//   /particles/position  [S, N, 3] (m), velocity [S, N, 3] (m/s), diameter [S, N] (m), 32-bit
-//                        floats (64-bit in records written before 2026-12-18; readers convert),
-//                        count [S, 1] u64: N is the first snapshot's count; particles removed at an
-//                        outlet shorten later rows, which hold count particles first and NaN after
+//   /particles/position  [P, N, 3] (m), velocity [P, N, 3] (m/s), diameter [P, N] (m), 32-bit
+//                        floats (64-bit in older records; readers convert), count [P, 1] u64: N
+//                        is the first snapshot's count; particles removed at an outlet shorten
+//                        later rows, which hold count particles first and NaN after; step [P] u64
+//                        and time [P] (s) of each snapshot (older records: none, P = S)
 //   /balance/step        [K] u64, time [K] (s), one row per coupling step, recorded or not:
 //   /balance/impulse_particles, impulse_fluid, impulse_boundary, source_applied,
 //            impulse_deferred,

@@ -20,7 +20,8 @@ h5::Compression deflate_if(bool yes) {
 }
 
 const char* const kParticleSets[] = {"/particles/position", "/particles/velocity",
-                                     "/particles/diameter", "/particles/count"};
+                                     "/particles/diameter", "/particles/count",
+                                     "/particles/step",     "/particles/time"};
 }  // namespace
 
 Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const Grid& grid,
@@ -29,6 +30,7 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
       path_((std::filesystem::path(out_dir) / "run.h5").string()),
       grid_(grid),
       every_(uint64_t(scene.get_int("output.record_every"))),
+      cadence_(RecordCadence::from_scene(scene)),
       compression_(deflate_if(scene.get_string("output.compression") == "all")),
       skip_empty_(scene.get_string("output.compression") != "none"),
       file_(resume ? h5::File::open_write(path_) : h5::File::create(path_)) {
@@ -41,6 +43,7 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
   root.set_attribute("run_id", run_id);
   root.set_attribute("scheme", scene.get_string("coupling.scheme"));
   root.set_attribute("record_every", std::vector<uint64_t>{every_});
+  root.set_attribute("snapshot_every", std::vector<uint64_t>{cadence_.snapshots});
 
   h5::Group sc = root.create_group("scene");
   sc.set_attribute("canonical", scene.canonical_text());
@@ -128,6 +131,7 @@ void Recorder::reopen(const scene::Scene& scene, const std::string& run_id,
   if (particles_recorded_) {
     particle_count_ = sets_.at(kParticleSets[0]).row_shape().at(0);
     recorded_counts_ = sets_.at("/particles/count").read_all_u64();
+    particle_times_ = sets_.at("/particles/time").read_all_double();
   }
   recorded_times_ = sets_.at("/steps/time").read_all_double();
   std::string resumed = root.has_attribute("resumed") ? root.string_attribute("resumed") : "";
@@ -161,6 +165,8 @@ void Recorder::create_particle_sets(uint64_t n, double bead_size) {
   sets_.emplace(kParticleSets[2],
                 p.create_rows_float("diameter", {n}, compression_, empty(bead_size)));
   sets_.emplace(kParticleSets[3], p.create_rows_u64("count", {1}));
+  sets_.emplace(kParticleSets[4], p.create_rows_u64("step", {}));
+  sets_.emplace(kParticleSets[5], p.create_rows_double("time", {}));
   particle_count_ = n;
 }
 
@@ -197,7 +203,10 @@ void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields
     set("/particles/velocity").append(padded(snap->velocity, 3));
     set("/particles/diameter").append(padded(snap->diameter, 1));
     set("/particles/count").append(uint64_t(snap->count));
+    set("/particles/time").append(snap->header.time);
+    set("/particles/step").append(uint64_t(snap->header.step));
     recorded_counts_.push_back(snap->count);
+    particle_times_.push_back(snap->header.time);
     particles_recorded_ = true;
   }
   set("/steps/time").append(f.header.time);
@@ -233,6 +242,7 @@ void Recorder::write_xdmf() const {
   r.times = recorded_times_;
   r.particles = particles_recorded_ ? particle_count_ : 0;
   r.particle_counts = recorded_counts_;
+  r.particle_times = particle_times_;
   if (particles_recorded_) r.particle_precision = int(sets_.at(kParticleSets[0]).value_bytes());
   r.pressure_gradient = sets_.count("/fields/fluid/pressure_gradient") > 0;
   r.implicit_drag = sets_.count("/fields/particles/beta") > 0;

@@ -12,6 +12,7 @@
 #include "common/grid.hpp"
 #include "common/h5/dataset.hpp"
 #include "common/h5/file.hpp"
+#include "common/record_cadence.hpp"
 #include "common/scene.hpp"
 #include "common/state_block.hpp"
 #include "msgs/messages.hpp"
@@ -31,6 +32,8 @@ class Recorder {
 
   uint64_t every() const { return every_; }
   bool records(uint64_t step) const { return every_ > 0 && step % every_ == 0; }
+  // The record keeps step k's particle snapshot too (common/record_cadence.hpp).
+  bool records_snapshot(uint64_t step) const { return cadence_.snapshot_at(step); }
 
   // Step k's exchanged samples (records(k) must hold); `snapshot` may be absent only when the DEM
   // side publishes none (a replayed DEM without snapshots in its recording).
@@ -54,6 +57,7 @@ class Recorder {
   std::string out_dir_, path_;
   Grid grid_;
   uint64_t every_;
+  RecordCadence cadence_;
   // How the fields of every cell or particle are stored (output.compression). Deflate costs
   // ~20 ms per MB of dense doubles (positions, velocities, the fluid's fields) for a 15-25% gain.
   // The sparse ones (porosity, solid velocity, forces, beta, diameter) are mostly one value: the
@@ -70,6 +74,7 @@ class Recorder {
   uint64_t particle_count_ = 0;
   bool particles_recorded_ = false;
   std::vector<uint64_t> recorded_counts_;  // particles in each recorded row
+  std::vector<double> particle_times_;     // t_k of each snapshot row
   std::vector<float> pad_;                 // a short snapshot's row, padded
 };
 

@@ -98,11 +98,14 @@ std::string xdmf_text(const XdmfRecord& r) {
 
   if (r.particles > 0) {
     x << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (size_t s = 0; s < r.times.size(); ++s) {
+    // The snapshots' own times; a record written before they had a cadence of their own has one
+    // per recorded step.
+    const std::vector<double>& times = r.particle_times.empty() ? r.times : r.particle_times;
+    for (size_t s = 0; s < times.size(); ++s) {
       const uint64_t here = s < r.particle_counts.size() ? r.particle_counts[s] : r.particles;
       const std::string n = std::to_string(here);
-      x << "<Grid Name=\"particles_" << s << "\" GridType=\"Uniform\">\n<Time Value=\""
-        << r.times[s] << "\"/>\n"
+      x << "<Grid Name=\"particles_" << s << "\" GridType=\"Uniform\">\n<Time Value=\"" << times[s]
+        << "\"/>\n"
         << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
         << "\" NodesPerElement=\"1\"/>\n"
         << "<Geometry GeometryType=\"XYZ\">"

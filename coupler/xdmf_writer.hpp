@@ -17,6 +17,7 @@ struct XdmfRecord {
   std::vector<double> times;  // t_k of each recorded row
   uint64_t particles = 0;     // 0: the record has no particle snapshots; else a row's width
   std::vector<uint64_t> particle_counts;  // particles in each row (the first ones of the row)
+  std::vector<double> particle_times;     // t_k of each snapshot row (their own cadence)
   // Bytes per value of the particle datasets: 4 (msgs/coflux.idl), 8 in records written before.
   int particle_precision = 4;
   // The optional field arrays the run's exchange carried (common/exchanged_fields.hpp).

@@ -26,7 +26,8 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, msgs::CheckpointOpti
     throw std::logic_error(
         "dem_node: an active effect reads the fluid's pressure gradient, which this scene's "
         "exchange leaves out (common/exchanged_fields.cpp does not know that effect)");
-  if (scene.get_int("output.record_every") > 0) snapshots_ = std::make_unique<SnapshotWorker>();
+  if (RecordCadence::from_scene(scene).snapshots > 0)
+    snapshots_ = std::make_unique<SnapshotWorker>();
   // The fluid waits for the exchange's forces before it can step, so the exchange may take its
   // share of the cores too (the launcher gives each node half).
   solver_.set_exchange_threads(std::min(2 * omp_get_max_threads(), omp_get_num_procs()));
@@ -67,9 +68,11 @@ void DemNode::exchange(uint64_t step, double time, const msgs::FluidFields& in) 
   timing_.fields_write_s += since(tp);
   if (participant_.recorded(step)) {
     const auto ts = steady_clock::now();
-    // The snapshot is of the particles at t_k, so it is taken by now (begun when they got there,
-    // or here); its copies go out once the step's own work is done (post_record_copies).
-    take_snapshot(step, time);
+    if (participant_.snapshot_recorded(step)) {
+      // The snapshot is of the particles at t_k, so it is taken by now (begun when they got there,
+      // or here); its copies go out once the step's own work is done (post_record_copies).
+      take_snapshot(step, time);
+    }
     copies_due_ = true;
     copies_step_ = step;
     copies_time_ = time;
@@ -86,7 +89,7 @@ void DemNode::request_fluid_cells(uint64_t step) {
 
 void DemNode::post_record_copies() {
   if (!copies_due_) return;
-  snapshots_->wait();
+  if (snapshots_) snapshots_->wait();
   // exchange() and take_snapshot() rebuild them
   participant_.send_record(copies_step_, copies_time_, out_, snapshot_);
   copies_due_ = false;
@@ -176,7 +179,7 @@ void DemNode::run() {
     post_record_copies();
     timing_.publish_s += since(t0);
     timing_.copies_s += since(t0);
-    if (k + 1 < steps && p.recorded(k + 1)) {
+    if (k + 1 < steps && p.snapshot_recorded(k + 1)) {
       // The particles are at t_{k+1} and stay there until the next advance.
       t0 = steady_clock::now();
       snapshots_->begin(solver_.particles(), snapshot_);

@@ -20,8 +20,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "msgs/node_options.hpp"
 #include "participant/participant.hpp"
+#include "participant/side_main.hpp"
 
 using coflux::participant::Participant;
 using coflux::participant::Role;
@@ -121,13 +121,8 @@ void run(coflux::msgs::Bus& bus, const coflux::scene::Scene& scene) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"single_particle_dem: one bead's own ODE as the particle side of a coflux run"};
-  coflux::msgs::NodeOptions opt;
-  coflux::msgs::add_node_options(app, opt, true);
-  coflux::msgs::CheckpointOptions ck;
-  coflux::msgs::add_checkpoint_options(app, ck);
-  CLI11_PARSE(app, argc, argv);
-  coflux::msgs::setup_logging("single_particle_dem", opt.log_level);
-  coflux::msgs::install_interrupt_handlers();
-  return coflux::msgs::run_node(opt, Role::dem, run);
+  return coflux::participant::side_main(
+      argc, argv, "single_particle_dem",
+      "single_particle_dem: one bead's own ODE as the particle side of a coflux run", Role::dem,
+      [](auto& bus, auto& scene, auto&) { run(bus, scene); });
 }

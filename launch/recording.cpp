@@ -104,6 +104,20 @@ void Recording::particle_fields(uint64_t row, msgs::ParticleFields& out) const {
   out.solid_volume = v.at(0);
 }
 
+bool Recording::snapshot_of_step(uint64_t step, msgs::ParticleSnapshot& out) const {
+  if (!has_particles()) return false;
+  const h5::Group p = file_.root().open_group("particles");
+  // A record written before the snapshots had their own cadence holds one per recorded step.
+  const std::vector<uint64_t> steps =
+      p.has("step") ? p.open_dataset("step").read_all_u64()
+                    : file_.root().open_group("steps").open_dataset("step").read_all_u64();
+  const auto at = std::lower_bound(steps.begin(), steps.end(), step);
+  if (at == steps.end() || *at != step) return false;
+  snapshot(uint64_t(at - steps.begin()), out);
+  out.header.step = step;
+  return true;
+}
+
 void Recording::snapshot(uint64_t row, msgs::ParticleSnapshot& out) const {
   const h5::Group p = file_.root().open_group("particles");
   read_step(row, out.header);

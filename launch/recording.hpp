@@ -32,6 +32,9 @@ class Recording {
   void fluid(uint64_t row, msgs::FluidFields& out) const;
   void particle_fields(uint64_t row, msgs::ParticleFields& out) const;
   void snapshot(uint64_t row, msgs::ParticleSnapshot& out) const;
+  // The snapshot of coupling step `step` into `out`; false when the record kept none of it
+  // (snapshots have their own cadence, output.snapshot_every).
+  bool snapshot_of_step(uint64_t step, msgs::ParticleSnapshot& out) const;
   // The impulses each side reported for coupling step `step` (N s).
   msgs::AppliedImpulse impulse_fluid(uint64_t step) const;
   msgs::AppliedImpulse impulse_particles(uint64_t step) const;

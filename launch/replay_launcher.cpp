@@ -47,7 +47,8 @@ void check_live_overrides(const std::vector<std::string>& overrides, const std::
     const std::string key = o.substr(0, o.find('='));
     bool ok = false;
     for (const auto& prefix : live) ok = ok || key.rfind(prefix, 0) == 0;
-    if (key == "fluid.model" || key == "fluid.vans_model" || key.rfind("output.record", 0) == 0)
+    if (key == "fluid.model" || key == "fluid.vans_model" || key.rfind("output.record", 0) == 0 ||
+        key == "output.snapshot_every")
       ok = false;
     if (!ok)
       throw std::runtime_error(

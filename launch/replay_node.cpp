@@ -156,7 +156,9 @@ void ReplayNode::run_as_dem(msgs::Bus& bus) {
     rec_.particle_fields(s.k, pf);
     p.send(s.k, s.time, pf);
     if (rec_.has_particles() && p.recorded(s.k)) {
-      rec_.snapshot(s.k, snap);
+      if (p.snapshot_recorded(s.k) && !rec_.snapshot_of_step(s.k, snap))
+        throw std::runtime_error(rec_.path() + " holds no particle snapshot of step " +
+                                 std::to_string(s.k) + ", which the scene records");
       p.send_record(s.k, s.time, pf, snap);
     }
     p.complete(s.k, rec_.impulse_particles(s.k));

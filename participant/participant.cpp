@@ -24,7 +24,7 @@ Participant<R>::Participant(msgs::Bus& bus, const scene::Scene& scene, Options o
       options_(std::move(options)),
       grid_(grid_from_scene(scene)),
       exchanged_(exchanged_fields(scene)),
-      record_every_(uint64_t(scene.get_int("output.record_every"))),
+      cadence_(RecordCadence::from_scene(scene)),
       steps_(msgs::coupling_steps(scene)),
       checkpoint_every_(uint64_t(scene.get_int("output.checkpoint_every"))),
       deadline_(seconds_key(scene, "coupling.step_deadline")),
@@ -36,8 +36,8 @@ Participant<R>::Participant(msgs::Bus& bus, const scene::Scene& scene, Options o
   // The coupler reads its copies when it records; volatile samples written before its reader
   // matched would be lost, so initialize() waits for it.
   const bool pair = R == Role::dem && options_.snapshots;
-  if (record_every_ > 0 && !pair) record_out_ = std::make_unique<msgs::RecordCopy<Out>>(bus);
-  if (record_every_ > 0 && pair) record_pair_out_ = std::make_unique<ParticleRecordCopy>(bus);
+  if (cadence_.fields > 0 && !pair) record_out_ = std::make_unique<msgs::RecordCopy<Out>>(bus);
+  if (cadence_.fields > 0 && pair) record_pair_out_ = std::make_unique<ParticleRecordCopy>(bus);
   if constexpr (R == Role::fluid) {
     requests_in_ = std::make_unique<msgs::Subscriber<msgs::FieldRequest>>(bus);
   } else {
@@ -166,7 +166,7 @@ void Participant<R>::send_record(uint64_t k, double time, msgs::ParticleFields& 
                                  msgs::ParticleSnapshot& snapshot) requires(R == Role::dem) {
   if (!record_pair_out_ || !recorded(k)) return;
   stamp(snapshot.header, k, time);
-  record_pair_out_->post_swapping(fields, snapshot);
+  record_pair_out_->post_swapping(fields, snapshot, snapshot_recorded(k));
 }
 
 template <Role R>

@@ -24,6 +24,7 @@
 
 #include "common/exchanged_fields.hpp"
 #include "common/grid.hpp"
+#include "common/record_cadence.hpp"
 #include "common/scene.hpp"
 #include "msgs/bus.hpp"
 #include "msgs/messages.hpp"
@@ -97,8 +98,9 @@ class Participant {
   // The particle side: the cells its next exchange (of step k) reads from the fluid.
   void request_cells(uint64_t k, msgs::CellRange cells) requires(R == Role::dem);
   // The particle side with Options.snapshots: the record's copies of step k (its fields as sent,
-  // its particles at t_k), on recorded steps only. Swaps: both then hold an earlier step's
-  // samples, which the caller rebuilds before their next use.
+  // and its particles at t_k on the steps whose snapshot is recorded), on recorded steps only.
+  // Swaps: both then hold an earlier step's samples, which the caller rebuilds before their next
+  // use.
   void send_record(uint64_t k, double time, msgs::ParticleFields& fields,
                    msgs::ParticleSnapshot& snapshot) requires(R == Role::dem);
   // Step k done, with the impulse as this side applied it (docs/protocol.md "The momentum
@@ -114,7 +116,9 @@ class Participant {
   const Grid& grid() const { return grid_; }
   const ExchangedFields& exchanged() const { return exchanged_; }
   uint64_t steps() const { return steps_; }
-  bool recorded(uint64_t k) const { return record_every_ > 0 && k % record_every_ == 0; }
+  // The record keeps step k's fields, and its particles (common/record_cadence.hpp).
+  bool recorded(uint64_t k) const { return cadence_.fields_at(k); }
+  bool snapshot_recorded(uint64_t k) const { return cadence_.snapshot_at(k); }
   bool checkpoint_due(uint64_t k) const;
   std::chrono::milliseconds deadline() const { return deadline_; }
   msgs::Bus& bus() { return bus_; }
@@ -132,7 +136,8 @@ class Participant {
   Options options_;
   Grid grid_;
   ExchangedFields exchanged_;
-  uint64_t record_every_ = 0, steps_ = 0, first_step_ = 0, next_ = 0, checkpoint_every_ = 0;
+  RecordCadence cadence_;
+  uint64_t steps_ = 0, first_step_ = 0, next_ = 0, checkpoint_every_ = 0;
   std::chrono::milliseconds deadline_, ready_timeout_;
   msgs::NodeLink link_;
   // The particle side's fields and requests go out from sender threads: the fluid waits for them,

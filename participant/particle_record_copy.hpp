@@ -20,7 +20,7 @@ class ParticleRecordCopy {
             kDepth,
             [this](Step& s) {
               fields_.write(s.fields);
-              snapshot_.write(s.snapshot);
+              if (s.with_snapshot) snapshot_.write(s.snapshot);
             },
             true, Placement::off_callers_cpu) {}
 
@@ -29,7 +29,10 @@ class ParticleRecordCopy {
   }
   // Trades the buffers of both with a recycled pair (no copy, no allocation once warm): they then
   // hold an earlier step's samples, which the caller rebuilds before their next use.
-  void post_swapping(msgs::ParticleFields& fields, msgs::ParticleSnapshot& snapshot) {
+  // `with_snapshot` false: the step's fields only (its snapshot is not recorded).
+  void post_swapping(msgs::ParticleFields& fields, msgs::ParticleSnapshot& snapshot,
+                     bool with_snapshot = true) {
+    pending_.with_snapshot = with_snapshot;
     std::swap(pending_.fields, fields);
     std::swap(pending_.snapshot, snapshot);
     worker_.push_swap(pending_);
@@ -43,6 +46,7 @@ class ParticleRecordCopy {
   struct Step {
     msgs::ParticleFields fields;
     msgs::ParticleSnapshot snapshot;
+    bool with_snapshot = true;
   };
   msgs::Publisher<msgs::ParticleFields> fields_;
   msgs::Publisher<msgs::ParticleSnapshot> snapshot_;

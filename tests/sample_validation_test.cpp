@@ -35,6 +35,22 @@ FluidFields good_fluid() {
   return m;
 }
 
+// A sample of another protocol version (docs/protocol.md, "Versions") is refused with both.
+TEST(SampleValidation, AnotherProtocolVersionIsRefusedNamingBoth) {
+  auto p = good_particles();
+  p.header.protocol_version = kProtocolVersion - 1;
+  EXPECT_EQ(check(p, kExpect), "protocol version " + std::to_string(kProtocolVersion - 1) +
+                                   " (this side speaks " + std::to_string(kProtocolVersion) + ")");
+  auto f = good_fluid();
+  f.header.protocol_version = kProtocolVersion + 1;
+  EXPECT_NE(check(f, kExpect).find("protocol version " + std::to_string(kProtocolVersion + 1)),
+            std::string::npos);
+  StepCommand c;
+  c.header = {"run-a", 7, 0.007, 0xabcdef, 1, kProtocolVersion + 1};
+  c.dt = 1e-3;
+  EXPECT_NE(check(c, kExpect).find("protocol version"), std::string::npos);
+}
+
 TEST(SampleValidation, GoodSamplesPass) {
   EXPECT_EQ(check(good_particles(), kExpect), "");
   EXPECT_EQ(check(good_fluid(), kExpect), "");

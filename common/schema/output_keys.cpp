@@ -20,6 +20,10 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
               "coupling steps between two recorded steps in run.h5 (0: no record)")
               .ge(0)
               .or_default("1"),
+          Key("output.snapshot_every", K::Int,
+              "particle snapshots on the recorded steps that are multiples of this (0: none; "
+              "default: output.record_every)")
+              .ge(0),
           // Each side writes its whole state (RUN_DIR/checkpoints/step_<K>/{fluid,dem,coupler}.h5)
           // before step K, K a multiple of this; `coflux run --resume RUN_DIR` continues from the
           // latest complete one.

@@ -117,10 +117,13 @@ class Run:
         """Reads the fields and particles a few rows at a time and keeps only what is plotted: a
         20,000-bead bed recorded at every step is gigabytes, its series kilobytes.
           column_excess [S, ny, nx]: sum over k of (dp/dz - rho_f g_z) (Pa/m), per column
-          z_top [S]: 99th percentile of the particle centre heights (m); r_max [S] (m)
-          kinetic [S]: sum of m v^2 / 2 (J); first_diameters [N] (m)"""
+          z_top [P]: 99th percentile of the particle centre heights (m); r_max [P] (m)
+          kinetic [P]: sum of m v^2 / 2 (J); first_diameters [N] (m)
+        P counts the particle snapshots, which have their own cadence (output.snapshot_every):
+        ptime and psteps are their times and steps."""
         nx, ny, nz = self.cells
         self.column_excess = self.z_top = self.r_max = self.kinetic = self.first_diameters = None
+        self.ptime, self.psteps = self.time, self.steps
         if "fields/fluid/pressure_gradient" in f:
             ds = f["fields/fluid/pressure_gradient"]
             out = np.empty((s, ny, nx))
@@ -133,6 +136,14 @@ class Run:
             pos, dia = f["particles/position"], f["particles/diameter"]
             vel = f["particles/velocity"] if "particles/velocity" in f else None
             rho_p = float(self.key("particles.density"))
+            if "particles/time" in f:  # a snapshot per row of its own; a record before: per step
+                n = min(len(f["particles/time"]), len(f["particles/step"]), pos.shape[0])
+                self.ptime = np.asarray(f["particles/time"][:n], dtype=float)
+                self.psteps = np.asarray(f["particles/step"][:n])
+                # A killed run: no snapshot beyond the last complete step.
+                keep = self.psteps <= (self.steps[-1] if len(self.steps) else -1)
+                self.ptime, self.psteps = self.ptime[keep], self.psteps[keep]
+                s = len(self.ptime)
             self.z_top, self.r_max, self.kinetic = np.empty(s), np.empty(s), np.empty(s)
             self.first_diameters = np.asarray(dia[0], dtype=float)
             for a in range(0, s, rows_per_read):
@@ -330,11 +341,13 @@ def plateau_averages(run, dp, height):
     rows = []
     for t0, t1, u in plateaus(table, float(run.key("scene.duration"))):
         sel = (run.time >= t0 + 0.5 * (t1 - t0)) & (run.time <= t1)
+        psel = (run.ptime >= t0 + 0.5 * (t1 - t0)) & (run.ptime <= t1)
         if not sel.any():
             continue
         rows.append({"u": u, "t0": t0, "t1": t1,
                      "dp": float(np.mean(dp[sel])) if dp is not None else float("nan"),
-                     "h": float(np.mean(height[sel])) if height is not None else float("nan")})
+                     "h": float(np.mean(height[psel])) if height is not None and psel.any()
+                     else float("nan")})
     if not rows:
         return [], []
     top = int(np.argmax([r["u"] for r in rows]))
@@ -378,7 +391,7 @@ def finish(fig, ax, path, written, legend=True):
 def plot_time_series(run, dp, height, out, written):
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True)
     if height is not None:
-        a1.plot(run.time, height * 1e3, color="tab:blue", label="bed height (99% of centres + radius)")
+        a1.plot(run.ptime, height * 1e3, color="tab:blue", label="bed height (99% of centres + radius)")
     else:
         a1.text(0.5, 0.5, "no particles recorded", transform=a1.transAxes, ha="center")
     a1.set_ylabel("bed height (mm)")
@@ -421,7 +434,7 @@ def plot_kinetic_energy(run, ke, out, written):
     if ke is None:
         ax.text(0.5, 0.5, "no particles recorded", transform=ax.transAxes, ha="center")
     else:
-        ax.plot(run.time, ke, label="translational, Σ m v²/2")
+        ax.plot(run.ptime, ke, label="translational, Σ m v²/2")
         if np.nanmax(ke) > 0 and np.nanmin(ke[ke > 0]) < 1e-3 * np.nanmax(ke):
             ax.set_yscale("log")
     ax.set_xlabel("time (s)")
@@ -530,9 +543,11 @@ def plot_sweep(run, dp, height, out, written):
 def write_csv(path, run, dp, height):
     with open(path, "w") as fh:
         fh.write("step,time_s,pressure_drop_Pa,bed_height_m\n")
+        # The bed height where the step has a snapshot (they have their own cadence), else NaN.
+        at = {int(k): j for j, k in enumerate(run.psteps)}
         for i, step in enumerate(run.steps):
             p = dp[i] if dp is not None else float("nan")
-            h = height[i] if height is not None else float("nan")
+            h = height[at[int(step)]] if height is not None and int(step) in at else float("nan")
             fh.write(f"{int(step)},{run.time[i]!r},{float(p)!r},{float(h)!r}\n")
 
 

@@ -67,3 +67,14 @@ target_compile_definitions(example_side_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX
 add_dependencies(example_side_test coflux coupler fluid_node single_particle_dem)
 gtest_discover_tests(example_side_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
                      DISCOVERY_TIMEOUT 30)
+
+# A side of an older protocol, refused at the handshake.
+add_executable(old_protocol_node old_protocol_node.cpp)
+target_link_libraries(old_protocol_node PRIVATE coflux_participant)
+add_executable(protocol_version_test protocol_version_test.cpp)
+target_link_libraries(protocol_version_test PRIVATE coflux_process nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(protocol_version_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
+                                                         COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(protocol_version_test coflux coupler fluid_node old_protocol_node)
+gtest_discover_tests(protocol_version_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+                     DISCOVERY_TIMEOUT 30)

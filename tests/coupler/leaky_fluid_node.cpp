@@ -6,23 +6,16 @@
 
 #include "fluid_node/fluid_node.hpp"
 #include "fluid_node/models/vans/effects/particle_force_fault.hpp"
-#include "msgs/node_options.hpp"
+#include "participant/side_main.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"fluid_node that drops a share of the particles' force (tests only)"};
-  coflux::msgs::NodeOptions opt;
-  coflux::msgs::add_node_options(app, opt, true);
-  coflux::msgs::CheckpointOptions ck;
-  coflux::msgs::add_checkpoint_options(app, ck);
-  CLI11_PARSE(app, argc, argv);
-  coflux::msgs::setup_logging("leaky_fluid_node", opt.log_level);
-  coflux::msgs::install_interrupt_handlers();
   coflux::fluid::vans::fault::drop_particle_force_share(COFLUX_DROPPED_SHARE);
-  spdlog::warn("dropping {} of the particles' force on the fluid (fault injection)",
-               COFLUX_DROPPED_SHARE);
-  return coflux::msgs::run_node(opt, coflux::msgs::Role::fluid,
-                                [&](coflux::msgs::Bus& bus, const coflux::scene::Scene& s) {
-                                  coflux::fluid::FluidNode node(bus, s, ck);
-                                  node.run();
-                                });
+  return coflux::participant::side_main(
+      argc, argv, "leaky_fluid_node", "fluid_node that drops a share of the particles' force",
+      coflux::msgs::Role::fluid, [](auto& bus, auto& scene, auto& checkpoints) {
+        spdlog::warn("dropping {} of the particles' force on the fluid (fault injection)",
+                     COFLUX_DROPPED_SHARE);
+        coflux::fluid::FluidNode node(bus, scene, checkpoints);
+        node.run();
+      });
 }

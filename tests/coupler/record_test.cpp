@@ -193,6 +193,64 @@ TEST(Record, RecordEveryThinsTheFieldsButKeepsEveryBalance) {
   EXPECT_EQ(r0.summary["metrics"]["terminal_velocity"], r.summary["metrics"]["terminal_velocity"]);
 }
 
+// The fields of every step, the particles every fifth: what a replay needs, and what ParaView and
+// the plots look at, each at its own cadence. The snapshots carry their own steps and times, the
+// XDMF places each at its time, and the recording replays as the DEM side bit for bit.
+TEST(Record, SnapshotsHaveTheirOwnCadenceAndTheRecordStillReplays) {
+  const std::string out = fresh_dir("record-snapshot-every");
+  const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.05",
+                      "--set", "output.snapshot_every=5"},
+                     out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  {
+    const File f = File::open_read(out + "/run.h5");
+    EXPECT_EQ(dataset(f, "/steps/step").rows(), 50u);
+    const auto psteps = dataset(f, "/particles/step").read_all_u64();
+    const auto ptimes = dataset(f, "/particles/time").read_all_double();
+    ASSERT_EQ(psteps.size(), 10u);
+    ASSERT_EQ(dataset(f, "/particles/position").rows(), 10u);
+    for (uint64_t i = 0; i < psteps.size(); ++i) {
+      EXPECT_EQ(psteps[i], 5 * i);
+      EXPECT_EQ(ptimes[i], dataset(f, "/steps/time").read_all_double()[5 * i]);
+    }
+    // The bead falls: each snapshot lower than the one before.
+    for (uint64_t i = 1; i < psteps.size(); ++i)
+      EXPECT_LT(row(f, "/particles/position", i)[2], row(f, "/particles/position", i - 1)[2]);
+  }
+  const std::string xdmf = read_file(out + "/run.xdmf");
+  EXPECT_NE(xdmf.find("particles_9"), std::string::npos);
+  EXPECT_EQ(xdmf.find("particles_10"), std::string::npos);
+
+  launch::SpawnOptions o;
+  o.stdout_file = out + "/replay.out";
+  o.stderr_file = "=stdout";
+  o.env = loopback_env();
+  launch::ChildProcess p({bin("coflux"), "replay", out + "/run.h5", "--as", "dem", "--out",
+                          out + "/replay", "--quiet", "--verify"},
+                         o);
+  const auto code = p.wait_for(std::chrono::seconds(60));
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << read_file(out + "/replay.out");
+  const File g = File::open_read(out + "/replay/run.h5");
+  EXPECT_EQ(dataset(g, "/particles/step").read_all_u64(), File::open_read(out + "/run.h5")
+                                                              .root()
+                                                              .open_group("particles")
+                                                              .open_dataset("step")
+                                                              .read_all_u64());
+
+  // Snapshots go with recorded steps only: fields every 2nd step, snapshots every 3rd asked, so
+  // every 6th.
+  const std::string odd = fresh_dir("record-snapshot-odd");
+  const auto r2 = run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.05",
+                       "--set", "output.record_every=2", "--set", "output.snapshot_every=3"},
+                      odd);
+  ASSERT_EQ(r2.exit_code, 0) << r2.output;
+  const File h = File::open_read(odd + "/run.h5");
+  EXPECT_EQ(dataset(h, "/steps/step").rows(), 25u);
+  EXPECT_EQ(dataset(h, "/particles/step").read_all_u64(),
+            (std::vector<uint64_t>{0, 6, 12, 18, 24, 30, 36, 42, 48}));
+}
+
 TEST(Record, KilledCouplerLeavesAFileReadableUpToItsLastCompleteStep) {
   const std::string out = fresh_dir("record-killed");
   // Long enough (30,000 steps) that the kill lands mid-run; water rising at 0.25 m/s, just below

@@ -161,18 +161,19 @@ TEST_F(ReplayTest, SemiImplicitRecordingIsRefusedBeforeAnyProcessStarts) {
   }
 }
 
-// A real bed: the default scene (2,000 beads fluidized two-way by the vans fluid) recorded every
-// step for 500 steps. Each live side must reproduce its recorded fields bit for bit against the
-// other side replayed, with the audit holding at its default tolerance; and a replay may change
-// the live side (another contact model), which then departs from the recording after the first
-// exchange, while the audit only reports.
+// A real bed: the default scene (2,000 beads fluidized two-way by the vans fluid), whose record
+// keeps the fields of every step, for 500 steps. Each live side must reproduce its recorded fields
+// bit for bit against the other side replayed, with the audit holding at its default tolerance; and
+// a replay may change the live side (another contact model), which then departs from the recording
+// after the first exchange, while the audit only reports.
 class ReplayBed : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(fresh_dir("replay-bed-source"));
     const auto r =
+        // The shipped scene as it is (it records the fields of every step), shortened.
         run({source("launch/scenes/fluidized_bed_small.toml"), "--set", "scene.duration=0.1",
-             "--set", "output.record_every=1", "--set", "output.average_from=0.05"},
+             "--set", "output.average_from=0.05"},
             *dir_, std::chrono::seconds(300));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     pressure_drop_ = r.summary["metrics"]["pressure_drop"].get<double>();

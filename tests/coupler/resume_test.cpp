@@ -48,8 +48,19 @@ const std::vector<std::string> kDoubleSets = {
 struct Record {
   uint64_t steps = 0;                               // complete recorded rows (/steps/step)
   uint64_t balances = 0;                            // complete balance rows (/balance/step)
+  std::vector<uint64_t> snapshot_steps;             // of the complete snapshot rows
   std::map<std::string, std::vector<double>> rows;  // the complete rows of each set
 };
+
+// Rows of a set that cover the first `steps` steps: snapshots have their own cadence.
+uint64_t rows_for(const Record& r, const std::string& path, uint64_t steps, uint64_t balances) {
+  if (path.rfind("balance/", 0) == 0) return balances;
+  if (path.rfind("particles/", 0) != 0) return steps;
+  const uint64_t last = steps > 0 && steps <= r.steps ? steps : r.steps;
+  uint64_t n = 0;
+  for (uint64_t k : r.snapshot_steps) n += k < last;
+  return n;
+}
 
 Record read_record(const std::string& file) {
   const h5::File f = h5::File::open_read(file);
@@ -68,6 +79,10 @@ Record read_record(const std::string& file) {
   }
   auto steps = f.root().open_dataset("steps/step").read_all_u64();
   steps.resize(r.steps);
+  if (f.root().has("particles/step")) {
+    for (uint64_t k : f.root().open_dataset("particles/step").read_all_u64())
+      if (k < r.steps) r.snapshot_steps.push_back(k);
+  }
   for (uint64_t i = 0; i < steps.size(); ++i) EXPECT_EQ(steps[i], i) << file;
   for (const auto& path : kDoubleSets) {
     // The optional arrays are there when the scene's exchange carries them; both records of a
@@ -75,7 +90,7 @@ Record read_record(const std::string& file) {
     if (!f.root().has(path)) continue;
     const h5::Dataset d = f.root().open_dataset(path);
     // A killed run may have extended a set by the step in flight.
-    const uint64_t complete = path.rfind("balance/", 0) == 0 ? r.balances : r.steps;
+    const uint64_t complete = rows_for(r, path, r.steps, r.balances);
     EXPECT_GE(d.rows(), complete) << file << " " << path;
     std::vector<double>& out = r.rows[path];
     std::vector<double> row;
@@ -96,8 +111,8 @@ void expect_same_rows(const Record& a, const Record& b, uint64_t steps, uint64_t
     if (!a.rows.count(path)) continue;  // an array this scene's exchange leaves out
     const auto& x = a.rows.at(path);
     const auto& y = b.rows.at(path);
-    const uint64_t n = path.rfind("balance/", 0) == 0 ? balances : steps;
-    const uint64_t all = path.rfind("balance/", 0) == 0 ? b.balances : b.steps;
+    const uint64_t n = rows_for(b, path, steps, balances);
+    const uint64_t all = rows_for(b, path, b.steps, b.balances);
     ASSERT_GT(all, 0u);
     const size_t per_row = y.size() / all, len = n * per_row;
     ASSERT_GE(x.size(), len) << what << " " << path;
