@@ -207,8 +207,8 @@ int run_scene(const RunRequest& req) {
   SpawnOptions base;
   base.env["CYCLONEDDS_URI"] = "file://" + fs::absolute(dds).string();
   // Both solvers advance at once in the explicit scheme, so each gets its share of the cores:
-  // OpenMP teams of all cores in two processes spin against each other (measured on 2 cores, 20,000
-  // beads and 8,000 cells: 1.73 s against 2.37 s). A user's own OMP_NUM_THREADS wins.
+  // OpenMP teams of all cores in two processes spin against each other (bench-results/
+  // coupling_overhead.txt). A user's own OMP_NUM_THREADS wins.
   if (!std::getenv("OMP_NUM_THREADS"))
     base.env["OMP_NUM_THREADS"] =
         std::to_string(std::max(1u, std::thread::hardware_concurrency() / 2));

@@ -6,11 +6,11 @@
 // instead of lying on the exchange's critical path. post() copies the sample into a recycled slot
 // (no allocation once warm) and returns; it waits only when kDepth copies are still unsent. (At the
 // lowest priority the thread would take only idle time, but another run on the same cores then
-// starves it: measured, the default scene beside a running bed took 81 s against 22.5 s. When the
-// exchange carried 0.9 MB a step, holding the DEM's copies back to its slack at the end of its step
-// was slower: bench/coupling_overhead's loop 6.3 s against 6.0 s. With half that exchanged it is
-// faster, and dem_node does it: DemNode::post_record_copies.) flush() returns once every posted
-// copy is written: a node calls it before it reports done, so the coupler's record is complete.
+// starves it, several times over. Holding the DEM's copies back to its slack at the end of its step
+// was slower while the exchange carried 0.9 MB a step, and is faster with half that: dem_node does
+// it, DemNode::post_record_copies; bench-results/coupling_overhead.txt has the figures.) flush()
+// returns once every posted copy is written: a node calls it before it reports done, so the
+// coupler's record is complete.
 #include "msgs/threaded_publisher.hpp"
 
 namespace coflux::msgs {

@@ -3,24 +3,24 @@
 # Unit tests, no DDS.
 add_executable(h5_wrapper_test h5_wrapper_test.cpp)
 target_link_libraries(h5_wrapper_test PRIVATE coflux_h5 GTest::gtest_main)
-gtest_discover_tests(h5_wrapper_test)
+coflux_discover_tests(h5_wrapper_test)
 
 add_executable(semi_implicit_solver_test semi_implicit_solver_test.cpp)
 target_link_libraries(semi_implicit_solver_test PRIVATE coflux_dem GTest::gtest_main)
 target_compile_definitions(semi_implicit_solver_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
-gtest_discover_tests(semi_implicit_solver_test)
+coflux_discover_tests(semi_implicit_solver_test)
 
 
 # How the coupler judges a lapsed node on its own host (no DDS).
 add_executable(local_process_test local_process_test.cpp)
 target_link_libraries(local_process_test PRIVATE coflux_msgs GTest::gtest_main)
-gtest_discover_tests(local_process_test)
+coflux_discover_tests(local_process_test)
 
 # The solvers' checkpoint state: save, restore, continue bit for bit (no DDS).
 add_executable(checkpoint_state_test checkpoint_state_test.cpp)
 target_link_libraries(checkpoint_state_test PRIVATE coflux_dem coflux_fluid GTest::gtest_main)
 target_compile_definitions(checkpoint_state_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
-gtest_discover_tests(checkpoint_state_test)
+coflux_discover_tests(checkpoint_state_test)
 
 # bus_injector: a small program that joins a run's bus and publishes malformed samples (faults_test).
 add_executable(bus_injector bus_injector.cpp)
@@ -39,13 +39,13 @@ foreach(t record_test replay_test schemes_test faults_test scene_from_bus_test n
   if(t STREQUAL "faults_test" OR t STREQUAL "resume_test")
     set(serial TRUE)
   endif()
-  gtest_discover_tests(${t} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+  coflux_discover_tests(${t} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
                        RUN_SERIAL ${serial} DISCOVERY_TIMEOUT 30)
 endforeach()
 
 add_executable(bounded_worker_test bounded_worker_test.cpp)
 target_link_libraries(bounded_worker_test PRIVATE coflux_common GTest::gtest_main)
-gtest_discover_tests(bounded_worker_test)
+coflux_discover_tests(bounded_worker_test)
 
 # The momentum audit's own test: a fluid_node that drops a known share of the particles' force.
 add_executable(leaky_fluid_node leaky_fluid_node.cpp ${CMAKE_SOURCE_DIR}/fluid_node/fluid_node.cpp)
@@ -56,7 +56,7 @@ target_link_libraries(audit_test PRIVATE coflux_process coflux_h5 nlohmann_json:
 target_compile_definitions(audit_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
                                               COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(audit_test coflux coupler fluid_node dem_node leaky_fluid_node)
-gtest_discover_tests(audit_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+coflux_discover_tests(audit_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
                      DISCOVERY_TIMEOUT 30)
 
 # A side written on the participant library alone (examples/) against the real coupler.
@@ -65,7 +65,7 @@ target_link_libraries(example_side_test PRIVATE coflux_process coflux_h5 nlohman
 target_compile_definitions(example_side_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
                                                      COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(example_side_test coflux coupler fluid_node single_particle_dem)
-gtest_discover_tests(example_side_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+coflux_discover_tests(example_side_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
                      DISCOVERY_TIMEOUT 30)
 
 # A side of an older protocol, refused at the handshake.
@@ -76,5 +76,5 @@ target_link_libraries(protocol_version_test PRIVATE coflux_process nlohmann_json
 target_compile_definitions(protocol_version_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
                                                          COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(protocol_version_test coflux coupler fluid_node old_protocol_node)
-gtest_discover_tests(protocol_version_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+coflux_discover_tests(protocol_version_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
                      DISCOVERY_TIMEOUT 30)

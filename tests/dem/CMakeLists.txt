@@ -8,8 +8,8 @@ foreach(t contact_collision_test rolling_friction_test saffman_lift_test neighbo
   if(t STREQUAL "pour_test")
     # One thread: ctest runs two tests at once on two cores, and an OpenMP team spinning for a core
     # another test holds made each pour six times slower (180 s instead of 45 s).
-    gtest_discover_tests(${t} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 600)
+    coflux_discover_tests(${t} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 600)
   else()
-    gtest_discover_tests(${t})
+    coflux_discover_tests(${t})
   endif()
 endforeach()

@@ -7,5 +7,5 @@ foreach(t vans_channel_test vans_still_water_test vans_porous_test vans_cavity_t
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE coflux_fluid GTest::gtest_main)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR})
-  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 30)
+  coflux_discover_tests(${t} DISCOVERY_TIMEOUT 30)
 endforeach()

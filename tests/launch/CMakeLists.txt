@@ -2,7 +2,7 @@
 
 add_executable(study_units_test study_units_test.cpp)
 target_link_libraries(study_units_test PRIVATE coflux_study GTest::gtest_main)
-gtest_discover_tests(study_units_test)
+coflux_discover_tests(study_units_test)
 
 # Real runs over DDS on loopback, then the tools on their output.
 foreach(t plot_test study_test)
@@ -12,7 +12,7 @@ foreach(t plot_test study_test)
   target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
                                           COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   add_dependencies(${t} coflux coupler fluid_node dem_node)
-  gtest_discover_tests(${t} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
+  coflux_discover_tests(${t} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
                        DISCOVERY_TIMEOUT 30)
 endforeach()
 

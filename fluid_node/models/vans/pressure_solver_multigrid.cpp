@@ -5,8 +5,7 @@
 //   smoother symmetric Gauss-Seidel, one forward sweep before the coarse correction and one
 //            backward after, so the V-cycle is a symmetric positive definite preconditioner and CG
 //            stays CG (two sweeps each way saved one CG iteration in twelve and cost more than it:
-//            bench/fluid_step_bench, the pressure's CPU time per step 0.0201 s against 0.0275 s on
-//            51,200 cells, 0.238 s against 0.314 s on 409,600);
+//            bench/fluid_step_bench; bench-results/coupling_overhead.txt has the figures);
 //   coarsest below 512 cells, solved exactly by sparse Cholesky (LDL^T).
 // Stops at |b - A x| / |b| <= tolerance, the same criterion as the reference path.
 #define EIGEN_DONT_PARALLELIZE  // see pressure_solver_cg.cpp
