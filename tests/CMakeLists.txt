@@ -54,3 +54,7 @@ add_subdirectory(fluid)
 add_subdirectory(coupler)
 add_subdirectory(launch)
 add_subdirectory(bed)
+
+# The house's floors: which part may include which (docs/architecture.md).
+add_test(NAME Layering.EveryIncludeKeepsToItsFloor
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/layering_test.py ${COFLUX_SOURCE_DIR})
