@@ -127,24 +127,19 @@ void Recording::snapshot(uint64_t row, msgs::ParticleSnapshot& out) const {
   out.count = uint32_t(out.diameter.size());
 }
 
+msgs::Vec3 Recording::balance_row(const char* name, uint64_t step) const {
+  std::vector<double> v;
+  file_.root().open_group("balance").open_dataset(name).read_row(step, v);
+  return to3(v);
+}
+
 msgs::AppliedImpulse Recording::impulse_fluid(uint64_t step) const {
-  const h5::Group b = file_.root().open_group("balance");
-  auto row = [&](const char* name) {
-    std::vector<double> v;
-    b.open_dataset(name).read_row(step, v);
-    return to3(v);
-  };
-  return {row("impulse_fluid"), row("impulse_boundary"), row("source_applied")};
+  return {balance_row("impulse_fluid", step), balance_row("impulse_boundary", step),
+          balance_row("source_applied", step)};
 }
 
 msgs::AppliedImpulse Recording::impulse_particles(uint64_t step) const {
-  const h5::Group b = file_.root().open_group("balance");
-  auto row = [&](const char* name) {
-    std::vector<double> v;
-    b.open_dataset(name).read_row(step, v);
-    return to3(v);
-  };
-  return {row("impulse_particles"), {}, {}, row("impulse_deferred")};
+  return {balance_row("impulse_particles", step), {}, {}, balance_row("impulse_deferred", step)};
 }
 
 }  // namespace coflux::launch

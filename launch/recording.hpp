@@ -44,6 +44,8 @@ class Recording {
   void read_step(uint64_t row, msgs::Header& h) const;
   // `extent` cut to the complete_rows attribute's entry `which` (0 steps, 1 balance).
   uint64_t complete_rows(size_t which, uint64_t extent) const;
+  // Row `step` of the 3-vector dataset /balance/`name`.
+  msgs::Vec3 balance_row(const char* name, uint64_t step) const;
 
   std::string path_;
   h5::File file_;
