@@ -55,6 +55,13 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
   checkpoint_dir_ = !opt_.checkpoint_dir.empty() ? opt_.checkpoint_dir
                     : opt_.out_dir.empty()       ? std::string()
                                                  : opt_.out_dir + "/checkpoints";
+  // The nodes wait for the record's readers before they say ready, and only a coupler with --out
+  // has them: without, the handshake would time out with nothing said.
+  if (opt_.out_dir.empty() && scene.get_int("output.record_every") > 0)
+    throw RunFailure(
+        "output.record_every = " + std::to_string(scene.get_int("output.record_every")) +
+        " asks for a record but the coupler has no --out: give it --out DIR, or "
+        "--set output.record_every=0 on every process");
   if (checkpoint_every_ > 0 && checkpoint_dir_.empty())
     throw RunFailure(
         "output.checkpoint_every = " + std::to_string(checkpoint_every_) +

@@ -158,5 +158,25 @@ TEST(RunFailures, DifferentScenesAreRefusedAtTheHandshake) {
   EXPECT_TRUE(dem.wait_for(seconds(10)).has_value());
 }
 
+// A coupler asked to record with nowhere to write says so at once (its nodes would otherwise
+// wait for the record's readers until the handshake timed out).
+TEST(RunFailures, ACouplerWithoutOutRefusesARecordingScene) {
+  const std::string out = fresh_dir("no-out");
+  launch::SpawnOptions o;
+  o.env = loopback_env();
+  o.stdout_file = out + "/coupler.log";
+  o.stderr_file = "=stdout";
+  launch::ChildProcess coupler({bin("coupler"), "--run-id", "no-out-" + std::to_string(::getpid()),
+                                "--scene", source("launch/scenes/settling_sphere.toml")},
+                               o);
+  const auto code = coupler.wait_for(seconds(10));
+  ASSERT_TRUE(code.has_value());
+  EXPECT_NE(*code, 0);
+  EXPECT_NE(read_file(out + "/coupler.log")
+                .find("output.record_every = 1 asks for a record but the coupler has no --out"),
+            std::string::npos)
+      << read_file(out + "/coupler.log");
+}
+
 }  // namespace
 }  // namespace coflux::test
