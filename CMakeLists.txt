@@ -48,8 +48,16 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # Where the launcher and the tests find the DDS configuration and the scenes.
 set(COFLUX_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
+# A solver library is built on no header of the bus: coflux_forbid_dds(target) puts a header
+# ahead of the real ones for each name below that stops the compile with the reason, so a solver
+# file that includes one fails the build (docs/architecture.md, "The floors").
+function(coflux_forbid_dds target)
+  target_include_directories(${target} BEFORE PRIVATE ${CMAKE_SOURCE_DIR}/cmake/forbidden_in_solvers)
+endfunction()
+
 add_subdirectory(common)
 add_subdirectory(msgs)
+add_subdirectory(runtime)
 add_subdirectory(participant)
 add_subdirectory(fluid_node)
 add_subdirectory(dem_node)

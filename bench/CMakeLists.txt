@@ -1,6 +1,6 @@
 # Benchmarks: programs that print figures (never timed tests).
 add_executable(exchange_bench exchange_bench.cpp)
-target_link_libraries(exchange_bench PRIVATE coflux_msgs CLI11::CLI11)
+target_link_libraries(exchange_bench PRIVATE coflux_runtime CLI11::CLI11)
 
 # The vans fluid step: cells per second with the CG and the multigrid pressure paths.
 add_executable(fluid_step_bench fluid_step_bench.cpp)

@@ -21,7 +21,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "launch/child_process.hpp"
+#include "runtime/child_process.hpp"
 
 namespace fs = std::filesystem;
 
@@ -47,10 +47,10 @@ int main(int argc, char** argv) {
     fs::create_directories(out);
     std::vector<std::string> args{bin + "/coflux", "run", scene, "--out", out, "--quiet"};
     for (const auto& s : sets) args.insert(args.end(), {"--set", s});
-    coflux::launch::SpawnOptions o;
+    coflux::runtime::SpawnOptions o;
     o.stdout_file = out + "/launcher.out";
     o.stderr_file = "=stdout";
-    coflux::launch::ChildProcess run(args, o);
+    coflux::runtime::ChildProcess run(args, o);
     const auto rc = run.wait_for(std::chrono::hours(2));
     std::ifstream f(out + "/summary.json");
     const auto s = nlohmann::json::parse(f, nullptr, false);

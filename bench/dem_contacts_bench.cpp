@@ -16,8 +16,8 @@
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
-#include "dem_node/contacts.hpp"
-#include "dem_node/dem_solver.hpp"
+#include "dem_node/solver/contacts.hpp"
+#include "dem_node/solver/dem_solver.hpp"
 
 namespace {
 

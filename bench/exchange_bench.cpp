@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "msgs/bus.hpp"
-#include "msgs/node_options.hpp"
 #include "msgs/validate.hpp"
+#include "runtime/node_options.hpp"
 
 using namespace coflux::msgs;
 using namespace std::chrono;
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
                  "set CYCLONEDDS_URI=file://.../launch/cyclonedds-loopback.xml (loopback only)\n");
     return 2;
   }
-  tune_allocator_for_large_samples();
+  coflux::runtime::tune_allocator_for_large_samples();
   std::printf("%-10s %-12s %-10s %-10s %-10s %-10s\n", "cells", "payload_MB", "median_ms", "p10_ms",
               "p90_ms", "exchanges");
   for (uint32_t cells : sizes) {

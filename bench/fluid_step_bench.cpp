@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "common/scene.hpp"
-#include "fluid_node/models/vans/vans_solver.hpp"
+#include "fluid_node/solver/models/vans/vans_solver.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // NSCD's pour of 5,000 beads into the 42.3 mm column, stage by stage, with what its sweeps cost:
-// the dense bed that forms is the hard case of the Gauss-Seidel solver (dem_node/nscd.hpp), and
-// this prints, every few coupling intervals, the sweeps per step, the last residual, the
+// the dense bed that forms is the hard case of the Gauss-Seidel solver (dem_node/solver/nscd.hpp),
+// and this prints, every few coupling intervals, the sweeps per step, the last residual, the
 // contacts, the unconverged steps so far, the kinetic energy and the wall time.
 //   build/bin/nscd_pour_bench --first-until 0.1 --first-set contacts.nscd_max_sweeps=60
 //                             --then-set contacts.nscd_solver=gauss_seidel --until 0.11
@@ -16,8 +16,8 @@
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "common/state_block.hpp"
-#include "dem_node/dem_solver.hpp"
-#include "dem_node/nscd.hpp"
+#include "dem_node/solver/dem_solver.hpp"
+#include "dem_node/solver/nscd.hpp"
 #include "tests/dem/pour_column_scene.hpp"
 using namespace coflux;
 

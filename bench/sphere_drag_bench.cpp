@@ -13,7 +13,7 @@
 #include <deque>
 
 #include "common/scene.hpp"
-#include "fluid_node/models/vans/vans_solver.hpp"
+#include "fluid_node/solver/models/vans/vans_solver.hpp"
 
 namespace {
 

@@ -11,9 +11,9 @@
 
 #include "common/scene_grid.hpp"
 #include "coupler/checkpoint.hpp"
-#include "msgs/node_link.hpp"
-#include "msgs/node_options.hpp"
 #include "msgs/validate.hpp"
+#include "runtime/node_link.hpp"
+#include "runtime/node_options.hpp"
 
 namespace coflux::coupler {
 
@@ -197,7 +197,7 @@ void Coupler::check_local_processes(steady_clock::time_point now) {
   processes_checked_ = now;
   for (const auto& [role, proc] : node_process_) {
     if (reports_.count(role) || host_.empty() || proc.first != host_) continue;
-    if (msgs::local_process_state(proc.second) != msgs::ProcessState::gone) {
+    if (runtime::local_process_state(proc.second) != runtime::ProcessState::gone) {
       gone_since_.erase(role);
       continue;
     }
@@ -256,14 +256,14 @@ std::vector<msgs::NodeStatus> Coupler::take_status() {
         // On this host the kernel knows better than the lease: a starved node runs on (a stuck
         // one meets the step deadline), a stopped or dead one is named now.
         const int pid = proc->second.second;
-        switch (msgs::local_process_state(pid)) {
-          case msgs::ProcessState::running:
+        switch (runtime::local_process_state(pid)) {
+          case runtime::ProcessState::running:
             continue;
-          case msgs::ProcessState::stopped:
+          case runtime::ProcessState::stopped:
             throw RunFailure(std::string(who) + " is stopped (process " + std::to_string(pid) +
                              " in state T, by SIGSTOP or a debugger) and its DDS liveliness "
                              "lapsed");
-          case msgs::ProcessState::gone:
+          case runtime::ProcessState::gone:
             throw RunFailure(std::string(who) + " died: process " + std::to_string(pid) +
                              " is gone and its DDS liveliness lapsed (killed or crashed?)");
         }
@@ -273,7 +273,7 @@ std::vector<msgs::NodeStatus> Coupler::take_status() {
                        "or crashed?)");
     }
   }
-  if (msgs::interrupted()) throw RunFailure("interrupted by the user");
+  if (runtime::interrupted()) throw RunFailure("interrupted by the user");
   return out;
 }
 
@@ -475,14 +475,14 @@ int Coupler::run() {
     handshake();
     watch_processes_ = true;
     const double dt = scene_.get_double("coupling.interval");
-    const uint64_t n = msgs::coupling_steps(scene_);
+    const uint64_t n = runtime::coupling_steps(scene_);
     if (n == 0) scene_.fail("scene.duration", "is shorter than one coupling interval");
     if (first_step_ >= n)
       throw RunFailure(
           fmt::format("the checkpoint is of step {}, the scene's last step is {}", first_step_, n));
     start_ = steady_clock::now();
     auto checkpoint_at = [&](uint64_t k) {
-      return msgs::checkpoint_due(k, first_step_, checkpoint_every_);
+      return runtime::checkpoint_due(k, first_step_, checkpoint_every_);
     };
     // A resumed run hands the fluid the correction the checkpointed audit still owed it.
     release(first_step_, double(first_step_) * dt, dt, audit_.pending_source(),

@@ -15,7 +15,7 @@
 #include "coupler/balance_audit.hpp"
 #include "coupler/record_writer.hpp"
 #include "msgs/bus.hpp"
-#include "msgs/local_process.hpp"
+#include "runtime/local_process.hpp"
 
 namespace coflux::coupler {
 
@@ -87,9 +87,9 @@ class Coupler {
   static constexpr std::chrono::milliseconds kNodeGrace{800}, kLapseSettle{100};
   std::map<msgs::Role, std::chrono::steady_clock::time_point> lapsed_since_;
   // Each node's host and pid, from its status: a lapse of a node on this host is judged by its
-  // process (msgs/local_process.hpp).
+  // process (runtime/local_process.hpp).
   std::map<msgs::Role, std::pair<std::string, int>> node_process_;
-  std::string host_ = msgs::this_host();
+  std::string host_ = runtime::this_host();
   // While the nodes step, a node process on this host that is gone is dead whatever DDS says: it
   // is looked up every kProcessCheck and named once it has been gone for kProcessGrace (time
   // for an error status written just before a failing node exits to arrive first). This does

@@ -6,32 +6,32 @@
 #include <fstream>
 
 #include "coupler/coupler.hpp"
-#include "msgs/node_link.hpp"
-#include "msgs/node_options.hpp"
+#include "runtime/node_link.hpp"
+#include "runtime/node_options.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"coflux coupler: releases each coupling step and audits the exchanged momentum"};
-  coflux::msgs::NodeOptions opt;
+  coflux::runtime::NodeOptions opt;
   coflux::coupler::CouplerOptions copt;
-  coflux::msgs::add_node_options(app, opt, false);
+  coflux::runtime::add_node_options(app, opt, false);
   app.add_option("--out", copt.out_dir,
                  "Folder for coupler.json and the record run.h5 + run.xdmf (created if missing)");
   app.add_flag("--progress", copt.progress, "Print machine-readable progress lines on stdout");
   app.add_flag("--audit-only", copt.audit_only,
                "Report the momentum balance without enforcing it (a replay with a changed live "
                "side, whose recorded side cannot answer it)");
-  coflux::msgs::CheckpointOptions ck;
-  coflux::msgs::add_checkpoint_options(app, ck);
+  coflux::runtime::CheckpointOptions ck;
+  coflux::runtime::add_checkpoint_options(app, ck);
   CLI11_PARSE(app, argc, argv);
   copt.checkpoint_dir = ck.dir;
   copt.resume = ck.resume;
-  coflux::msgs::setup_logging("coupler", opt.log_level);
-  coflux::msgs::install_interrupt_handlers();
+  coflux::runtime::setup_logging("coupler", opt.log_level);
+  coflux::runtime::install_interrupt_handlers();
   if (!copt.out_dir.empty()) std::filesystem::create_directories(copt.out_dir);
-  coflux::msgs::tune_allocator_for_large_samples();
+  coflux::runtime::tune_allocator_for_large_samples();
   try {
     coflux::msgs::Bus bus(opt.run_id);
-    const auto scene = coflux::msgs::obtain_scene(bus, opt);
+    const auto scene = coflux::runtime::obtain_scene(bus, opt);
     coflux::coupler::Coupler c(bus, scene, copt);
     return c.run();
   } catch (const std::exception& e) {

@@ -1,38 +1,13 @@
-# The particle solver as a library (no DDS), and dem_node, which binds it to the bus. The solver
-# is an OBJECT library so that every self-registered effect and drag law is linked.
-add_library(coflux_dem OBJECT
-  dem_solver.cpp
-  bed_figures.cpp
-  coupling_weights.cpp
-  scene_check.cpp
-  initial_state.cpp
-  plane_of_motion.cpp
-  bed_file.cpp
-  effects/gravity.cpp
-  effects/pressure_gradient.cpp
-  effects/drag.cpp
-  effects/virtual_mass.cpp
-  effects/viscous_damping.cpp
-  effects/saffman_lift.cpp
-  cell_vorticity.cpp
-  drag_laws/paper.cpp
-  drag_laws/di_felice.cpp
-  drag_laws/wen_yu.cpp
-  drag_laws/gidaspow.cpp
-  drag_laws/beetstra.cpp
-  porosity_models/centre.cpp
-  porosity_models/divided.cpp
-  porosity_models/kernel.cpp
-  neighbour_list.cpp
-  walls.cpp
-  contacts.cpp
-  nscd.cpp
-  contact_models/linear_spring_dashpot.cpp
-  contact_models/hertz_mindlin.cpp
-  checkpoint.cpp
-)
+# dem_node/solver: the particle solver as a library, on no DDS header (docs/architecture.md).
+# Every source under solver/ is in it, so a new style (drag law, contact model, porosity model,
+# effect) is one new file and no CMake line. It is an OBJECT library so that the linker keeps
+# every self-registered style.
+file(GLOB_RECURSE COFLUX_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/solver/*.cpp)
+add_library(coflux_dem OBJECT ${COFLUX_DEM_SOURCES})
 target_include_directories(coflux_dem PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(coflux_dem PUBLIC coflux_common coflux_h5 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX spdlog::spdlog)
+coflux_forbid_dds(coflux_dem)
 
-add_executable(dem_node main.cpp dem_node.cpp)
+# dem_node/node: the node that binds the solver to the bus.
+add_executable(dem_node node/main.cpp node/dem_node.cpp)
 target_link_libraries(dem_node PRIVATE coflux_dem coflux_participant)

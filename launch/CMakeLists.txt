@@ -1,6 +1,4 @@
-# The launcher (`coflux run`, `coflux replay`), the recording reader and replay_node, and the child-process helper it shares with the tests.
-add_library(coflux_process STATIC child_process.cpp)
-target_include_directories(coflux_process PUBLIC ${CMAKE_SOURCE_DIR})
+# The launcher (`coflux run`, `coflux replay`), the recording reader and replay_node.
 
 add_library(coflux_recording STATIC recording.cpp)
 target_include_directories(coflux_recording PUBLIC ${CMAKE_SOURCE_DIR})

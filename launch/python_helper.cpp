@@ -8,7 +8,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "launch/child_process.hpp"
+#include "runtime/child_process.hpp"
 
 namespace coflux::launch {
 
@@ -64,7 +64,7 @@ int run_python(const std::string& script, const std::vector<std::string>& args) 
   if (!check_runnable(py, script)) return 127;
   std::vector<std::string> argv{py, script};
   argv.insert(argv.end(), args.begin(), args.end());
-  ChildProcess p(argv, SpawnOptions{});
+  runtime::ChildProcess p(argv, runtime::SpawnOptions{});
   for (;;)
     if (auto code = p.wait_for(std::chrono::milliseconds(200))) return *code;
 }

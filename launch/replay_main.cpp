@@ -7,14 +7,14 @@
 #include <fstream>
 
 #include "launch/replay_node.hpp"
-#include "msgs/node_options.hpp"
+#include "runtime/node_options.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "coflux replay_node: publishes one side of a recorded run, in lockstep with a live coupler"};
-  coflux::msgs::NodeOptions opt;
+  coflux::runtime::NodeOptions opt;
   std::string recording, as, verdict_file;
-  coflux::msgs::add_node_options(app, opt, false);
+  coflux::runtime::add_node_options(app, opt, false);
   app.add_option("--recording", recording, "The record of the run (run.h5)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -23,8 +23,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"fluid", "dem"}));
   app.add_option("--verdict", verdict_file, "Where to write the comparison with the record (JSON)");
   CLI11_PARSE(app, argc, argv);
-  coflux::msgs::setup_logging("replay_node", opt.log_level);
-  coflux::msgs::install_interrupt_handlers();
+  coflux::runtime::setup_logging("replay_node", opt.log_level);
+  coflux::runtime::install_interrupt_handlers();
   const auto role = as == "fluid" ? coflux::msgs::Role::fluid : coflux::msgs::Role::dem;
   if (opt.scene_file.empty()) {
     spdlog::error(
@@ -38,17 +38,15 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  return coflux::msgs::run_node(opt, role,
-                                [&](coflux::msgs::Bus& bus, const coflux::scene::Scene& s) {
-                                  coflux::launch::ReplayNode node(bus, s, *rec, role);
-                                  try {
-                                    node.run();
-                                  } catch (...) {
-                                    if (!verdict_file.empty())
-                                      std::ofstream(verdict_file) << node.verdict().dump(2) << "\n";
-                                    throw;
-                                  }
-                                  if (!verdict_file.empty())
-                                    std::ofstream(verdict_file) << node.verdict().dump(2) << "\n";
-                                });
+  return coflux::runtime::run_node(
+      opt, role, [&](coflux::msgs::Bus& bus, const coflux::scene::Scene& s) {
+        coflux::launch::ReplayNode node(bus, s, *rec, role);
+        try {
+          node.run();
+        } catch (...) {
+          if (!verdict_file.empty()) std::ofstream(verdict_file) << node.verdict().dump(2) << "\n";
+          throw;
+        }
+        if (!verdict_file.empty()) std::ofstream(verdict_file) << node.verdict().dump(2) << "\n";
+      });
 }

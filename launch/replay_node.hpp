@@ -12,7 +12,7 @@
 #include "common/scene.hpp"
 #include "launch/recording.hpp"
 #include "msgs/bus.hpp"
-#include "msgs/node_link.hpp"
+#include "runtime/node_link.hpp"
 
 namespace coflux::launch {
 

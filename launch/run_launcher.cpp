@@ -20,10 +20,10 @@
 #include "common/h5/checkpoint_file.hpp"
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
-#include "dem_node/scene_check.hpp"
-#include "fluid_node/pressure_drop_probe.hpp"
-#include "fluid_node/scene_check.hpp"
-#include "launch/child_process.hpp"
+#include "dem_node/solver/scene_check.hpp"
+#include "fluid_node/solver/pressure_drop_probe.hpp"
+#include "fluid_node/solver/scene_check.hpp"
+#include "runtime/child_process.hpp"
 
 namespace coflux::launch {
 
@@ -204,7 +204,7 @@ int run_scene(const RunRequest& req) {
   const std::string run_id = fresh_run_id();
   const std::string dds = req.dds_config.empty() ? default_dds_config() : req.dds_config;
 
-  SpawnOptions base;
+  runtime::SpawnOptions base;
   base.env["CYCLONEDDS_URI"] = "file://" + fs::absolute(dds).string();
   // Both solvers advance at once in the explicit scheme, so each gets its share of the cores:
   // OpenMP teams of all cores in two processes spin against each other (bench-results/
@@ -244,10 +244,10 @@ int run_scene(const RunRequest& req) {
   if (!req.quiet)
     std::cerr << "coflux: run " << run_id << " of '" << sc->get_string("scene.name") << "' into "
               << out << "\n";
-  SpawnOptions copt = base;
+  runtime::SpawnOptions copt = base;
   copt.capture_stdout = true;
   copt.stderr_file = out + "/coupler.log";
-  SpawnOptions fopt = base, dopt = base;
+  runtime::SpawnOptions fopt = base, dopt = base;
   fopt.stdout_file = fopt.stderr_file = out + "/fluid_node.log";
   fopt.stderr_file = "=stdout";
   dopt.stdout_file = out + "/dem_node.log";
@@ -257,19 +257,19 @@ int run_scene(const RunRequest& req) {
   std::vector<std::string> coupler_args{"--out", out, "--progress"};
   coupler_args.insert(coupler_args.end(), req.coupler_args.begin(), req.coupler_args.end());
   coupler_args.insert(coupler_args.end(), checkpoint_args.begin(), checkpoint_args.end());
-  ChildProcess coupler(argv_of("coupler", coupler_args), copt);
+  runtime::ChildProcess coupler(argv_of("coupler", coupler_args), copt);
   // The nodes share the coupler's host: a lapse of its lease is then told from its death by the
-  // kernel (msgs/node_link.cpp), so a coupler starved of CPU on a loaded machine is waited for.
-  for (SpawnOptions* o : {&fopt, &dopt})
+  // kernel (runtime/node_link.cpp), so a coupler starved of CPU on a loaded machine is waited for.
+  for (runtime::SpawnOptions* o : {&fopt, &dopt})
     o->env["COFLUX_COUPLER_PID"] = std::to_string(coupler.pid());
-  auto node_argv = [&](const std::string& node, SpawnOptions& o) {
+  auto node_argv = [&](const std::string& node, runtime::SpawnOptions& o) {
     if (!req.stand_in || req.stand_in->node != node) return argv_of(node, checkpoint_args);
     o.stdout_file = out + "/" + fs::path(req.stand_in->program).filename().string() + ".log";
     if (req.stand_in->as_node) return argv_of(req.stand_in->program, checkpoint_args);
     return argv_of(req.stand_in->program, req.stand_in->args);
   };
-  ChildProcess fluid(node_argv("fluid_node", fopt), fopt);
-  ChildProcess dem(node_argv("dem_node", dopt), dopt);
+  runtime::ChildProcess fluid(node_argv("fluid_node", fopt), fopt);
+  runtime::ChildProcess dem(node_argv("dem_node", dopt), dopt);
   write_json(out + "/processes.json", {{"run_id", run_id},
                                        {"coupler", coupler.pid()},
                                        {"fluid_node", fluid.pid()},

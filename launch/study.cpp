@@ -12,9 +12,9 @@
 #include <limits>
 #include <stdexcept>
 
-#include "launch/child_process.hpp"
 #include "launch/pareto.hpp"
 #include "launch/python_helper.hpp"
+#include "runtime/child_process.hpp"
 
 namespace coflux::launch {
 
@@ -331,12 +331,12 @@ int run_study(const StudyRequest& req) {
     for (const auto& o : req.overrides) argv.insert(argv.end(), {"--set", o});
     for (const auto& [k, v] : variants[i]) argv.insert(argv.end(), {"--set", k + "=" + v});
     if (!req.dds_config.empty()) argv.insert(argv.end(), {"--dds-config", req.dds_config});
-    SpawnOptions o;
+    runtime::SpawnOptions o;
     o.stdout_file = dir + "/launcher.out";
     o.stderr_file = "=stdout";
     int code = -1;
     {
-      ChildProcess run(argv, o);
+      runtime::ChildProcess run(argv, o);
       int forwarded = 0;
       for (;;) {
         if (auto c = run.wait_for(std::chrono::milliseconds(200))) {

@@ -6,8 +6,8 @@
 
 #include "common/h5/checkpoint_file.hpp"
 #include "common/scene_grid.hpp"
-#include "msgs/node_options.hpp"
 #include "msgs/validate.hpp"
+#include "runtime/node_options.hpp"
 
 namespace coflux::participant {
 
@@ -25,7 +25,7 @@ Participant<R>::Participant(msgs::Bus& bus, const scene::Scene& scene, Options o
       grid_(grid_from_scene(scene)),
       exchanged_(exchanged_fields(scene)),
       cadence_(RecordCadence::from_scene(scene)),
-      steps_(msgs::coupling_steps(scene)),
+      steps_(runtime::coupling_steps(scene)),
       checkpoint_every_(uint64_t(scene.get_int("output.checkpoint_every"))),
       deadline_(seconds_key(scene, "coupling.step_deadline")),
       ready_timeout_(seconds_key(scene, "coupling.ready_timeout")),
@@ -36,7 +36,7 @@ Participant<R>::Participant(msgs::Bus& bus, const scene::Scene& scene, Options o
   // The coupler reads its copies when it records; volatile samples written before its reader
   // matched would be lost, so initialize() waits for it.
   const bool pair = R == Role::dem && options_.snapshots;
-  if (cadence_.fields > 0 && !pair) record_out_ = std::make_unique<msgs::RecordCopy<Out>>(bus);
+  if (cadence_.fields > 0 && !pair) record_out_ = std::make_unique<runtime::RecordCopy<Out>>(bus);
   if (cadence_.fields > 0 && pair) record_pair_out_ = std::make_unique<ParticleRecordCopy>(bus);
   if constexpr (R == Role::fluid) {
     requests_in_ = std::make_unique<msgs::Subscriber<msgs::FieldRequest>>(bus);
@@ -86,8 +86,8 @@ bool Participant<R>::receive(uint64_t k, In& in, bool stop_ends) {
   const msgs::Expected e = expected(k);
   bool got = false;
   auto take = [&] {
-    return got = msgs::take_checked(in_, e, R == Role::fluid ? "ParticleFields" : "FluidFields",
-                                    in) ||
+    return got = runtime::take_checked(in_, e, R == Role::fluid ? "ParticleFields" : "FluidFields",
+                                       in) ||
                  got;
   };
   const std::string what = std::string(R == Role::fluid ? "ParticleFields" : "FluidFields") +
@@ -194,7 +194,7 @@ std::string Participant<R>::checkpoint_dir(uint64_t k) const {
 
 template <Role R>
 bool Participant<R>::checkpoint_due(uint64_t k) const {
-  return msgs::checkpoint_due(k, first_step_, checkpoint_every_);
+  return runtime::checkpoint_due(k, first_step_, checkpoint_every_);
 }
 
 template class Participant<Role::fluid>;

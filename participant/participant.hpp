@@ -28,10 +28,10 @@
 #include "common/scene.hpp"
 #include "msgs/bus.hpp"
 #include "msgs/messages.hpp"
-#include "msgs/node_link.hpp"
-#include "msgs/record_copy.hpp"
 #include "msgs/threaded_publisher.hpp"
 #include "participant/particle_record_copy.hpp"
+#include "runtime/node_link.hpp"
+#include "runtime/record_copy.hpp"
 
 namespace coflux::participant {
 
@@ -79,7 +79,7 @@ class Participant {
   Participant(msgs::Bus& bus, const scene::Scene& scene, Options options = {});
 
   // Waits for the coupler and the peer's endpoints, then says ready to start at `first_step`
-  // (not 0 when resumed from a checkpoint). Throws msgs::LinkError when the coupler refuses or
+  // (not 0 when resumed from a checkpoint). Throws runtime::LinkError when the coupler refuses or
   // never comes.
   void initialize(uint64_t first_step = 0);
   // The coupler's command for the next step into `s`; false when it says stop.
@@ -139,12 +139,12 @@ class Participant {
   RecordCadence cadence_;
   uint64_t steps_ = 0, first_step_ = 0, next_ = 0, checkpoint_every_ = 0;
   std::chrono::milliseconds deadline_, ready_timeout_;
-  msgs::NodeLink link_;
+  runtime::NodeLink link_;
   // The particle side's fields and requests go out from sender threads: the fluid waits for them,
   // and their writes would otherwise take the particle side's CPU (common/bounded_worker.hpp).
   std::conditional_t<R == Role::dem, msgs::ThreadedPublisher<Out>, msgs::Publisher<Out>> out_;
   msgs::Subscriber<In> in_;
-  std::unique_ptr<msgs::RecordCopy<Out>> record_out_;
+  std::unique_ptr<runtime::RecordCopy<Out>> record_out_;
   std::unique_ptr<ParticleRecordCopy> record_pair_out_;  // the particle side with snapshots
   // The fluid reads the particle side's cell requests; the particle side sends them.
   std::unique_ptr<msgs::Subscriber<msgs::FieldRequest>> requests_in_;

@@ -2,7 +2,7 @@
 // The particle side's copies of a recorded step for the coupler (Channel::record): its
 // ParticleFields and its particle snapshot, sent together from one thread of its own. One hand-off
 // a step instead of one per sample: each hand-off wakes the sender, which on two busy cores can
-// take the DEM's own core until it blocks (msgs/record_copy.hpp says why the copies leave the
+// take the DEM's own core until it blocks (runtime/record_copy.hpp says why the copies leave the
 // caller's thread).
 #include "common/bounded_worker.hpp"
 #include "msgs/bus.hpp"

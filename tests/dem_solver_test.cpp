@@ -1,6 +1,6 @@
 // The DEM library alone, no DDS: the paper's drag law against its formula, the cell sums equal
 // and opposite to the particle forces, and a bead that settles to the law's terminal velocity.
-#include "dem_node/dem_solver.hpp"
+#include "dem_node/solver/dem_solver.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
-#include "dem_node/drag_law.hpp"
+#include "dem_node/solver/drag_law.hpp"
 #include "tests/run_helpers.hpp"
 
 namespace coflux::dem {

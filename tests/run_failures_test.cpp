@@ -134,16 +134,16 @@ TEST(RunFailures, DifferentScenesAreRefusedAtTheHandshake) {
   const std::string out = fresh_dir("hash-mismatch");
   const std::string run_id = "mismatch-" + std::to_string(::getpid());
   const std::string scene = source("launch/scenes/settling_sphere.toml");
-  launch::SpawnOptions o;
+  runtime::SpawnOptions o;
   o.env = loopback_env();
   o.stdout_file = out + "/coupler.log";
   o.stderr_file = "=stdout";
-  launch::ChildProcess coupler({bin("coupler"), "--run-id", run_id, "--scene", scene, "--out", out},
-                               o);
+  runtime::ChildProcess coupler(
+      {bin("coupler"), "--run-id", run_id, "--scene", scene, "--out", out}, o);
   o.stdout_file = out + "/fluid.log";
-  launch::ChildProcess fluid({bin("fluid_node"), "--run-id", run_id, "--scene", scene}, o);
+  runtime::ChildProcess fluid({bin("fluid_node"), "--run-id", run_id, "--scene", scene}, o);
   o.stdout_file = out + "/dem.log";
-  launch::ChildProcess dem(
+  runtime::ChildProcess dem(
       {bin("dem_node"), "--run-id", run_id, "--scene", scene, "--set", "particles.density=2500"},
       o);
   const auto code = coupler.wait_for(seconds(30));
@@ -162,13 +162,13 @@ TEST(RunFailures, DifferentScenesAreRefusedAtTheHandshake) {
 // wait for the record's readers until the handshake timed out).
 TEST(RunFailures, ACouplerWithoutOutRefusesARecordingScene) {
   const std::string out = fresh_dir("no-out");
-  launch::SpawnOptions o;
+  runtime::SpawnOptions o;
   o.env = loopback_env();
   o.stdout_file = out + "/coupler.log";
   o.stderr_file = "=stdout";
-  launch::ChildProcess coupler({bin("coupler"), "--run-id", "no-out-" + std::to_string(::getpid()),
-                                "--scene", source("launch/scenes/settling_sphere.toml")},
-                               o);
+  runtime::ChildProcess coupler({bin("coupler"), "--run-id", "no-out-" + std::to_string(::getpid()),
+                                 "--scene", source("launch/scenes/settling_sphere.toml")},
+                                o);
   const auto code = coupler.wait_for(seconds(10));
   ASSERT_TRUE(code.has_value());
   EXPECT_NE(*code, 0);

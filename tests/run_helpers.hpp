@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "launch/child_process.hpp"
+#include "runtime/child_process.hpp"
 
 namespace coflux::test {
 
@@ -79,19 +79,19 @@ struct RunResult {
 };
 
 // Starts `coflux run ARGS... --out DIR --quiet` without waiting.
-inline std::unique_ptr<launch::ChildProcess> start_run(const std::vector<std::string>& args,
-                                                       const std::string& out) {
+inline std::unique_ptr<runtime::ChildProcess> start_run(const std::vector<std::string>& args,
+                                                        const std::string& out) {
   std::vector<std::string> argv{bin("coflux"), "run"};
   argv.insert(argv.end(), args.begin(), args.end());
   argv.insert(argv.end(), {"--out", out, "--quiet"});
-  launch::SpawnOptions o;
+  runtime::SpawnOptions o;
   o.stdout_file = out + "/launcher.out";
   o.stderr_file = "=stdout";
   o.env = loopback_env();
-  return std::make_unique<launch::ChildProcess>(argv, o);
+  return std::make_unique<runtime::ChildProcess>(argv, o);
 }
 
-inline RunResult finish_run(launch::ChildProcess& p, const std::string& out,
+inline RunResult finish_run(runtime::ChildProcess& p, const std::string& out,
                             std::chrono::seconds timeout) {
   RunResult r;
   const auto code = p.wait_for(timeout);

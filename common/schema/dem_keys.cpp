@@ -1,6 +1,6 @@
 // Keys of the particle side (dem_node: particles, integrator, effects, drag, contacts). Names of
-// effects and drag laws are checked against their registries (dem_node/scene_check.cpp), so a
-// new one is registered in its own file and needs no line here.
+// effects and drag laws are checked against their registries (dem_node/solver/scene_check.cpp), so
+// a new one is registered in its own file and needs no line here.
 #include "common/schema/key_builder.hpp"
 
 namespace coflux::scene::schema {
@@ -32,7 +32,7 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
           Key("particles.shape", K::String,
               "sphere (3-D), or disc: the 2-D DEM's particle, whose centre stays in the domain's "
               "mid-plane across particles.plane_normal and which spins about that normal only; "
-              "mass, volume and drag are the bead's (dem_node/plane_of_motion.hpp)")
+              "mass, volume and drag are the bead's (dem_node/solver/plane_of_motion.hpp)")
               .one_of({"sphere", "disc"})
               .or_default(R"("sphere")"),
           Key("particles.plane_normal", K::String,
@@ -40,7 +40,8 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               "it)")
               .one_of({"x", "y", "z"})
               .or_default(R"("y")"),
-          Key("particles.init", K::String, "how the particles start (dem_node/initial_state.hpp)")
+          Key("particles.init", K::String,
+              "how the particles start (dem_node/solver/initial_state.hpp)")
               .one_of({"list", "lattice", "pour", "file"})
               .or_default(R"("list")"),
           Key("particles.positions", K::Vec3List, "list: initial particle centres").in("m"),
@@ -93,7 +94,8 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .or_default(R"(["gravity", "pressure_gradient", "drag"])")
               .no_repeats(),
 
-          // The porosity model names are checked against their registry (dem_node/scene_check.cpp).
+          // The porosity model names are checked against their registry
+          // (dem_node/solver/scene_check.cpp).
           Key("dem.porosity_model", K::String,
               "how particle volume is spread over the cells (name of a porosity model)")
               .or_default(R"("divided")"),
@@ -127,7 +129,7 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .or_default("0.5"),
 
           // The model names are checked against the contact-model registry
-          // (dem_node/scene_check.cpp).
+          // (dem_node/solver/scene_check.cpp).
           Key("contacts.model", K::String, "contact model (name of a contact model, or none)")
               .or_default(R"("none")"),
           Key("contacts.restitution", K::Double,
@@ -149,8 +151,8 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .le(10)
               .or_default("0.3"),
           // The constant directional torque model (Ai et al. 2011, model A): a torque
-          // mu_r r_eff F_n against the pair's relative rolling (dem_node/contacts.cpp); under
-          // nscd the same bound on an angular impulse (dem_node/nscd.hpp).
+          // mu_r r_eff F_n against the pair's relative rolling (dem_node/solver/contacts.cpp);
+          // under nscd the same bound on an angular impulse (dem_node/solver/nscd.hpp).
           Key("contacts.rolling_friction", K::Double,
               "rolling friction coefficient mu_r, particle-particle (0: none)")
               .ge(0)
@@ -201,7 +203,7 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .or_default("1.0e-6"),
           Key("contacts.nscd_solver", K::String,
               "nscd: plain projected Gauss-Seidel sweeps, or the sweeps accelerated as a nonsmooth "
-              "nonlinear conjugate gradient (dem_node/nscd.hpp)")
+              "nonlinear conjugate gradient (dem_node/solver/nscd.hpp)")
               .one_of({"gauss_seidel", "nonsmooth_cg"})
               .or_default(R"("nonsmooth_cg")"),
           Key("contacts.nscd_bounce_speed", K::Double,

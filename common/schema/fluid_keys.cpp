@@ -1,5 +1,5 @@
 // Keys of the fluid side (fluid_node and its models). The names in fluid.effects are checked
-// against the fluid-effect registry (fluid_node/scene_check.cpp).
+// against the fluid-effect registry (fluid_node/solver/scene_check.cpp).
 #include <string>
 
 #include "common/schema/key_builder.hpp"

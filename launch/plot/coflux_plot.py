@@ -104,7 +104,7 @@ class Run:
             if self.rho_f is None:
                 self.rho_f = np.full(s, float(self.key("fluid.density")))
             self.solid_volume = dataset(f, "/fields/particles/solid_volume", s)
-            # The fluid's own figure (fluid_node/pressure_drop_probe.hpp), NaN where it measured
+            # The fluid's own figure (fluid_node/solver/pressure_drop_probe.hpp), NaN where it measured
             # none: a run whose particles do not read the pressure gradient does not record it.
             self.recorded_dp = dataset(f, "/fields/fluid/pressure_drop", s)
             self._reduce_rows(f, s)
@@ -488,7 +488,7 @@ def plot_sweep(run, dp, height, out, written):
             label=f"Ergun, packed bed (ε0 = {eps0:.3f}, H0 = {h0 * 1e3:.1f} mm)")
     level = float(np.mean([p["dp"] for p in up + down if p["u"] == umax]))
     # The top plateau sets the fluidized level only if the bed carried its weight there.
-    # As metrics.v_mf (fluid_node/pressure_drop_probe.cpp): the defluidization branch, whose packed
+    # As metrics.v_mf (fluid_node/solver/pressure_drop_probe.cpp): the defluidization branch, whose packed
     # bed has no memory of how it was filled; the fluidization branch when the sweep only rises.
     branch = down if len(down) >= 3 else up
     vmf, fit = minimum_fluidization(branch, level) if level >= 0.9 * weight else (None, None)

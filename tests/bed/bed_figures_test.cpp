@@ -2,7 +2,7 @@
 // v_mf from a pressure-drop curve made of two lines, the plateaus of an inlet sweep, the pressure
 // drop summed from a pressure gradient of known integral, and the height and porosity of a
 // lattice bed counted by hand.
-#include "dem_node/bed_figures.hpp"
+#include "dem_node/solver/bed_figures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include "common/min_fluidization.hpp"
 #include "common/plateaus.hpp"
 #include "common/scene.hpp"
-#include "fluid_node/pressure_drop_probe.hpp"
+#include "fluid_node/solver/pressure_drop_probe.hpp"
 
 namespace coflux {
 namespace {

@@ -1,12 +1,12 @@
-// The centre porosity model cannot feed a two-way fluid (dem_node/scene_check.cpp): it is refused
-// at start, naming the key and the size of the jump, and still accepted where eps never reaches
-// the fluid (one_way coupling).
+// The centre porosity model cannot feed a two-way fluid (dem_node/solver/scene_check.cpp): it is
+// refused at start, naming the key and the size of the jump, and still accepted where eps never
+// reaches the fluid (one_way coupling).
 #include <gtest/gtest.h>
 
 #include <numbers>
 
 #include "common/scene.hpp"
-#include "dem_node/scene_check.hpp"
+#include "dem_node/solver/scene_check.hpp"
 
 namespace coflux {
 namespace {

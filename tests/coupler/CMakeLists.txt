@@ -13,7 +13,7 @@ coflux_discover_tests(semi_implicit_solver_test)
 
 # How the coupler judges a lapsed node on its own host (no DDS).
 add_executable(local_process_test local_process_test.cpp)
-target_link_libraries(local_process_test PRIVATE coflux_msgs GTest::gtest_main)
+target_link_libraries(local_process_test PRIVATE coflux_runtime GTest::gtest_main)
 coflux_discover_tests(local_process_test)
 
 # The solvers' checkpoint state: save, restore, continue bit for bit (no DDS).
@@ -48,7 +48,7 @@ target_link_libraries(bounded_worker_test PRIVATE coflux_common GTest::gtest_mai
 coflux_discover_tests(bounded_worker_test)
 
 # The momentum audit's own test: a fluid_node that drops a known share of the particles' force.
-add_executable(leaky_fluid_node leaky_fluid_node.cpp ${CMAKE_SOURCE_DIR}/fluid_node/fluid_node.cpp)
+add_executable(leaky_fluid_node leaky_fluid_node.cpp ${CMAKE_SOURCE_DIR}/fluid_node/node/fluid_node.cpp)
 target_link_libraries(leaky_fluid_node PRIVATE coflux_fluid coflux_participant)
 target_compile_definitions(leaky_fluid_node PRIVATE COFLUX_DROPPED_SHARE=1e-3)
 add_executable(audit_test audit_test.cpp)

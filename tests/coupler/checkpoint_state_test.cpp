@@ -11,9 +11,9 @@
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "common/state_block.hpp"
-#include "dem_node/checkpoint.hpp"
-#include "dem_node/contacts.hpp"
-#include "fluid_node/checkpoint.hpp"
+#include "dem_node/solver/checkpoint.hpp"
+#include "dem_node/solver/contacts.hpp"
+#include "fluid_node/solver/checkpoint.hpp"
 
 namespace coflux::test {
 namespace {

@@ -44,11 +44,11 @@ TEST(Faults, MalformedSamplesAreRefusedWithAReasonAndNotUsed) {
     std::this_thread::sleep_for(milliseconds(10));
   const auto procs = read_json(out + "/processes.json");
   ASSERT_TRUE(procs.contains("run_id"));
-  launch::SpawnOptions o;
+  runtime::SpawnOptions o;
   o.stdout_file = out + "/injector.log";
   o.stderr_file = "=stdout";
   o.env = loopback_env();
-  launch::ChildProcess injector(
+  runtime::ChildProcess injector(
       {bin("bus_injector"), "--run-id", procs["run_id"].get<std::string>(), "--scene",
        source("launch/scenes/settling_sphere.toml"), "--count", "40"},
       o);
@@ -112,8 +112,8 @@ TEST(Faults, NodeStuckPastTheStepDeadlineIsNamed) {
 // The settling sphere in rising water (the bead stays in the tank for the whole run), started
 // and waited for until the coupler has both nodes ready and is stepping: a node stopped before
 // its ready status was seen would only meet the ready timeout.
-std::unique_ptr<launch::ChildProcess> start_stepping_sphere(int duration_s,
-                                                            const std::string& out) {
+std::unique_ptr<runtime::ChildProcess> start_stepping_sphere(int duration_s,
+                                                             const std::string& out) {
   auto launcher = start_run({source("launch/scenes/settling_sphere.toml"), "--set",
                              "scene.duration=" + std::to_string(duration_s), "--set",
                              "fluid.velocity=[0.0, 0.0, 0.25]", "--set", "output.record_every=0"},

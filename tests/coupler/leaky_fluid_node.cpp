@@ -4,8 +4,8 @@
 // tests only.
 #include <spdlog/spdlog.h>
 
-#include "fluid_node/fluid_node.hpp"
-#include "fluid_node/models/vans/effects/particle_force_fault.hpp"
+#include "fluid_node/node/fluid_node.hpp"
+#include "fluid_node/solver/models/vans/effects/particle_force_fault.hpp"
 #include "participant/side_main.hpp"
 
 int main(int argc, char** argv) {

@@ -1,7 +1,7 @@
 // A lapsed lease on the coupler's host is judged by the node's process: this test's own process
 // runs, a child held by SIGSTOP is stopped, a child that exited and was reaped is gone, and so is
 // one that exited and was not yet reaped (a zombie).
-#include "msgs/local_process.hpp"
+#include "runtime/local_process.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -11,7 +11,7 @@
 #include <chrono>
 #include <thread>
 
-namespace coflux::msgs {
+namespace coflux::runtime {
 namespace {
 
 pid_t sleeping_child() {
@@ -51,4 +51,4 @@ TEST(LocalProcess, RunningStoppedZombieAndReaped) {
 }
 
 }  // namespace
-}  // namespace coflux::msgs
+}  // namespace coflux::runtime

@@ -18,7 +18,7 @@ namespace {
 
 int sh(const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); }
 
-// ChildProcess execs without a PATH search.
+// runtime::ChildProcess execs without a PATH search.
 std::string ip_path() {
   for (const char* p : {"/usr/sbin/ip", "/sbin/ip", "/usr/bin/ip", "/bin/ip"})
     if (std::filesystem::exists(p)) return p;
@@ -103,7 +103,7 @@ TEST(NetworkNamespaces, ThreeHostRunEqualsTheSingleHostRun) {
     std::vector<int> peers;
     for (int p : {1, 2, 3})
       if (p != self) peers.push_back(p);
-    launch::SpawnOptions o;
+    runtime::SpawnOptions o;
     o.env["CYCLONEDDS_URI"] = "file://" + dds_config(out, role, std::string("n") + role, peers);
     o.stdout_file = out + "/" + prog + ".log";
     o.stderr_file = "=stdout";
@@ -111,7 +111,7 @@ TEST(NetworkNamespaces, ThreeHostRunEqualsTheSingleHostRun) {
                                   bin(prog), "--run-id", run_id};
     argv.insert(argv.end(), scene_args.begin(), scene_args.end());
     argv.insert(argv.end(), extra.begin(), extra.end());
-    return std::make_unique<launch::ChildProcess>(argv, o);
+    return std::make_unique<runtime::ChildProcess>(argv, o);
   };
   auto coupler = start('c', "coupler", 1, {"--out", out});
   auto fluid = start('f', "fluid_node", 2, {});

@@ -221,13 +221,13 @@ TEST(Record, SnapshotsHaveTheirOwnCadenceAndTheRecordStillReplays) {
   EXPECT_NE(xdmf.find("particles_9"), std::string::npos);
   EXPECT_EQ(xdmf.find("particles_10"), std::string::npos);
 
-  launch::SpawnOptions o;
+  runtime::SpawnOptions o;
   o.stdout_file = out + "/replay.out";
   o.stderr_file = "=stdout";
   o.env = loopback_env();
-  launch::ChildProcess p({bin("coflux"), "replay", out + "/run.h5", "--as", "dem", "--out",
-                          out + "/replay", "--quiet", "--verify"},
-                         o);
+  runtime::ChildProcess p({bin("coflux"), "replay", out + "/run.h5", "--as", "dem", "--out",
+                           out + "/replay", "--quiet", "--verify"},
+                          o);
   const auto code = p.wait_for(std::chrono::seconds(60));
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 0) << read_file(out + "/replay.out");

@@ -27,12 +27,12 @@ Replay replay(const std::string& recording, const std::string& as, const std::st
                                 "--out",       out,      "--quiet"};
   if (verify) argv.push_back("--verify");
   for (const auto& s : sets) argv.insert(argv.end(), {"--set", s});
-  launch::SpawnOptions o;
+  runtime::SpawnOptions o;
   std::filesystem::create_directories(out);
   o.stdout_file = out + "/launcher.out";
   o.stderr_file = "=stdout";
   o.env = loopback_env();
-  launch::ChildProcess p(argv, o);
+  runtime::ChildProcess p(argv, o);
   Replay r;
   const auto code = p.wait_for(std::chrono::seconds(60));
   r.exit_code = code ? *code : -1;

@@ -226,11 +226,11 @@ TEST_P(Resume, KilledNodeIsNoticedAndTheResumedRunEndsAsTheUninterruptedOne) {
 
   // Resumed: the same folder, from its latest complete checkpoint.
   auto resumed_launcher = [&] {
-    launch::SpawnOptions o;
+    runtime::SpawnOptions o;
     o.stdout_file = dir + "/resume.out";
     o.stderr_file = "=stdout";
     o.env = loopback_env();
-    return std::make_unique<launch::ChildProcess>(
+    return std::make_unique<runtime::ChildProcess>(
         std::vector<std::string>{bin("coflux"), "run", "--resume", dir, "--quiet"}, o);
   }();
   const auto rc = resumed_launcher->wait_for(seconds(120));
@@ -279,16 +279,16 @@ TEST(Resume, RefusesARunWithoutCheckpointsAndASceneChange) {
   const auto r =
       run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.02"}, dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  launch::SpawnOptions o;
+  runtime::SpawnOptions o;
   o.stdout_file = dir + "/resume.out";
   o.stderr_file = "=stdout";
   o.env = loopback_env();
-  launch::ChildProcess p({bin("coflux"), "run", "--resume", dir}, o);
+  runtime::ChildProcess p({bin("coflux"), "run", "--resume", dir}, o);
   EXPECT_EQ(p.wait_for(seconds(30)).value_or(-1), 2);
   EXPECT_NE(read_file(dir + "/resume.out").find("no complete checkpoint in"), std::string::npos)
       << read_file(dir + "/resume.out");
   o.stdout_file = dir + "/resume-set.out";
-  launch::ChildProcess q({bin("coflux"), "run", "--resume", dir, "--set", "fluid.density=900"}, o);
+  runtime::ChildProcess q({bin("coflux"), "run", "--resume", dir, "--set", "fluid.density=900"}, o);
   EXPECT_EQ(q.wait_for(seconds(30)).value_or(-1), 2);
   EXPECT_NE(read_file(dir + "/resume-set.out").find("would make it another run"), std::string::npos)
       << read_file(dir + "/resume-set.out");

@@ -15,14 +15,14 @@ TEST(SceneFromBus, BothNodesRunTheCouplersScene) {
   const std::string out = fresh_dir("scene-from-bus");
   const std::string run_id =
       "scene-from-bus-" + std::to_string(::getpid()) + "-" + std::to_string(std::random_device{}());
-  launch::SpawnOptions o;
+  runtime::SpawnOptions o;
   o.env = loopback_env();
   auto start = [&](const std::string& name, std::vector<std::string> args) {
-    launch::SpawnOptions so = o;
+    runtime::SpawnOptions so = o;
     so.stdout_file = out + "/" + name + ".log";
     so.stderr_file = "=stdout";
     args.insert(args.begin(), {bin(name), "--run-id", run_id});
-    return std::make_unique<launch::ChildProcess>(args, so);
+    return std::make_unique<runtime::ChildProcess>(args, so);
   };
   // The nodes first: they wait for the scene, which is transient-local, so the order is free.
   auto fluid = start("fluid_node", {"--scene-from-bus"});

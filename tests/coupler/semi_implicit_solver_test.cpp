@@ -8,7 +8,7 @@
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
-#include "dem_node/dem_solver.hpp"
+#include "dem_node/solver/dem_solver.hpp"
 
 namespace coflux::dem {
 namespace {

@@ -1,5 +1,5 @@
-// Discs, the 2-D DEM's particles (particles.shape = "disc", dem_node/plane_of_motion.hpp): they
-// stay in their plane to the bit through many frictional collisions and fluid forces that push
+// Discs, the 2-D DEM's particles (particles.shape = "disc", dem_node/solver/plane_of_motion.hpp):
+// they stay in their plane to the bit through many frictional collisions and fluid forces that push
 // across it, collide in the plane as the rigid-body result says, settle at the bead's terminal
 // velocity, conserve solid volume in the slab under every porosity model, and a scene that cannot
 // hold discs is refused naming its key.
@@ -9,8 +9,8 @@
 #include <numbers>
 #include <random>
 
-#include "dem_node/contacts.hpp"
-#include "dem_node/dem_solver.hpp"
+#include "dem_node/solver/contacts.hpp"
+#include "dem_node/solver/dem_solver.hpp"
 #include "tests/dem/dem_test_scene.hpp"
 
 namespace coflux::dem {

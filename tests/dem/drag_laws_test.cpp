@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "dem_node/drag_law.hpp"
+#include "dem_node/solver/drag_law.hpp"
 #include "tests/dem/dem_test_scene.hpp"
 
 namespace coflux::dem {

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "dem_node/dem_solver.hpp"
-#include "dem_node/effect.hpp"
+#include "dem_node/solver/dem_solver.hpp"
+#include "dem_node/solver/effect.hpp"
 #include "tests/dem/dem_test_scene.hpp"
 
 namespace coflux::dem {

@@ -3,7 +3,7 @@
 // law, say), starts the next run bit for bit; a lattice fills
 // the 42.3 mm column from the bottom up with non-overlapping beads inside the wall and the domain;
 // a CSV bed is read back exactly; bad input is refused naming the key (and the file line).
-#include "dem_node/initial_state.hpp"
+#include "dem_node/solver/initial_state.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -17,9 +17,9 @@
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "common/state_block.hpp"
-#include "dem_node/bed_file.hpp"
-#include "dem_node/checkpoint.hpp"
-#include "dem_node/dem_solver.hpp"
+#include "dem_node/solver/bed_file.hpp"
+#include "dem_node/solver/checkpoint.hpp"
+#include "dem_node/solver/dem_solver.hpp"
 #include "tests/dem/pour_column_scene.hpp"
 
 namespace coflux::dem {

@@ -1,7 +1,7 @@
 // The neighbour search: the Verlet list holds every pair within the skin (against a brute-force
 // search), stays valid without a rebuild while no particle has moved half the skin, is rebuilt as
 // often as the motion demands, and is never built at all when the scene has no contacts.
-#include "dem_node/neighbour_list.hpp"
+#include "dem_node/solver/neighbour_list.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <set>
 
 #include "common/scene.hpp"
-#include "dem_node/contacts.hpp"
-#include "dem_node/dem_solver.hpp"
+#include "dem_node/solver/contacts.hpp"
+#include "dem_node/solver/dem_solver.hpp"
 #include "tests/dem/dem_test_scene.hpp"
 
 namespace coflux::dem {

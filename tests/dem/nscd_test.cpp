@@ -2,13 +2,13 @@
 // so the rigid-body results hold exactly (to the Gauss-Seidel tolerance, 1e-9 here), whatever the
 // step: head-on restitution, oblique impacts sliding and sticking, and a resting stack whose
 // contacts satisfy the unilateral and friction laws to the tolerance.
-#include "dem_node/nscd.hpp"
+#include "dem_node/solver/nscd.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "dem_node/dem_solver.hpp"
+#include "dem_node/solver/dem_solver.hpp"
 #include "tests/dem/dem_test_scene.hpp"
 
 namespace coflux::dem {

@@ -1,4 +1,4 @@
-// Periodic sides for the DEM (dem_node/periodic_box.hpp): the axes the fluid makes periodic.
+// Periodic sides for the DEM (dem_node/solver/periodic_box.hpp): the axes the fluid makes periodic.
 // A pair touching across a periodic face must collide exactly as it would in the middle of the
 // box (same rebound, momentum conserved), a bead leaving through one face must come back through
 // the other, and the porosity models must keep every particle's volume inside the domain to
@@ -8,8 +8,8 @@
 #include <numbers>
 #include <random>
 
-#include "dem_node/dem_solver.hpp"
-#include "dem_node/scene_check.hpp"
+#include "dem_node/solver/dem_solver.hpp"
+#include "dem_node/solver/scene_check.hpp"
 #include "tests/dem/dem_test_scene.hpp"
 
 namespace coflux::dem {

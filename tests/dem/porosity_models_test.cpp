@@ -8,7 +8,7 @@
 #include <random>
 
 #include "common/column_cells.hpp"
-#include "dem_node/dem_solver.hpp"
+#include "dem_node/solver/dem_solver.hpp"
 #include "tests/dem/dem_test_scene.hpp"
 
 namespace coflux::dem {

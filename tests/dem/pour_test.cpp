@@ -42,8 +42,8 @@
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "common/state_block.hpp"
-#include "dem_node/dem_solver.hpp"
-#include "dem_node/nscd.hpp"
+#include "dem_node/solver/dem_solver.hpp"
+#include "dem_node/solver/nscd.hpp"
 #include "tests/dem/pour_column_scene.hpp"
 
 namespace coflux::dem {

@@ -14,9 +14,9 @@
 #include <cstdio>
 #include <numbers>
 
-#include "dem_node/contacts.hpp"
-#include "dem_node/dem_solver.hpp"
-#include "dem_node/nscd.hpp"
+#include "dem_node/solver/contacts.hpp"
+#include "dem_node/solver/dem_solver.hpp"
+#include "dem_node/solver/nscd.hpp"
 #include "tests/dem/dem_test_scene.hpp"
 
 namespace coflux::dem {

@@ -1,9 +1,9 @@
 // The DEM's result does not depend on its thread count, to the bit. The pair pass adds each contact
 // force to its two particles as it goes; on more threads, the pairs that cross from one thread's
 // particles to the next are computed first and added in their place in the order
-// (dem_node/contacts.cpp); with rolling friction each particle gathers its stored pairs instead. A
-// bed of 6,000 beads on an fcc lattice (36,000 listed pairs: above the size at which the pass
-// forks) falls onto the floor and against the column's wall for 20 ms, with friction, so that
+// (dem_node/solver/contacts.cpp); with rolling friction each particle gathers its stored pairs
+// instead. A bed of 6,000 beads on an fcc lattice (36,000 listed pairs: above the size at which the
+// pass forks) falls onto the floor and against the column's wall for 20 ms, with friction, so that
 // contacts are made, held, slid and broken. Positions, velocities and spins must agree exactly.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -14,7 +14,7 @@
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
-#include "dem_node/dem_solver.hpp"
+#include "dem_node/solver/dem_solver.hpp"
 #include "tests/dem/pour_column_scene.hpp"
 
 namespace coflux::dem {

@@ -1,11 +1,11 @@
-// The viscous_damping effect (dem_node/effects/viscous_damping.cpp), which settles beds: a free
-// bead's velocity and spin decay as the explicit step of dv/dt = -c v says, (1 - c h)^n after n
-// steps, which tends to exp(-c t); a rate the explicit step cannot carry is refused.
+// The viscous_damping effect (dem_node/solver/effects/viscous_damping.cpp), which settles beds: a
+// free bead's velocity and spin decay as the explicit step of dv/dt = -c v says, (1 - c h)^n after
+// n steps, which tends to exp(-c t); a rate the explicit step cannot carry is refused.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "dem_node/dem_solver.hpp"
+#include "dem_node/solver/dem_solver.hpp"
 #include "tests/dem/dem_test_scene.hpp"
 
 namespace coflux::dem {

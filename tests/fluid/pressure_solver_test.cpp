@@ -6,7 +6,7 @@
 // large enough (over 512 cells) for the multigrid to coarsen at least once; the odd and two-cell
 // periodic axes are where its 2 x 2 x 2 aggregates fold both neighbours of a cell into one
 // coarse cell.
-#include "fluid_node/models/vans/pressure_solver.hpp"
+#include "fluid_node/solver/models/vans/pressure_solver.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "fluid_node/models/vans/vans_solver.hpp"
+#include "fluid_node/solver/models/vans/vans_solver.hpp"
 #include "tests/fluid/vans_scene.hpp"
 
 namespace coflux::fluid::vans {

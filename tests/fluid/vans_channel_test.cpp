@@ -14,7 +14,7 @@
 #include <numbers>
 #include <string>
 
-#include "fluid_node/models/vans/vans_solver.hpp"
+#include "fluid_node/solver/models/vans/vans_solver.hpp"
 #include "tests/fluid/vans_scene.hpp"
 
 namespace coflux::fluid::vans {

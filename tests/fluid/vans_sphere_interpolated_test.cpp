@@ -13,7 +13,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "fluid_node/models/vans/vans_solver.hpp"
+#include "fluid_node/solver/models/vans/vans_solver.hpp"
 #include "tests/fluid/vans_scene.hpp"
 
 namespace coflux::fluid::vans {

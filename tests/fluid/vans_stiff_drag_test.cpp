@@ -14,9 +14,9 @@
 #include <cstdio>
 #include <numbers>
 
-#include "fluid_node/fluid_model.hpp"
-#include "fluid_node/models/vans/vans_solver.hpp"
-#include "fluid_node/scene_check.hpp"
+#include "fluid_node/solver/fluid_model.hpp"
+#include "fluid_node/solver/models/vans/vans_solver.hpp"
+#include "fluid_node/solver/scene_check.hpp"
 #include "tests/fluid/vans_scene.hpp"
 
 namespace coflux::fluid::vans {

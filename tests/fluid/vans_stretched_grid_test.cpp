@@ -16,7 +16,7 @@
 
 #include "common/graded_axis.hpp"
 #include "common/scene_grid.hpp"
-#include "fluid_node/models/vans/vans_solver.hpp"
+#include "fluid_node/solver/models/vans/vans_solver.hpp"
 #include "tests/fluid/vans_scene.hpp"
 
 namespace coflux::fluid::vans {

@@ -26,11 +26,11 @@ struct Tool {
 Tool plot(const std::vector<std::string>& args, const std::string& log) {
   std::vector<std::string> argv{bin("coflux"), "plot"};
   argv.insert(argv.end(), args.begin(), args.end());
-  coflux::launch::SpawnOptions o;
+  coflux::runtime::SpawnOptions o;
   o.stdout_file = log;
   o.stderr_file = "=stdout";
   o.env = loopback_env();
-  coflux::launch::ChildProcess p(argv, o);
+  coflux::runtime::ChildProcess p(argv, o);
   const auto c = p.wait_for(std::chrono::seconds(60));
   return {c ? *c : -1, read_file(log)};
 }

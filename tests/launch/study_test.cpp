@@ -57,11 +57,11 @@ TEST(Study, SettlingSphereAtTwoDemStepsAgainstTheAnalyticTerminalVelocity) {
                                       ref,
                                       "--out",
                                       out};
-  coflux::launch::SpawnOptions o;
+  coflux::runtime::SpawnOptions o;
   o.stdout_file = out + "/study.out";
   o.stderr_file = "=stdout";
   o.env = loopback_env();
-  coflux::launch::ChildProcess p(argv, o);
+  coflux::runtime::ChildProcess p(argv, o);
   const auto code = p.wait_for(std::chrono::seconds(120));
   const std::string log = read_file(out + "/study.out");
   ASSERT_TRUE(code) << log;

@@ -8,41 +8,40 @@ import re
 import sys
 
 ROOT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..")
-PARTS = ("common", "msgs", "participant", "fluid_node", "dem_node", "coupler", "launch",
-         "examples", "bench", "tests")
+PARTS = ("common", "msgs", "runtime", "participant", "fluid_node", "dem_node", "coupler",
+         "launch", "examples", "bench", "tests")
 
-# The parts a part's files may include (its own always). Node files bind a solver to the bus.
+# The parts a part's files may include (its own always). A node binds its solver to the bus.
 MAY = {
     "common": {"common"},
     "msgs": {"common", "msgs"},
-    "participant": {"common", "msgs", "participant"},
-    "fluid_solver": {"common", "fluid_node"},
-    "fluid_node": {"common", "msgs", "participant", "fluid_node"},
-    "dem_solver": {"common", "dem_node"},
-    "dem_node": {"common", "msgs", "participant", "dem_node"},
-    "coupler": {"common", "msgs", "coupler"},
-    "examples": {"common", "msgs", "participant"},
+    "runtime": {"common", "msgs", "runtime"},
+    "participant": {"common", "msgs", "runtime", "participant"},
+    "fluid_node/solver": {"common", "fluid_node/solver"},
+    "fluid_node/node": {"common", "msgs", "runtime", "participant", "fluid_node/solver",
+                        "fluid_node/node"},
+    "dem_node/solver": {"common", "dem_node/solver"},
+    "dem_node/node": {"common", "msgs", "runtime", "participant", "dem_node/solver",
+                      "dem_node/node"},
+    "coupler": {"common", "msgs", "runtime", "coupler"},
+    "examples": {"common", "msgs", "runtime", "participant"},
 }
-NODE_FILES = {
-    "fluid_node/fluid_node.hpp", "fluid_node/fluid_node.cpp", "fluid_node/main.cpp",
-    "dem_node/dem_node.hpp", "dem_node/dem_node.cpp", "dem_node/main.cpp",
-    "dem_node/snapshot_worker.hpp",
-}
-# The one launcher header the tests and the benchmarks still share (to move, issue of the house).
-LAUNCH_SHARED = {"launch/child_process.hpp"}
 # Cyclone DDS's own headers: the wire's implementation only.
 DDS_ALLOWED = {"msgs/bus.cpp", "msgs/wire_traits.hpp", "tests/cell_span_test.cpp"}
+# Both solvers split in two: the library (solver/) and the node (node/), each its own part.
+SPLIT = ("fluid_node", "dem_node")
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 
 
 def part_of(rel):
-    top = rel.split("/", 1)[0]
-    if top == "fluid_node":
-        return "fluid_node" if rel in NODE_FILES else "fluid_solver"
-    if top == "dem_node":
-        return "dem_node" if rel in NODE_FILES else "dem_solver"
-    return top
+    """The part a repository path belongs to: its top folder, or for a solver folder, its half."""
+    pieces = rel.split("/")
+    if pieces[0] in SPLIT:
+        if len(pieces) < 3 or pieces[1] not in ("solver", "node"):
+            return pieces[0] + "/<outside solver/ and node/>"
+        return pieces[0] + "/" + pieces[1]
+    return pieces[0]
 
 
 def main():
@@ -68,17 +67,22 @@ def main():
                             continue
                         if kind != '"':
                             continue
-                        head = target.split("/", 1)[0]
-                        if head not in PARTS:
+                        if target.split("/", 1)[0] not in PARTS:
                             continue  # a generated header or one beside the file
+                        head = part_of(target)
                         launch_tests = rel.startswith("tests/launch/")  # the launcher's own tests
-                        if head == "launch" and part != "launch" and not launch_tests and not (
-                                part in ("tests", "bench") and target in LAUNCH_SHARED):
+                        if head == "launch" and part != "launch" and not launch_tests:
                             broken.append(f"{rel}:{n}: includes {target}: only launch (and its "
                                           "own tests) reach the launcher")
                         elif part in MAY and head not in MAY[part]:
                             broken.append(f"{rel}:{n}: includes {target}: {part} may include "
                                           f"{', '.join(sorted(MAY[part]))}")
+    for top in SPLIT:  # nothing of a solver folder outside its two halves
+        for dirpath, _, files in os.walk(os.path.join(ROOT, top)):
+            for name in files:
+                rel = os.path.relpath(os.path.join(dirpath, name), ROOT).replace(os.sep, "/")
+                if name.endswith((".cpp", ".hpp")) and part_of(rel).endswith(">"):
+                    broken.append(f"{rel}: a source outside {top}/solver and {top}/node")
     for b in broken:
         print(b)
     print(f"{len(broken)} include(s) break the layering" if broken else "layering holds")

@@ -1,0 +1,61 @@
+#pragma once
+// The particle snapshot of a recorded step, converted to single precision by a thread of its own
+// while the DEM goes on with work that only reads the particles (the exchange: interpolating the
+// fluid, the forces and the cell sums). The DEM's thread is the coupled run's critical path, and
+// the conversion of 20,000 beads cost it 0.06 ms a step (bench/coupling_overhead: 0.019 s of 300
+// steps, recorded every step); here it costs a hand-off and, before the particles move again, a
+// check that the thread is done.
+//
+// Between begin() and wait() the caller must not change the particles, nor read or write the
+// snapshot's arrays and count (its header is the caller's).
+#include "common/bounded_worker.hpp"
+#include "dem_node/solver/particles.hpp"
+#include "msgs/messages.hpp"
+
+namespace coflux::dem {
+
+// The snapshot's arrays and count from the particles as they are.
+inline void fill_snapshot(const Particles& p, msgs::ParticleSnapshot& s) {
+  const size_t n = p.size();
+  s.count = uint32_t(n);
+  s.position.resize(3 * n);
+  s.velocity.resize(3 * n);
+  s.diameter.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    float* x = &s.position[3 * i];
+    float* v = &s.velocity[3 * i];
+    x[0] = float(p.x[i]), x[1] = float(p.y[i]), x[2] = float(p.z[i]);
+    v[0] = float(p.vx[i]), v[1] = float(p.vy[i]), v[2] = float(p.vz[i]);
+    s.diameter[i] = float(p.diameter[i]);
+  }
+}
+
+class SnapshotWorker {
+ public:
+  SnapshotWorker()
+      : worker_(
+            1, [](Job& j) { fill_snapshot(*j.particles, *j.into); }, false,
+            Placement::off_callers_cpu) {}
+
+  void begin(const Particles& particles, msgs::ParticleSnapshot& into) {
+    worker_.push({&particles, &into});
+    pending_ = true;
+  }
+  bool pending() const { return pending_; }
+  // Returns once the snapshot begun last is complete (at once when none is under way).
+  void wait() {
+    if (!pending_) return;
+    worker_.drain();
+    pending_ = false;
+  }
+
+ private:
+  struct Job {
+    const Particles* particles = nullptr;
+    msgs::ParticleSnapshot* into = nullptr;
+  };
+  bool pending_ = false;
+  BoundedWorker<Job> worker_;
+};
+
+}  // namespace coflux::dem

@@ -1,0 +1,559 @@
+#include "dem_node/solver/dem_solver.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "common/exchanged_fields.hpp"
+#include "common/scene.hpp"
+#include "dem_node/solver/cell_vorticity.hpp"
+#include "dem_node/solver/contact_model.hpp"
+#include "dem_node/solver/contacts.hpp"
+#include "dem_node/solver/drag_law.hpp"
+#include "dem_node/solver/initial_state.hpp"
+#include "dem_node/solver/nscd.hpp"
+#include "dem_node/solver/plane_of_motion.hpp"
+#include "dem_node/solver/porosity_model.hpp"
+#include "dem_node/solver/scene_check.hpp"
+
+namespace coflux::dem {
+
+DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed_(s) {
+  check_scene_names(s);
+  const double d_scene = s.get_double("particles.diameter");
+  const double rho = s.get_double("particles.density");
+  const InitialState init = initial_state(s, grid_);
+  const auto& pos = init.positions;
+  if (grid_.stretched() && !pos.empty())
+    s.fail("domain.core_cells",
+           "a stretched grid is for resolved flows without particles: the DEM's porosity and "
+           "coupling forces are summed on equal cells (leave domain.core_* out)");
+  p_.resize(pos.size());
+  for (size_t i = 0; i < pos.size(); ++i) {
+    const double d = init.diameters.empty() ? d_scene : init.diameters[i];
+    const double vol = std::numbers::pi * d * d * d / 6.0;
+    if (!grid_.contains(pos[i]))
+      s.fail(s.get_string("particles.init") == "file" ? "particles.file" : "particles.positions",
+             "particle " + std::to_string(i) + " starts outside the domain");
+    p_.x[i] = pos[i].x();
+    p_.y[i] = pos[i].y();
+    p_.z[i] = pos[i].z();
+    p_.diameter[i] = d;
+    p_.volume[i] = vol;
+    p_.mass[i] = rho * vol;
+    p_.inertia[i] = 0.1 * p_.mass[i] * d * d;  // 2/5 m r^2, solid sphere
+  }
+  {
+    const auto& vel = init.velocities;
+    for (size_t i = 0; i < vel.size(); ++i) {
+      p_.vx[i] = vel[i].x();
+      p_.vy[i] = vel[i].y();
+      p_.vz[i] = vel[i].z();
+    }
+  }
+  plane_ = PlaneOfMotion::from_scene(s, grid_);
+  plane_.check(s, p_,
+               s.get_string("particles.init") == "file" ? "particles.file" : "particles.positions");
+  substeps_ = int(s.get_int("dem.substeps"));
+  fixed_ = s.get_bool("dem.fixed");
+  if (fixed_)  // held: at rest, whatever velocities the scene gave
+    for (auto* v : {&p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz})
+      std::fill(v->begin(), v->end(), 0.0);
+  porosity_model_ = PorosityModelRegistry::instance().make(s.get_string("dem.porosity_model"), s);
+  min_porosity_ = s.get_double("dem.min_porosity");
+  box_ = PeriodicBox::from_scene(s, grid_);
+  // The fluid's cut of the column, so the beads' porosity is of the volume open to them; a
+  // coupling grid too coarse to cut (a DEM-only scene) has no fluid that would read it.
+  if (grid_.n[0] >= 3 && grid_.n[1] >= 3) column_ = ColumnCells::from_scene(s, grid_);
+  metrics_ = s.get_strings("output.metrics");
+
+  for (const auto& name : s.get_strings("dem.effects")) {
+    effects_.push_back(EffectRegistry::instance().make(name, s));
+    Effect* e = effects_.back().get();
+    if (e->hooks() & kFluidForce) fluid_force_effects_.push_back(e);
+    if (e->hooks() & kBodyForce) body_force_effects_.push_back(e);
+    if (e->hooks() & kAddedMass) added_mass_effects_.push_back(e);
+    needs_ |= e->needs();
+  }
+  // Contacts are asked for by contacts.model, not listed in dem.effects: one key says which model.
+  const std::string contact_model = s.get_string("contacts.model");
+  if (contact_model == "nscd") {
+    auto c = std::make_unique<Nscd>(s, grid_);
+    nscd_ = c.get();
+    impulse_effects_.push_back(nscd_);
+    effects_.push_back(std::move(c));
+    needs_ |= nscd_->needs();
+  } else if (contact_model != "none") {
+    auto c = std::make_unique<Contacts>(s, grid_);
+    contacts_ = c.get();
+    contact_effects_.push_back(contacts_);
+    effects_.push_back(std::move(c));
+    needs_ |= contacts_->needs();
+  }
+  spins_ = contact_model != "none";
+
+  // A particle may leave only through an open face of the fluid that no DEM wall closes; through
+  // any other it is an error (require_inside).
+  const auto planes = s.get_strings("walls.planes");
+  for (int f = 0; f < 6; ++f) {
+    const std::string face = std::string(1, char('x' + f / 2)) + (f % 2 ? "_hi" : "_lo");
+    const std::string key = "fluid.boundary_" + face;
+    outlet_face_[size_t(f)] = s.has(key) && s.get_string(key) == "outlet" &&
+                              std::find(planes.begin(), planes.end(), face) == planes.end();
+  }
+  initial_count_ = p_.size();
+  if (!added_mass_effects_.empty())
+    for (auto* v : {&vm_rx_, &vm_ry_, &vm_rz_}) v->assign(p_.size(), 0.0);
+  size_particle_arrays();
+  const size_t c = grid_.cells();
+  sums_.porosity.assign(c, 1.0);
+  cell_solid_.assign(c, 0.0);
+  sums_.force_on_fluid.assign(3 * c, 0.0);
+  implicit_drag_sums_ = exchanged_fields(s).implicit_drag;
+  if (implicit_drag_sums_) {
+    sums_.solid_velocity.assign(3 * c, 0.0);
+    sums_.beta.assign(c, 0.0);
+  }
+}
+
+DemSolver::~DemSolver() = default;
+
+void DemSolver::size_particle_arrays() {
+  const size_t n = p_.size();
+  fluid_force_.assign(n);
+  substep_force_.assign(n, spins_);
+  at_.assign(n);
+  drag_coefficient_.assign(n, 0.0);
+  if (!added_mass_effects_.empty()) {
+    added_mass_.assign(n, 0.0);
+    for (Effect* e : added_mass_effects_) e->add_added_mass(p_, added_mass_);
+  }
+}
+
+void DemSolver::remove_at_outlets() {
+  if (std::none_of(outlet_face_.begin(), outlet_face_.end(), [](bool b) { return b; })) return;
+  const size_t n = p_.size();
+  new_index_.resize(n);
+  uint32_t kept = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double x[3] = {p_.x[i], p_.y[i], p_.z[i]};
+    bool out = false;
+    for (int a = 0; a < 3; ++a)
+      out = out || (outlet_face_[size_t(2 * a)] && x[a] < grid_.lo[a]) ||
+            (outlet_face_[size_t(2 * a + 1)] && x[a] > grid_.hi[a]);
+    if (out) {
+      new_index_[i] = kGone;
+      ++removed_;
+      removed_volume_ += p_.volume[i];
+    } else {
+      new_index_[i] = kept++;
+    }
+  }
+  if (kept == n) return;
+  p_.remove(new_index_);
+  for (const auto& e : effects_) e->renumber(new_index_);
+  for (auto* v : {&vm_rx_, &vm_ry_, &vm_rz_})
+    if (!v->empty()) compact(*v, new_index_);
+  size_particle_arrays();
+}
+
+std::vector<std::string> DemSolver::active_effects() const {
+  std::vector<std::string> out;
+  for (const auto& e : effects_) out.emplace_back(e->name());
+  return out;
+}
+
+// Below this many particles the integration and exchange loops run on one thread (a fork costs
+// more than the loop); a packed bed of the paper's column (20,000) forks.
+constexpr size_t kParallelParticles = 8192;
+
+void DemSolver::interpolate_fluid(const FluidView& f) {
+  at_.density = f.density;
+  at_.viscosity = f.viscosity;
+  const size_t n = p_.size();
+  if (needs_ & kNeedVorticity) cell_vorticity(grid_, box_, f.velocity, cell_vorticity_);
+  if (exchange_threads_ > 1 && n > kParallelParticles) {
+    const size_t nt = size_t(exchange_threads_);
+#pragma omp parallel for schedule(static, 1) num_threads(exchange_threads_)
+    for (size_t r = 0; r < nt; ++r) interpolate_fluid_range(f, n * r / nt, n * (r + 1) / nt);
+  } else {
+    interpolate_fluid_range(f, 0, n);
+  }
+}
+
+void DemSolver::interpolate_fluid_range(const FluidView& f, size_t begin, size_t end) {
+  // Only the inputs some active effect reads are gathered.
+  for (size_t i = begin; i < end; ++i) {
+    double ux = 0, uy = 0, uz = 0, gx = 0, gy = 0, gz = 0, eps = 0;
+    for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
+      const size_t c = weights_.cell[e];
+      const double w = weights_.weight[e];
+      if (needs_ & kNeedFluidVelocity) {
+        ux += w * f.velocity[3 * c];
+        uy += w * f.velocity[3 * c + 1];
+        uz += w * f.velocity[3 * c + 2];
+      }
+      if (needs_ & kNeedPressureGradient) {
+        gx += w * f.pressure_gradient[3 * c];
+        gy += w * f.pressure_gradient[3 * c + 1];
+        gz += w * f.pressure_gradient[3 * c + 2];
+      }
+      eps += w * sums_.porosity[c];
+    }
+    at_.ux[i] = ux, at_.uy[i] = uy, at_.uz[i] = uz;
+    at_.gpx[i] = gx, at_.gpy[i] = gy, at_.gpz[i] = gz;
+    at_.porosity[i] = eps;
+    if (needs_ & kNeedVorticity) {
+      double wx = 0, wy = 0, wz = 0;
+      for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
+        const double* w = cell_vorticity_.data() + 3 * weights_.cell[e];
+        wx += weights_.weight[e] * w[0];
+        wy += weights_.weight[e] * w[1];
+        wz += weights_.weight[e] * w[2];
+      }
+      at_.wx[i] = wx, at_.wy[i] = wy, at_.wz[i] = wz;
+    }
+  }
+}
+
+void DemSolver::prepare_coupling() {
+  if (prepared_) return;
+  remove_at_outlets();
+  const size_t n = p_.size(), nc = grid_.cells();
+  const double vcell = grid_.cell_volume();
+  porosity_model_->weights(p_, grid_, weights_);
+  if (column_) {
+    spill_into_column(*column_, weights_, spilled_);
+    std::swap(weights_, spilled_);
+  }
+
+  // Porosity and solid velocity from the particle volumes.
+  std::vector<double>& solid = sums_.porosity;  // holds solid volume until the end of this block
+  std::fill(solid.begin(), solid.end(), 0.0);
+  sums_.solid_volume = 0.0;
+  uint32_t lo = UINT32_MAX, hi = 0;
+  if (implicit_drag_sums_) {
+    std::fill(sums_.solid_velocity.begin(), sums_.solid_velocity.end(), 0.0);
+    for (size_t i = 0; i < n; ++i)
+      for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
+        const size_t c = weights_.cell[e];
+        lo = std::min(lo, weights_.cell[e]), hi = std::max(hi, weights_.cell[e]);
+        const double v = weights_.weight[e] * p_.volume[i];
+        solid[c] += v;
+        sums_.solid_velocity[3 * c] += v * p_.vx[i];
+        sums_.solid_velocity[3 * c + 1] += v * p_.vy[i];
+        sums_.solid_velocity[3 * c + 2] += v * p_.vz[i];
+        sums_.solid_volume += v;
+      }
+  } else {
+    for (size_t i = 0; i < n; ++i)
+      for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
+        const double v = weights_.weight[e] * p_.volume[i];
+        solid[weights_.cell[e]] += v;
+        sums_.solid_volume += v;
+        lo = std::min(lo, weights_.cell[e]), hi = std::max(hi, weights_.cell[e]);
+      }
+  }
+  // Every cell a weight names, zero weights too (the fluid's value there is still read).
+  cells_read_ = {lo, hi};
+
+  porosity_clamps_last_ = 0;
+  for (size_t c = 0; c < nc; ++c) {
+    cell_solid_[c] = solid[c];
+    if (implicit_drag_sums_ && solid[c] > 0)
+      for (int a = 0; a < 3; ++a) sums_.solid_velocity[3 * c + a] /= solid[c];
+    // Relative to the volume open to the beads: a cut cell of the column holds less than V_cell;
+    // a masked one is empty after the spill.
+    const double open_volume = column_ ? column_->open_share(c) * vcell : vcell;
+    solid[c] = open_volume > 0.0 ? 1.0 - solid[c] / open_volume : 1.0;
+    if (solid[c] < min_porosity_) {  // a cell packed beyond what the drag laws can take
+      solid[c] = min_porosity_;
+      ++porosity_clamps_last_;
+    }
+  }
+  porosity_clamps_ += porosity_clamps_last_;
+  prepared_ = true;
+}
+
+std::optional<std::pair<uint32_t, uint32_t>> DemSolver::fluid_cells_read() {
+  prepare_coupling();
+  if (needs_ & kNeedVorticity) return std::nullopt;
+  if (weights_.cell.empty()) return std::pair<uint32_t, uint32_t>{0, 1};  // no particle: nothing
+  return std::pair<uint32_t, uint32_t>{cells_read_.first,
+                                       cells_read_.second - cells_read_.first + 1};
+}
+
+namespace {
+// OpenMP's thread count for the parallel regions that name none (the fluid-force effects'), for
+// the life of the scope.
+class OmpThreads {
+ public:
+  explicit OmpThreads(int n) : saved_(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~OmpThreads() { omp_set_num_threads(saved_); }
+  OmpThreads(const OmpThreads&) = delete;
+  OmpThreads& operator=(const OmpThreads&) = delete;
+
+ private:
+  int saved_;
+};
+}  // namespace
+
+const CellSums& DemSolver::couple(const FluidView& fluid) {
+  prepare_coupling();
+  OmpThreads threads(exchange_threads_);
+  interpolate_fluid(fluid);
+  fluid_forces_and_sums();
+  coupled_ = true;
+  return sums_;
+}
+
+const CellSums& DemSolver::refresh_fluid_forces(const FluidView& fluid) {
+  if (!coupled_)
+    throw std::logic_error("DemSolver::refresh_fluid_forces: call couple() first in this interval");
+  OmpThreads threads(exchange_threads_);
+  interpolate_fluid(fluid);
+  fluid_forces_and_sums();
+  return sums_;
+}
+
+void DemSolver::fluid_forces_and_sums() {
+  const size_t n = p_.size(), nc = grid_.cells();
+  const double vcell = grid_.cell_volume();
+  fluid_force_.zero();
+  std::fill(drag_coefficient_.begin(), drag_coefficient_.end(), 0.0);
+  for (Effect* e : fluid_force_effects_)
+    e->add_fluid_force(p_, at_, fluid_force_, drag_coefficient_);
+
+  // Scheme 3: the force on the fluid is minus the sum of the particle forces, with the same
+  // weights (and the virtual mass's lagged reaction). Each exchange thread sums its own range of
+  // particles into its own cells; the ranges are then added in thread order, so the sums depend
+  // on the thread count only, and with one thread they are those of the serial loop.
+  const bool parallel = exchange_threads_ > 1 && n > kParallelParticles;
+  const size_t nt = parallel ? size_t(exchange_threads_) : 1;
+  const bool with_beta = implicit_drag_sums_;
+  const size_t stride = (with_beta ? 4 : 3) * nc;
+  thread_sums_.resize(nt * stride);
+  auto sum_range = [&](size_t t, size_t begin, size_t end) {
+    double* f = thread_sums_.data() + t * stride;  // fx fy fz per cell, then beta per cell
+    double* beta = f + 3 * nc;
+    std::fill(f, f + stride, 0.0);
+    for (size_t i = begin; i < end; ++i) {
+      const double beta_i = with_beta ? drag_coefficient_[i] / vcell : 0.0;
+      const double fx = fluid_force_.fx[i], fy = fluid_force_.fy[i], fz = fluid_force_.fz[i];
+      const double rx = vm_rx_.empty() ? 0.0 : vm_rx_[i];
+      const double ry = vm_rx_.empty() ? 0.0 : vm_ry_[i];
+      const double rz = vm_rx_.empty() ? 0.0 : vm_rz_[i];
+      for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
+        const size_t c = weights_.cell[e];
+        const double w = weights_.weight[e];
+        f[3 * c] -= w * fx;
+        f[3 * c + 1] -= w * fy;
+        f[3 * c + 2] -= w * fz;
+        if (!vm_rx_.empty()) {
+          f[3 * c] += w * rx;
+          f[3 * c + 1] += w * ry;
+          f[3 * c + 2] += w * rz;
+        }
+        if (with_beta) beta[c] += w * beta_i;
+      }
+    }
+  };
+  if (parallel) {
+#pragma omp parallel for schedule(static, 1) num_threads(int(nt))
+    for (size_t r = 0; r < nt; ++r) sum_range(r, n * r / nt, n * (r + 1) / nt);
+  } else {
+    sum_range(0, 0, n);
+  }
+  for (size_t j = 0; j < 3 * nc; ++j) {
+    double v = thread_sums_[j];
+    for (size_t t = 1; t < nt; ++t) v += thread_sums_[t * stride + j];
+    sums_.force_on_fluid[j] = v;
+  }
+  if (with_beta)
+    for (size_t c = 0; c < nc; ++c) {
+      double v = thread_sums_[3 * nc + c];
+      for (size_t t = 1; t < nt; ++t) v += thread_sums_[t * stride + 3 * nc + c];
+      sums_.beta[c] = v;
+    }
+  sums_.force_on_particles.setZero();
+  for (size_t i = 0; i < n; ++i)
+    sums_.force_on_particles +=
+        Eigen::Vector3d(fluid_force_.fx[i], fluid_force_.fy[i], fluid_force_.fz[i]);
+}
+
+void DemSolver::substep_forces(double h) {
+  substep_force_.zero();
+  for (Effect* e : body_force_effects_) e->add_body_force(p_, substep_force_);
+  for (Effect* e : contact_effects_) e->add_contact_force(p_, substep_force_, h);
+}
+
+Eigen::Vector3d DemSolver::kick(double h) {
+  const size_t n = p_.size();
+  const double* added = added_mass_.empty() ? nullptr : added_mass_.data();
+  auto kick_one = [&](size_t i) {
+    const double inv_m = h / (added ? p_.mass[i] + added[i] : p_.mass[i]);
+    p_.vx[i] += inv_m * (fluid_force_.fx[i] + substep_force_.fx[i]);
+    p_.vy[i] += inv_m * (fluid_force_.fy[i] + substep_force_.fy[i]);
+    p_.vz[i] += inv_m * (fluid_force_.fz[i] + substep_force_.fz[i]);
+    if (!spins_) return;
+    const double inv_i = h / p_.inertia[i];
+    p_.wx[i] += inv_i * substep_force_.tx[i];
+    p_.wy[i] += inv_i * substep_force_.ty[i];
+    p_.wz[i] += inv_i * substep_force_.tz[i];
+  };
+  // The fluid forces' impulse as this kick applies it, particle by particle: the momentum audit's
+  // particle side, summed where it is integrated rather than taken from the exchanged sums.
+  double ix = 0, iy = 0, iz = 0;
+  // An OpenMP if() clause still builds a team of one each time, which costs more than a small
+  // system's whole loop: branch instead.
+  if (n > kParallelParticles) {
+#pragma omp parallel for schedule(static) reduction(+ : ix, iy, iz)
+    for (size_t i = 0; i < n; ++i) {
+      kick_one(i);
+      ix += fluid_force_.fx[i], iy += fluid_force_.fy[i], iz += fluid_force_.fz[i];
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) {
+      kick_one(i);
+      ix += fluid_force_.fx[i], iy += fluid_force_.fy[i], iz += fluid_force_.fz[i];
+    }
+  }
+  return h * Eigen::Vector3d(ix, iy, iz);
+}
+
+Eigen::Vector3d DemSolver::held_impulse(double h) const {
+  double ix = 0, iy = 0, iz = 0;
+  for (size_t i = 0; i < p_.size(); ++i)
+    ix += fluid_force_.fx[i], iy += fluid_force_.fy[i], iz += fluid_force_.fz[i];
+  return h * Eigen::Vector3d(ix, iy, iz);
+}
+
+void DemSolver::drift(double h) {
+  const size_t n = p_.size();
+  const bool periodic = box_.any();
+  auto drift_one = [&](size_t i) {
+    p_.x[i] += h * p_.vx[i];
+    p_.y[i] += h * p_.vy[i];
+    p_.z[i] += h * p_.vz[i];
+    if (periodic) {
+      p_.x[i] = box_.wrap(p_.x[i], 0);
+      p_.y[i] = box_.wrap(p_.y[i], 1);
+      p_.z[i] = box_.wrap(p_.z[i], 2);
+    }
+  };
+  if (n > kParallelParticles) {
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < n; ++i) drift_one(i);
+  } else {
+    for (size_t i = 0; i < n; ++i) drift_one(i);
+  }
+}
+
+Eigen::Vector3d DemSolver::advance(double dt) {
+  const double h = dt / substeps_;
+  // A held bed: the fluid forces of this interval were computed and exchanged in couple(); its
+  // support takes them from the particles, and nothing moves.
+  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
+  if (fixed_) {
+    for (int s = 0; s < substeps_; ++s) impulse += held_impulse(h);
+    substeps_done_ += uint64_t(substeps_);
+  }
+  if (!added_mass_.empty()) {
+    vx0_ = p_.vx;
+    vy0_ = p_.vy;
+    vz0_ = p_.vz;
+  }
+  // Symplectic Euler, read as leapfrog: the stored velocity is the one at the half step, so the
+  // scheme is second order and time-reversible for conservative forces (an elastic collision gives
+  // its energy back) with one force evaluation per substep. The fluid force is frozen over the
+  // interval (Scheme 3); body and contact forces are evaluated every substep.
+  for (int s = 0; s < substeps_ && !fixed_; ++s) {
+    substep_forces(h);
+    impulse += kick(h);
+    for (Effect* e : impulse_effects_) e->apply_impulses(p_, h);
+    plane_.project(p_);
+    drift(h);
+    ++substeps_done_;
+  }
+  t_ += dt;
+  ++intervals_;
+  bed_.sample(t_, p_);
+  coupled_ = false;   // the next refresh_fluid_forces() needs a couple() first
+  prepared_ = false;  // the particles moved
+  // The added inertia's share of the fluid force, -m_a dv: on the particles now, on the fluid
+  // with the next exchange.
+  deferred_.setZero();
+  for (size_t i = 0; i < added_mass_.size(); ++i) {
+    const Eigen::Vector3d dp =
+        added_mass_[i] *
+        Eigen::Vector3d(p_.vx[i] - vx0_[i], p_.vy[i] - vy0_[i], p_.vz[i] - vz0_[i]);
+    impulse -= dp;
+    deferred_ -= dp;
+    vm_rx_[i] = dp.x() / dt;
+    vm_ry_[i] = dp.y() / dt;
+    vm_rz_[i] = dp.z() / dt;
+  }
+  return impulse;
+}
+
+double DemSolver::kinetic_energy() const {
+  double k = 0;
+  const size_t n = p_.size();
+  for (size_t i = 0; i < n; ++i)
+    k += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]) +
+         0.5 * p_.inertia[i] * (p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i]);
+  return k;
+}
+
+nlohmann::json DemSolver::report() const {
+  nlohmann::json r;
+  const size_t n = p_.size();
+  auto& m = r["metrics"] = nlohmann::json::object();
+  for (const auto& name : metrics_) {
+    if (name == "terminal_velocity") {
+      // Mean particle speed at the end of the run: for a settled-out single sphere, v_t.
+      double s = 0;
+      for (size_t i = 0; i < n; ++i)
+        s += std::sqrt(p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
+      m[name] = n ? s / double(n) : 0.0;
+    } else if (name == "particle_count") {
+      m[name] = n;
+    } else if (name == "kinetic_energy") {
+      m[name] = kinetic_energy();
+    }
+  }
+  bed_.report(m);
+  auto& eff = r["effects"] = nlohmann::json::object();
+  for (const auto& e : effects_)
+    eff[e->name()] = {{"calls", e->counters().calls},
+                      {"particle_evaluations", e->counters().particle_evaluations}};
+  if (contacts_) eff[contacts_->name()] = contacts_->counters_json();
+  if (nscd_) eff[nscd_->name()] = nscd_->counters_json();
+  const nlohmann::json contacts = contacts_ ? contacts_->counters_json() : nlohmann::json();
+  r["counters"] = {{"intervals", intervals_},
+                   {"substeps", substeps_done_},
+                   {"particles", n},
+                   {"removed_at_outlets", removed_},
+                   {"removed_volume", removed_volume_},
+                   {"kinetic_energy", kinetic_energy()},
+                   {"porosity_model", porosity_model_->name()},
+                   {"porosity_clamps", porosity_clamps_},
+                   {"porosity_clamps_last", porosity_clamps_last_},
+                   {"neighbour_rebuilds", contacts_ ? contacts_->neighbour_rebuilds()
+                                          : nscd_   ? nscd_->neighbour_rebuilds()
+                                                    : 0},
+                   {"contacts", contacts_ ? contacts["contacts"].get<uint64_t>()
+                                : nscd_   ? nscd_->touching()
+                                          : 0},
+                   {"wall_contacts", contacts_ ? contacts["wall_contacts"].get<uint64_t>() : 0}};
+  r["counters"]["built"] = {{"effect", EffectRegistry::instance().built()},
+                            {"drag_law", DragLawRegistry::instance().built()},
+                            {"contact_model", ContactModelRegistry::instance().built()},
+                            {"porosity_model", PorosityModelRegistry::instance().built()}};
+  return r;
+}
+
+}  // namespace coflux::dem

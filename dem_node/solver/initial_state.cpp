@@ -1,0 +1,222 @@
+#include "dem_node/solver/initial_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <tuple>
+#include <unordered_map>
+
+#include "common/scene.hpp"
+#include "dem_node/solver/bed_file.hpp"
+#include "dem_node/solver/plane_of_motion.hpp"
+
+namespace coflux::dem {
+
+namespace {
+
+InitialState from_list(const scene::Scene& s) {
+  if (!s.has("particles.positions"))
+    s.fail("particles.init", "\"list\" needs particles.positions = [[x, y, z], ...] (m)");
+  InitialState st;
+  st.positions = s.get_vec3_list("particles.positions");
+  if (s.has("particles.velocities")) st.velocities = s.get_vec3_list("particles.velocities");
+  return st;
+}
+
+InitialState from_lattice(const scene::Scene& s, const Grid& g) {
+  for (const char* k : {"particles.lattice_lo", "particles.lattice_hi"})
+    if (!s.has(k)) s.fail("particles.init", std::string("\"lattice\" needs ") + k);
+  const Eigen::Vector3d lo = s.get_vec3("particles.lattice_lo"),
+                        hi = s.get_vec3("particles.lattice_hi");
+  const double d = s.get_double("particles.diameter");
+  const double pitch =
+      s.has("particles.lattice_spacing") ? s.get_double("particles.lattice_spacing") : 1.05 * d;
+  if (pitch < d)
+    s.fail("particles.lattice_spacing",
+           "is below the particle diameter: the spheres would overlap");
+  const bool column = s.has("walls.cylinder_radius");
+  double cx = 0, cy = 0, r_max = 0;
+  if (column) {
+    const auto axis = s.get_doubles("walls.cylinder_axis");
+    cx = axis.at(0);
+    cy = axis.at(1);
+    r_max = s.get_double("walls.cylinder_radius") - 0.5 * d;
+  }
+  const int64_t cap = s.has("particles.count") ? s.get_int("particles.count") : INT64_MAX;
+  // fcc: the sites of a cubic grid of spacing pitch / sqrt(2) whose indices sum to an even number,
+  // so that each site's nearest neighbours (twelve of them) sit at the pitch.
+  const bool fcc = s.get_string("particles.lattice_kind") == "fcc";
+  const double step = fcc ? pitch / std::numbers::sqrt2 : pitch;
+  InitialState st;
+  // Discs: one layer of sites, on the plane (the box's extent across it is not used).
+  const PlaneOfMotion plane = PlaneOfMotion::from_scene(s, g);
+  const auto steps = [&](int a) {
+    return a == plane.normal ? 1 : int(std::floor((hi[a] - lo[a] - d) / step)) + 1;
+  };
+  const int nx = steps(0), ny = steps(1), nz = steps(2);
+  for (int k = 0; k < nz && int64_t(st.positions.size()) < cap; ++k)
+    for (int j = 0; j < ny && int64_t(st.positions.size()) < cap; ++j)
+      for (int i = 0; i < nx && int64_t(st.positions.size()) < cap; ++i) {
+        if (fcc && (i + j + k) % 2) continue;
+        Eigen::Vector3d x =
+            lo + Eigen::Vector3d(0.5 * d + i * step, 0.5 * d + j * step, 0.5 * d + k * step);
+        if (plane.active()) x[plane.normal] = plane.coordinate;
+        if (column && std::hypot(x.x() - cx, x.y() - cy) > r_max) continue;
+        if (!((x.array() - 0.5 * d >= g.lo.array()).all() &&
+              (x.array() + 0.5 * d <= g.hi.array()).all()))
+          continue;
+        st.positions.push_back(x);
+      }
+  if (st.positions.empty())
+    s.fail("particles.lattice_lo", "the lattice box holds no particle inside the domain and walls");
+  if (s.has("particles.count") && int64_t(st.positions.size()) < cap)
+    s.fail("particles.count", "the lattice box holds only " + std::to_string(st.positions.size()) +
+                                  " particles; enlarge particles.lattice_hi or lower the count");
+  return st;
+}
+
+InitialState from_file(const scene::Scene& s) {
+  if (!s.has("particles.file"))
+    s.fail("particles.init", "\"file\" needs particles.file = \"bed.csv\"");
+  std::filesystem::path p = s.get_string("particles.file");
+  if (p.is_relative()) p = std::filesystem::path(s.source_name()).parent_path() / p;
+  if (p.extension() == ".h5") {
+    InitialState st;
+    try {
+      st = read_bed(p.string());
+    } catch (const std::exception& e) {
+      s.fail("particles.file", e.what());
+    }
+    if (st.positions.empty()) s.fail("particles.file", p.string() + " holds no particle");
+    // The contact-step and wall checks are made for particles.diameter: one size only.
+    for (double d : st.diameters)
+      if (d != s.get_double("particles.diameter"))
+        s.fail("particles.file", p.string() + ": a bead of diameter " + std::to_string(d) +
+                                     " m, and particles.diameter is " +
+                                     std::to_string(s.get_double("particles.diameter")) + " m");
+    return st;
+  }
+  std::ifstream f(p);
+  if (!f) s.fail("particles.file", "cannot open " + p.string());
+  InitialState st;
+  std::string line;
+  for (int n = 1; std::getline(f, line); ++n) {
+    if (line.empty() || line[0] == '#') continue;
+    for (char& c : line)
+      if (c == ',') c = ' ';
+    std::istringstream in(line);
+    double v[6];
+    int got = 0;
+    while (got < 6 && in >> v[got]) ++got;
+    if (got != 3 && got != 6)
+      s.fail("particles.file",
+             p.string() + ":" + std::to_string(n) + ": expected x,y,z or x,y,z,vx,vy,vz");
+    for (int a = 0; a < got; ++a)
+      if (!std::isfinite(v[a]))
+        s.fail("particles.file", p.string() + ":" + std::to_string(n) + ": not a finite number");
+    st.positions.emplace_back(v[0], v[1], v[2]);
+    if (got == 6) st.velocities.emplace_back(v[3], v[4], v[5]);
+  }
+  if (!st.velocities.empty() && st.velocities.size() != st.positions.size())
+    s.fail("particles.file", p.string() + ": give velocities on every line or on none");
+  if (st.positions.empty()) s.fail("particles.file", p.string() + " holds no particle");
+  return st;
+}
+
+// Random sequential addition: draw centres uniformly in the pour box and keep each one that
+// overlaps no bead placed before. It jams near a solid fraction of 0.38, so a loose cloud of a
+// third of that or so fills quickly; the run that follows lets it fall and settle.
+InitialState from_pour(const scene::Scene& s, const Grid& g) {
+  if (!s.has("particles.count")) s.fail("particles.init", "\"pour\" needs particles.count");
+  const double d = s.get_double("particles.diameter"), r = 0.5 * d;
+  const Eigen::Vector3d lo = s.has("particles.pour_lo") ? s.get_vec3("particles.pour_lo") : g.lo;
+  const Eigen::Vector3d hi = s.has("particles.pour_hi") ? s.get_vec3("particles.pour_hi") : g.hi;
+  Eigen::Vector3d a = lo.cwiseMax(g.lo).array() + r, b = hi.cwiseMin(g.hi).array() - r;
+  // Discs: drawn on the plane; the pour box's extent across it is not used.
+  const PlaneOfMotion plane = PlaneOfMotion::from_scene(s, g);
+  for (int ax = 0; ax < 3; ++ax)
+    if (!(b[ax] - a[ax] > 0) && ax != plane.normal)
+      s.fail("particles.pour_lo", "the pour box inside the domain is thinner than a particle");
+  const bool column = s.has("walls.cylinder_radius");
+  double cx = 0, cy = 0, r_max = 0;
+  if (column) {
+    const auto axis = s.get_doubles("walls.cylinder_axis");
+    cx = axis.at(0);
+    cy = axis.at(1);
+    r_max = s.get_double("walls.cylinder_radius") - r;
+    a.x() = std::max(a.x(), cx - r_max), a.y() = std::max(a.y(), cy - r_max);
+    b.x() = std::min(b.x(), cx + r_max), b.y() = std::min(b.y(), cy + r_max);
+  }
+  if (plane.active()) a[plane.normal] = b[plane.normal] = plane.coordinate;
+  const size_t count = size_t(s.get_int("particles.count"));
+  std::mt19937_64 rng(uint64_t(s.get_int("particles.pour_seed")));
+  std::uniform_real_distribution<double> ux(a.x(), b.x()), uy(a.y(), b.y()), uz(a.z(), b.z());
+  // Bins one diameter wide: a new centre can only overlap beads in its own and the 26 next bins.
+  auto bin = [&](const Eigen::Vector3d& x) {
+    return Eigen::Vector3i(int(std::floor((x.x() - a.x()) / d)),
+                           int(std::floor((x.y() - a.y()) / d)),
+                           int(std::floor((x.z() - a.z()) / d)));
+  };
+  auto key = [](int i, int j, int k) {
+    return (uint64_t(uint32_t(i + 1)) << 42) ^ (uint64_t(uint32_t(j + 1)) << 21) ^
+           uint64_t(uint32_t(k + 1));
+  };
+  std::unordered_map<uint64_t, std::vector<uint32_t>> bins;
+  InitialState st;
+  st.positions.reserve(count);
+  // A cloud of solid fraction 0.3 takes a few tens of draws per bead at its end; two hundred per
+  // bead on average means the box is too small for the count.
+  const uint64_t max_draws = 200 * uint64_t(count) + 100000;
+  for (uint64_t draw = 0; st.positions.size() < count; ++draw) {
+    if (draw == max_draws)
+      s.fail("particles.count",
+             "the pour box holds only " + std::to_string(st.positions.size()) +
+                 " particles placed at random; enlarge particles.pour_hi or lower "
+                 "the count");
+    Eigen::Vector3d x(ux(rng), uy(rng), uz(rng));
+    if (plane.active()) x[plane.normal] = plane.coordinate;
+    if (column && std::hypot(x.x() - cx, x.y() - cy) > r_max) continue;
+    const Eigen::Vector3i c = bin(x);
+    bool free = true;
+    for (int k = c.z() - 1; k <= c.z() + 1 && free; ++k)
+      for (int j = c.y() - 1; j <= c.y() + 1 && free; ++j)
+        for (int i = c.x() - 1; i <= c.x() + 1 && free; ++i) {
+          const auto it = bins.find(key(i, j, k));
+          if (it == bins.end()) continue;
+          for (uint32_t o : it->second)
+            if ((st.positions[o] - x).squaredNorm() < d * d) {
+              free = false;
+              break;
+            }
+        }
+    if (!free) continue;
+    bins[key(c.x(), c.y(), c.z())].push_back(uint32_t(st.positions.size()));
+    st.positions.push_back(x);
+  }
+  // Bottom up, layer by layer and row by row, as the lattice: neighbours in space are then near in
+  // memory, which the contact loops' caches need (a random order costs them a cache miss a pair).
+  auto order = [&](const Eigen::Vector3d& x) {
+    const Eigen::Vector3i c = bin(x);
+    return std::tuple(c.z(), c.y(), x.x());
+  };
+  std::sort(
+      st.positions.begin(), st.positions.end(),
+      [&](const Eigen::Vector3d& l, const Eigen::Vector3d& r) { return order(l) < order(r); });
+  return st;
+}
+
+}  // namespace
+
+InitialState initial_state(const scene::Scene& s, const Grid& g) {
+  const std::string how = s.get_string("particles.init");
+  if (how == "list") return from_list(s);
+  if (how == "lattice") return from_lattice(s, g);
+  if (how == "pour") return from_pour(s, g);
+  return from_file(s);
+}
+
+}  // namespace coflux::dem

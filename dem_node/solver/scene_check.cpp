@@ -1,0 +1,151 @@
+#include "dem_node/solver/scene_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "common/scene.hpp"
+#include "common/scene_grid.hpp"
+#include "dem_node/solver/bed_figures.hpp"
+#include "dem_node/solver/contact_model.hpp"
+#include "dem_node/solver/contacts.hpp"
+#include "dem_node/solver/drag_law.hpp"
+#include "dem_node/solver/effect.hpp"
+#include "dem_node/solver/nscd.hpp"
+#include "dem_node/solver/periodic_box.hpp"
+#include "dem_node/solver/porosity_model.hpp"
+#include "dem_node/solver/walls.hpp"
+
+namespace coflux::dem {
+namespace {
+std::string fmt_jump(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", x);
+  return b;
+}
+}  // namespace
+
+std::vector<std::string> metric_names() {
+  auto names = BedFigures::metric_names();
+  names.insert(names.begin(), {"terminal_velocity", "particle_count", "kinetic_energy"});
+  return names;
+}
+
+// The centre model puts a particle's whole volume in the cell of its centre, so eps jumps by
+// V_p / V_cell the instant a centre crosses a face (a whole lattice plane at once when the plane
+// sits on a face). A two-way fluid turns that jump into a continuity source V dEps / dt and an
+// interstitial velocity spike of about dEps h / (eps dt); the drag of the spike kicks the
+// particles back by an amount independent of the interval, so shrinking the interval does not
+// help. One-way coupling never feeds eps back and keeps the paper's centre model.
+static void check_porosity_feedback(const scene::Scene& s) {
+  if (s.get_string("dem.porosity_model") != "centre") return;
+  if (s.get_string("fluid.model") == "reservoir" || s.get_string("coupling.scheme") == "one_way")
+    return;
+  const auto effects = s.get_strings("fluid.effects");
+  if (std::find(effects.begin(), effects.end(), "particle_coupling") == effects.end()) return;
+  const Grid g = grid_from_scene(s);
+  const double d = s.get_double("particles.diameter");
+  const double jump = M_PI / 6.0 * d * d * d / g.cell_volume();
+  s.fail("dem.porosity_model",
+         "'centre' cannot feed a two-way fluid: eps jumps by V_p/V_cell = " + fmt_jump(jump) +
+             " each time a particle centre crosses a cell face, and the fluid's continuity turns "
+             "that into a velocity spike whose drag kick does not shrink with the interval; use "
+             "'kernel' (smooth) or 'divided' (or coupling.scheme = \"one_way\")");
+}
+
+// A periodic axis (the fluid's fluid.boundary_<a>_lo = "periodic") has no walls, no column across
+// it, and room for three neighbour bins of a pair's reach.
+static void check_periodic(const scene::Scene& s) {
+  const PeriodicBox box = PeriodicBox::from_scene(s, grid_from_scene(s));
+  if (!box.any()) return;
+  for (const auto& plane : s.get_strings("walls.planes"))
+    if (plane.size() > 1 && box.periodic(plane[0] - 'x'))
+      s.fail("walls.planes", "wall '" + plane + "' stands on a periodic axis (fluid.boundary_" +
+                                 plane.substr(0, 1) + "_lo = \"periodic\"); drop it");
+  if (s.has("walls.cylinder_radius") && (box.periodic(0) || box.periodic(1)))
+    s.fail("walls.cylinder_radius", "a column cannot stand in a bed with periodic sides");
+  const double reach =
+      s.get_double("particles.diameter") +
+      (s.get_string("contacts.model") == "none" ? 0.0 : s.get_double("contacts.neighbour_skin"));
+  for (int a = 0; a < 3; ++a)
+    if (box.periodic(a) && box.length[a] < 3 * reach)
+      s.fail("domain.hi", std::string("the periodic length along ") + char('x' + a) + " (" +
+                              fmt_jump(box.length[a]) + " m) is under three pair reaches, 3 (d + " +
+                              "skin) = " + fmt_jump(3 * reach) + " m");
+}
+
+// Discs move in the mid-plane of a slab at least a bead thick, with no wall across the plane and
+// no column (a 2-D scene's walls are the plane's edges).
+static void check_discs(const scene::Scene& s) {
+  if (s.get_string("particles.shape") != "disc") return;
+  const Grid g = grid_from_scene(s);
+  const std::string n = s.get_string("particles.plane_normal");
+  const int a = n[0] - 'x';
+  const double thickness = g.hi[a] - g.lo[a], d = s.get_double("particles.diameter");
+  if (thickness < d)
+    s.fail("domain.hi", "the discs' slab across " + n + " is " + fmt_jump(thickness) +
+                            " m thick, thinner than a bead (" + fmt_jump(d) + " m)");
+  if (g.n[a] != 1)
+    s.fail("domain.cells", "a 2-D scene of discs has one cell across " + n +
+                               " (particles.plane_normal), not " + std::to_string(g.n[a]));
+  for (const auto& plane : s.get_strings("walls.planes"))
+    if (plane[0] == n[0])
+      s.fail("walls.planes", "wall '" + plane + "' lies parallel to the discs' plane; discs " +
+                                 "never touch it, drop it");
+  if (s.has("walls.cylinder_radius"))
+    s.fail("walls.cylinder_radius", "discs move in a plane, which a column does not bound; use " +
+                                        std::string("walls.planes"));
+}
+
+void check_scene_names(const scene::Scene& s) {
+  if (!s.has("particles.diameter")) return;  // no particles: no DEM
+  check_periodic(s);
+  check_discs(s);
+  const auto listed = s.get_strings("dem.effects");
+  if (std::find(listed.begin(), listed.end(), "viscous_damping") != listed.end()) {
+    const double ch = s.get_double("viscous_damping.rate") * s.get_double("coupling.interval") /
+                      double(s.get_int("dem.substeps"));
+    if (ch > 0.1)
+      s.fail("viscous_damping.rate", "c h = " + fmt_jump(ch) +
+                                         " per DEM step; the explicit damping needs c h <= 0.1 " +
+                                         "(lower the rate or raise dem.substeps)");
+  }
+  const auto& effects = EffectRegistry::instance();
+  for (const auto& name : s.get_strings("dem.effects"))
+    if (!effects.has(name))
+      s.fail("dem.effects",
+             "unknown DEM effect '" + name + "' (known: " + effects.names_joined() + ")");
+  const auto& laws = DragLawRegistry::instance();
+  if (!laws.has(s.get_string("drag.law")))
+    s.fail("drag.law", "unknown drag law '" + s.get_string("drag.law") +
+                           "' (known: " + laws.names_joined() + ")");
+  const auto& porosity = PorosityModelRegistry::instance();
+  if (!porosity.has(s.get_string("dem.porosity_model")))
+    s.fail("dem.porosity_model", "unknown porosity model '" + s.get_string("dem.porosity_model") +
+                                     "' (known: " + porosity.names_joined() + ")");
+  check_porosity_feedback(s);
+  const auto& models = ContactModelRegistry::instance();
+  const std::string model = s.get_string("contacts.model");
+  // nscd is not a force law but an impulse solver of its own (nscd.hpp), hence not in the registry.
+  if (model != "none" && model != "nscd" && !models.has(model))
+    s.fail("contacts.model", "unknown contact model '" + model + "' (known: none, nscd, " +
+                                 models.names_joined() + ")");
+  if (model != "none") {
+    for (const Wall& w : walls_from_scene(s, grid_from_scene(s)))
+      if (w.shape == Wall::Shape::kCylinder && w.radius <= s.get_double("particles.diameter"))
+        s.fail("walls.cylinder_radius", "must be larger than a particle's diameter");
+    // Held beads never step, so no contact step can be unstable.
+    if (!s.get_bool("dem.fixed")) {
+      if (model == "nscd")
+        check_nscd_step(s);
+      else
+        check_contact_step(s);
+    }
+  } else if (!s.get_strings("walls.planes").empty() || s.has("walls.cylinder_radius")) {
+    s.fail(s.get_strings("walls.planes").empty() ? "walls.cylinder_radius" : "walls.planes",
+           "walls need a contact model, and contacts.model is none (known: nscd, " +
+               models.names_joined() + ")");
+  }
+}
+
+}  // namespace coflux::dem
