@@ -51,6 +51,7 @@ add_library(coflux_common STATIC
   min_fluidization.cpp
   column_cells.cpp
   graded_axis.cpp
+  bed_correlations.cpp
 )
 target_include_directories(coflux_common
   PUBLIC ${COFLUX_REPO_DIR}

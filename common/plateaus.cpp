@@ -18,27 +18,32 @@ std::vector<Plateau> plateaus_from_scene(const scene::Scene& s) {
     return out;
   }
   const auto v = s.get_doubles("fluid.inlet_table");
+  // The inlet holds the table's first velocity before its first time and its last after its last
+  // time: both holds are plateaus too, and neighbouring holds at one velocity (a plateau written
+  // as several points) are one plateau.
+  struct Hold {
+    double from, to, velocity;
+  };
+  std::vector<Hold> holds;
+  auto hold = [&](double t0, double t1, double u) {
+    t1 = std::min(t1, duration);
+    if (!(t1 > t0)) return;
+    if (!holds.empty() && holds.back().velocity == u && holds.back().to >= t0)
+      holds.back().to = t1;
+    else
+      holds.push_back({t0, t1, u});
+  };
+  if (v[0] > 0.0) hold(0.0, v[0], v[1]);
+  for (size_t i = 0; i + 3 < v.size(); i += 2)
+    if (v[i + 1] == v[i + 3]) hold(v[i], v[i + 2], v[i + 1]);
+  hold(v[v.size() - 2], duration, v.back());
   double previous = -1.0;
-  for (size_t i = 0; i + 3 < v.size(); i += 2) {
-    const double t0 = v[i], u0 = v[i + 1], t1 = std::min(v[i + 2], duration), u1 = v[i + 3];
-    if (u0 != u1 || !(t1 > t0)) continue;
-    Plateau p{t0 + 0.5 * (t1 - t0), t1, u0, previous < 0.0 || u0 >= previous};
-    previous = u0;
-    out.push_back(p);
+  for (const Hold& h : holds) {
+    out.push_back({h.from + 0.5 * (h.to - h.from), h.to, h.velocity,
+                   previous < 0.0 || h.velocity >= previous});
+    previous = h.velocity;
   }
-  // The last velocity is held after the table ends: a plateau up to the end of the run.
-  const double t_last = v[v.size() - 2], u_last = v.back();
-  double last_start = out.empty() ? 0.0 : 2.0 * out.back().begin - out.back().end;
-  if (t_last < duration &&
-      (out.empty() || out.back().end < t_last + 1e-12 || out.back().velocity != u_last)) {
-    out.push_back({t_last + 0.5 * (duration - t_last), duration, u_last,
-                   previous < 0.0 || u_last >= previous});
-    last_start = t_last;
-  } else if (!out.empty() && out.back().velocity == u_last && out.back().end < duration) {
-    // The last plateau of the table continues to the end of the run: average its second half.
-    out.back().begin = last_start + 0.5 * (duration - last_start);
-    out.back().end = duration;
-  }
+  const double last_start = holds.empty() ? 0.0 : holds.back().from;
   if (out.empty())
     s.fail("fluid.inlet_table",
            "has no plateau (two equal consecutive velocities) before scene.duration to average "

@@ -11,3 +11,8 @@ coflux_forbid_dds(coflux_dem)
 # dem_node/node: the node that binds the solver to the bus.
 add_executable(dem_node node/main.cpp node/dem_node.cpp)
 target_link_libraries(dem_node PRIVATE coflux_dem coflux_participant)
+
+# dem_eval (`coflux eval`): the DEM library's formulas for the plots, so they have no copy of
+# their own.
+add_executable(dem_eval node/eval_main.cpp node/formula_eval.cpp)
+target_link_libraries(dem_eval PRIVATE coflux_dem CLI11::CLI11)

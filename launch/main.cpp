@@ -2,9 +2,12 @@
 // co-simulation as three processes over DDS (see run_launcher.hpp); `coflux replay RUN.h5 --as
 // fluid|dem [--out DIR] [--verify]` replays one side of a recorded run (replay_launcher.hpp);
 // `coflux plot RUN_DIR` draws a run (plot_command.hpp); `coflux study SCENE --vary ...` measures
-// what accuracy costs in time (study.hpp). The
+// what accuracy costs in time (study.hpp); `coflux eval` evaluates the formulas the plots draw
+// (dem_node/node/formula_eval.hpp). The
 // shell script beside this file (launch/coflux) installs what is missing and builds before it calls
 // this program.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
@@ -72,6 +75,12 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   rp->add_flag("--quiet", replay.quiet, "No progress or summary on the terminal");
 
+  auto* ev = app.add_subcommand(
+      "eval",
+      "Evaluate the formulas drawn beside a run (drag laws, bed balance, Ergun, Richardson-Zaki, "
+      "plateaus, v_mf) with the solvers' own code: a JSON request on stdin, the answer on stdout "
+      "(dem_node/node/formula_eval.hpp)");
+
   auto* keys = app.add_subcommand("scene-keys",
                                   "List every scene key with its type, default, range and unit");
 
@@ -94,6 +103,14 @@ int main(int argc, char** argv) {
     return coflux::launch::run_scene(run);
   }
   if (*rp) return coflux::launch::replay_run(replay);
+  if (*ev) {
+    // The DEM's program holds the formulas; the launcher links no solver (docs/architecture.md).
+    const std::string program = (std::filesystem::path(run.bin_dir) / "dem_eval").string();
+    char* args[] = {const_cast<char*>(program.c_str()), nullptr};
+    ::execv(program.c_str(), args);
+    std::cerr << "coflux eval: cannot start " << program << "\n";
+    return 1;
+  }
   if (*keys) {
     for (const auto& k : coflux::scene::all_keys()) {
       std::cout << k.path << "  (" << coflux::scene::kind_name(k.kind)

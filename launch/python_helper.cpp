@@ -31,7 +31,14 @@ std::string plot_script(const std::string& name) {
 }
 
 namespace {
+// The scripts draw the solvers' formulas with `dem_eval`, found beside the launcher.
+void tell_scripts_where_the_programs_are() {
+  const auto bin = fs::read_symlink("/proc/self/exe").parent_path().string();
+  ::setenv("COFLUX_BIN_DIR", bin.c_str(), 0);
+}
+
 bool check_runnable(const std::string& py, const std::string& script) {
+  tell_scripts_where_the_programs_are();
   if (::access(py.c_str(), X_OK) != 0) {
     std::cerr << "coflux: no Python interpreter at " << py
               << " (install python3, python3-h5py and python3-matplotlib: launch/setup.sh)\n";

@@ -20,9 +20,7 @@
 #include "common/h5/checkpoint_file.hpp"
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
-#include "dem_node/solver/scene_check.hpp"
-#include "fluid_node/solver/pressure_drop_probe.hpp"
-#include "fluid_node/solver/scene_check.hpp"
+#include "launch/side_scene_check.hpp"
 #include "runtime/child_process.hpp"
 
 namespace coflux::launch {
@@ -88,19 +86,6 @@ bool render_progress(const std::string& line, bool tty) {
     std::fprintf(stderr, "%s\n", buf);
   }
   return true;
-}
-
-// Every figure of merit the scene asks for must be one that one of the two sides computes.
-void check_metric_names(const scene::Scene& s) {
-  auto known = dem::metric_names();
-  for (const auto& m : fluid::metric_names()) known.push_back(m);
-  for (const auto& m : fluid::PressureDropProbe::metric_names()) known.push_back(m);
-  for (const auto& m : s.get_strings("output.metrics"))
-    if (std::find(known.begin(), known.end(), m) == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      s.fail("output.metrics", "unknown metric '" + m + "' (known: " + list + ")");
-    }
 }
 
 }  // namespace
@@ -186,10 +171,8 @@ int run_scene(const RunRequest& req) {
         req.scene_file.empty() ? scene::Scene::embedded_default(req.overrides)
                                : scene::Scene::load_file(req.scene_file, req.overrides));
     summary["scene"] = sc->get_string("scene.name");
-    dem::check_scene_names(*sc);
-    fluid::check_scene_names(*sc);
     grid_from_scene(*sc);
-    check_metric_names(*sc);
+    check_scene_with_sides(req, *sc);
     if (out.empty()) out = default_out_dir(sc->get_string("scene.name"));
   } catch (const std::exception& e) {
     std::cerr << "coflux: " << e.what() << "\n";

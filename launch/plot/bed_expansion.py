@@ -27,7 +27,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import coflux_plot as cp  # noqa: E402  (the run reader and the reference formulas)
+import coflux_plot as cp  # noqa: E402  (the run reader, and the solvers' formulas via coflux eval)
 
 np = cp.np
 plt = cp.plt
@@ -98,17 +98,19 @@ def main(argv=None):
         sys.exit(f"bed_expansion: {e}")
     first = runs[0]
     d = float(first.key("particles.diameter"))
-    rho_p, rho_f = float(first.key("particles.density")), float(first.key("fluid.density"))
-    mu, g = float(first.key("fluid.viscosity")), abs(first.g_z)
     area = first.cross_section()
     for r in runs[1:]:
         if abs(r.cross_section() - area) > 1e-9 * area or float(r.key("particles.diameter")) != d:
             sys.exit(f"bed_expansion: {r.dir} is not of the same column and beads as {first.dir}")
 
-    vt = cp.terminal_velocity(d, rho_p, rho_f, mu, g)
-    n = cp.garside_al_dibouni_n(rho_f * d * vt / mu)
     radius = first.key("walls.cylinder_radius")
-    vi = 10 ** (math.log10(vt) - (d / (2 * radius) if radius is not None else 0.0))
+    try:
+        rz = cp.evaluate(first.scene_text, richardson_zaki={})["richardson_zaki"]
+    except cp.PlotError as e:
+        sys.exit(f"bed_expansion: {e}")
+    if rz is None:
+        sys.exit(f"bed_expansion: {first.dir}: the drag law gives no terminal velocity")
+    n, vi = rz["n"], rz["v_i"]
 
     fig, ax = plt.subplots(figsize=(8, 5.5))
     colours = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
@@ -120,7 +122,6 @@ def main(argv=None):
         pts = [p for p in pts if a.branch in ("both", p["branch"])]
         vs_all.append(vs)
         c = colours[i % len(colours)]
-        law, mn = run.key("drag.law", "paper"), float(run.key("drag.mn", 4.7))
         for br, marker in (("fluidization", "o"), ("defluidization", "s")):
             sel = [p for p in pts if p["branch"] == br]
             if sel:
@@ -129,13 +130,12 @@ def main(argv=None):
                         label=f"coflux, {label_of(run)} ({br})")
         umax = max([umax] + [p["u"] for p in pts])
         uu = np.linspace(0.015, 0.06, 90)
-        hb = []
-        for u in uu:
-            e = cp.homogeneous_bed_porosity(law, u, d, rho_p, rho_f, mu, g, mn)
-            hb.append(vs / (area * (1 - e)) * 1e3 if e is not None and e > 0.4 else np.nan)
+        balance = cp.evaluate(run.scene_text, bed_porosity={"velocity": list(uu) + [p["u"] for p in pts]})
+        eps_bed = balance["bed_porosity"]
+        hb = [vs / (area * (1 - e)) * 1e3 if e is not None and e > 0.4 else np.nan
+              for e in eps_bed[:len(uu)]]
         ax.plot(uu, hb, color=c, lw=1, ls=":", label=f"1-D balance, {label_of(run)}")
-        for p in pts:
-            e = cp.homogeneous_bed_porosity(law, p["u"], d, rho_p, rho_f, mu, g, mn)
+        for p, e in zip(pts, eps_bed[len(uu):]):
             h1 = vs / (area * (1 - e)) if e is not None else float("nan")
             e_rz = (p["u"] / vi) ** (1.0 / n)
             h_rz = vs / (area * (1 - e_rz)) if e_rz < 1 else float("nan")

@@ -14,8 +14,9 @@ and, when the scene's inlet velocity follows a time table (fluid.inlet_table):
 
 --csv FILE writes the time series it plots (step, t, pressure drop, bed height).
 
-The reference formulas (drag laws, correlations) are written here from docs/reference.md on purpose,
-apart from the solver's C++: a plot that reused the solver's code could not show it wrong.
+The reference curves (drag laws, the bed balance, Ergun, Richardson-Zaki, the plateaus and the v_mf
+fit) are the solvers' own code, asked through `coflux eval` (dem_node/node/formula_eval.hpp), so
+a law exists once; the C++ is checked against the papers' own numbers in tests/dem/drag_laws_test.cpp.
 Debian's python3-h5py, python3-matplotlib and python3-numpy; run with /usr/bin/python3.
 """
 
@@ -23,6 +24,7 @@ import argparse
 import json
 import math
 import os
+import subprocess
 import sys
 import tomllib
 
@@ -80,9 +82,9 @@ class Run:
             raise PlotError(f"{run_dir}: no run.h5: the run stopped before recording "
                             f"({self.summary.get('error', 'no error given')})")
         with h5py.File(h5_path, "r") as f:
-            self.scene = tomllib.loads(f["scene"].attrs["canonical"].decode()
-                                       if isinstance(f["scene"].attrs["canonical"], bytes)
-                                       else f["scene"].attrs["canonical"])
+            canonical = f["scene"].attrs["canonical"]
+            self.scene_text = canonical.decode() if isinstance(canonical, bytes) else canonical
+            self.scene = tomllib.loads(self.scene_text)
             if self.scene.get("output", {}).get("record_every", 1) == 0:
                 raise PlotError(f"{run_dir}: the run was not recorded (output.record_every = 0)")
             g = f["grid"].attrs
@@ -233,115 +235,49 @@ def kinetic_energy(run):
 
 
 # ----------------------------------------------------------------------------------------------
-# Reference curves (docs/reference.md, "Drag laws", "Correlations"), written from the formulas
+# Reference curves (docs/reference.md, "Drag laws", "Correlations"), from the solvers' code
 
 
-def cd_schiller_naumann(re):
-    re = np.maximum(re, 1e-300)
-    return np.where(re < 1000.0, 24.0 / re * (1.0 + 0.15 * re ** 0.687), 0.44)
+def dem_eval_program():
+    """The program that evaluates the solvers' own formulas (dem_node/node/formula_eval.hpp):
+    beside the launcher ($COFLUX_BIN_DIR, which `coflux plot` sets), else in the build folder."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for d in (os.environ.get("COFLUX_BIN_DIR"), os.path.join(here, "..", "..", "build", "bin")):
+        if d and os.access(os.path.join(d, "dem_eval"), os.X_OK):
+            return os.path.join(d, "dem_eval")
+    raise PlotError("dem_eval not found: build coflux first, or set COFLUX_BIN_DIR to the folder "
+                    "of its programs")
 
 
-def drag_force(law, eps, slip, d, rho_f, mu, mn):
-    """Drag on a particle at rest in a uniform bed of porosity eps, the fluid's interstitial
-    velocity `slip` (N); each law's formula as its paper gives it (docs/reference.md)."""
-    re = eps * rho_f * d * slip / mu  # particle Reynolds number of the superficial slip
-    if law == "paper":
-        return cd_schiller_naumann(re) * math.pi * rho_f * d * d * slip * slip / 8.0 * eps ** (-mn)
-    if law == "wen_yu":
-        return cd_schiller_naumann(re) * math.pi * rho_f * d * d * slip * slip / 8.0 * eps ** (-1.65)
-    if law == "di_felice":
-        cd = (0.63 + 4.8 / math.sqrt(max(re, 1e-300))) ** 2  # Dallavalle
-        chi = 3.7 - 0.65 * math.exp(-0.5 * (1.5 - math.log10(max(re, 1e-300))) ** 2)
-        return cd * math.pi * rho_f * d * d * (eps * slip) ** 2 / 8.0 * eps ** (-chi)
-    if law == "gidaspow":
-        if eps >= 0.8:
-            return drag_force("wen_yu", eps, slip, d, rho_f, mu, mn)
-        # Ergun per unit mixture volume: beta = 150 (1-eps)^2 mu/(eps d^2) + 1.75 (1-eps) rho |s|/d
-        beta = 150.0 * (1 - eps) ** 2 * mu / (eps * d * d) + 1.75 * (1 - eps) * rho_f * slip / d
-        return beta * (math.pi * d ** 3 / 6.0) / (1 - eps) * slip
-    if law == "beetstra":
-        phi = 1.0 - eps
-        f0 = 10.0 * phi / (1 - phi) ** 2 + (1 - phi) ** 2 * (1 + 1.5 * math.sqrt(phi))
-        f1 = 0.0
-        if re > 0:
-            f1 = (0.413 * re / (24.0 * (1 - phi) ** 2)
-                  * (1.0 / (1 - phi) + 3 * phi * (1 - phi) + 8.4 * re ** -0.343)
-                  / (1.0 + 10.0 ** (3 * phi) * re ** (-(1 + 4 * phi) / 2.0)))
-        return 3.0 * math.pi * mu * d * eps * (f0 + f1) * slip
-    return None
-
-
-def bisect(f, lo, hi, n=200):
-    flo = f(lo)
-    if flo * f(hi) > 0:
-        return None
-    for _ in range(n):
-        mid = 0.5 * (lo + hi)
-        if (f(mid) > 0) == (flo > 0):
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
-
-
-def homogeneous_bed_porosity(law, u, d, rho_p, rho_f, mu, g, mn):
-    """1-D homogeneous-bed balance: the porosity at which a particle at rest in a uniform bed at
-    superficial velocity u (interstitial slip u/eps) feels a drag equal to its buoyant weight.
-    None when u is too small for any eps < 1 (a packed bed) or the law is unknown."""
-    weight = (rho_p - rho_f) * g * math.pi * d ** 3 / 6.0
-    if drag_force(law, 0.5, 1.0, d, rho_f, mu, mn) is None:
-        return None
-    return bisect(lambda e: drag_force(law, e, u / e, d, rho_f, mu, mn) - weight, 0.2, 0.999999)
-
-
-def terminal_velocity(d, rho_p, rho_f, mu, g):
-    """Schiller-Naumann terminal velocity: C_D(Re) pi rho_f d^2 v^2 / 8 = (rho_p - rho_f) g pi d^3 / 6."""
-    weight = (rho_p - rho_f) * g * math.pi * d ** 3 / 6.0
-    return bisect(lambda v: float(cd_schiller_naumann(rho_f * d * v / mu)) * math.pi * rho_f * d * d
-                  * v * v / 8.0 - weight, 1e-9, 100.0)
-
-
-def garside_al_dibouni_n(re_t):
-    """(5.1 - n)/(n - 2.7) = 0.1 Re_t^0.9 solved for n."""
-    a = 0.1 * re_t ** 0.9
-    return (5.1 + 2.7 * a) / (1.0 + a)
+def evaluate(scene_text, **questions):
+    """Asks the C++ for the formulas drawn beside a run (drag laws, the 1-D bed balance, terminal
+    velocity, Ergun, Richardson-Zaki, the plateaus, the v_mf fit), with the run's own scene, so
+    the plots hold no second copy of any (docs/reference.md)."""
+    request = {"scene": scene_text}
+    for question, fields in questions.items():
+        request[question] = {
+            name: [float(x) for x in value] if isinstance(value, (list, tuple, np.ndarray))
+            else value for name, value in fields.items()}
+    p = subprocess.run([dem_eval_program()], input=json.dumps(request), capture_output=True,
+                       text=True)
+    if p.returncode != 0:
+        raise PlotError(p.stderr.strip() or f"dem_eval failed with code {p.returncode}")
+    return json.loads(p.stdout)
 
 
 # ----------------------------------------------------------------------------------------------
 # The inlet table's plateaus
 
 
-def plateaus(table, duration):
-    """(t_start, t_end, U) of every interval over which the inlet table holds U constant (linear
-    between points, held before the first and after the last)."""
-    ts, us = table[0::2], table[1::2]
-    out = []
-    if ts[0] > 0:
-        out.append((0.0, ts[0], us[0]))
-    for i in range(len(ts) - 1):
-        if ts[i + 1] > ts[i] and abs(us[i + 1] - us[i]) <= 1e-12 * max(1.0, abs(us[i])):
-            out.append((ts[i], ts[i + 1], us[i]))
-    if duration > ts[-1]:
-        out.append((ts[-1], duration, us[-1]))
-    # Merge neighbours at one velocity (a hold written as several points).
-    merged = []
-    for p in out:
-        if merged and abs(merged[-1][2] - p[2]) <= 1e-12 and abs(merged[-1][1] - p[0]) <= 1e-12:
-            merged[-1] = (merged[-1][0], p[1], p[2])
-        else:
-            merged.append(p)
-    return merged
-
-
 def plateau_averages(run, dp, height):
     """Per plateau: U, mean Delta P and bed height over its second half (the bed settles in the
     first), and its branch: fluidization while U rises to its largest plateau (which ends the
     branch), defluidization after it (starting from that same plateau)."""
-    table = run.key("fluid.inlet_table")
     rows = []
-    for t0, t1, u in plateaus(table, float(run.key("scene.duration"))):
-        sel = (run.time >= t0 + 0.5 * (t1 - t0)) & (run.time <= t1)
-        psel = (run.ptime >= t0 + 0.5 * (t1 - t0)) & (run.ptime <= t1)
+    for p in evaluate(run.scene_text, plateaus={})["plateaus"]:
+        t0, t1, u = p["begin"], p["end"], p["velocity"]
+        sel = (run.time >= t0) & (run.time <= t1)
+        psel = (run.ptime >= t0) & (run.ptime <= t1)
         if not sel.any():
             continue
         rows.append({"u": u, "t0": t0, "t1": t1,
@@ -352,26 +288,6 @@ def plateau_averages(run, dp, height):
         return [], []
     top = int(np.argmax([r["u"] for r in rows]))
     return rows[:top + 1], rows[top:]
-
-
-def minimum_fluidization(points, level):
-    """v_mf: where the packed-bed branch (a U + b U^2 through the origin, Ergun's form, fitted to
-    the plateaus whose Delta P is below 85% of the fluidized level) meets the fluidized level."""
-    packed = [(p["u"], p["dp"]) for p in points if p["dp"] < 0.85 * level and p["u"] > 0]
-    if not packed:
-        return None, None
-    u = np.array([p[0] for p in packed])
-    y = np.array([p[1] for p in packed])
-    if len(packed) >= 3:
-        a, b = np.linalg.lstsq(np.column_stack([u, u * u]), y, rcond=None)[0]
-    else:
-        a, b = float(np.sum(u * y) / np.sum(u * u)), 0.0
-    if b == 0.0 or abs(b) < 1e-12 * abs(a):
-        vmf = level / a if a > 0 else None
-    else:
-        disc = a * a + 4.0 * b * level
-        vmf = (-a + math.sqrt(disc)) / (2.0 * b) if disc >= 0 else None
-    return vmf, (a, b)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -463,17 +379,22 @@ def plot_sweep(run, dp, height, out, written):
         print("coflux plot: the inlet table has no plateau with a recorded sample; no ΔP-U plots",
               file=sys.stderr)
         return
-    d = float(run.key("particles.diameter"))
     rho_p = float(run.key("particles.density"))
     rho_f = float(run.key("fluid.density"))
-    mu = float(run.key("fluid.viscosity"))
     g = abs(run.g_z)
-    law = run.key("drag.law", "paper")
-    mn = float(run.key("drag.mn", 4.7))
+    law = run.key("drag.law")
+    mn = float(run.key("drag.mn"))
     h0, eps0, vs = bed_initial_state(run, up, height, down if len(down) >= 3 else ())
     weight = (rho_p - rho_f) * g * vs / run.cross_section()
     umax = max(p["u"] for p in up)
     uu = np.linspace(0.0, 1.15 * umax, 200)
+    # As metrics.v_mf (fluid_node/solver/pressure_drop_probe.cpp): the defluidization branch, whose
+    # packed bed has no memory of how it was filled; the fluidization branch when the sweep only
+    # rises.
+    branch = down if len(down) >= 3 else up
+    ref = evaluate(run.scene_text, ergun={"porosity": eps0, "velocity": uu}, bed_porosity={"velocity": uu},
+                   richardson_zaki={}, min_fluidization={"velocity": [p["u"] for p in branch],
+                                                         "pressure_drop": [p["dp"] for p in branch]})
 
     # Delta P vs U
     fig, ax = plt.subplots(figsize=(8, 5))
@@ -481,25 +402,25 @@ def plot_sweep(run, dp, height, out, written):
     ax.plot([p["u"] for p in down], [p["dp"] for p in down], "s--", color="tab:blue", mfc="none",
             label="defluidization (U falling)")
     ax.axhline(weight, color="k", lw=1, ls=":", label=f"buoyant bed weight per area, {weight:.0f} Pa")
-    ergun = h0 * (150 * mu * (1 - eps0) ** 2 * uu / (eps0 ** 3 * d * d)
-                  + 1.75 * rho_f * (1 - eps0) * uu * uu / (eps0 ** 3 * d))
+    ergun = h0 * np.asarray(ref["ergun"])
     keep = ergun <= 1.5 * weight  # the packed-bed law only up to where the bed would lift
     ax.plot(uu[keep], ergun[keep], color="gray", lw=1,
             label=f"Ergun, packed bed (ε0 = {eps0:.3f}, H0 = {h0 * 1e3:.1f} mm)")
     level = float(np.mean([p["dp"] for p in up + down if p["u"] == umax]))
     # The top plateau sets the fluidized level only if the bed carried its weight there.
-    # As metrics.v_mf (fluid_node/solver/pressure_drop_probe.cpp): the defluidization branch, whose packed
-    # bed has no memory of how it was filled; the fluidization branch when the sweep only rises.
-    branch = down if len(down) >= 3 else up
-    vmf, fit = minimum_fluidization(branch, level) if level >= 0.9 * weight else (None, None)
-    if vmf is None:
+    fit = ref["min_fluidization"] if level >= 0.9 * weight else None
+    if fit is None:
         ax.text(0.02, 0.95, "no v_mf: ΔP at the largest U is below 90% of the bed weight"
-                if level < 0.9 * weight else "no v_mf: no plateau on the packed branch",
+                if level < 0.9 * weight else "no v_mf: no packed and fluidized plateaus to fit",
                 transform=ax.transAxes, fontsize=8, va="top")
     else:
-        a, b = fit
+        vmf = fit["v_mf"]
         uf = np.linspace(0, vmf, 50)
-        ax.plot(uf, a * uf + b * uf * uf, color="tab:green", lw=1, label=("defluidization" if branch is down else "fluidization") + " packed branch, fit")
+        ax.plot(uf, fit["slope"] * uf, color="tab:green", lw=1,
+                label=("defluidization" if branch is down else "fluidization")
+                + f" packed branch, fit ({fit['packed_points']} plateaus)")
+        ax.axhline(fit["dp_fluidized"], color="tab:green", lw=1, ls=":",
+                   label=f"fluidized plateau, fit ({fit['dp_fluidized']:.0f} Pa)")
         ax.axvline(vmf, color="tab:green", lw=1, ls="--", label=f"v_mf = {vmf * 1e3:.2f} mm/s (intersection)")
     reported = run.summary.get("metrics", {}).get("v_mf")
     if isinstance(reported, (int, float)):
@@ -515,23 +436,16 @@ def plot_sweep(run, dp, height, out, written):
     ax.plot([p["u"] for p in up], [p["h"] * 1e3 for p in up], "o-", color="tab:red", label="fluidization (U rising)")
     ax.plot([p["u"] for p in down], [p["h"] * 1e3 for p in down], "s--", color="tab:blue", mfc="none",
             label="defluidization (U falling)")
-    vt = terminal_velocity(d, rho_p, rho_f, mu, g)
-    re_t = rho_f * d * vt / mu
-    n = garside_al_dibouni_n(re_t)
-    r = run.key("walls.cylinder_radius")
-    wall = d / (2 * r) if r is not None else 0.0  # no wall effect without a column
-    vi = 10 ** (math.log10(vt) - wall)
-    eps = np.linspace(eps0, 0.95, 200)
-    ax.plot(vi * eps ** n, h0 * (1 - eps0) / (1 - eps) * 1e3, color="gray",
-            label=f"Richardson–Zaki, n = {n:.2f} (Garside & Al-Dibouni), v_i = {vi:.3f} m/s")
-    hb = []
-    for u in uu:
-        e = homogeneous_bed_porosity(law, u, d, rho_p, rho_f, mu, g, mn) if u > 0 else None
-        hb.append(h0 * (1 - eps0) / (1 - max(e, eps0)) * 1e3 if e is not None else h0 * 1e3)
-    if homogeneous_bed_porosity(law, umax, d, rho_p, rho_f, mu, g, mn) is not None or law in (
-            "paper", "wen_yu", "di_felice", "gidaspow", "beetstra"):
-        ax.plot(uu, hb, color="k", lw=1, ls=":", label=f"1-D homogeneous bed, drag '{law}'"
-                + (f" (m·n = {mn:g})" if law == "paper" else ""))
+    rz = ref["richardson_zaki"]
+    if rz is not None:  # with a column, v_i carries the wall's correction
+        n, vi = rz["n"], rz["v_i"]
+        eps = np.linspace(eps0, 0.95, 200)
+        ax.plot(vi * eps ** n, h0 * (1 - eps0) / (1 - eps) * 1e3, color="gray",
+                label=f"Richardson–Zaki, n = {n:.2f} (Garside & Al-Dibouni), v_i = {vi:.3f} m/s")
+    hb = [h0 * (1 - eps0) / (1 - max(e, eps0)) * 1e3 if e is not None else h0 * 1e3
+          for e in ref["bed_porosity"]]
+    ax.plot(uu, hb, color="k", lw=1, ls=":", label=f"1-D homogeneous bed, drag '{law}'"
+            + (f" (m·n = {mn:g})" if law == "paper" else ""))
     ax.set_xlim(0, 1.15 * umax)
     ax.set_ylim(0.9 * h0 * 1e3, max([p["h"] for p in up + down] + [h0]) * 1e3 * 1.3)
     ax.set_xlabel("superficial velocity U (m/s)")

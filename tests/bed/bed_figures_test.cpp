@@ -88,7 +88,9 @@ TEST(Plateaus, SweepUpAndDown) {
   // Up 0.01 -> 0.03 and down again, each held 2 s with 0.5 s ramps between.
   const auto p = plateaus_from_scene(bed_scene(
       {"fluid.inlet_table=[0.0, 0.01, 2.0, 0.01, 2.5, 0.03, 4.5, 0.03, 5.0, 0.01, 7.0, 0.01]"}));
-  ASSERT_EQ(p.size(), 4u);  // the last velocity is held to t = 10 s: a fourth plateau
+  // The last velocity is held from 5 s to the end of the run (10 s): one plateau, not the table's
+  // 5-7 s and a hold after it.
+  ASSERT_EQ(p.size(), 3u);
   EXPECT_DOUBLE_EQ(p[0].begin, 1.0);
   EXPECT_TRUE(p[0].rising);
   EXPECT_DOUBLE_EQ(p[1].velocity, 0.03);
@@ -96,8 +98,20 @@ TEST(Plateaus, SweepUpAndDown) {
   EXPECT_DOUBLE_EQ(p[1].begin, 3.5);
   EXPECT_FALSE(p[2].rising);
   EXPECT_DOUBLE_EQ(p[2].velocity, 0.01);
-  EXPECT_DOUBLE_EQ(p[3].begin, 8.5);
-  EXPECT_DOUBLE_EQ(p[3].end, 10.0);
+  EXPECT_DOUBLE_EQ(p[2].begin, 7.5);
+  EXPECT_DOUBLE_EQ(p[2].end, 10.0);
+}
+
+TEST(Plateaus, HoldsBeforeTheTableAndPointsAtOneVelocityAreOnePlateau) {
+  // The inlet holds 0.01 m/s from t = 0 (before the table's first time) to 3 s, written as three
+  // points; then 0.02 m/s to the end.
+  const auto p = plateaus_from_scene(
+      bed_scene({"fluid.inlet_table=[1.0, 0.01, 2.0, 0.01, 3.0, 0.01, 3.5, 0.02, 10.0, 0.02]"}));
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_DOUBLE_EQ(p[0].begin, 1.5);
+  EXPECT_DOUBLE_EQ(p[0].end, 3.0);
+  EXPECT_DOUBLE_EQ(p[1].begin, 6.75);
+  EXPECT_DOUBLE_EQ(p[1].end, 10.0);
 }
 
 TEST(Plateaus, AverageFromMovesTheFinalPlateausWindow) {

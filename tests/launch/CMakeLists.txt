@@ -19,5 +19,6 @@ endforeach()
 # coflux_plot.py's fluidization analysis and reference curves, on a made-up recording with known
 # answers (Debian's python3 with h5py and matplotlib, as the launcher runs it).
 add_test(NAME plot_sweep_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep_test.py)
+set_tests_properties(plot_sweep_test PROPERTIES ENVIRONMENT "COFLUX_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
 # sphere_front.py's verdict on the sphere's fronts (coflux against OpenFOAM), on made-up CSVs.
 add_test(NAME sphere_front_test COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sphere_front_test.py)

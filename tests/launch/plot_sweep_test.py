@@ -29,37 +29,69 @@ import coflux_plot as cp  # noqa: E402
 D, RHO_P, RHO_F, MU, G = 2e-3, 2442.0, 1000.0, 1e-3, 9.81
 
 
+def darcy_dp(u, eps, h):
+    """Ergun's viscous term alone: a packed branch linear in U, which the two-line v_mf fit
+    (common/min_fluidization.hpp) meets exactly."""
+    return h * 150 * MU * (1 - eps) ** 2 * u / (eps ** 3 * D * D)
+
+
 def ergun_dp(u, eps, h):
     return h * (150 * MU * (1 - eps) ** 2 * u / (eps ** 3 * D * D)
                 + 1.75 * RHO_F * (1 - eps) * u * u / (eps ** 3 * D))
 
 
+def scene_text(law="paper", extra=""):
+    """A scene of the paper's beads in water (docs/reference.md's numbers are for it)."""
+    return (f'[scene]\nname = "references"\nduration = 3.0\n'
+            f'[domain]\nlo = [0.0, 0.0, 0.0]\nhi = [0.05, 0.05, 0.4]\ncells = [4, 4, 40]\n'
+            f'[coupling]\ninterval = 1e-3\n'
+            f'[fluid]\nmodel = "vans"\ndensity = {RHO_F}\nviscosity = {MU}\n{extra}'
+            f'[gravity]\ng = [0.0, 0.0, -{G}]\n'
+            f'[particles]\ndiameter = {D}\ndensity = {RHO_P}\n'
+            f'[drag]\nlaw = "{law}"\n' + ('mn = 3.0\n' if law == "paper" else ''))
+
+
 class References(unittest.TestCase):
+    """The reference curves come from the solvers' C++ (`coflux eval`); here they meet the numbers
+    docs/reference.md computed by hand."""
+
     def test_terminal_velocity_and_garside_n(self):
-        vt = cp.terminal_velocity(D, RHO_P, RHO_F, MU, G)
+        rz = cp.evaluate(scene_text(), richardson_zaki={})["richardson_zaki"]
+        vt = rz["v_t"]
         re_t = RHO_F * D * vt / MU
         self.assertAlmostEqual(vt, 0.261, delta=0.0005)  # docs/reference.md: 0.261 m/s, Re_t 522
         self.assertAlmostEqual(re_t, 522, delta=1.0)
-        self.assertAlmostEqual(cp.garside_al_dibouni_n(re_t), 2.78, delta=0.005)
+        self.assertAlmostEqual(rz["n"], 2.78, delta=0.005)
+        self.assertEqual(rz["v_i"], vt)  # no column, no wall correction
 
     def test_homogeneous_bed_of_the_paper_law(self):
         # docs/reference.md: m n = 3.0, eps0 = 0.4, U = 0.05 m/s -> eps ~ 0.59, H ~ 147 mm.
-        eps = cp.homogeneous_bed_porosity("paper", 0.05, D, RHO_P, RHO_F, MU, G, 3.0)
+        eps = cp.evaluate(scene_text(), bed_porosity={"velocity": [0.05]})["bed_porosity"][0]
         self.assertAlmostEqual(eps, 0.59, delta=0.005)
         self.assertAlmostEqual(100 * 0.6 / (1 - eps), 147, delta=1.0)
-        # The balance holds at the root, for every law.
+        # The balance holds at the root, for every law: the drag there is the buoyant weight,
+        # computed here from the scene's numbers.
         w = (RHO_P - RHO_F) * G * math.pi * D ** 3 / 6
         for law in ("paper", "di_felice", "wen_yu", "gidaspow", "beetstra"):
-            e = cp.homogeneous_bed_porosity(law, 0.05, D, RHO_P, RHO_F, MU, G, 3.0)
+            e = cp.evaluate(scene_text(law), bed_porosity={"velocity": [0.05]})["bed_porosity"][0]
             self.assertIsNotNone(e, law)
-            self.assertAlmostEqual(cp.drag_force(law, e, 0.05 / e, D, RHO_F, MU, 3.0) / w, 1.0, 6, law)
+            f = cp.evaluate(scene_text(law), drag={"porosity": [e], "slip": [0.05 / e]})["drag"][0]
+            self.assertAlmostEqual(f / w, 1.0, 6, law)
         # Too little flow to lift the bed: no porosity below 1 balances it... except a packed one.
-        self.assertIsNone(cp.homogeneous_bed_porosity("paper", 1e-6, D, RHO_P, RHO_F, MU, G, 3.0))
+        self.assertIsNone(
+            cp.evaluate(scene_text(), bed_porosity={"velocity": [1e-6]})["bed_porosity"][0])
+
+    def test_ergun_of_a_packed_bed(self):
+        got = cp.evaluate(scene_text(), ergun={"porosity": 0.4, "velocity": [0.01]})["ergun"][0]
+        self.assertAlmostEqual(got / ergun_dp(0.01, 0.4, 1.0), 1.0, 12)
 
     def test_plateaus_of_a_table(self):
-        table = [0.5, 0.01, 1.0, 0.01, 1.2, 0.02, 2.0, 0.02]
-        self.assertEqual(cp.plateaus(table, 3.0),
-                         [(0.0, 1.0, 0.01), (1.2, 3.0, 0.02)])
+        # The first velocity is held from t = 0 and the last to the end of the run: each hold is
+        # one plateau, averaged over its second half.
+        extra = "inlet_table = [0.5, 0.01, 1.0, 0.01, 1.2, 0.02, 2.0, 0.02]\n"
+        got = cp.evaluate(scene_text(extra=extra), plateaus={})["plateaus"]
+        self.assertEqual([(p["begin"], p["end"], p["velocity"]) for p in got],
+                         [(0.5, 1.0, 0.01), (2.1, 3.0, 0.02)])
 
 
 class Sweep(unittest.TestCase):
@@ -72,10 +104,8 @@ class Sweep(unittest.TestCase):
         nx, nz = 4, 40
         eps0 = 1 - vs / (area * h0)
         w = (RHO_P - RHO_F) * G * vs / area
-        # v_mf: Ergun(U) = W, a quadratic.
-        a = h0 * 150 * MU * (1 - eps0) ** 2 / (eps0 ** 3 * D * D)
-        b = h0 * 1.75 * RHO_F * (1 - eps0) / (eps0 ** 3 * D)
-        vmf = (-a + math.sqrt(a * a + 4 * b * w)) / (2 * b)
+        # v_mf: Darcy(U) = W.
+        vmf = w / darcy_dp(1.0, eps0, h0)
         us = [0.3, 0.5, 0.7, 0.9, 1.2, 1.6, 2.0, 1.6, 1.2, 0.9, 0.7, 0.5, 0.3]
         table, t = [], 0.0
         for f in us:
@@ -83,6 +113,7 @@ class Sweep(unittest.TestCase):
             t += 1.2
         scene = (f'[scene]\nname = "made_up_sweep"\nduration = {t}\n'
                  f'[domain]\nlo = [0.0, 0.0, 0.0]\nhi = [{side}, {side}, 0.4]\ncells = [{nx}, {nx}, {nz}]\n'
+                 f'[coupling]\ninterval = 1e-3\n'
                  f'[fluid]\nmodel = "vans"\ndensity = {RHO_F}\nviscosity = {MU}\ninlet_table = {table}\n'
                  f'[gravity]\ng = [0.0, 0.0, -{G}]\n'
                  f'[particles]\ndiameter = {D}\ndensity = {RHO_P}\n'
@@ -100,7 +131,7 @@ class Sweep(unittest.TestCase):
         rng = np.random.default_rng(7)
         for s, ts in enumerate(times):
             u = float(np.interp(ts, table[0::2], table[1::2]))
-            dp = min(ergun_dp(u, eps0, h0), w)
+            dp = min(darcy_dp(u, eps0, h0), w)
             want_dp.append(dp)
             # Cells flattened as i + nx (j + ny k); outside the column they are solid: there the
             # value is garbage that the mask must skip.
@@ -138,10 +169,11 @@ class Sweep(unittest.TestCase):
             self.assertEqual(len(up), 7)  # 0.3 ... 2.0 v_mf
             self.assertEqual(len(down), 7)  # 2.0 ... 0.3 v_mf
             self.assertAlmostEqual(up[-1]["dp"], w, delta=1e-6 * w)
-            level = up[-1]["dp"]
-            got, _ = cp.minimum_fluidization(up + down, level)
-            # The plateaus below v_mf hold Ergun exactly, and a U + b U^2 is Ergun's form.
-            self.assertAlmostEqual(got / vmf, 1.0, delta=1e-6)
+            fit = cp.evaluate(run.scene_text, min_fluidization={
+                "velocity": [p["u"] for p in down], "pressure_drop": [p["dp"] for p in down]})
+            # The plateaus below v_mf lie on a line through the origin, those above on W.
+            self.assertAlmostEqual(fit["min_fluidization"]["v_mf"] / vmf, 1.0, delta=1e-6)
+            self.assertAlmostEqual(fit["min_fluidization"]["dp_fluidized"] / w, 1.0, delta=1e-6)
 
             out = subprocess.run([sys.executable, SCRIPT, d, "--csv", os.path.join(d, "s.csv")],
                                  capture_output=True, text=True, check=True).stdout.split()

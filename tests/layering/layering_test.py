@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The house's floors (docs/architecture.md): which part may include which. A solver library
-never reaches the bus, the participant library never reaches a solver, and nothing reaches the
-launcher. Reads every #include of the repository's C++ sources; exits 1 naming each include that
+never reaches the bus, the participant library and the launcher never reach a solver, and nothing
+reaches the launcher. Reads every #include of the repository's C++ sources; exits 1 naming each include that
 breaks a rule."""
 import os
 import re
@@ -25,6 +25,9 @@ MAY = {
                       "dem_node/node"},
     "coupler": {"common", "msgs", "runtime", "coupler"},
     "examples": {"common", "msgs", "runtime", "participant"},
+    # The launcher reads the record the coupler writes, and asks the nodes to check a scene
+    # (--check-scene) rather than linking a solver.
+    "launch": {"common", "msgs", "runtime", "participant", "coupler", "launch"},
 }
 # Cyclone DDS's own headers: the wire's implementation only.
 DDS_ALLOWED = {"msgs/bus.cpp", "msgs/wire_traits.hpp", "tests/cell_span_test.cpp"}

@@ -10,6 +10,7 @@
 
 #include "common/scene.hpp"
 #include "dem_node/solver/drag_law.hpp"
+#include "dem_node/solver/drag_laws/single_sphere.hpp"
 
 namespace coflux::dem {
 namespace {
@@ -21,10 +22,7 @@ class DiFeliceDrag final : public DragLaw {
 
   double coefficient(const DragInput& in) const override {
     const double re = in.porosity * in.density * in.diameter * in.slip / in.viscosity;
-    // C_D |slip| = (0.63 sqrt|slip| + 4.8 sqrt(mu / (eps rho d)))^2: finite at zero slip.
-    const double root = 0.63 * std::sqrt(in.slip) +
-                        4.8 * std::sqrt(in.viscosity / (in.porosity * in.density * in.diameter));
-    const double cd_slip = root * root;
+    const double cd_slip = dallavalle_cd_slip(in);
     const double lg = std::log10(std::max(re, 1e-300));
     const double chi = 3.7 - 0.65 * std::exp(-0.5 * (1.5 - lg) * (1.5 - lg));
     return cd_slip * std::numbers::pi * in.density * in.diameter * in.diameter / 8.0 *

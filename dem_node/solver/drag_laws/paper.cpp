@@ -7,6 +7,7 @@
 
 #include "common/scene.hpp"
 #include "dem_node/solver/drag_law.hpp"
+#include "dem_node/solver/drag_laws/single_sphere.hpp"
 
 namespace coflux::dem {
 namespace {
@@ -17,14 +18,8 @@ class PaperDrag final : public DragLaw {
   const char* name() const override { return "paper"; }
 
   double coefficient(const DragInput& in) const override {
-    const double re = in.porosity * in.density * in.diameter * in.slip / in.viscosity;
-    // C_D * |slip|, written so that it stays finite as the slip goes to zero.
-    const double cd_slip = re < 1000.0
-                               ? 24.0 * in.viscosity / (in.porosity * in.density * in.diameter) *
-                                     (1.0 + 0.15 * std::pow(re, 0.687))
-                               : 0.44 * in.slip;
-    return cd_slip * std::numbers::pi * in.density * in.diameter * in.diameter / 8.0 *
-           std::pow(in.porosity, -mn_);
+    return schiller_naumann_cd_slip(in) * std::numbers::pi * in.density * in.diameter *
+           in.diameter / 8.0 * std::pow(in.porosity, -mn_);
   }
 
  private:

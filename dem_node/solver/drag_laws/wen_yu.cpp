@@ -10,17 +10,13 @@
 
 #include "common/scene.hpp"
 #include "dem_node/solver/drag_law.hpp"
+#include "dem_node/solver/drag_laws/single_sphere.hpp"
 
 namespace coflux::dem {
 
 double wen_yu_coefficient(const DragInput& in) {
-  const double re = in.porosity * in.density * in.diameter * in.slip / in.viscosity;
-  const double cd_slip = re < 1000.0
-                             ? 24.0 * in.viscosity / (in.porosity * in.density * in.diameter) *
-                                   (1.0 + 0.15 * std::pow(re, 0.687))
-                             : 0.44 * in.slip;
-  return cd_slip * std::numbers::pi * in.density * in.diameter * in.diameter / 8.0 *
-         std::pow(in.porosity, -1.65);
+  return schiller_naumann_cd_slip(in) * std::numbers::pi * in.density * in.diameter * in.diameter /
+         8.0 * std::pow(in.porosity, -1.65);
 }
 
 namespace {

@@ -1,0 +1,22 @@
+#pragma once
+// The packed- and fluidized-bed correlations a run is drawn against (docs/reference.md,
+// "Correlations"): Ergun's pressure drop of a packed bed, and Richardson & Zaki's expansion with
+// Garside & Al-Dibouni's exponent and the wall's correction to the intercept. The plots take them
+// from here (`coflux eval`), so each is written once.
+
+namespace coflux {
+
+// Ergun: -dp/dz = 150 mu (1 - eps)^2 U / (eps^3 d^2) + 1.75 rho_f (1 - eps) U^2 / (eps^3 d) for a
+// packed bed of porosity eps at superficial velocity U, Pa/m.
+double ergun_pressure_gradient(double porosity, double u, double diameter, double fluid_density,
+                               double viscosity);
+
+// Garside & Al-Dibouni: (5.1 - n) / (n - 2.7) = 0.1 Re_t^0.9, solved for n; Re_t = rho_f d v_t /
+// mu.
+double richardson_zaki_exponent(double terminal_reynolds);
+
+// Richardson & Zaki's intercept v_i: log10 v_i = log10 v_t - d / D in a column of diameter D
+// (D <= 0: no wall, v_i = v_t). U = v_i eps^n.
+double richardson_zaki_intercept(double terminal_velocity, double diameter, double column_diameter);
+
+}  // namespace coflux
