@@ -41,6 +41,12 @@ inline constexpr std::string_view kDefaultSceneText = R\"@COFLUX_SCENE_DELIMITER
 
 add_library(coflux_common STATIC
   scene.cpp
+  scene_loader.cpp
+  scene_value_checker.cpp
+  scene_canonical.cpp
+  scene_messages.cpp
+  scene_suggestions.cpp
+  scene_syntax_error.cpp
   exchanged_fields.cpp
   scene_schema.cpp
   schema/run_keys.cpp
