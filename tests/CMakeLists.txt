@@ -7,10 +7,13 @@ function(coflux_discover_tests target)
 endfunction()
 
 # Unit tests: the libraries alone, no DDS.
-add_executable(scene_test scene_test.cpp)
-target_link_libraries(scene_test PRIVATE coflux_common GTest::gtest_main)
-target_compile_definitions(scene_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
-coflux_discover_tests(scene_test)
+# The scene loader: loading and getters, canonical text and hash, error messages.
+foreach(t scene_load_test scene_canonical_test scene_errors_test)
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE coflux_common GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
+  coflux_discover_tests(${t})
+endforeach()
 
 add_executable(column_cells_test column_cells_test.cpp)
 target_link_libraries(column_cells_test PRIVATE coflux_common GTest::gtest_main)
