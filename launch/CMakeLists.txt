@@ -9,7 +9,7 @@ add_executable(replay_node replay_main.cpp replay_node.cpp)
 target_link_libraries(replay_node PRIVATE coflux_recording coflux_participant nlohmann_json::nlohmann_json)
 
 # coflux study: variants, Pareto front, tables (a library for its unit tests); Python plot helpers.
-add_library(coflux_study STATIC study.cpp study_variants.cpp pareto.cpp python_helper.cpp)
+add_library(coflux_study STATIC study.cpp study_results.cpp study_variants.cpp pareto.cpp python_helper.cpp)
 target_include_directories(coflux_study PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(coflux_study PRIVATE COFLUX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(coflux_study PUBLIC coflux_process nlohmann_json::nlohmann_json)
