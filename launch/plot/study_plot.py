@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """study_plot.py STUDY_CSV OUT_PNG [--title T]: error against wall time of a `coflux study`.
 
-Reads the study.csv that `coflux study` writes (launch/study.cpp) and draws, log-log, the
+Reads the study.csv that `coflux study` writes (launch/study_results.cpp) and draws, log-log, the
 relative error of each variant (the worst of its metrics, max_rel_error, and each metric's own
 when there are several) against its wall time, the Pareto front (on_front, computed by the
 launcher) joined by a line, each point labelled with its varied keys. The reference variant (error
