@@ -9,6 +9,7 @@
 #include "common/scene_grid.hpp"
 #include "fluid_node/solver/fluid_model.hpp"
 #include "fluid_node/solver/models/vans/fluid_effect.hpp"
+#include "fluid_node/solver/models/vans/pressure_solver.hpp"
 
 namespace coflux::fluid {
 
@@ -82,6 +83,11 @@ void check_scene_names(const scene::Scene& s) {
     if (!effects.has(e))
       s.fail("fluid.effects",
              "unknown fluid effect '" + e + "' (known: " + effects.names_joined() + ")");
+  const auto& solvers = vans::PressureSolverRegistry::instance();
+  const std::string p = s.get_string("fluid.pressure_solver");
+  if (!solvers.has(p))
+    s.fail("fluid.pressure_solver",
+           "unknown pressure solver '" + p + "' (known: " + solvers.names_joined() + ")");
   check_explicit_drag_interval(s);
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// The checks of a scene that need the fluid's registries: fluid.model names a registered model.
+// The checks of a scene that need the fluid's registries: fluid.model, fluid.effects and
+// fluid.pressure_solver name registered styles.
 #include <string>
 #include <vector>
 

@@ -13,6 +13,7 @@
 #include <Eigen/SparseCholesky>
 #include <array>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -132,5 +133,19 @@ TEST_P(PressureSolvers, PeriodicBoxWithAOneCellAxisMatchesTheExactSolve) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Paths, PressureSolvers, ::testing::Values("cg", "cg_jacobi", "multigrid"));
+
+// Each solver registers itself by name; an unknown name is refused with the registered ones.
+TEST(PressureSolverRegistry, UnknownNameListsTheKnownSolvers) {
+  try {
+    make_pressure_solver("gauss_seidel", 1e-8, 100, {4, 4, 4});
+    FAIL() << "an unknown pressure solver must be refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown pressure solver 'gauss_seidel'"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("(known: cg, cg_jacobi, multigrid)"), std::string::npos)
+        << e.what();
+  }
+}
 
 }  // namespace

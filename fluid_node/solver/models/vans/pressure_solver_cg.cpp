@@ -1,9 +1,9 @@
 // Conjugate gradient on the SPD pressure matrix (Eigen), preconditioned by incomplete Cholesky
-// or by its diagonal.
+// ("cg") or by its diagonal ("cg_jacobi").
 //
-// Eigen would split each sparse product over OpenMP threads; on the coupling grid's sizes (10^3 to
-// 10^6 cells) with two shared cores the threads' spin-waiting costs more than it saves (measured:
-// 30x slower on a 64 x 64 grid while another build ran), so this file's products stay serial.
+// Eigen would split each sparse product over OpenMP threads; on the coupling grid's sizes with
+// the few cores a node shares, the threads' spin-waiting costs more than the split saves, so this
+// file's products stay serial (bench-results/fluid_solver_notes.txt has the measurement).
 #define EIGEN_DONT_PARALLELIZE
 #include <Eigen/IterativeLinearSolvers>
 #include <stdexcept>
@@ -14,11 +14,11 @@ namespace coflux::fluid::vans {
 namespace {
 
 template <class Preconditioner>
-class ConjugateGradient final : public PressureSolver {
+class ConjugateGradient : public PressureSolver {
  public:
-  ConjugateGradient(const char* name, double tolerance, int max_iterations) : name_(name) {
-    cg_.setTolerance(tolerance);
-    cg_.setMaxIterations(max_iterations);
+  ConjugateGradient(const char* name, const PressureSolverSettings& s) : name_(name) {
+    cg_.setTolerance(s.tolerance);
+    cg_.setMaxIterations(s.max_iterations);
   }
   const char* name() const override { return name_; }
   void set_matrix(const SparseMatrix& a) override {
@@ -40,29 +40,20 @@ class ConjugateGradient final : public PressureSolver {
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Preconditioner> cg_;
 };
 
+class IncompleteCholeskyCg final
+    : public ConjugateGradient<
+          Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>> {
+ public:
+  explicit IncompleteCholeskyCg(const PressureSolverSettings& s) : ConjugateGradient("cg", s) {}
+};
+
+class JacobiCg final : public ConjugateGradient<Eigen::DiagonalPreconditioner<double>> {
+ public:
+  explicit JacobiCg(const PressureSolverSettings& s) : ConjugateGradient("cg_jacobi", s) {}
+};
+
 }  // namespace
-
-std::unique_ptr<PressureSolver> make_multigrid_solver(double tolerance, int max_iterations,
-                                                      std::array<int, 3> cells);
-
-std::unique_ptr<PressureSolver> make_cg_solver(const std::string& name, double tolerance,
-                                               int max_iterations) {
-  if (name == "cg")
-    return std::make_unique<ConjugateGradient<
-        Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>>(
-        "cg", tolerance, max_iterations);
-  if (name == "cg_jacobi")
-    return std::make_unique<ConjugateGradient<Eigen::DiagonalPreconditioner<double>>>(
-        "cg_jacobi", tolerance, max_iterations);
-  return nullptr;
-}
-
-std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name, double tolerance,
-                                                     int max_iterations, std::array<int, 3> cells) {
-  if (auto s = make_cg_solver(name, tolerance, max_iterations)) return s;
-  if (name == "multigrid") return make_multigrid_solver(tolerance, max_iterations, cells);
-  throw std::invalid_argument("unknown pressure solver '" + name +
-                              "' (known: cg, cg_jacobi, multigrid)");
-}
-
 }  // namespace coflux::fluid::vans
+
+COFLUX_REGISTER_PRESSURE_SOLVER("cg", coflux::fluid::vans::IncompleteCholeskyCg)
+COFLUX_REGISTER_PRESSURE_SOLVER("cg_jacobi", coflux::fluid::vans::JacobiCg)

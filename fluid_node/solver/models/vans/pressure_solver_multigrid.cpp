@@ -4,8 +4,8 @@
 //            variable face coefficients, the outlets and the pinned cell of the fine matrix;
 //   smoother symmetric Gauss-Seidel, one forward sweep before the coarse correction and one
 //            backward after, so the V-cycle is a symmetric positive definite preconditioner and CG
-//            stays CG (two sweeps each way saved one CG iteration in twelve and cost more than it:
-//            bench/fluid_step_bench; bench-results/coupling_overhead.txt has the figures);
+//            stays CG (more sweeps each way save fewer CG iterations than they cost:
+//            bench/fluid_step_bench; bench-results/fluid_solver_notes.txt has the figures);
 //   coarsest below 512 cells, solved exactly by sparse Cholesky (LDL^T).
 // Stops at |b - A x| / |b| <= tolerance, the same criterion as the reference path.
 #define EIGEN_DONT_PARALLELIZE  // see pressure_solver_cg.cpp
@@ -26,10 +26,9 @@ using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 // A level's operator as rows of a fixed width: the diagonal apart, then up to `width` neighbours
 // (six on the 7-point grid and on every coarse level, which P^T A P keeps face-coupled), padded
 // with zero weights on the row's own cell. The sweeps and products then run without the sparse
-// format's row pointers and diagonal test, at a width the compiler knows on the grid (measured,
-// bench/fluid_step_bench, the pressure's CPU time per step on 51,200 cells: Eigen's row-major
-// matrix 0.0356 s, these rows 0.0275 s, with the width of six fixed 0.0175 s after the smoother
-// above went to one sweep each way).
+// format's row pointers and diagonal test, at a width the compiler knows on the grid, which makes
+// the smoother and the products faster than on Eigen's row-major matrix (bench/fluid_step_bench;
+// bench-results/fluid_solver_notes.txt has the figures).
 struct Stencil {
   int width = 0;
   std::vector<int> col;     // width per row, in increasing column order (the sparse row's order)
@@ -89,8 +88,8 @@ struct Level {
 
 class MultigridCg final : public PressureSolver {
  public:
-  MultigridCg(double tolerance, int max_iterations, std::array<int, 3> cells)
-      : tolerance_(tolerance), max_iterations_(max_iterations), cells_(cells) {}
+  explicit MultigridCg(const PressureSolverSettings& s)
+      : tolerance_(s.tolerance), max_iterations_(s.max_iterations), cells_(s.cells) {}
   const char* name() const override { return "multigrid"; }
 
   void set_matrix(const SparseMatrix& a) override {
@@ -215,10 +214,6 @@ class MultigridCg final : public PressureSolver {
 };
 
 }  // namespace
-
-std::unique_ptr<PressureSolver> make_multigrid_solver(double tolerance, int max_iterations,
-                                                      std::array<int, 3> cells) {
-  return std::make_unique<MultigridCg>(tolerance, max_iterations, cells);
-}
-
 }  // namespace coflux::fluid::vans
+
+COFLUX_REGISTER_PRESSURE_SOLVER("multigrid", coflux::fluid::vans::MultigridCg)
