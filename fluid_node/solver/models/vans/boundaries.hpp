@@ -9,6 +9,7 @@
 // An axis with a single cell is periodic whatever its keys say: that is how a scene is 2-D or 1-D.
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,41 @@ class Boundaries {
   double inlet_velocity_ = 0.0, outlet_pressure_ = 0.0;
   std::vector<double> table_t_, table_u_;
 };
+
+// One MAC face as for_each_face hands it over: its axis, its face-grid index p (which is also the
+// index of the cell above it while p[axis] < n[axis]), its index in the axis's face array, and the
+// cells below and above it along the axis.
+struct MacFace {
+  int axis;
+  std::array<int, 3> p;
+  size_t face;
+  size_t left, right;
+};
+
+// Calls f(const MacFace&) for every face of the MAC grid, axis by axis in face-array order. A
+// boundary face's two cells are the one inside it, twice, or on a periodic axis the two across the
+// wrap. Inline and templated, as the solver's per-substep loops call it.
+template <class F>
+inline void for_each_face(const MacLayout& mac, const Boundaries& bc, F&& f) {
+  for (int a = 0; a < 3; ++a) {
+    const auto d = mac.face_dims(a);
+    const int n = mac.n[a];
+    const bool wrap = bc.periodic(a);
+    for (int k = 0; k < d[2]; ++k)
+      for (int j = 0; j < d[1]; ++j)
+        for (int i = 0; i < d[0]; ++i) {
+          std::array<int, 3> r{i, j, k}, l{i, j, k};
+          --l[a];
+          if (r[a] == n) r[a] = wrap ? 0 : n - 1;
+          if (l[a] < 0) l[a] = wrap ? n - 1 : 0;
+          f(MacFace{a,
+                    {i, j, k},
+                    mac.face(a, i, j, k),
+                    mac.cell(l[0], l[1], l[2]),
+                    mac.cell(r[0], r[1], r[2])});
+        }
+  }
+}
 
 // Calls f(a, side, p) for every normal face p (face indices along axis a) on a pressure-outlet
 // side of the domain, walking only that boundary plane.

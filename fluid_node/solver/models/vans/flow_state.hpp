@@ -105,8 +105,8 @@ struct FlowState {
   // the mirror of the first. The second layer, which only limiters read, is the linear mirror
   // 2 u_w - u_2.
   double velocity(int a, const std::array<int, 3>& ijk) const {
-    // Most reads are inside the face grid; the ghost rules are kept out of their way (the
-    // stencils' reads were a fifth of a resolved sphere's run).
+    // Most reads are inside the face grid; the ghost rules are kept out of their way, as the
+    // stencils' reads are a large share of a resolved flow's run.
     const auto d = mac.face_dims(a);
     if (unsigned(ijk[0]) < unsigned(d[0]) && unsigned(ijk[1]) < unsigned(d[1]) &&
         unsigned(ijk[2]) < unsigned(d[2]))

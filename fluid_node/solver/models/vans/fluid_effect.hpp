@@ -103,4 +103,13 @@ inline void for_each_solved_face(const FlowState& s, Fn&& fn) {
   }
 }
 
+// Calls fn(const MacFace&) for the same faces, in the same order, with the cells either side
+// (across the wrap on a periodic axis).
+template <class Fn>
+inline void for_each_solved_face_cells(const FlowState& s, Fn&& fn) {
+  for_each_face(s.mac, s.bc, [&](const MacFace& x) {
+    if (s.solved_face(x.axis, x.p[x.axis]) && !s.closed_face(x.axis, x.face)) fn(x);
+  });
+}
+
 }  // namespace coflux::fluid::vans

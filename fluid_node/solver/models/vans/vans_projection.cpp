@@ -16,34 +16,26 @@ void VansSolver::assemble(const FaceField& coefficient) {
   const size_t n = mac_.cells();
   std::vector<Eigen::Triplet<double, int>> t;
   t.reserve(7 * n + 1);
-  for (int a = 0; a < 3; ++a) {
-    const auto d = mac_.face_dims(a);
-    for (int k = 0; k < d[2]; ++k)
-      for (int j = 0; j < d[1]; ++j)
-        for (int i = 0; i < d[0]; ++i) {
-          std::array<int, 3> r{i, j, k}, l{i, j, k};
-          const size_t f = mac_.face(a, i, j, k);
-          if (state_.closed_face(a, f)) continue;
-          if (state_.solved_face(a, r[a])) {
-            if (--l[a] < 0) l[a] += mac_.n[a];
-            const int cl = int(mac_.cell(l[0], l[1], l[2])), cr = int(mac_.cell(r[0], r[1], r[2]));
-            const double kf = mac_.area_over_gap(a, r) / coefficient[a][f];
-            t.emplace_back(cl, cl, kf);
-            t.emplace_back(cr, cr, kf);
-            t.emplace_back(cl, cr, -kf);
-            t.emplace_back(cr, cl, -kf);
-          } else if (!bc_.periodic(a)) {
-            const int side = r[a] == 0 ? 0 : 1;
-            if (bc_.face(a, side).kind != BoundaryKind::Outlet) continue;
-            const double area = mac_.face_area(a, r);
-            if (side == 1) --r[a];
-            const int c = int(mac_.cell(r[0], r[1], r[2]));
-            // The outlet's pressure is set on the face, half a cell from the centre.
-            const double ah = area / mac_.h(a, r[a]);
-            t.emplace_back(c, c, 2.0 * ah / coefficient[a][f]);
-          }
-        }
-  }
+  for_each_face(mac_, bc_, [&](const MacFace& x) {
+    const int a = x.axis;
+    const size_t f = x.face;
+    if (state_.closed_face(a, f)) return;
+    if (state_.solved_face(a, x.p[a])) {
+      const int cl = int(x.left), cr = int(x.right);
+      const double kf = mac_.area_over_gap(a, x.p) / coefficient[a][f];
+      t.emplace_back(cl, cl, kf);
+      t.emplace_back(cr, cr, kf);
+      t.emplace_back(cl, cr, -kf);
+      t.emplace_back(cr, cl, -kf);
+    } else if (!bc_.periodic(a)) {
+      const int side = x.p[a] == 0 ? 0 : 1;
+      if (bc_.face(a, side).kind != BoundaryKind::Outlet) return;
+      // The outlet's pressure is set on the face, half a cell from the centre of the cell inside.
+      const int c = int(x.left);
+      const double ah = mac_.face_area(a, x.p) / mac_.h(a, side == 0 ? 0 : mac_.n[a] - 1);
+      t.emplace_back(c, c, 2.0 * ah / coefficient[a][f]);
+    }
+  });
   // Without a pressure outlet the pressure is known up to a constant; fixing the diagonal of one
   // (fluid) cell makes the matrix definite, and the solution of the compatible system is unchanged
   // up to that constant. A solid cell of the column mask is cut off from every neighbour; a
@@ -76,28 +68,21 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
       div[c] = mac_.volume(c) * (state_.eps[c] - eps_start[c]) / dt;
       if (scale) (*scale)[c] = std::abs(div[c]);
     }
-    for (int a = 0; a < 3; ++a) {
-      const auto d = mac_.face_dims(a);
-      for (int k = 0; k < d[2]; ++k)
-        for (int j = 0; j < d[1]; ++j)
-          for (int i = 0; i < d[0]; ++i) {
-            std::array<int, 3> r{i, j, k}, l{i, j, k};
-            if (bc_.periodic(a) && r[a] == mac_.n[a]) continue;  // the copy of layer 0
-            const size_t f = mac_.face(a, i, j, k);
-            const double flux = state_.eps_face[a][f] * state_.u[a][f] * mac_.face_area(a, r);
-            if (--l[a] < 0) l[a] = bc_.periodic(a) ? mac_.n[a] - 1 : -1;
-            if (l[a] >= 0) {
-              const size_t cl = mac_.cell(l[0], l[1], l[2]);
-              div[cl] += flux;
-              if (scale) (*scale)[cl] += std::abs(flux);
-            }
-            if (r[a] < mac_.n[a]) {
-              const size_t cr = mac_.cell(r[0], r[1], r[2]);
-              div[cr] -= flux;
-              if (scale) (*scale)[cr] += std::abs(flux);
-            }
-          }
-    }
+    for_each_face(mac_, bc_, [&](const MacFace& x) {
+      const int a = x.axis, ia = x.p[a];
+      const bool wrap = bc_.periodic(a);
+      if (wrap && ia == mac_.n[a]) return;  // the copy of layer 0
+      const size_t f = x.face;
+      const double flux = state_.eps_face[a][f] * state_.u[a][f] * mac_.face_area(a, x.p);
+      if (ia > 0 || wrap) {  // a cell below, across the wrap on a periodic axis
+        div[x.left] += flux;
+        if (scale) (*scale)[x.left] += std::abs(flux);
+      }
+      if (ia < mac_.n[a]) {
+        div[x.right] -= flux;
+        if (scale) (*scale)[x.right] += std::abs(flux);
+      }
+    });
   };
   std::vector<double> div(mac_.cells());
   divergence(div, nullptr);
@@ -141,35 +126,27 @@ void VansSolver::project(double dt, const std::vector<double>& eps_start) {
   for (size_t c = 0; c < pressure_.size(); ++c) pressure_[c] = q_[Eigen::Index(c)] * rho / dt;
 
   // u = u* - grad q / (eps_f c_f), the gradient one-sided at a pressure outlet.
-  for (int a = 0; a < 3; ++a) {
-    const auto d = mac_.face_dims(a);
-    for (int k = 0; k < d[2]; ++k)
-      for (int j = 0; j < d[1]; ++j)
-        for (int i = 0; i < d[0]; ++i) {
-          std::array<int, 3> r{i, j, k}, l{i, j, k};
-          const size_t f = mac_.face(a, i, j, k);
-          if (state_.closed_face(a, f)) continue;
-          if (state_.solved_face(a, r[a])) {
-            if (--l[a] < 0) l[a] += mac_.n[a];
-            const double grad = (q_[Eigen::Index(mac_.cell(r[0], r[1], r[2]))] -
-                                 q_[Eigen::Index(mac_.cell(l[0], l[1], l[2]))]) /
-                                mac_.gap(a, r[a]);
-            state_.u[a][f] -= grad / (state_.eps_face[a][f] * coefficient_[a][f]);
-          } else if (!bc_.periodic(a)) {
-            const int side = r[a] == 0 ? 0 : 1;
-            if (bc_.face(a, side).kind != BoundaryKind::Outlet) continue;
-            Eigen::Vector3d x;
-            const auto at = mac_.face_position(a, r);
-            for (int b = 0; b < 3; ++b) x[b] = lo_[b] + at[size_t(b)];
-            const double qb = dt / rho * (bc_.outlet_pressure() - rho * g_hydro_.dot(x - lo_));
-            if (side == 1) --r[a];
-            const double qc = q_[Eigen::Index(mac_.cell(r[0], r[1], r[2]))];
-            const double half = 0.5 * mac_.h(a, r[a]);
-            const double grad = side == 1 ? (qb - qc) / half : (qc - qb) / half;
-            state_.u[a][f] -= grad / (state_.eps_face[a][f] * coefficient_[a][f]);
-          }
-        }
-  }
+  for_each_face(mac_, bc_, [&](const MacFace& x) {
+    const int a = x.axis;
+    const size_t f = x.face;
+    if (state_.closed_face(a, f)) return;
+    if (state_.solved_face(a, x.p[a])) {
+      const double grad =
+          (q_[Eigen::Index(x.right)] - q_[Eigen::Index(x.left)]) / mac_.gap(a, x.p[a]);
+      state_.u[a][f] -= grad / (state_.eps_face[a][f] * coefficient_[a][f]);
+    } else if (!bc_.periodic(a)) {
+      const int side = x.p[a] == 0 ? 0 : 1;
+      if (bc_.face(a, side).kind != BoundaryKind::Outlet) return;
+      Eigen::Vector3d pos;
+      const auto at = mac_.face_position(a, x.p);
+      for (int b = 0; b < 3; ++b) pos[b] = lo_[b] + at[size_t(b)];
+      const double qb = dt / rho * (bc_.outlet_pressure() - rho * g_hydro_.dot(pos - lo_));
+      const double qc = q_[Eigen::Index(x.left)];  // the cell inside
+      const double half = 0.5 * mac_.h(a, side == 0 ? 0 : mac_.n[a] - 1);
+      const double grad = side == 1 ? (qb - qc) / half : (qc - qb) / half;
+      state_.u[a][f] -= grad / (state_.eps_face[a][f] * coefficient_[a][f]);
+    }
+  });
   copy_periodic_faces(state_.u);
 
   // What is left of the continuity equation, and what crossed the boundaries.

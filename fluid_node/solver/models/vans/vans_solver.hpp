@@ -34,6 +34,8 @@
 
 namespace coflux::fluid::vans {
 
+class ImplicitViscosity;
+
 class VansSolver final : public FluidModel {
  public:
   explicit VansSolver(const scene::Scene& scene);
@@ -76,34 +78,12 @@ class VansSolver final : public FluidModel {
   void step(double dt);
 
  private:
-  void build_column(const scene::Scene& s);
+  void build_column(const scene::Scene& s);  // vans_column.cpp
   // Each face the mean of its two cells (the boundary's cell on a boundary face).
   void face_average(const std::vector<double>& cell, FaceField& face) const;
-  // f(axis, face, left cell, right cell) for every face; a boundary face's two cells are the one
-  // inside, or the two across a periodic wrap.
-  template <class F>
-  void for_each_face_cells(F&& f) const {
-    for (int a = 0; a < 3; ++a) {
-      const auto d = mac_.face_dims(a);
-      for (int k = 0; k < d[2]; ++k)
-        for (int j = 0; j < d[1]; ++j)
-          for (int i = 0; i < d[0]; ++i) {
-            std::array<int, 3> r{i, j, k}, l{i, j, k};
-            --l[a];
-            if (r[a] == mac_.n[a]) r[a] = bc_.periodic(a) ? 0 : mac_.n[a] - 1;
-            if (l[a] < 0) l[a] = bc_.periodic(a) ? mac_.n[a] - 1 : 0;
-            f(a, mac_.face(a, i, j, k), mac_.cell(l[0], l[1], l[2]), mac_.cell(r[0], r[1], r[2]));
-          }
-    }
-  }
   void set_porosity(const std::vector<double>& eps_new);
   double stable_dt() const;
   void substep(double dt, const std::vector<double>& eps_start, const std::vector<double>& eps_end);
-  // Backward Euler for the implicit effect (fluid.viscous_scheme = "implicit"): solves
-  // (c - dt L) u = rhs, rhs = c u of the explicit update, by Jacobi sweeps with L's own diagonal,
-  // the held faces fixed at their targets.
-  void solve_implicit(double dt);
-  void implicit_diagonal();
   void apply_boundary_velocities(FaceField& u, double t) const;
   void copy_periodic_faces(FaceField& u) const;
   void project(double dt, const std::vector<double>& eps_start);
@@ -134,12 +114,8 @@ class VansSolver final : public FluidModel {
   std::vector<double> non_drag_force_;  // semi_implicit: F_pf less its explicit drag, N per cell
   std::vector<double> eps_prev_;        // porosity at the start of the interval
   FaceField coefficient_;               // c_f of the last assembly
-  FluidEffect* implicit_effect_ = nullptr;  // the viscosity when fluid.viscous_scheme = implicit
-  FaceField implicit_rhs_, implicit_c_, implicit_diag_, implicit_acc_, implicit_next_,
-      implicit_start_, implicit_shift_;
-  std::vector<char> held_mask_[3];
-  bool implicit_diag_ready_ = false;
-  uint64_t implicit_sweeps_ = 0, implicit_unconverged_ = 0;
+  // The viscous step's solve when fluid.viscous_scheme = implicit (implicit_viscosity.hpp).
+  std::unique_ptr<ImplicitViscosity> implicit_;
   bool matrix_valid_ = false;
   SparseMatrix matrix_;
   Eigen::VectorXd rhs_, q_;

@@ -18,11 +18,11 @@
 // the momentum update, at the parabola through the true wall (u = 0) and the next two fluid faces
 // out along the grid line most normal to the surface, taken at the face's own distance delta to
 // the surface along that line (direct forcing by reconstruction, Fadlun et al. 2000; the linear
-// profile through one face drags 4-5 % more at 8 cells per d, its error at the wall being first
-// order where the boundary layer curves). Where the line leaves the domain after one face, the
-// linear profile is used. The forcing layer gets no penalty in the pressure matrix: the
-// projection moves it as fluid, which keeps every cell's divergence reachable; the force counts
-// what holding it took.
+// profile through one face drags more, its error at the wall being first order where the
+// boundary layer curves: docs/sphere-drag.md, "The interpolated wall"). Where the line leaves the
+// domain after one face, the linear profile is used. The forcing layer gets no penalty in the
+// pressure matrix: the projection moves it as fluid, which keeps every cell's divergence reachable;
+// the force counts what holding it took.
 //
 // Metrics: drag_force (N, along the inflow, +z for an inlet on z_lo), drag_coefficient
 // F / (rho U^2 pi d^2 / 8) and reynolds rho U d / mu, U = fluid.inlet_velocity (the free stream).

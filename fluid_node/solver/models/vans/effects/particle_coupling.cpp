@@ -49,11 +49,9 @@ class ParticleCoupling final : public FluidEffect {
     if (!sides_found_) find_unsolved_sides(s);
     const double kept = 1.0 - fault::dropped_particle_force_share();
     uint64_t evaluations = 0;
-    for_each_solved_face(s, [&](int a, int i, int j, int k, size_t f) {
-      std::array<int, 3> l{i, j, k};
-      const size_t cr = s.mac.cell(i, j, k);
-      if (--l[a] < 0) l[a] += s.mac.n[a];
-      const size_t cl = s.mac.cell(l[0], l[1], l[2]);
+    for_each_solved_face_cells(s, [&](const MacFace& x) {
+      const int a = x.axis;
+      const size_t f = x.face, cl = x.left, cr = x.right;
       t.particle_force[a][f] +=
           kept * 0.5 * (view_.force_on_fluid[3 * cl + a] + view_.force_on_fluid[3 * cr + a]) *
           inv_v;
@@ -74,23 +72,13 @@ class ParticleCoupling final : public FluidEffect {
   // Each cell side that lies on a face the equation does not solve (a periodic axis's last face
   // is its first, solved, and not a side of its own).
   void find_unsolved_sides(const FlowState& s) {
-    for (int a = 0; a < 3; ++a) {
-      const auto d = s.mac.face_dims(a);
-      for (int k = 0; k < d[2]; ++k)
-        for (int j = 0; j < d[1]; ++j)
-          for (int i = 0; i < d[0]; ++i) {
-            std::array<int, 3> p{i, j, k};
-            const int ia = p[a];
-            if (s.bc.periodic(a) && ia == s.mac.n[a]) continue;
-            if (s.solved_face(a, ia) && !s.closed_face(a, s.mac.face(a, i, j, k))) continue;
-            if (ia > 0) {
-              auto q = p;
-              --q[a];
-              unsolved_sides_.push_back({s.mac.cell(q[0], q[1], q[2]), a});
-            }
-            if (ia < s.mac.n[a]) unsolved_sides_.push_back({s.mac.cell(i, j, k), a});
-          }
-    }
+    for_each_face(s.mac, s.bc, [&](const MacFace& x) {
+      const int a = x.axis, ia = x.p[a];
+      if (s.bc.periodic(a) && ia == s.mac.n[a]) return;
+      if (s.solved_face(a, ia) && !s.closed_face(a, x.face)) return;
+      if (ia > 0) unsolved_sides_.push_back({x.left, a});
+      if (ia < s.mac.n[a]) unsolved_sides_.push_back({x.right, a});
+    });
     sides_found_ = true;
   }
 
