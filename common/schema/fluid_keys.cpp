@@ -52,8 +52,9 @@ void add_fluid_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& ke
               "flows without particles or column)")
               .one_of({"explicit", "implicit"})
               .or_default(R"("explicit")"),
-          Key("fluid.pressure_solver", K::String, "pressure Poisson solver")
-              .one_of({"cg", "cg_jacobi", "multigrid"})
+          Key("fluid.pressure_solver", K::String,
+              "pressure Poisson solver (a registered name: cg, cg_jacobi, multigrid; checked by "
+              "fluid_node)")
               .or_default(R"("cg")"),
           Key("fluid.pressure_tolerance", K::Double,
               "relative residual at which the pressure solve stops")
