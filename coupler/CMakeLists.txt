@@ -1,4 +1,6 @@
-add_library(coflux_coupler STATIC coupler.cpp recorder.cpp xdmf_writer.cpp checkpoint.cpp)
+add_library(coflux_coupler STATIC coupler.cpp step_protocol.cpp node_liveness.cpp record_pacing.cpp
+                                  progress_report.cpp run_summary.cpp recorder.cpp xdmf_writer.cpp
+                                  checkpoint.cpp)
 target_include_directories(coflux_coupler PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(coflux_coupler PUBLIC coflux_runtime coflux_common coflux_h5 nlohmann_json::nlohmann_json)
 
