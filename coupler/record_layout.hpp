@@ -26,10 +26,11 @@
 //   /fields/particles/beta           [S, C]     (kg/(m^3 s))
 //   /fields/particles/force_on_particles [S, 3] (N), particle_count [S] u64, solid_volume [S] (m^3)
 //   /particles/position  [P, N, 3] (m), velocity [P, N, 3] (m/s), diameter [P, N] (m), 32-bit
-//                        floats (64-bit in older records; readers convert), count [P, 1] u64: N
+//                        floats (readers also take 64-bit ones and convert), count [P, 1] u64: N
 //                        is the first snapshot's count; particles removed at an outlet shorten
 //                        later rows, which hold count particles first and NaN after; step [P] u64
-//                        and time [P] (s) of each snapshot (older records: none, P = S)
+//                        and time [P] (s) of each snapshot (a record without them has a snapshot
+//                        on every recorded row, P = S)
 //   /balance/step        [K] u64, time [K] (s), one row per coupling step, recorded or not:
 //   /balance/impulse_particles, impulse_fluid, impulse_boundary, source_applied,
 //            impulse_deferred,

@@ -58,11 +58,12 @@ class Recorder {
   Grid grid_;
   uint64_t every_;
   RecordCadence cadence_;
-  // How the fields of every cell or particle are stored (output.compression). Deflate costs
-  // ~20 ms per MB of dense doubles (positions, velocities, the fluid's fields) for a 15-25% gain.
-  // The sparse ones (porosity, solid velocity, forces, beta, diameter) are mostly one value: the
-  // pieces of a row that hold only it are not written (h5::Group::create_rows_double's `empty`),
-  // which costs nothing where deflating them cost ~2 ms per MB, and the rest deflates poorly.
+  // How the fields of every cell or particle are stored (output.compression). Deflate costs the
+  // record thread much time on dense doubles (positions, velocities, the fluid's fields) for a
+  // small gain in size, so only "all" deflates them. The sparse ones (porosity, solid velocity,
+  // forces, beta, diameter) are mostly one value: the pieces of a row that hold only it are not
+  // written (h5::Group::create_rows_double's `empty`), which costs nothing where deflating them
+  // cost time too, and the rest deflates poorly.
   h5::Compression compression_;
   bool skip_empty_;
   std::optional<double> empty(double value) const {
