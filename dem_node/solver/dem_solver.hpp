@@ -6,7 +6,8 @@
 // computes the porosity and every particle's fluid force, and sums them per cell for the fluid
 // (force_on_fluid = -sum of particle forces); advance() then moves the particles to t_k + dt in
 // substeps with those fluid forces frozen, so the impulse each side receives is equal and opposite
-// by construction.
+// by construction. The exchange (prepare_coupling(), couple(), refresh_fluid_forces()) is in
+// fluid_coupling.cpp; advance() and the rest in dem_solver.cpp.
 #include <Eigen/Core>
 #include <array>
 #include <memory>
@@ -116,7 +117,11 @@ class DemSolver {
   void load_state(const StateBlock& s);
 
  private:
-  void interpolate_fluid(const FluidView& fluid);
+  // Below this many particles the integration and exchange loops run on one thread (a fork costs
+  // more than the loop); a packed bed of the paper's column (launch/scenes/fluidized_bed_42mm.toml)
+  // forks.
+  static constexpr size_t kParallelParticles = 8192;
+
   // The forces that change every substep (body and contact), at the current state.
   void substep_forces(double h);
   // Velocity (and spin) update by h under the frozen fluid force and the substep forces.
@@ -131,9 +136,14 @@ class DemSolver {
   void remove_at_outlets();
   // Sizes the per-particle force and fluid arrays to the particles.
   void size_particle_arrays();
+
+  // The exchange with the fluid (fluid_coupling.cpp).
+  // The fluid at the particles (at_), from the cells their coupling weights name.
+  void interpolate_fluid(const FluidView& fluid);
+  void interpolate_fluid_range(const FluidView& f, size_t begin, size_t end);
   // The fluid forces of the particles at the interpolated fluid, and their cell sums (Scheme 3).
   void fluid_forces_and_sums();
-  void interpolate_fluid_range(const FluidView& f, size_t begin, size_t end);
+
   int exchange_threads_ = 1;
   std::vector<double> cell_vorticity_;  // curl u_f per cell, when an effect needs it
   std::vector<double> thread_sums_;     // per exchange thread: force_on_fluid (3 per cell), beta
