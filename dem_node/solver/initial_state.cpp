@@ -18,6 +18,28 @@ namespace coflux::dem {
 
 namespace {
 
+// The column's wall (walls.cylinder_axis, walls.cylinder_radius) as a bound on the centres of
+// beads of radius r: a centre farther than r_max from the axis puts its bead through the wall.
+struct ColumnBound {
+  bool active = false;  // the scene has a column
+  double cx = 0, cy = 0, r_max = 0;
+
+  static ColumnBound from_scene(const scene::Scene& s, double r) {
+    ColumnBound c;
+    c.active = s.has("walls.cylinder_radius");
+    if (c.active) {
+      const auto axis = s.get_doubles("walls.cylinder_axis");
+      c.cx = axis.at(0);
+      c.cy = axis.at(1);
+      c.r_max = s.get_double("walls.cylinder_radius") - r;
+    }
+    return c;
+  }
+  bool outside(const Eigen::Vector3d& x) const {
+    return active && std::hypot(x.x() - cx, x.y() - cy) > r_max;
+  }
+};
+
 InitialState from_list(const scene::Scene& s) {
   if (!s.has("particles.positions"))
     s.fail("particles.init", "\"list\" needs particles.positions = [[x, y, z], ...] (m)");
@@ -38,14 +60,7 @@ InitialState from_lattice(const scene::Scene& s, const Grid& g) {
   if (pitch < d)
     s.fail("particles.lattice_spacing",
            "is below the particle diameter: the spheres would overlap");
-  const bool column = s.has("walls.cylinder_radius");
-  double cx = 0, cy = 0, r_max = 0;
-  if (column) {
-    const auto axis = s.get_doubles("walls.cylinder_axis");
-    cx = axis.at(0);
-    cy = axis.at(1);
-    r_max = s.get_double("walls.cylinder_radius") - 0.5 * d;
-  }
+  const ColumnBound column = ColumnBound::from_scene(s, 0.5 * d);
   const int64_t cap = s.has("particles.count") ? s.get_int("particles.count") : INT64_MAX;
   // fcc: the sites of a cubic grid of spacing pitch / sqrt(2) whose indices sum to an even number,
   // so that each site's nearest neighbours (twelve of them) sit at the pitch.
@@ -65,7 +80,7 @@ InitialState from_lattice(const scene::Scene& s, const Grid& g) {
         Eigen::Vector3d x =
             lo + Eigen::Vector3d(0.5 * d + i * step, 0.5 * d + j * step, 0.5 * d + k * step);
         if (plane.active()) x[plane.normal] = plane.coordinate;
-        if (column && std::hypot(x.x() - cx, x.y() - cy) > r_max) continue;
+        if (column.outside(x)) continue;
         if (!((x.array() - 0.5 * d >= g.lo.array()).all() &&
               (x.array() + 0.5 * d <= g.hi.array()).all()))
           continue;
@@ -128,8 +143,9 @@ InitialState from_file(const scene::Scene& s) {
 }
 
 // Random sequential addition: draw centres uniformly in the pour box and keep each one that
-// overlaps no bead placed before. It jams near a solid fraction of 0.38, so a loose cloud of a
-// third of that or so fills quickly; the run that follows lets it fall and settle.
+// overlaps no bead placed before. It jams well short of a packed bed's solid fraction, so it
+// fills a loose cloud quickly (bench-results/dem_solver_notes.txt); the run that follows lets it
+// fall and settle.
 InitialState from_pour(const scene::Scene& s, const Grid& g) {
   if (!s.has("particles.count")) s.fail("particles.init", "\"pour\" needs particles.count");
   const double d = s.get_double("particles.diameter"), r = 0.5 * d;
@@ -141,15 +157,12 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
   for (int ax = 0; ax < 3; ++ax)
     if (!(b[ax] - a[ax] > 0) && ax != plane.normal)
       s.fail("particles.pour_lo", "the pour box inside the domain is thinner than a particle");
-  const bool column = s.has("walls.cylinder_radius");
-  double cx = 0, cy = 0, r_max = 0;
-  if (column) {
-    const auto axis = s.get_doubles("walls.cylinder_axis");
-    cx = axis.at(0);
-    cy = axis.at(1);
-    r_max = s.get_double("walls.cylinder_radius") - r;
-    a.x() = std::max(a.x(), cx - r_max), a.y() = std::max(a.y(), cy - r_max);
-    b.x() = std::min(b.x(), cx + r_max), b.y() = std::min(b.y(), cy + r_max);
+  const ColumnBound column = ColumnBound::from_scene(s, r);
+  if (column.active) {  // the pour box cut to the column's square
+    a.x() = std::max(a.x(), column.cx - column.r_max);
+    a.y() = std::max(a.y(), column.cy - column.r_max);
+    b.x() = std::min(b.x(), column.cx + column.r_max);
+    b.y() = std::min(b.y(), column.cy + column.r_max);
   }
   if (plane.active()) a[plane.normal] = b[plane.normal] = plane.coordinate;
   const size_t count = size_t(s.get_int("particles.count"));
@@ -168,8 +181,8 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
   std::unordered_map<uint64_t, std::vector<uint32_t>> bins;
   InitialState st;
   st.positions.reserve(count);
-  // A cloud of solid fraction 0.3 takes a few tens of draws per bead at its end; two hundred per
-  // bead on average means the box is too small for the count.
+  // A cloud the pour can fill takes far fewer draws per bead, even at its end, than this cap
+  // allows on average: reaching it means the box is too small for the count.
   const uint64_t max_draws = 200 * uint64_t(count) + 100000;
   for (uint64_t draw = 0; st.positions.size() < count; ++draw) {
     if (draw == max_draws)
@@ -179,7 +192,7 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
                  "the count");
     Eigen::Vector3d x(ux(rng), uy(rng), uz(rng));
     if (plane.active()) x[plane.normal] = plane.coordinate;
-    if (column && std::hypot(x.x() - cx, x.y() - cy) > r_max) continue;
+    if (column.outside(x)) continue;
     const Eigen::Vector3i c = bin(x);
     bool free = true;
     for (int k = c.z() - 1; k <= c.z() + 1 && free; ++k)
