@@ -2,9 +2,9 @@
 // The particle snapshot of a recorded step, converted to single precision by a thread of its own
 // while the DEM goes on with work that only reads the particles (the exchange: interpolating the
 // fluid, the forces and the cell sums). The DEM's thread is the coupled run's critical path, and
-// the conversion of 20,000 beads cost it 0.06 ms a step (bench/coupling_overhead: 0.019 s of 300
-// steps, recorded every step); here it costs a hand-off and, before the particles move again, a
-// check that the thread is done.
+// converting a large bed there was a measurable share of its step when every step is recorded
+// (bench/coupling_overhead.cpp; bench-results/dem_solver_notes.txt); here it costs a hand-off
+// and, before the particles move again, a check that the thread is done.
 //
 // Between begin() and wait() the caller must not change the particles, nor read or write the
 // snapshot's arrays and count (its header is the caller's).

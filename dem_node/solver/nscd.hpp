@@ -77,8 +77,8 @@ class Nscd final : public Effect {
     Eigen::Vector3d pt = Eigen::Vector3d::Zero();
   };
   // A contact's rolling resistance, beside it in rolling_ and only when the scene asks for rolling
-  // friction: the sweeps stream through the contacts, and carrying these 48 bytes in every contact
-  // of a scene without it cost 6-7% of an NSCD pour.
+  // friction: the sweeps stream through the contacts, and carrying these fields in every contact
+  // of a scene without rolling friction slowed an NSCD pour (bench-results/dem_solver_notes.txt).
   struct Rolling {
     double mr;    // 1 / (1/I_i + 1/I_j), kg m^2
     double reff;  // r_i r_j / (r_i + r_j), or r_i at a wall, m
