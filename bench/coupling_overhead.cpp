@@ -1,6 +1,7 @@
 // coupling_overhead: the share of a coupled run's wall time spent outside the two solvers (the
-// exchange over DDS, waiting, recording, checkpoints), issue 5's target being under 5% for the
-// 20,000-bead, 8,000-cell two-way run (bench/scenes/two_way_20k.toml).
+// exchange over DDS, waiting, recording, checkpoints), for the 20,000-bead, 8,000-cell two-way run
+// (bench/scenes/two_way_20k.toml); its target and the figures measured are in
+// bench-results/coupling_overhead.txt.
 //
 // It runs `coflux run` (the real launcher, three processes on loopback DDS) and reads the split the
 // coupler writes into summary.json["timing"]: per step, the wall time from releasing the step to

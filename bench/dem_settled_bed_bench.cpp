@@ -1,7 +1,8 @@
-// The settled 20,000-bead bed of the 42.3 mm column (issue 4's benchmark against LIGGGHTS): glass
-// beads d = 2 mm, rho = 2442 kg/m^3, Hertz-Mindlin with E = 5e6 Pa and nu = 0.25, e = 0.9,
-// mu = 0.3 (particle-particle and particle-wall), the column's cylinder wall and floor, gravity, no
-// fluid, step 2e-5 s. The dem_node library alone (no DDS), on OMP_NUM_THREADS threads.
+// The settled 20,000-bead bed of the 42.3 mm column (the benchmark against LIGGGHTS,
+// bench-results/dem_vs_liggghts.txt): glass beads d = 2 mm, rho = 2442 kg/m^3, Hertz-Mindlin with E
+// = 5e6 Pa and nu = 0.25, e = 0.9, mu = 0.3 (particle-particle and particle-wall), the column's
+// cylinder wall and floor, gravity, no fluid, step 2e-5 s. The dem_node library alone (no DDS), on
+// OMP_NUM_THREADS threads.
 //
 //   dem_settled_bed_bench settle --out bed.csv          # pour 20,000 beads and let them settle
 //   dem_settled_bed_bench run --bed bed.csv --steps 10000

@@ -75,7 +75,7 @@ class BoundedWorker {
 
   // As push_copy, without the copy when a handled item is spare: `item` goes to the queue and gets
   // the spare's buffers back, holding what that earlier item held. For a caller that overwrites
-  // its item before every push (a side's record copies, 1.4 MB a step for the 20,000-bead bench).
+  // its item before every push (a side's record copies, megabytes a step for a large bed).
   void push_swap(T& item) {
     std::unique_lock lock = wait_for_room();
     if (spare_.empty()) {

@@ -3,11 +3,12 @@
 // grid, one rule for the fluid's mask, the particles' porosity and the pressure-drop probe.
 //
 // A cell is open when its centre lies inside the circle. That staircase of whole cells has the
-// wrong area (9 cells across a 42.3 mm column: 8.5 % too much), and a bed's pressure drop is its
-// weight over that area. So each open cell carries the share of its volume inside the column,
-// phi; the slivers of the column that fall in masked cells are spilled into open neighbours with
-// room, so that sum(phi) h_x h_y = pi R^2 wherever there is room. The fluid's porosity in a cell is
-// then phi - V_solid / V_cell: the wall is solid volume the fluid cannot fill, as the beads are.
+// wrong area (several per cent at the paper's resolutions: bench-results/fluid_solver_notes.txt),
+// and a bed's pressure drop is its weight over that area. So each open cell carries the share of
+// its volume inside the column, phi; the slivers of the column that fall in masked cells are
+// spilled into open neighbours with room, so that sum(phi) h_x h_y = pi R^2 wherever there is
+// room. The fluid's porosity in a cell is then phi - V_solid / V_cell: the wall is solid volume the
+// fluid cannot fill, as the beads are.
 //
 // The column is vertical, so every layer has the same cross-section: the tables are per (i, j).
 #include <cstdint>

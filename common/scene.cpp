@@ -7,7 +7,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/default_scene.hpp"
 #include "common/scene_detail.hpp"
 
 namespace coflux::scene {
@@ -58,10 +57,6 @@ Scene Scene::load_file(const std::string& path, const std::vector<std::string>& 
 Scene Scene::load_text(std::string_view text, std::string_view source_name,
                        const std::vector<std::string>& overrides) {
   return Scene(std::make_shared<const Impl>(detail::load_scene(text, source_name, overrides)));
-}
-
-Scene Scene::embedded_default(const std::vector<std::string>& overrides) {
-  return load_text(kDefaultSceneText, "<default scene>", overrides);
 }
 
 bool Scene::has(std::string_view key) const {

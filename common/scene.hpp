@@ -31,9 +31,6 @@ class Scene {
   static Scene load_file(const std::string& path, const std::vector<std::string>& overrides = {});
   static Scene load_text(std::string_view text, std::string_view source_name,
                          const std::vector<std::string>& overrides = {});
-  // The scene compiled into the binary (launch/scenes/fluidized_bed_small.toml at configure time);
-  // source name "<default scene>".
-  static Scene embedded_default(const std::vector<std::string>& overrides = {});
 
   // Present in the file, set by an override or filled from a default. Throws SceneError for a key
   // that is not in the schema, since asking about one is always a typo.

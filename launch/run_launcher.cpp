@@ -22,6 +22,7 @@
 #include "common/scene_grid.hpp"
 #include "launch/side_scene_check.hpp"
 #include "runtime/child_process.hpp"
+#include "runtime/default_scene.hpp"
 
 namespace coflux::launch {
 
@@ -168,7 +169,7 @@ int run_scene(const RunRequest& req) {
   std::string out = req.out_dir;
   try {
     sc = std::make_unique<scene::Scene>(
-        req.scene_file.empty() ? scene::Scene::embedded_default(req.overrides)
+        req.scene_file.empty() ? runtime::default_scene(req.overrides)
                                : scene::Scene::load_file(req.scene_file, req.overrides));
     summary["scene"] = sc->get_string("scene.name");
     grid_from_scene(*sc);
@@ -197,8 +198,8 @@ int run_scene(const RunRequest& req) {
         std::to_string(std::max(1u, std::thread::hardware_concurrency() / 2));
   // The DEM's exchange takes the fluid's core too while the fluid waits for it; a GNU OpenMP
   // worker spins for a while after its team ends, and on a machine the two nodes share that spin
-  // takes the core the fluid's step then needs (measured on 2 cores, bench/coupling_overhead: the
-  // fluid's step 18.0 against 14.1 ms, the loop 23.6 against 19.7 ms). Idle workers sleep instead.
+  // takes the core the fluid's step then needs (bench-results/coupling_overhead.txt, "OpenMP wait
+  // policy"). Idle workers sleep instead.
   if (!std::getenv("OMP_WAIT_POLICY")) base.env["OMP_WAIT_POLICY"] = "passive";
   base.env["COFLUX_RUN_ID"] = run_id;
 

@@ -85,11 +85,10 @@ class Publisher {
 // When a Subscriber's samples are copied out of DDS (deserialized into the C++ types). `on_take`:
 // by take(), on the caller's thread. `on_arrival`: by a thread of its own as soon as each arrives;
 // take() then only hands over what that thread holds. For a large sample that arrives while its
-// reader still computes (the DEM's FluidFields, 384 KB for the bench's 8,000 cells, arrive during
-// its advance): the copies then leave the solver's path. The thread may run on any CPU: kept off
-// the reader's, it waited for the busy one when the reader itself was waiting for the sample
-// (bench/coupling_overhead: the DEM's wait for the fluid's fields 0.18-0.22 s, against 0.08-0.15 s
-// unplaced).
+// reader still computes (the DEM's FluidFields arrive during its advance): the copies then leave
+// the solver's path. The thread may run on any CPU: kept off the reader's, it waited for the busy
+// one when the reader itself was waiting for the sample (bench-results/coupling_overhead.txt,
+// "Arrival thread placement").
 enum class Taking { on_take, on_arrival };
 
 template <class T>

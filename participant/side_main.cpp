@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "runtime/default_scene.hpp"
 #include "runtime/node_link.hpp"
 
 namespace coflux::participant {
@@ -12,7 +13,7 @@ int check_scene(const runtime::NodeOptions& opt, const SceneCheck& check) {
   std::vector<std::string> metrics;
   try {
     const scene::Scene s = opt.scene_file.empty()
-                               ? scene::Scene::embedded_default(opt.overrides)
+                               ? runtime::default_scene(opt.overrides)
                                : scene::Scene::load_file(opt.scene_file, opt.overrides);
     if (check) metrics = check(s);
   } catch (const std::exception& e) {

@@ -78,9 +78,10 @@ class NodeLink {
   Role role_;
   std::string host_ = this_host();  // asked once: every status carries it
   uint64_t grid_hash_, scene_hash_;
-  // "stepped" goes out from a sender thread: written on the node's thread it cost the DEM
-  // 0.17 ms a step before its next exchange (the small write wakes the coupler onto the DEM's CPU;
-  // bench/coupling_overhead, 300 steps: 0.048 s). Every other state is flushed before announce()
+  // "stepped" goes out from a sender thread: written on the node's thread it delayed the DEM's
+  // next exchange (the small write wakes the coupler onto the DEM's CPU;
+  // bench-results/coupling_overhead.txt, "Status from a sender thread"). Every other state is
+  // flushed before announce()
   // returns, so it follows what went before it and is out when a failing node exits.
   ThreadedPublisher<NodeStatus> status_;
   Subscriber<StepCommand> commands_;

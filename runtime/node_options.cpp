@@ -10,6 +10,8 @@
 #include <optional>
 #include <thread>
 
+#include "runtime/default_scene.hpp"
+
 namespace coflux::runtime {
 
 void add_node_options(CLI::App& app, NodeOptions& o, bool allow_scene_from_bus) {
@@ -63,7 +65,7 @@ void setup_logging(const std::string& process, const std::string& level) {
 
 scene::Scene obtain_scene(Bus& bus, const NodeOptions& o) {
   if (!o.scene_from_bus)
-    return o.scene_file.empty() ? scene::Scene::embedded_default(o.overrides)
+    return o.scene_file.empty() ? runtime::default_scene(o.overrides)
                                 : scene::Scene::load_file(o.scene_file, o.overrides);
   Subscriber<Scene> sub(bus);
   std::optional<Scene> got;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/scene.hpp"
+#include "runtime/default_scene.hpp"
 #include "tests/scene_test_helpers.hpp"
 
 namespace {
@@ -63,12 +64,12 @@ TEST(SettlingSphere, FillsDefaultsAndLeavesOptionalKeysUnset) {
 TEST(DefaultScene, EmbeddedDefaultIsTheShippedFile) {
   const std::string shipped = kSourceDir + "/launch/scenes/fluidized_bed_small.toml";
   const Scene file = Scene::load_file(shipped);
-  const Scene embedded = Scene::embedded_default();
+  const Scene embedded = coflux::runtime::default_scene();
   EXPECT_EQ(embedded.source_name(), "<default scene>");
   EXPECT_EQ(embedded.original_text(), read_file(shipped));
   EXPECT_EQ(embedded.hash(), file.hash());
   EXPECT_EQ(embedded.get_string("scene.name"), "fluidized_bed_small");
-  const Scene changed = Scene::embedded_default({"particles.density=7800"});
+  const Scene changed = coflux::runtime::default_scene({"particles.density=7800"});
   EXPECT_DOUBLE_EQ(changed.get_double("particles.density"), 7800.0);
   EXPECT_NE(changed.hash(), embedded.hash());
 }

@@ -57,7 +57,7 @@
 # wall of the same material). Written in delta, M delta'' + alpha sqrt(M k_n) delta^(1/4) delta'
 # + k_n delta^(3/2) = 0; scaling delta by the maximum Hertz overlap and t by the Hertz contact time
 # leaves x'' + alpha x^(1/4) x' + x^(3/2) = 0: e depends on alpha only (Tsuji et al. 1992). The
-# same damping written the LIGGGHTS way (coflux's hertz_mindlin, dem_node/contact_models/),
+# same damping written the LIGGGHTS way (coflux's hertz_mindlin, dem_node/solver/contact_models/),
 #   eta_n = 2 sqrt(5/6) |beta| sqrt(2 E* sqrt(R delta) M),   beta = ln e / sqrt(ln^2 e + pi^2),
 # is OpenFOAM's with alpha sqrt(4/3) = |beta| sqrt(20/3), that is
 #   alpha = sqrt(5) |ln e| / sqrt(ln^2 e + pi^2)  = 0.07495 for e = 0.9;

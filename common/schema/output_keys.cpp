@@ -27,8 +27,8 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
           // Each side writes its whole state (RUN_DIR/checkpoints/step_<K>/{fluid,dem,coupler}.h5)
           // before step K, K a multiple of this; `coflux run --resume RUN_DIR` continues from the
           // latest complete one.
-          // Measured on the 20,000-bead bench (2 MB a step): deflating everything costs 32 ms a
-          // step for a file 61% of the raw size; deflating the sparse fields cost 4 ms for 75%.
+          // Deflating every field costs far more time than deflating only the mostly-constant
+          // ones, for a file not much smaller (bench-results/recording_costs.txt).
           Key("output.compression", K::String,
               "how recorded fields are stored: \"sparse\" (the fields that are mostly one value, "
               "porosity 1, zero forces, solid velocity and beta, one bead size, skip the 32 KiB "

@@ -6,8 +6,8 @@ wall_s).
 For each Reynolds number it draws |C_D error| against wall time, log-log, every run labelled with
 its variant, and each code's Pareto front (the runs no other run of the same code beats in both
 error and time) joined by a line. It prints, per Re, whether coflux's front lies at or below
-OpenFOAM's: for every OpenFOAM run, a coflux run at least as accurate in no more time (issue 3's
-target), naming the run that answers each OpenFOAM point or saying that none does. Exit code 0
+OpenFOAM's: for every OpenFOAM run, a coflux run at least as accurate in no more time (the
+sphere-drag study's target), naming the run that answers each OpenFOAM point or saying that none does. Exit code 0
 when the CSV was read, whatever the verdict.
 """
 
