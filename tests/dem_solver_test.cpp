@@ -45,8 +45,10 @@ TEST(PaperDrag, UnknownLawListsTheKnownOnes) {
     DragLawRegistry::instance().make("stokes_please", s);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("known: beetstra, di_felice, gidaspow, paper, wen_yu"),
-              std::string::npos)
+    // Every registered law, in the registry's order (a law added later is listed too).
+    const auto& laws = DragLawRegistry::instance();
+    ASSERT_TRUE(laws.has("paper") && laws.has("di_felice"));
+    EXPECT_NE(std::string(e.what()).find("known: " + laws.names_joined() + ")"), std::string::npos)
         << e.what();
   }
 }

@@ -51,6 +51,19 @@ TEST(DragLaws, DiFeliceMatchesItsFormula) {
   }
 }
 
+TEST(DragLaws, RongMatchesItsFormula) {
+  // Rong, Dong & Yu (2013), eq. 12 and 13: F = 0.5 C_d0 rho pi d^2 / 4 eps^2 |u - v| (u - v)
+  // eps^(-beta) with the interstitial velocity, here written with the superficial slip.
+  for (auto [re, eps] : kPoints) {
+    const double us = eps * slip_of(re, eps);
+    const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
+    const double beta = 2.65 * (eps + 1) - (5.3 - 3.5 * eps) * eps * eps *
+                                               std::exp(-std::pow(1.5 - std::log10(re), 2) / 2);
+    const double force = 0.5 * cd * kRho * kPi * kD * kD / 4 * us * us * std::pow(eps, -beta);
+    EXPECT_NEAR(law_force("rong", re, eps), force, 1e-12 * force) << "Re " << re << " eps " << eps;
+  }
+}
+
 TEST(DragLaws, WenYuMatchesItsFormula) {
   for (auto [re, eps] : kPoints) {
     const double force = wen_yu_force(re, eps);
