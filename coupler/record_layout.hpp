@@ -23,7 +23,7 @@
 //   /fields/particles/porosity       [S, C]
 //   /fields/particles/solid_velocity [S, C, 3]  (m/s); this and beta only in semi_implicit runs
 //   /fields/particles/force_on_fluid [S, C, 3]  (N per cell)
-//   /fields/particles/beta           [S, C]     (kg/(m^3 s))
+//   /fields/particles/beta           [S, C]     (kg/s)
 //   /fields/particles/force_on_particles [S, 3] (N), particle_count [S] u64, solid_volume [S] (m^3)
 //   /particles/position  [P, N, 3] (m), velocity [P, N, 3] (m/s), diameter [P, N] (m), 32-bit
 //                        floats (readers also take 64-bit ones and convert), count [P, 1] u64: N

@@ -13,7 +13,7 @@ using Vec3 = std::array<double, 3>;
 
 // The wire's version (docs/protocol.md, "Versions"): every Header and NodeStatus carries it, and a
 // sample or node of another version is refused with both numbers.
-inline constexpr uint32_t kProtocolVersion = 2;
+inline constexpr uint32_t kProtocolVersion = 3;
 
 enum class Role : int32_t { coupler = 0, fluid = 1, dem = 2 };
 enum class NodeState : int32_t { starting = 0, ready = 1, stepped = 2, done = 3, error = 4 };
@@ -87,9 +87,10 @@ struct ParticleFields {
   Header header;
   uint32_t cells = 0;
   std::vector<double> porosity;        // 1 per cell
-  std::vector<double> solid_velocity;  // 3 per cell
-  std::vector<double> force_on_fluid;  // 3 per cell
-  std::vector<double> beta;            // 1 per cell
+  // docs/protocol.md, "The interphase momentum": per cell totals.
+  std::vector<double> solid_velocity;  // 3 per cell, m/s (semi_implicit)
+  std::vector<double> force_on_fluid;  // 3 per cell, N, taken explicitly
+  std::vector<double> beta;            // 1 per cell, kg/s (semi_implicit)
   Vec3 force_on_particles{};
   uint32_t particle_count = 0;
   double solid_volume = 0.0;

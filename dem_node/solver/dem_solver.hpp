@@ -46,11 +46,15 @@ struct FluidView {
 
 struct CellSums {
   std::vector<double> porosity;  // 1 per cell
+  // The interphase momentum in one convention, per cell totals (docs/protocol.md, "The
+  // interphase momentum"): force_on_fluid is the force the fluid takes explicitly; with
+  // semi_implicit the drag is not in it but goes as beta = sum w c_i and solid_velocity =
+  // sum w c_i v_i / beta, the drag -beta (u - u_s) the fluid takes at its new velocity.
   // solid_velocity and beta are summed only when the scene's exchange carries them
   // (semi_implicit, common/exchanged_fields.hpp); otherwise they stay empty.
-  std::vector<double> solid_velocity;  // 3 per cell, volume-weighted mean, m/s
+  std::vector<double> solid_velocity;  // 3 per cell, m/s (the volume-weighted mean where beta = 0)
   std::vector<double> force_on_fluid;  // 3 per cell, N
-  std::vector<double> beta;            // 1 per cell, kg/(m^3 s)
+  std::vector<double> beta;            // 1 per cell, kg/s
   Eigen::Vector3d force_on_particles = Eigen::Vector3d::Zero();
   double solid_volume = 0.0;
 };

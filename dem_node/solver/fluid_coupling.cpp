@@ -164,28 +164,36 @@ const CellSums& DemSolver::refresh_fluid_forces(const FluidView& fluid) {
 
 void DemSolver::fluid_forces_and_sums() {
   const size_t n = p_.size(), nc = grid_.cells();
-  const double vcell = grid_.cell_volume();
   fluid_force_.zero();
   std::fill(drag_coefficient_.begin(), drag_coefficient_.end(), 0.0);
   for (Effect* e : fluid_force_effects_)
     e->add_fluid_force(p_, at_, fluid_force_, drag_coefficient_);
 
   // Scheme 3: the force on the fluid is minus the sum of the particle forces, with the same
-  // weights (and the virtual mass's lagged reaction). Each exchange thread sums its own range of
+  // weights (and the virtual mass's lagged reaction). With semi_implicit the drag c_i (u_i - v_i)
+  // leaves that sum and goes as beta = sum w c_i and beta u_s = sum w c_i v_i, which the fluid
+  // takes at its new velocity: one convention, per cell totals, nothing for the fluid to undo
+  // (docs/protocol.md, "The interphase momentum"). Each exchange thread sums its own range of
   // particles into its own cells; the ranges are then added in thread order, so the sums depend
   // on the thread count only, and with one thread they are those of the serial loop.
   const bool parallel = exchange_threads_ > 1 && n > kParallelParticles;
   const size_t nt = parallel ? size_t(exchange_threads_) : 1;
   const bool with_beta = implicit_drag_sums_;
-  const size_t stride = (with_beta ? 4 : 3) * nc;
+  const size_t stride = (with_beta ? 7 : 3) * nc;  // fx fy fz, then beta, then beta u_s (3)
   thread_sums_.resize(nt * stride);
   auto sum_range = [&](size_t t, size_t begin, size_t end) {
-    double* f = thread_sums_.data() + t * stride;  // fx fy fz per cell, then beta per cell
+    double* f = thread_sums_.data() + t * stride;
     double* beta = f + 3 * nc;
+    double* beta_us = f + 4 * nc;
     std::fill(f, f + stride, 0.0);
     for (size_t i = begin; i < end; ++i) {
-      const double beta_i = with_beta ? drag_coefficient_[i] / vcell : 0.0;
-      const double fx = fluid_force_.fx[i], fy = fluid_force_.fy[i], fz = fluid_force_.fz[i];
+      double fx = fluid_force_.fx[i], fy = fluid_force_.fy[i], fz = fluid_force_.fz[i];
+      const double ci = with_beta ? drag_coefficient_[i] : 0.0;
+      if (with_beta) {
+        fx -= ci * (at_.ux[i] - p_.vx[i]);
+        fy -= ci * (at_.uy[i] - p_.vy[i]);
+        fz -= ci * (at_.uz[i] - p_.vz[i]);
+      }
       const double rx = vm_rx_.empty() ? 0.0 : vm_rx_[i];
       const double ry = vm_rx_.empty() ? 0.0 : vm_ry_[i];
       const double rz = vm_rx_.empty() ? 0.0 : vm_rz_[i];
@@ -200,7 +208,12 @@ void DemSolver::fluid_forces_and_sums() {
           f[3 * c + 1] += w * ry;
           f[3 * c + 2] += w * rz;
         }
-        if (with_beta) beta[c] += w * beta_i;
+        if (with_beta) {
+          beta[c] += w * ci;
+          beta_us[3 * c] += w * ci * p_.vx[i];
+          beta_us[3 * c + 1] += w * ci * p_.vy[i];
+          beta_us[3 * c + 2] += w * ci * p_.vz[i];
+        }
       }
     }
   };
@@ -217,9 +230,15 @@ void DemSolver::fluid_forces_and_sums() {
   }
   if (with_beta)
     for (size_t c = 0; c < nc; ++c) {
-      double v = thread_sums_[3 * nc + c];
-      for (size_t t = 1; t < nt; ++t) v += thread_sums_[t * stride + 3 * nc + c];
-      sums_.beta[c] = v;
+      double b = thread_sums_[3 * nc + c];
+      for (size_t t = 1; t < nt; ++t) b += thread_sums_[t * stride + 3 * nc + c];
+      sums_.beta[c] = b;
+      if (!(b > 0.0)) continue;  // no drag here: u_s stays the volume-weighted mean
+      for (int a = 0; a < 3; ++a) {
+        double bu = thread_sums_[4 * nc + 3 * c + a];
+        for (size_t t = 1; t < nt; ++t) bu += thread_sums_[t * stride + 4 * nc + 3 * c + a];
+        sums_.solid_velocity[3 * c + a] = bu / b;
+      }
     }
   sums_.force_on_particles.setZero();
   for (size_t i = 0; i < n; ++i)

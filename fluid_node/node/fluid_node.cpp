@@ -90,9 +90,11 @@ void FluidNode::run() {
 
     const auto t0 = steady_clock::now();
     wait_s += duration<double>(t0 - tw).count();
+    // An array the scene's exchange leaves out (common/exchanged_fields.hpp) is no array at all.
+    auto array = [](const std::vector<double>& v) { return v.empty() ? nullptr : v.data(); };
     const ParticleView view = one_way ? no_particles
-                                      : ParticleView{in.porosity.data(), in.solid_velocity.data(),
-                                                     in.force_on_fluid.data(), in.beta.data()};
+                                      : ParticleView{array(in.porosity), array(in.solid_velocity),
+                                                     array(in.force_on_fluid), array(in.beta)};
     const Eigen::Vector3d ms(s.momentum_source[0], s.momentum_source[1], s.momentum_source[2]);
     const AppliedMomentum applied = model_->advance(s.dt, view, ms);
     const auto t1 = steady_clock::now();

@@ -20,11 +20,14 @@ struct StateBlock;
 namespace coflux::fluid {
 
 // The particles' side of one interval, as the fluid reads it.
+// The particles' cell sums in one convention, per cell totals (docs/protocol.md, "The interphase
+// momentum"): force_on_fluid is what the fluid takes explicitly; with semi_implicit the drag comes
+// apart as beta and solid_velocity, -beta (u - u_s) taken at the new velocity. nullptr: not sent.
 struct ParticleView {
   const double* porosity = nullptr;        // 1 per cell
-  const double* solid_velocity = nullptr;  // 3 per cell
+  const double* solid_velocity = nullptr;  // 3 per cell, m/s, the velocity the drag pulls toward
   const double* force_on_fluid = nullptr;  // 3 per cell, N
-  const double* beta = nullptr;            // 1 per cell
+  const double* beta = nullptr;            // 1 per cell, kg/s
 };
 
 // What one interval put into the fluid, as the model's own discretization applied it (N s):

@@ -1,7 +1,8 @@
 // DemSolver's addition for the semi_implicit scheme (refresh_fluid_forces): after couple() with
 // u_f(t_k), the forces are recomputed from u_f(t_k + dt) with the same weights, so the porosity
-// and solid velocity the fluid already used stay as they were, the new forces are exactly those a
-// couple() at the new velocity gives, and the cell sums still balance the particle forces.
+// the fluid already used stays as it was, the new forces and sums are exactly those a couple() at
+// the new velocity gives, and the cell sums still balance the particle forces: the explicit force
+// plus the drag -beta (u - u_s) the fluid takes (docs/protocol.md, "The interphase momentum").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -43,7 +44,8 @@ TEST(SemiImplicitForces, RefreshUsesTheNewVelocityWithTheSameWeights) {
   const auto s = scene::Scene::load_file(
       COFLUX_SOURCE_DIR "/launch/scenes/settling_sphere.toml",
       {"particles.positions=[[0.05, 0.05, 0.9], [0.03, 0.07, 0.5], [0.09, 0.01, 0.2]]",
-       "particles.velocities=[[0.0, 0.0, -0.1], [0.01, 0.0, -0.2], [0.0, 0.0, 0.0]]"});
+       "particles.velocities=[[0.0, 0.0, -0.1], [0.01, 0.0, -0.2], [0.0, 0.0, 0.0]]",
+       "coupling.scheme=\"semi_implicit\""});
   const Grid g = grid_from_scene(s);
   const double rho = s.get_double("fluid.density");
   const Fluid before = uniform(g, 0.0, rho), after = uniform(g, 0.05, rho);
@@ -54,16 +56,27 @@ TEST(SemiImplicitForces, RefreshUsesTheNewVelocityWithTheSameWeights) {
   const CellSums& direct = fresh.couple(after.view(s));
 
   EXPECT_EQ(refreshed.porosity, first.porosity);
-  EXPECT_EQ(refreshed.solid_velocity, first.solid_velocity);
   // Same state, same weights, same fluid: the same floating-point operations, so bit for bit.
   EXPECT_EQ(refreshed.force_on_fluid, direct.force_on_fluid);
+  EXPECT_EQ(refreshed.beta, direct.beta);
+  EXPECT_EQ(refreshed.solid_velocity, direct.solid_velocity);
   EXPECT_EQ(refreshed.force_on_particles, direct.force_on_particles);
   // The upward flow must change the drag on every falling bead (here by far more than round-off).
   EXPECT_GT((refreshed.force_on_particles - first.force_on_particles).norm(),
             1e-3 * first.force_on_particles.norm());
-  // Scheme 3 still holds: the cell sums are minus the particle forces, to round-off of 3 terms.
-  EXPECT_LE((cell_sum(refreshed.force_on_fluid) + refreshed.force_on_particles).norm(),
-            1e-14 * refreshed.force_on_particles.norm());
+  // Scheme 3 still holds: what the fluid takes, the explicit force and the drag
+  // -beta (u - u_s) at the uniform fluid velocity u, is minus the particle forces, to round-off.
+  Eigen::Vector3d fluid_takes = cell_sum(refreshed.force_on_fluid);
+  const Eigen::Vector3d u(0.0, 0.0, 0.05);
+  double beta_total = 0.0;
+  for (size_t c = 0; c < refreshed.beta.size(); ++c) {
+    beta_total += refreshed.beta[c];
+    for (int a = 0; a < 3; ++a)
+      fluid_takes[a] -= refreshed.beta[c] * (u[a] - refreshed.solid_velocity[3 * c + a]);
+  }
+  EXPECT_GT(beta_total, 0.0);
+  EXPECT_LE((fluid_takes + refreshed.force_on_particles).norm(),
+            1e-13 * refreshed.force_on_particles.norm());
   // advance() delivers the refreshed forces' impulse.
   EXPECT_EQ(semi.advance(1e-3), refreshed.force_on_particles * 1e-3);
 }

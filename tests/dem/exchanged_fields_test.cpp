@@ -85,16 +85,25 @@ TEST(ExchangedFields, TheDemSumsTheImplicitDragOnlyWhenTheStepCarriesIt) {
   const CellSums semi = semi_solver->couple(fluid);
   ASSERT_EQ(semi.beta.size(), nc);
   ASSERT_EQ(semi.solid_velocity.size(), 3 * nc);
-  EXPECT_EQ(exp.force_on_fluid, semi.force_on_fluid);
   EXPECT_EQ(exp.porosity, semi.porosity);
-  // Drag is beta V (u_f - v_p): summed over the cells, beta V times the common slip is the drag.
-  double beta_volume = 0.0, moving_cells = 0.0;
+  // The drag leaves the explicit force in semi_implicit (docs/protocol.md, "The interphase
+  // momentum"): with drag the only effect, what stays is round-off of the drag.
+  double explicit_semi = 0.0, explicit_exp = 0.0;
+  for (size_t j = 0; j < 3 * nc; ++j) {
+    explicit_semi = std::max(explicit_semi, std::abs(semi.force_on_fluid[j]));
+    explicit_exp = std::max(explicit_exp, std::abs(exp.force_on_fluid[j]));
+  }
+  EXPECT_GT(explicit_exp, 0.0);
+  EXPECT_LE(explicit_semi, 1e-14 * explicit_exp);
+  // Drag is beta (u_f - u_s), beta a cell total: summed over the cells, beta times the common
+  // slip is the drag.
+  double beta_total = 0.0, moving_cells = 0.0;
   for (size_t c = 0; c < nc; ++c) {
-    beta_volume += semi.beta[c] * 1e-6;  // cells of 10 mm
+    beta_total += semi.beta[c];
     moving_cells += semi.solid_velocity[3 * c] != 0.0;
   }
   EXPECT_GT(semi.force_on_particles.z(), 0.0);
-  EXPECT_NEAR(beta_volume * 0.05, semi.force_on_particles.z(), 1e-12 * semi.force_on_particles.z());
+  EXPECT_NEAR(beta_total * 0.05, semi.force_on_particles.z(), 1e-12 * semi.force_on_particles.z());
   EXPECT_GE(moving_cells, 2);  // each bead's cells carry its velocity
 }
 

@@ -7,8 +7,8 @@
 //    so that beta u_f is Ergun's pressure gradient. The steady pressure drop over the bed must be
 //      dP = L (150 mu (1 - eps)^2 U / (eps^3 d^2) + 1.75 rho (1 - eps) U^2 / (eps^3 d)).
 //    Both the explicit force and the implicit beta (semi_implicit, interval 20 ms) are checked;
-//    with semi_implicit the fluid must remove the drag the DEM summed at u_f(t_k) from F_pf and
-//    apply it once, implicitly.
+//    with semi_implicit the drag comes apart from F_pf as the cell total beta V (docs/protocol.md,
+//    "The interphase momentum"), and the fluid applies it once, implicitly.
 // 2. A porosity field that moves through a 3-D box: the fluid volume sum(eps V) changes only by
 //    what crosses the boundaries, and every projection leaves div(eps u) + d(eps)/dt at the
 //    solver tolerance.
@@ -53,11 +53,12 @@ double bed_pressure_drop(double u_superficial, bool implicit_drag) {
   // The drag relaxes the fluid in rho eps / beta ~ 3 ms; 200 intervals are >= 70 of those.
   for (int step = 0; step < 200; ++step) {
     for (size_t c = 0; c < n; ++c) {
-      // As the DEM sends them: the drag at the current fluid velocity, and with semi_implicit
-      // also beta, which the fluid uses to take that drag at its new velocity instead.
+      // As the DEM sends them: explicit, the drag at the current fluid velocity; semi_implicit,
+      // no explicit force (the beads are at rest and feel only the drag) and the drag's
+      // coefficient as a cell total, which the fluid takes at its new velocity.
       const double b = ergun_beta(u[3 * c + 2]);
-      if (implicit_drag) beta[c] = b;
-      for (int a = 0; a < 3; ++a) force[3 * c + a] = -b * u[3 * c + a] * v;
+      if (implicit_drag) beta[c] = b * v;
+      for (int a = 0; a < 3; ++a) force[3 * c + a] = implicit_drag ? 0.0 : -b * u[3 * c + a] * v;
     }
     solver.advance(1e-3, {eps.data(), us.data(), force.data(), beta.data()},
                    Eigen::Vector3d::Zero());

@@ -37,13 +37,17 @@ std::vector<double> run_bed(const std::string& scheme, int intervals) {
   VansSolver solver(sc.build());
   const size_t n = 16;
   const double v = 1e-3 * 1e-3 * 1e-3;
-  std::vector<double> eps(n, kEps), us(3 * n, 0.0), force(3 * n, 0.0), beta(n, kBeta), u, gp, out;
+  const bool implicit = scheme == "semi_implicit";
+  std::vector<double> eps(n, kEps), us(3 * n, 0.0), force(3 * n, 0.0), u, gp, out;
+  std::vector<double> beta(n, implicit ? kBeta * v : 0.0);  // kg/s per cell
   for (int k = 0; k < intervals; ++k) {
     solver.fields(u, gp);
-    // What the DEM sends: the drag at the current fluid velocity (Scheme 3), and beta.
+    // What the DEM sends (docs/protocol.md, "The interphase momentum"): explicit, the drag at the
+    // current fluid velocity; semi_implicit, no explicit force and the drag's cell coefficient.
     for (size_t c = 0; c < n; ++c)
-      for (int a = 0; a < 3; ++a) force[3 * c + a] = -kBeta * v * (u[3 * c + a] - us[3 * c + a]);
-    solver.advance(1e-3, {eps.data(), us.data(), force.data(), beta.data()},
+      for (int a = 0; a < 3; ++a)
+        force[3 * c + a] = implicit ? 0.0 : -kBeta * v * (u[3 * c + a] - us[3 * c + a]);
+    solver.advance(1e-3, {eps.data(), us.data(), force.data(), implicit ? beta.data() : nullptr},
                    Eigen::Vector3d::Zero());
     solver.fields(u, gp);
     double worst = 0.0;

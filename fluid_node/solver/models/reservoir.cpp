@@ -48,9 +48,14 @@ class Reservoir final : public FluidModel {
                           const Eigen::Vector3d& momentum_source) override {
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
     const size_t n = grid_.cells();
-    for (size_t c = 0; c < n; ++c)
+    for (size_t c = 0; c < n; ++c) {
       f += Eigen::Vector3d(p.force_on_fluid[3 * c], p.force_on_fluid[3 * c + 1],
                            p.force_on_fluid[3 * c + 2]);
+      // semi_implicit: the drag comes apart (docs/protocol.md, "The interphase momentum"), at the
+      // reservoir's own velocity, which no force changes.
+      if (p.beta != nullptr && p.solid_velocity != nullptr)
+        for (int a = 0; a < 3; ++a) f[a] -= p.beta[c] * (u_[a] - p.solid_velocity[3 * c + a]);
+    }
     received_ += f * dt;
     corrections_ += momentum_source;
     ++intervals_;

@@ -201,21 +201,8 @@ double VansSolver::stable_dt() const {
   return rate > 0.0 ? cfl_ / rate : std::numeric_limits<double>::infinity();
 }
 
-AppliedMomentum VansSolver::advance(double interval, const ParticleView& given,
+AppliedMomentum VansSolver::advance(double interval, const ParticleView& p,
                                     const Eigen::Vector3d& momentum_source) {
-  ParticleView p = given;
-  if (semi_implicit_ && reads_particles_ && p.force_on_fluid && p.beta && p.solid_velocity) {
-    // The DEM's cell sums carry the drag at u_f(t_k) (Scheme 3); the drag is taken implicitly at
-    // the new velocity instead, so what stays explicit is F_pf + beta V (u_f(t_k) - u_s).
-    std::vector<double> u;
-    velocity_field(u);
-    non_drag_force_.assign(p.force_on_fluid, p.force_on_fluid + 3 * mac_.cells());
-    const double v = mac_.uniform_cell_volume();  // particles need a uniform grid
-    for (size_t c = 0; c < mac_.cells(); ++c)
-      for (int a = 0; a < 3; ++a)
-        non_drag_force_[3 * c + a] += p.beta[c] * v * (u[3 * c + a] - p.solid_velocity[3 * c + a]);
-    p.force_on_fluid = non_drag_force_.data();
-  }
   std::vector<double> eps_new(mac_.cells(), 1.0);
   if (reads_particles_) {
     if (p.porosity != nullptr)

@@ -111,7 +111,6 @@ class VansSolver final : public FluidModel {
   bool reads_particles_ = false, semi_implicit_ = false;
 
   std::vector<double> pressure_;        // p', cells
-  std::vector<double> non_drag_force_;  // semi_implicit: F_pf less its explicit drag, N per cell
   std::vector<double> eps_prev_;        // porosity at the start of the interval
   FaceField coefficient_;               // c_f of the last assembly
   // The viscous step's solve when fluid.viscous_scheme = implicit (implicit_viscosity.hpp).

@@ -5,10 +5,11 @@
 // so the fluid receives exactly what the particles gave: with model A the DEM applies drag and
 // -V_p grad p, whose reaction makes the fluid's -grad p into -eps grad p; with model B it applies
 // the drag and the hydrostatic buoyancy, so the fluid keeps -grad p (Zhou et al. 2010).
-// With coupling.scheme = semi_implicit the drag -beta (u - u_s) is taken at the new velocity
-// (beta on the diagonal, beta_face the mean of the two cells); the solver hands this effect F_pf
-// less the drag the DEM summed at u_f(t_k), beta V (u_f(t_k) - u_s), so that the drag is applied
-// once. With one_way the fluid ignores the particles.
+// With coupling.scheme = semi_implicit the DEM sends the drag apart from F_pf, as its cell
+// coefficient beta (kg/s) and the velocity u_s it pulls toward (docs/protocol.md, "The interphase
+// momentum"); the drag -beta (u - u_s) / V_cell is taken at the new velocity (beta on the
+// diagonal, the face's the mean of its two cells'), and F_pf explicitly. With one_way the fluid
+// ignores the particles.
 // A face the grid does not solve (a wall, an inlet, a face closed by the column mask) carries no
 // velocity to accelerate: the half of a cell's force that would act there is taken by that
 // boundary, as the boundary takes the pressure; the fluid's pressure drop over the bed is read
@@ -56,9 +57,11 @@ class ParticleCoupling final : public FluidEffect {
           kept * 0.5 * (view_.force_on_fluid[3 * cl + a] + view_.force_on_fluid[3 * cr + a]) *
           inv_v;
       if (implicit) {
-        t.beta[a][f] += 0.5 * (view_.beta[cl] + view_.beta[cr]);
-        t.beta_us[a][f] += 0.5 * (view_.beta[cl] * view_.solid_velocity[3 * cl + a] +
-                                  view_.beta[cr] * view_.solid_velocity[3 * cr + a]);
+        t.beta[a][f] += 0.5 * (view_.beta[cl] + view_.beta[cr]) * inv_v;
+        t.beta_us[a][f] += 0.5 *
+                           (view_.beta[cl] * view_.solid_velocity[3 * cl + a] +
+                            view_.beta[cr] * view_.solid_velocity[3 * cr + a]) *
+                           inv_v;
       }
       ++evaluations;
     });
