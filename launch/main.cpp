@@ -16,6 +16,7 @@
 #include "launch/plot_command.hpp"
 #include "launch/replay_launcher.hpp"
 #include "launch/run_launcher.hpp"
+#include "launch/side_scene_check.hpp"
 #include "launch/study_command.hpp"
 
 int main(int argc, char** argv) {
@@ -112,6 +113,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (*keys) {
+    const auto styles = coflux::launch::registered_styles(run.bin_dir);
     for (const auto& k : coflux::scene::all_keys()) {
       std::cout << k.path << "  (" << coflux::scene::kind_name(k.kind)
                 << (k.unit.empty() ? "" : ", " + k.unit) << (k.required ? ", required" : "")
@@ -120,6 +122,7 @@ int main(int argc, char** argv) {
         std::cout << "  one of:";
         for (const auto& c : k.choices) std::cout << " " << c;
       }
+      if (const auto it = styles.find(k.path); it != styles.end()) std::cout << "  " << it->second;
       std::cout << "\n    " << k.description << "\n";
     }
     return 0;

@@ -80,4 +80,27 @@ void check_scene_with_sides(const RunRequest& req, const scene::Scene& s) {
     }
 }
 
+std::map<std::string, std::string> registered_styles(const std::string& bin_dir) {
+  std::map<std::string, std::string> out;
+  runtime::SpawnOptions opt;
+  opt.capture_stdout = true;
+  for (const char* node : {"fluid_node", "dem_node"}) {
+    try {
+      runtime::ChildProcess p({(fs::path(bin_dir) / node).string(), "--list-styles"}, opt);
+      const auto line = p.read_line(std::chrono::seconds(10));
+      p.wait_for(std::chrono::seconds(2));
+      if (!line) continue;
+      const auto listed = nlohmann::json::parse(*line);
+      for (const auto& [key, names] : listed.items()) {
+        std::string list;
+        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n.get<std::string>();
+        out[key] = std::string("registered in ") + node + ": " + list;
+      }
+    } catch (const std::exception&) {
+      // scene-keys still lists the keys
+    }
+  }
+  return out;
+}
+
 }  // namespace coflux::launch

@@ -3,6 +3,9 @@
 // its own styles and keys (`fluid_node --check-scene`, `dem_node --check-scene`,
 // participant/side_main.hpp), so a misspelt drag law or a stiff drag fails at once with its file,
 // line and key, and the launcher links neither solver (docs/architecture.md).
+#include <map>
+#include <string>
+
 #include "common/scene.hpp"
 #include "launch/run_launcher.hpp"
 
@@ -12,5 +15,10 @@ namespace coflux::launch {
 // output.metrics that no side computes. A side a stand-in takes the place of is not asked (the
 // stand-in checks what it reads when it starts), and the metrics are then not checked.
 void check_scene_with_sides(const RunRequest& req, const scene::Scene& s);
+
+// The styles each side has registered (`<node> --list-styles`), per scene key that names them:
+// "drag.law" -> "registered in dem_node: beetstra, di_felice, ...". For `coflux scene-keys`; a side
+// that cannot be asked is left out.
+std::map<std::string, std::string> registered_styles(const std::string& bin_dir);
 
 }  // namespace coflux::launch

@@ -29,7 +29,7 @@ int check_scene(const runtime::NodeOptions& opt, const SceneCheck& check) {
 }  // namespace
 
 int side_main(int argc, char** argv, const char* name, const char* description, msgs::Role role,
-              const SideBody& body, const SceneCheck& check) {
+              const SideBody& body, const SceneCheck& check, const StyleList& styles) {
   CLI::App app{description};
   runtime::NodeOptions opt;
   runtime::add_node_options(app, opt, true);
@@ -39,8 +39,24 @@ int side_main(int argc, char** argv, const char* name, const char* description, 
   app.add_flag("--check-scene", check_only,
                "Check the scene (--scene, --set) against this side's styles and keys, print the "
                "figures of merit it computes as JSON and exit: 0 good, 2 refused (no bus)");
+  bool list_styles = false;
+  app.add_flag("--list-styles", list_styles,
+               "Print the styles this side has registered, per scene key that names them, as JSON, "
+               "and exit");
   app.get_option("--run-id")->required(false);
   CLI11_PARSE(app, argc, argv);
+  if (list_styles) {
+    std::string out;
+    if (styles)
+      for (const auto& [key, names] : styles()) {
+        out += std::string(out.empty() ? "" : ", ") + "\"" + key + "\": [";
+        for (size_t i = 0; i < names.size(); ++i)
+          out += std::string(i ? ", " : "") + "\"" + names[i] + "\"";
+        out += "]";
+      }
+    std::printf("{%s}\n", out.c_str());
+    return 0;
+  }
   if (check_only) return check_scene(opt, check);
   if (opt.run_id.empty()) return app.exit(CLI::RequiredError("--run-id"));
   runtime::setup_logging(name, opt.log_level);

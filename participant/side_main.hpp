@@ -12,6 +12,7 @@
 //                                            [](auto& bus, auto& scene, auto& checkpoints) {...});
 //   }
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,8 +29,11 @@ using SideBody =
 // Throws naming the file, line and key of what this side refuses; returns the names of the figures
 // of merit (output.metrics) this side computes. Empty: the scene need only load.
 using SceneCheck = std::function<std::vector<std::string>(const scene::Scene&)>;
+// The styles this side has registered, per scene key that names them ("drag.law" -> the drag
+// laws): `--list-styles` prints them as JSON, and `coflux scene-keys` shows them by their keys.
+using StyleList = std::function<std::map<std::string, std::vector<std::string>>()>;
 
 int side_main(int argc, char** argv, const char* name, const char* description, msgs::Role role,
-              const SideBody& body, const SceneCheck& check = {});
+              const SideBody& body, const SceneCheck& check = {}, const StyleList& styles = {});
 
 }  // namespace coflux::participant
