@@ -1,8 +1,8 @@
 #pragma once
 // Name -> factory maps for everything a scene picks by name (effects, drag laws, fluid models,
 // metrics), in the manner of LAMMPS styles. A style registers itself from its own file with
-// COFLUX_REGISTER, so adding one is one file plus one line in its CMakeLists; the libraries that
-// hold styles are CMake OBJECT libraries so the linker never drops a registration.
+// COFLUX_REGISTER, and the solver libraries take every source under their solver/ folder, so adding
+// one is one file; they are CMake OBJECT libraries so the linker never drops a registration.
 #include <cstdint>
 #include <functional>
 #include <map>
