@@ -27,6 +27,7 @@ struct Schema {
     schema::add_fluid_keys(sections, keys);
     schema::add_dem_keys(sections, keys);
     schema::add_output_keys(sections, keys);
+    schema::add_style_keys(keys);
   }
 };
 const Schema& schema_table() {

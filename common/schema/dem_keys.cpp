@@ -104,29 +104,9 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .gt(0)
               .le(0.99)
               .or_default("0.1"),
-          Key("dem.kernel_width", K::Double,
-              "half-width of the kernel porosity model's hat (default: a particle diameter)")
-              .gt(0)
-              .in("m"),
 
           Key("drag.law", K::String, "drag correlation (name of a drag law)")
               .or_default(R"("paper")"),
-          Key("drag.mn", K::Double, "exponent m*n of the porosity function eps^(-m*n)")
-              .gt(0)
-              .le(10)
-              .or_default("3.0"),
-
-          Key("viscous_damping.rate", K::Double,
-              "c of the viscous_damping effect's force -c m v and torque -c I w, to settle a bed")
-              .gt(0)
-              .or_default("50.0")
-              .in("1/s"),
-
-          Key("virtual_mass.coefficient", K::Double,
-              "C_vm: the added mass is C_vm rho_f V_p (1/2 for a sphere)")
-              .ge(0)
-              .le(10)
-              .or_default("0.5"),
 
           // The model names are checked against the contact-model registry
           // (dem_node/solver/scene_check.cpp).

@@ -107,11 +107,6 @@ void add_fluid_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& ke
               "the profile through the true wall (interpolated)")
               .one_of({"inner", "centred", "smooth", "interpolated"})
               .or_default(R"("inner")"),
-          // smagorinsky: the eddy viscosity (C_s Delta)^2 |S| of large-eddy simulation.
-          Key("fluid.smagorinsky_constant", K::Double, "smagorinsky: the model constant C_s")
-              .gt(0)
-              .le(1)
-              .or_default("0.17"),
       });
   for (const char* face : {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"}) {
     keys.push_back(

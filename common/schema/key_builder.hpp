@@ -51,5 +51,8 @@ void add_run_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
 void add_fluid_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys);
 void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys);
 void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys);
+// Last: the keys the styles declare beside their code (common/scene_keys.hpp), each after the
+// built-in keys of its section.
+void add_style_keys(std::vector<KeySpec>& keys);
 
 }  // namespace coflux::scene::schema

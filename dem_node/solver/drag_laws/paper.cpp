@@ -6,8 +6,15 @@
 #include <numbers>
 
 #include "common/scene.hpp"
+#include "common/scene_keys.hpp"
 #include "dem_node/solver/drag_law.hpp"
 #include "dem_node/solver/drag_laws/single_sphere.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(Key("drag.mn", Kind::Double, "exponent m*n of the porosity function eps^(-m*n)")
+                      .gt(0)
+                      .le(10)
+                      .or_default("3.0"))
 
 namespace coflux::dem {
 namespace {

@@ -11,8 +11,16 @@
 #include <stdexcept>
 
 #include "common/scene.hpp"
+#include "common/scene_keys.hpp"
 #include "common/state_block.hpp"
 #include "dem_node/solver/effect.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(Key("virtual_mass.coefficient", Kind::Double,
+                      "C_vm: the added mass is C_vm rho_f V_p (1/2 for a sphere)")
+                      .ge(0)
+                      .le(10)
+                      .or_default("0.5"))
 
 namespace coflux::dem {
 namespace {

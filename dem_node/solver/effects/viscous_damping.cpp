@@ -5,7 +5,16 @@
 // the normals of its contacts or rolling without slip in its pocket. Explicit, so c h stays far
 // below 2 (the scene check refuses c h above 0.1).
 #include "common/scene.hpp"
+#include "common/scene_keys.hpp"
 #include "dem_node/solver/effect.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(
+    Key("viscous_damping.rate", Kind::Double,
+        "c of the viscous_damping effect's force -c m v and torque -c I w, to settle a bed")
+        .gt(0)
+        .or_default("50.0")
+        .in("1/s"))
 
 namespace coflux::dem {
 namespace {

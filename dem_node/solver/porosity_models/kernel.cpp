@@ -15,8 +15,16 @@
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
+#include "common/scene_keys.hpp"
 #include "dem_node/solver/periodic_box.hpp"
 #include "dem_node/solver/porosity_model.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(
+    Key("dem.kernel_width", Kind::Double,
+        "half-width of the kernel porosity model's hat (default: a particle diameter)")
+        .gt(0)
+        .in("m"))
 
 namespace coflux::dem {
 namespace {

@@ -11,8 +11,16 @@
 #include <cmath>
 
 #include "common/scene.hpp"
+#include "common/scene_keys.hpp"
 #include "common/state_block.hpp"
 #include "fluid_node/solver/models/vans/fluid_effect.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(Key("fluid.smagorinsky_constant", Kind::Double,
+                      "smagorinsky: the model constant C_s")
+                      .gt(0)
+                      .le(1)
+                      .or_default("0.17"))
 
 namespace coflux::fluid::vans {
 namespace {
