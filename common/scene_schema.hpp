@@ -1,6 +1,7 @@
-// The one declarative list of every key a scene file may contain. The loader validates against it,
-// fills defaults from it and builds "did you mean" suggestions from it, and `--help-scene` prints
-// it, so adding a key here is the whole job of adding a key.
+// The one declarative list of every key a scene file may contain: the keys of common/schema/ and
+// those the styles declare beside their code (common/scene_keys.hpp), collected by the build. The
+// loader validates against it, fills defaults from it and builds "did you mean" suggestions from
+// it, and `coflux scene-keys` prints it, so declaring a key is the whole job of adding one.
 #pragma once
 
 #include <optional>

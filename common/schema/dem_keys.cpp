@@ -1,6 +1,7 @@
-// Keys of the particle side (dem_node: particles, integrator, effects, drag, contacts). Names of
-// effects and drag laws are checked against their registries (dem_node/solver/scene_check.cpp), so
-// a new one is registered in its own file and needs no line here.
+// Keys of the particle side that no one style owns (dem_node: particles, integrator, the choice of
+// effects, drag law and contacts). Names of styles are checked against their registries
+// (dem_node/solver/scene_check.cpp), and a style's own keys are declared beside its code
+// (common/scene_keys.hpp), so a new style needs no line here.
 #include "common/schema/key_builder.hpp"
 
 namespace coflux::scene::schema {
@@ -143,26 +144,6 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .ge(0)
               .le(1)
               .or_default("0.0"),
-          Key("contacts.stiffness", K::Double,
-              "normal spring stiffness k_n (linear_spring_dashpot)")
-              .gt(0)
-              .or_default("1.0e4")
-              .in("N/m"),
-          Key("contacts.tangential_stiffness_ratio", K::Double,
-              "k_t / k_n of the tangential spring (linear_spring_dashpot)")
-              .ge(0)
-              .le(10)
-              .or_default("0.2857142857142857"),
-          Key("contacts.youngs_modulus", K::Double,
-              "Young's modulus of particles and walls (hertz_mindlin)")
-              .gt(0)
-              .or_default("1.0e8")
-              .in("Pa"),
-          Key("contacts.poisson_ratio", K::Double,
-              "Poisson ratio of particles and walls (hertz_mindlin)")
-              .ge(0)
-              .le(0.49)
-              .or_default("0.25"),
           Key("contacts.max_impact_speed", K::Double,
               "highest impact speed the DEM step must resolve (the Hertz contact time shrinks with "
               "it)")
@@ -174,29 +155,6 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .gt(0)
               .or_default("2.0e-4")
               .in("m"),
-
-          Key("contacts.nscd_tolerance", K::Double,
-              "nscd: Gauss-Seidel sweeps stop when no impulse changes by more than this times the "
-              "largest")
-              .gt(0)
-              .le(0.1)
-              .or_default("1.0e-6"),
-          Key("contacts.nscd_solver", K::String,
-              "nscd: plain projected Gauss-Seidel sweeps, or the sweeps accelerated as a nonsmooth "
-              "nonlinear conjugate gradient (dem_node/solver/nscd.hpp)")
-              .one_of({"gauss_seidel", "nonsmooth_cg"})
-              .or_default(R"("nonsmooth_cg")"),
-          Key("contacts.nscd_bounce_speed", K::Double,
-              "nscd: an unloaded contact closing slower than this is held shut instead of "
-              "bounced (0: every impact bounces by the restitution)")
-              .ge(0)
-              .or_default("0.0")
-              .in("m/s"),
-          Key("contacts.nscd_max_sweeps", K::Int,
-              "nscd: most Gauss-Seidel sweeps per step (a step that needs more is counted)")
-              .ge(1)
-              .le(1000000)
-              .or_default("1000"),
 
           Key("walls.planes", K::StringList,
               "faces of the domain that are walls (z_hi closes the top)")

@@ -1,5 +1,6 @@
-// Keys of the fluid side (fluid_node and its models). The names in fluid.effects are checked
-// against the fluid-effect registry (fluid_node/solver/scene_check.cpp).
+// Keys of the fluid side that no one style owns (fluid_node and its models). The names in
+// fluid.effects are checked against the fluid-effect registry (fluid_node/solver/scene_check.cpp);
+// an effect's own keys are declared beside its code (common/scene_keys.hpp).
 #include <string>
 
 #include "common/schema/key_builder.hpp"
@@ -32,8 +33,7 @@ void add_fluid_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& ke
               .no_repeats(),
           Key("fluid.vans_model", K::String,
               "Zhou et al. (2010) formulation: A (particles feel the whole grad p) or B "
-              "(hydrostatic part only; "
-              "the paper's drag law)")
+              "(hydrostatic part only; the paper's drag law)")
               .one_of({"A", "B"})
               .or_default(R"("B")"),
           Key("fluid.advection_scheme", K::String, "reconstruction of the advected velocity")
@@ -82,31 +82,6 @@ void add_fluid_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& ke
               .or_default("0.0")
               .in("Pa"),
 
-          // immersed_sphere: a fixed solid sphere by volume penalisation.
-          Key("fluid.sphere_centre", K::Vec3,
-              "immersed_sphere: centre of the fixed sphere (on a slip face: a symmetry plane)")
-              .or_default("[0.0, 0.0, 0.0]")
-              .in("m"),
-          Key("fluid.sphere_diameter", K::Double, "immersed_sphere: diameter of the fixed sphere")
-              .gt(0)
-              .le(10)
-              .or_default("1.0e-3")
-              .in("m"),
-          Key("fluid.sphere_penalty_time", K::Double,
-              "immersed_sphere: relaxation time eta of the fluid inside the sphere (beta = rho / "
-              "eta); its Brinkman layer sqrt(nu eta) must be far thinner than a cell")
-              .gt(0)
-              .le(1.0)
-              .or_default("1.0e-7")
-              .in("s"),
-          Key("fluid.sphere_mask", K::String,
-              "immersed_sphere: which faces the penalty stops: control volume at least half "
-              "inside (inner), centre within R + h/2 (centred), or beta in proportion to the "
-              "covered fraction (smooth); or centre inside, with the fluid faces beside them held "
-              "at "
-              "the profile through the true wall (interpolated)")
-              .one_of({"inner", "centred", "smooth", "interpolated"})
-              .or_default(R"("inner")"),
       });
   for (const char* face : {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"}) {
     keys.push_back(

@@ -6,6 +6,32 @@
 #include <sstream>
 
 #include "common/scene.hpp"
+#include "common/scene_keys.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(
+    Key("contacts.nscd_tolerance", Kind::Double,
+        "nscd: Gauss-Seidel sweeps stop when no impulse changes by more than this times the "
+        "largest")
+        .gt(0)
+        .le(0.1)
+        .or_default("1.0e-6"),
+    Key("contacts.nscd_solver", Kind::String,
+        "nscd: plain projected Gauss-Seidel sweeps, or the sweeps accelerated as a nonsmooth "
+        "nonlinear conjugate gradient (dem_node/solver/nscd.hpp)")
+        .one_of({"gauss_seidel", "nonsmooth_cg"})
+        .or_default(R"("nonsmooth_cg")"),
+    Key("contacts.nscd_bounce_speed", Kind::Double,
+        "nscd: an unloaded contact closing slower than this is held shut instead of "
+        "bounced (0: every impact bounces by the restitution)")
+        .ge(0)
+        .or_default("0.0")
+        .in("m/s"),
+    Key("contacts.nscd_max_sweeps", Kind::Int,
+        "nscd: most Gauss-Seidel sweeps per step (a step that needs more is counted)")
+        .ge(1)
+        .le(1000000)
+        .or_default("1000"))
 
 namespace coflux::dem {
 

@@ -12,7 +12,20 @@
 #include <cmath>
 
 #include "common/scene.hpp"
+#include "common/scene_keys.hpp"
 #include "dem_node/solver/contact_model.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(Key("contacts.youngs_modulus", Kind::Double,
+                      "Young's modulus of particles and walls (hertz_mindlin)")
+                      .gt(0)
+                      .or_default("1.0e8")
+                      .in("Pa"),
+                  Key("contacts.poisson_ratio", Kind::Double,
+                      "Poisson ratio of particles and walls (hertz_mindlin)")
+                      .ge(0)
+                      .le(0.49)
+                      .or_default("0.25"))
 
 namespace coflux::dem {
 namespace {

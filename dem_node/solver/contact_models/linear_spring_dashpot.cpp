@@ -17,7 +17,20 @@
 #include <numbers>
 
 #include "common/scene.hpp"
+#include "common/scene_keys.hpp"
 #include "dem_node/solver/contact_model.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(Key("contacts.stiffness", Kind::Double,
+                      "normal spring stiffness k_n (linear_spring_dashpot)")
+                      .gt(0)
+                      .or_default("1.0e4")
+                      .in("N/m"),
+                  Key("contacts.tangential_stiffness_ratio", Kind::Double,
+                      "k_t / k_n of the tangential spring (linear_spring_dashpot)")
+                      .ge(0)
+                      .le(10)
+                      .or_default("0.2857142857142857"))
 
 namespace coflux::dem {
 namespace {

@@ -33,7 +33,35 @@
 #include <vector>
 
 #include "common/scene.hpp"
+#include "common/scene_keys.hpp"
 #include "fluid_node/solver/models/vans/fluid_effect.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(
+    Key("fluid.sphere_centre", Kind::Vec3,
+        "immersed_sphere: centre of the fixed sphere (on a slip face: a symmetry plane)")
+        .or_default("[0.0, 0.0, 0.0]")
+        .in("m"),
+    Key("fluid.sphere_diameter", Kind::Double, "immersed_sphere: diameter of the fixed sphere")
+        .gt(0)
+        .le(10)
+        .or_default("1.0e-3")
+        .in("m"),
+    Key("fluid.sphere_penalty_time", Kind::Double,
+        "immersed_sphere: relaxation time eta of the fluid inside the sphere (beta = rho / "
+        "eta); its Brinkman layer sqrt(nu eta) must be far thinner than a cell")
+        .gt(0)
+        .le(1.0)
+        .or_default("1.0e-7")
+        .in("s"),
+    Key("fluid.sphere_mask", Kind::String,
+        "immersed_sphere: which faces the penalty stops: control volume at least half "
+        "inside (inner), centre within R + h/2 (centred), or beta in proportion to the "
+        "covered fraction (smooth); or centre inside, with the fluid faces beside them held "
+        "at "
+        "the profile through the true wall (interpolated)")
+        .one_of({"inner", "centred", "smooth", "interpolated"})
+        .or_default(R"("inner")"))
 
 namespace coflux::fluid::vans {
 namespace {
