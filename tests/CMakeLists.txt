@@ -62,3 +62,6 @@ add_subdirectory(bed)
 # The house's floors: which part may include which (docs/architecture.md).
 add_test(NAME Layering.EveryIncludeKeepsToItsFloor
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/layering_test.py ${COFLUX_SOURCE_DIR})
+# The build step that collects the scene keys the styles declare beside their code.
+add_test(NAME Layering.StyleKeysAreCollectedWholeFromCodeNotFromComments
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/collect_scene_keys_test.py)
