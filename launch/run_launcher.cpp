@@ -20,9 +20,9 @@
 #include "common/h5/checkpoint_file.hpp"
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
+#include "launch/default_scene.hpp"
 #include "launch/side_scene_check.hpp"
 #include "runtime/child_process.hpp"
-#include "runtime/default_scene.hpp"
 
 namespace coflux::launch {
 
@@ -153,8 +153,9 @@ std::string default_dds_config() {
   throw std::runtime_error("cyclonedds-loopback.xml not found beside the launcher or in launch/");
 }
 
-int run_scene(const RunRequest& req) {
+int run_scene(const RunRequest& given) {
   const auto t0 = steady_clock::now();
+  RunRequest req = given;  // without a scene file, the default scene becomes a file of the run
   json summary = {{"scene", req.scene_file.empty() ? "<default scene>" : req.scene_file},
                   {"status", "error"},
                   {"error", ""},
@@ -169,12 +170,19 @@ int run_scene(const RunRequest& req) {
   std::string out = req.out_dir;
   try {
     sc = std::make_unique<scene::Scene>(
-        req.scene_file.empty() ? runtime::default_scene(req.overrides)
+        req.scene_file.empty() ? default_scene(req.overrides)
                                : scene::Scene::load_file(req.scene_file, req.overrides));
     summary["scene"] = sc->get_string("scene.name");
     grid_from_scene(*sc);
-    check_scene_with_sides(req, *sc);
     if (out.empty()) out = default_out_dir(sc->get_string("scene.name"));
+    if (req.scene_file.empty()) {
+      // Every process is given its scene: the default one as a file of the run, which also shows
+      // the user what ran.
+      fs::create_directories(out);
+      req.scene_file = (fs::path(out) / "default_scene.toml").string();
+      std::ofstream(req.scene_file) << default_scene_text();
+    }
+    check_scene_with_sides(req, *sc);
   } catch (const std::exception& e) {
     std::cerr << "coflux: " << e.what() << "\n";
     if (!out.empty()) {

@@ -21,7 +21,7 @@ struct StandIn {
 };
 
 struct RunRequest {
-  std::string scene_file;  // empty: the embedded default scene
+  std::string scene_file;  // empty: the default scene (launch/default_scene.hpp)
   std::vector<std::string> overrides;
   std::string out_dir;     // empty: runs/<scene name>-<date>-<time>
   std::string dds_config;  // empty: the loopback configuration beside the launcher

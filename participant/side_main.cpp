@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <iostream>
 
-#include "runtime/default_scene.hpp"
 #include "runtime/node_link.hpp"
 
 namespace coflux::participant {
@@ -12,9 +11,7 @@ namespace {
 int check_scene(const runtime::NodeOptions& opt, const SceneCheck& check) {
   std::vector<std::string> metrics;
   try {
-    const scene::Scene s = opt.scene_file.empty()
-                               ? runtime::default_scene(opt.overrides)
-                               : scene::Scene::load_file(opt.scene_file, opt.overrides);
+    const scene::Scene s = runtime::load_given_scene(opt);
     if (check) metrics = check(s);
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";

@@ -10,8 +10,6 @@
 #include <optional>
 #include <thread>
 
-#include "runtime/default_scene.hpp"
-
 namespace coflux::runtime {
 
 void add_node_options(CLI::App& app, NodeOptions& o, bool allow_scene_from_bus) {
@@ -20,7 +18,8 @@ void add_node_options(CLI::App& app, NodeOptions& o, bool allow_scene_from_bus) 
                  "Run id shared by every process of one run; it is also the DDS partition "
                  "(default: $COFLUX_RUN_ID)")
       ->required(o.run_id.empty());
-  app.add_option("--scene", o.scene_file, "Scene file (TOML); default: the embedded default scene");
+  app.add_option("--scene", o.scene_file,
+                 "Scene file (TOML); required unless the scene comes from the bus");
   app.add_option("--set", o.overrides,
                  "Override a scene key: --set particles.diameter=3e-3 (repeatable)")
       ->take_all();
@@ -63,10 +62,16 @@ void setup_logging(const std::string& process, const std::string& level) {
   spdlog::set_level(spdlog::level::from_str(level));
 }
 
+scene::Scene load_given_scene(const NodeOptions& o) {
+  if (o.scene_file.empty())
+    throw std::runtime_error(
+        "no scene: give --scene FILE (a node may take the coupler's with --scene-from-bus; "
+        "`coflux run` gives every process its scene)");
+  return scene::Scene::load_file(o.scene_file, o.overrides);
+}
+
 scene::Scene obtain_scene(Bus& bus, const NodeOptions& o) {
-  if (!o.scene_from_bus)
-    return o.scene_file.empty() ? runtime::default_scene(o.overrides)
-                                : scene::Scene::load_file(o.scene_file, o.overrides);
+  if (!o.scene_from_bus) return load_given_scene(o);
   Subscriber<Scene> sub(bus);
   std::optional<Scene> got;
   wait_until(bus, std::chrono::milliseconds(int64_t(o.bus_timeout_s * 1000)), [&] {

@@ -14,7 +14,7 @@ using namespace coflux::msgs;  // the runtime speaks the wire's types
 
 struct NodeOptions {
   std::string run_id;
-  std::string scene_file;  // empty: the embedded default scene
+  std::string scene_file;  // required unless scene_from_bus
   std::vector<std::string> overrides;
   bool scene_from_bus = false;
   std::string log_level = "info";
@@ -54,6 +54,8 @@ void tune_allocator_for_large_samples();
 // Sets spdlog's level and a pattern that names the process.
 void setup_logging(const std::string& process, const std::string& level);
 
+// The scene from --scene/--set; throws naming what to give when there is none.
+scene::Scene load_given_scene(const NodeOptions& o);
 // The scene from --scene/--set, or from the coupler's Scene topic with --scene-from-bus.
 scene::Scene obtain_scene(Bus& bus, const NodeOptions& o);
 

@@ -14,7 +14,6 @@ foreach(t scene_load_test scene_canonical_test scene_errors_test)
   target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
   coflux_discover_tests(${t})
 endforeach()
-target_link_libraries(scene_load_test PRIVATE coflux_runtime)  # the default scene
 
 add_executable(column_cells_test column_cells_test.cpp)
 target_link_libraries(column_cells_test PRIVATE coflux_common GTest::gtest_main)

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "common/scene.hpp"
-#include "runtime/default_scene.hpp"
 #include "tests/scene_test_helpers.hpp"
 
 namespace {
@@ -59,19 +58,6 @@ TEST(SettlingSphere, FillsDefaultsAndLeavesOptionalKeysUnset) {
   EXPECT_FALSE(s.has("particles.velocities"));
   const std::string e = error_of([&] { s.get_vec3_list("particles.velocities"); });
   EXPECT_NE(e.find("particles.velocities: not set and has no default"), std::string::npos) << e;
-}
-
-TEST(DefaultScene, EmbeddedDefaultIsTheShippedFile) {
-  const std::string shipped = kSourceDir + "/launch/scenes/fluidized_bed_small.toml";
-  const Scene file = Scene::load_file(shipped);
-  const Scene embedded = coflux::runtime::default_scene();
-  EXPECT_EQ(embedded.source_name(), "<default scene>");
-  EXPECT_EQ(embedded.original_text(), read_file(shipped));
-  EXPECT_EQ(embedded.hash(), file.hash());
-  EXPECT_EQ(embedded.get_string("scene.name"), "fluidized_bed_small");
-  const Scene changed = coflux::runtime::default_scene({"particles.density=7800"});
-  EXPECT_DOUBLE_EQ(changed.get_double("particles.density"), 7800.0);
-  EXPECT_NE(changed.hash(), embedded.hash());
 }
 
 TEST(ShippedScenes, EveryOneLoadsAgainstTheSchema) {

@@ -4,6 +4,11 @@ add_executable(study_units_test study_units_test.cpp)
 target_link_libraries(study_units_test PRIVATE coflux_study GTest::gtest_main)
 coflux_discover_tests(study_units_test)
 
+add_executable(default_scene_test default_scene_test.cpp)
+target_link_libraries(default_scene_test PRIVATE coflux_default_scene GTest::gtest_main)
+target_compile_definitions(default_scene_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
+coflux_discover_tests(default_scene_test)
+
 # Real runs over DDS on loopback, then the tools on their output.
 foreach(t plot_test study_test side_tools_test)
   add_executable(${t} ${t}.cpp)
