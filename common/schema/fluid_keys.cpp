@@ -36,38 +36,6 @@ void add_fluid_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& ke
               "(hydrostatic part only; the paper's drag law)")
               .one_of({"A", "B"})
               .or_default(R"("B")"),
-          Key("fluid.advection_scheme", K::String, "reconstruction of the advected velocity")
-              .one_of({"upwind", "van_leer"})
-              .or_default(R"("van_leer")"),
-          Key("fluid.cfl", K::Double,
-              "bound on the explicit advective plus viscous number of one substep")
-              .gt(0)
-              .le(1)
-              .or_default("0.5"),
-          // Implicit: backward Euler for the viscous term (Jacobi sweeps with the exact diagonal),
-          // so the substep is bound by advection alone; for resolved flows at low Re, whose
-          // explicit step is the viscous limit h^2 / (12 nu). Not with particles or a column.
-          Key("fluid.viscous_scheme", K::String,
-              "time stepping of the viscous term: explicit, or implicit (backward Euler; resolved "
-              "flows without particles or column)")
-              .one_of({"explicit", "implicit"})
-              .or_default(R"("explicit")"),
-          Key("fluid.pressure_solver", K::String,
-              "pressure Poisson solver (a registered name: cg, cg_jacobi, multigrid; checked by "
-              "fluid_node)")
-              .or_default(R"("cg")"),
-          Key("fluid.pressure_tolerance", K::Double,
-              "relative residual at which the pressure solve stops")
-              .gt(0)
-              .le(1e-2)
-              .or_default("1e-10"),
-          Key("fluid.pressure_max_iterations", K::Int, "iteration cap of the pressure solve")
-              .ge(1)
-              .or_default("10000"),
-          Key("fluid.body_force", K::Vec3,
-              "uniform driving force density (a mean pressure gradient for periodic channels)")
-              .or_default("[0.0, 0.0, 0.0]")
-              .in("N/m^3"),
           Key("fluid.inlet_velocity", K::Double,
               "superficial velocity into the domain through every inlet face")
               .ge(0)
@@ -78,9 +46,6 @@ void add_fluid_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& ke
               "outside); replaces "
               "fluid.inlet_velocity")
               .in("s, m/s"),
-          Key("fluid.outlet_pressure", K::Double, "pressure at every outlet face")
-              .or_default("0.0")
-              .in("Pa"),
 
       });
   for (const char* face : {"x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"}) {

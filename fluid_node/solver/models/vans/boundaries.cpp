@@ -3,6 +3,12 @@
 #include <algorithm>
 
 #include "common/scene.hpp"
+#include "common/scene_keys.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(Key("fluid.outlet_pressure", Kind::Double, "pressure at every outlet face")
+                      .or_default("0.0")
+                      .in("Pa"))
 
 namespace coflux::fluid::vans {
 

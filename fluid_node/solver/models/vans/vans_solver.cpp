@@ -10,8 +10,21 @@
 
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
+#include "common/scene_keys.hpp"
 #include "fluid_node/solver/models/vans/implicit_viscosity.hpp"
 #include "fluid_node/solver/models/vans/vans_scene_check.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(
+    Key("fluid.cfl", Kind::Double,
+        "bound on the explicit advective plus viscous number of one substep")
+        .gt(0)
+        .le(1)
+        .or_default("0.5"),
+    Key("fluid.body_force", Kind::Vec3,
+        "uniform driving force density (a mean pressure gradient for periodic channels)")
+        .or_default("[0.0, 0.0, 0.0]")
+        .in("N/m^3"))
 
 namespace coflux::fluid::vans {
 

@@ -11,7 +11,14 @@
 #include <cmath>
 
 #include "common/scene.hpp"
+#include "common/scene_keys.hpp"
 #include "fluid_node/solver/models/vans/fluid_effect.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp).
+COFLUX_SCENE_KEYS(Key("fluid.advection_scheme", Kind::String,
+                      "reconstruction of the advected velocity")
+                      .one_of({"upwind", "van_leer"})
+                      .or_default(R"("van_leer")"))
 
 namespace coflux::fluid::vans {
 namespace {

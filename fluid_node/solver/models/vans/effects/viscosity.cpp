@@ -6,7 +6,18 @@
 // second difference at the faces' own distances); wall ghosts give second order at walls.
 // Next to a column mask the ghost is linear through the true wall position.
 #include "common/scene.hpp"
+#include "common/scene_keys.hpp"
 #include "fluid_node/solver/models/vans/fluid_effect.hpp"
+
+// The scene keys this style reads (common/scene_keys.hpp). Implicit: backward Euler for the
+// viscous term (Jacobi sweeps with the exact diagonal), so the substep is bound by advection
+// alone; for resolved flows at low Re, whose explicit step is the viscous limit h^2 / (12 nu).
+COFLUX_SCENE_KEYS(
+    Key("fluid.viscous_scheme", Kind::String,
+        "time stepping of the viscous term: explicit, or implicit (backward Euler; resolved "
+        "flows without particles or column)")
+        .one_of({"explicit", "implicit"})
+        .or_default(R"("explicit")"))
 
 namespace coflux::fluid::vans {
 namespace {
