@@ -5,7 +5,7 @@
 namespace coflux {
 
 bool particles_take_whole_pressure_gradient(const scene::Scene& s) {
-  return !(s.get_string("fluid.model") == "vans" && s.get_string("fluid.vans_model") == "B");
+  return s.get_string("fluid.vans_model") == "A";
 }
 
 ExchangedFields exchanged_fields(const scene::Scene& s) {

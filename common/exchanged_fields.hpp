@@ -15,8 +15,9 @@ struct ExchangedFields {
   bool implicit_drag = true;      // ParticleFields.solid_velocity and .beta
 };
 
-// Whether the particles feel the fluid's whole pressure gradient (fluid.vans_model A, or a fluid
-// model that imposes one) rather than only its hydrostatic part (vans model B: buoyancy).
+// Whether the particles feel the fluid's whole pressure gradient (fluid.vans_model A) rather than
+// only its hydrostatic part (B: buoyancy). The formulation is the coupling's, whatever fluid model
+// solves the flow: a reservoir's gradient is hydrostatic, so under either it gives the buoyancy.
 bool particles_take_whole_pressure_gradient(const scene::Scene& s);
 
 ExchangedFields exchanged_fields(const scene::Scene& s);

@@ -43,8 +43,10 @@ TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
   const std::string out = fresh_dir("record");
   constexpr uint64_t kSteps = 200;  // 0.2 s at 1 ms: the bead is still accelerating
   constexpr double kDt = 1e-3;
-  const auto r =
-      run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.2"}, out);
+  // Formulation A: the bead reads the whole pressure gradient, so the fluid sends it too.
+  const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.2",
+                      "--set", "fluid.vans_model=\"A\""},
+                     out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(std::filesystem::exists(out + "/run.h5"));
   const File f = File::open_read(out + "/run.h5");
@@ -256,7 +258,8 @@ TEST(Record, KilledCouplerLeavesAFileReadableUpToItsLastCompleteStep) {
   // Long enough (30,000 steps) that the kill lands mid-run; water rising at 0.25 m/s, just below
   // v_t, keeps the bead in the tank all that time.
   auto p = start_run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=30",
-                      "--set", "fluid.velocity=[0.0, 0.0, 0.25]"},
+                      "--set", "fluid.velocity=[0.0, 0.0, 0.25]", "--set",
+                      "fluid.vans_model=\"A\""},  // the gradient is exchanged and recorded too
                      out);
   const auto t0 = std::chrono::steady_clock::now();
   while (!std::filesystem::exists(out + "/processes.json") &&

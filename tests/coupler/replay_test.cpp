@@ -49,13 +49,15 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-// One recording for the whole suite: 300 steps of the settling sphere.
+// One recording for the whole suite: 300 steps of the settling sphere, in formulation A so that
+// the bead reads the pressure gradient and the fluid sends and records it.
 class ReplayTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(fresh_dir("replay-source"));
-    const auto r =
-        run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.3"}, *dir_);
+    const auto r = run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.3",
+                        "--set", "fluid.vans_model=\"A\""},
+                       *dir_);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     terminal_ = r.summary["metrics"]["terminal_velocity"].get<double>();
   }

@@ -43,7 +43,7 @@ TEST(ExchangedFields, EveryEffectThatReadsThePressureGradientGetsIt) {
             << ", but the exchange leaves it out";
       }
   EXPECT_GE(built, 8) << "too few effects built to mean anything";
-  EXPECT_GE(reading, 3) << "pressure_gradient under model A and the reservoir read it";
+  EXPECT_GE(reading, 2) << "pressure_gradient under model A reads it, with either fluid";
 }
 
 TEST(ExchangedFields, ModelBLeavesTheGradientOutAndOnlySemiImplicitCarriesTheImplicitDrag) {

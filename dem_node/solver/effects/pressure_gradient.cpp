@@ -6,7 +6,7 @@
 //   model B: only the hydrostatic part, -V_p rho_f g: buoyancy. The drag law then carries the rest,
 //            as the paper's law and Di Felice's were fitted (a homogeneous bed at rest balances
 //            drag against the buoyant weight, docs/reference.md's 1-D balance).
-// Other fluid models publish the gradient they impose, and the particles take all of it.
+// A reservoir's gradient is hydrostatic: under either formulation its particles feel buoyancy.
 #include "common/exchanged_fields.hpp"
 #include "common/scene.hpp"
 #include "dem_node/solver/effect.hpp"
