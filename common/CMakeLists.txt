@@ -9,7 +9,8 @@ get_filename_component(COFLUX_REPO_DIR ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(COFLUX_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
 file(GLOB_RECURSE COFLUX_STYLE_SOURCES CONFIGURE_DEPENDS
-     ${COFLUX_REPO_DIR}/fluid_node/solver/*.cpp ${COFLUX_REPO_DIR}/dem_node/solver/*.cpp)
+     ${COFLUX_REPO_DIR}/fluid_node/solver/*.cpp ${COFLUX_REPO_DIR}/dem_node/solver/*.cpp
+     ${COFLUX_REPO_DIR}/liggghts_node/solver/*.cpp)
 set(COFLUX_STYLE_KEYS ${COFLUX_GENERATED_DIR}/common/style_scene_keys.inc)
 add_custom_command(
   OUTPUT ${COFLUX_STYLE_KEYS}

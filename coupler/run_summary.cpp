@@ -63,6 +63,8 @@ nlohmann::json RunSummary::to_json() const {
     j["counters"][side] = rep.value("counters", nlohmann::json::object());
     j["solver_s"][side] = rep.value("solver_s", 0.0);
     if (rep.contains("timing")) j["timing"][side] = rep["timing"];
+    // Which code ran the side, on how many processes or threads (docs/liggghts.md).
+    if (rep.contains("engine")) j["engine"][side] = rep["engine"];
   }
   j["metrics"] = metrics;
   j["effects"] = effects;

@@ -46,6 +46,10 @@ int main(int argc, char** argv) {
   r->add_option("--dem-program", dem_program, "The same for dem_node's place")
       ->check(CLI::ExistingFile)
       ->excludes(fp);
+  r->add_option("--dem-ranks", run.dem_ranks,
+                "MPI ranks of the particle side when LIGGGHTS moves the beads (dem.engine = "
+                "\"liggghts\"; started under mpirun)")
+      ->check(CLI::Range(1, 1024));
   std::string resume_dir;
   r->add_option("--resume", resume_dir,
                 "Continue the run in this folder from its latest complete checkpoint (same folder; "

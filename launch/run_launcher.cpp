@@ -89,6 +89,38 @@ bool render_progress(const std::string& line, bool tty) {
   return true;
 }
 
+// liggghts_node's command line: its LIGGGHTS log in the run folder, and with several ranks under
+// mpirun, which keeps its own traffic on this host (shared memory, the loopback for its daemons)
+// and leaves the cores unbound so the fluid shares them.
+std::vector<std::string> liggghts_argv(std::vector<std::string> node, const std::string& out,
+                                       int ranks) {
+  node.insert(node.end(), {"--liggghts-log", fs::absolute(fs::path(out) / "liggghts.log")});
+  if (ranks <= 1) return node;
+  std::string mpirun;
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "/usr/bin");
+  for (std::string d; std::getline(dirs, d, ':') && mpirun.empty();)
+    if (!d.empty() && ::access((fs::path(d) / "mpirun").c_str(), X_OK) == 0)
+      mpirun = (fs::path(d) / "mpirun").string();
+  if (mpirun.empty())
+    throw std::runtime_error("--dem-ranks needs mpirun (Debian openmpi-bin; launch/setup.sh)");
+  std::vector<std::string> a{mpirun,
+                             "-np",
+                             std::to_string(ranks),
+                             "--bind-to",
+                             "none",
+                             "--oversubscribe",
+                             "--mca",
+                             "btl",
+                             "self,vader",
+                             "--mca",
+                             "oob_tcp_if_include",
+                             "lo"};
+  if (::geteuid() == 0) a.push_back("--allow-run-as-root");
+  a.insert(a.end(), node.begin(), node.end());
+  return a;
+}
+
 }  // namespace
 
 int resume_run(const std::string& run_dir, RunRequest req) {
@@ -192,6 +224,12 @@ int run_scene(const RunRequest& given) {
     }
     return 2;
   }
+  const std::string particle_side = particle_program(*sc);
+  if (req.dem_ranks > 1 && particle_side != "liggghts_node") {
+    std::cerr << "coflux: --dem-ranks is for dem.engine = \"liggghts\" (dem_node takes its "
+                 "threads from OMP_NUM_THREADS)\n";
+    return 2;
+  }
   fs::create_directories(out);
   const std::string run_id = fresh_run_id();
   const std::string dds = req.dds_config.empty() ? default_dds_config() : req.dds_config;
@@ -255,6 +293,9 @@ int run_scene(const RunRequest& given) {
   for (runtime::SpawnOptions* o : {&fopt, &dopt})
     o->env["COFLUX_COUPLER_PID"] = std::to_string(coupler.pid());
   auto node_argv = [&](const std::string& node, runtime::SpawnOptions& o) {
+    if ((!req.stand_in || req.stand_in->node != node) && node == "dem_node" &&
+        particle_side == "liggghts_node")
+      return liggghts_argv(argv_of(particle_side, checkpoint_args), out, req.dem_ranks);
     if (!req.stand_in || req.stand_in->node != node) return argv_of(node, checkpoint_args);
     o.stdout_file = out + "/" + fs::path(req.stand_in->program).filename().string() + ".log";
     if (req.stand_in->as_node) return argv_of(req.stand_in->program, checkpoint_args);

@@ -32,6 +32,8 @@ struct RunRequest {
   // A checkpoint folder (RUN_DIR/checkpoints/step_<K>) every process starts from; set by
   // resume_run.
   std::string resume_step_dir;
+  // MPI ranks of the particle side when LIGGGHTS moves the beads (mpirun -np; docs/liggghts.md).
+  int dem_ranks = 1;
 };
 
 // Returns the launcher's exit code: 0 when the run finished with status ok.

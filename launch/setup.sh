@@ -11,6 +11,7 @@ packages=(
   googletest libgtest-dev libbenchmark-dev
   python3 python3-matplotlib python3-h5py python3-numpy
   iproute2
+  liggghts libliggghts-dev libopenmpi-dev openmpi-bin
 )
 
 missing=()

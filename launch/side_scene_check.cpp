@@ -64,7 +64,8 @@ void check_scene_with_sides(const RunRequest& req, const scene::Scene& s) {
   std::vector<SideCheck> checks;
   for (const char* node : {"fluid_node", "dem_node"}) {
     if (req.stand_in && req.stand_in->node == node) continue;
-    std::vector<std::string> argv{(fs::path(req.bin_dir) / node).string()};
+    const std::string program = std::string(node) == "dem_node" ? particle_program(s) : node;
+    std::vector<std::string> argv{(fs::path(req.bin_dir) / program).string()};
     argv.insert(argv.end(), scene_args.begin(), scene_args.end());
     checks.push_back({node, std::make_unique<runtime::ChildProcess>(argv, opt), ""});
   }
@@ -101,6 +102,10 @@ std::map<std::string, std::string> registered_styles(const std::string& bin_dir)
     }
   }
   return out;
+}
+
+std::string particle_program(const scene::Scene& s) {
+  return s.get_string("dem.engine") == "liggghts" ? "liggghts_node" : "dem_node";
 }
 
 }  // namespace coflux::launch

@@ -21,4 +21,8 @@ void check_scene_with_sides(const RunRequest& req, const scene::Scene& s);
 // that cannot be asked is left out.
 std::map<std::string, std::string> registered_styles(const std::string& bin_dir);
 
+// The program of the scene's particle side: dem_node, or liggghts_node for dem.engine = "liggghts"
+// (docs/liggghts.md).
+std::string particle_program(const scene::Scene& s);
+
 }  // namespace coflux::launch

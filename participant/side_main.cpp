@@ -26,7 +26,8 @@ int check_scene(const runtime::NodeOptions& opt, const SceneCheck& check) {
 }  // namespace
 
 int side_main(int argc, char** argv, const char* name, const char* description, msgs::Role role,
-              const SideBody& body, const SceneCheck& check, const StyleList& styles) {
+              const SideBody& body, const SceneCheck& check, const StyleList& styles,
+              const ExtraOptions& extra) {
   CLI::App app{description};
   runtime::NodeOptions opt;
   runtime::add_node_options(app, opt, true);
@@ -41,6 +42,7 @@ int side_main(int argc, char** argv, const char* name, const char* description, 
                "Print the styles this side has registered, per scene key that names them, as JSON, "
                "and exit");
   app.get_option("--run-id")->required(false);
+  if (extra) extra(app);
   CLI11_PARSE(app, argc, argv);
   if (list_styles) {
     std::string out;

@@ -33,7 +33,11 @@ using SceneCheck = std::function<std::vector<std::string>(const scene::Scene&)>;
 // laws): `--list-styles` prints them as JSON, and `coflux scene-keys` shows them by their keys.
 using StyleList = std::function<std::map<std::string, std::vector<std::string>>()>;
 
+// Options of the side's own beyond those every side takes (liggghts_node's --liggghts-log).
+using ExtraOptions = std::function<void(CLI::App&)>;
+
 int side_main(int argc, char** argv, const char* name, const char* description, msgs::Role role,
-              const SideBody& body, const SceneCheck& check = {}, const StyleList& styles = {});
+              const SideBody& body, const SceneCheck& check = {}, const StyleList& styles = {},
+              const ExtraOptions& extra = {});
 
 }  // namespace coflux::participant

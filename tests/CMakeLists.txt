@@ -57,6 +57,7 @@ add_subdirectory(fluid)
 add_subdirectory(coupler)
 add_subdirectory(launch)
 add_subdirectory(bed)
+add_subdirectory(liggghts)
 
 # The house's floors: which part may include which (docs/architecture.md).
 add_test(NAME Layering.EveryIncludeKeepsToItsFloor

@@ -86,6 +86,12 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               "hold every particle where it starts: the fluid forces are computed and exchanged, "
               "nothing moves (a packed bed held by its support)")
               .or_default("false"),
+          // The launcher starts the particle side this names (docs/liggghts.md).
+          Key("dem.engine", K::String,
+              "the DEM code that moves the particles: coflux (dem_node) or liggghts "
+              "(liggghts_node)")
+              .one_of({"coflux", "liggghts"})
+              .or_default(R"("coflux")"),
           Key("dem.substeps", K::Int, "DEM steps per coupling interval")
               .ge(1)
               .le(100000)

@@ -22,6 +22,10 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, runtime::CheckpointO
       solver_(scene, grid_),
       checkpoints_(std::move(checkpoints)),
       participant_(bus, scene, {checkpoints_.dir, /*snapshots=*/true}) {
+  if (scene.get_string("dem.engine") != "coflux")
+    scene.fail("dem.engine", "this scene's particles are moved by " +
+                                 scene.get_string("dem.engine") +
+                                 ": its particle side is liggghts_node, not dem_node");
   if (solver_.reads_pressure_gradient() && !participant_.exchanged().pressure_gradient)
     throw std::logic_error(
         "dem_node: an active effect reads the fluid's pressure gradient, which this scene's "
@@ -204,6 +208,7 @@ void DemNode::run() {
   post_record_copies();
   auto report = solver_.report();
   report["solver_s"] = timing_.solver_s;
+  report["engine"] = {{"name", "coflux"}, {"threads", omp_get_max_threads()}};
   report["timing"] = {{"couple_s", timing_.couple_s},
                       {"advance_s", timing_.advance_s},
                       {"prepare_s", timing_.prepare_s},

@@ -117,7 +117,10 @@ auto particle_arrays(P& p) {
 }  // namespace
 
 void DemSolver::save_state(StateBlock& s) const {
-  for (const auto& [name, v] : particle_arrays(p_)) s.put(std::string("particles.") + name, *v);
+  // The whole bed when this solver holds a part of it (set_whole_bed): a resumed run's parts are
+  // the other integrator's to hand over again.
+  for (const auto& [name, v] : particle_arrays(whole_ ? *whole_ : p_))
+    s.put(std::string("particles.") + name, *v);
   s.put_real("solver.time", t_);
   s.put_count("solver.removed", removed_);
   s.put_real("solver.removed_volume", removed_volume_);

@@ -20,7 +20,9 @@
 
 namespace coflux::dem {
 
-DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed_(s) {
+DemSolver::DemSolver(const scene::Scene& s, const Grid& grid, Integrator integrator)
+    : integrator_(integrator), grid_(grid), bed_(s) {
+  const bool own = integrator == Integrator::own;
   check_scene_names(s);
   const double d_scene = s.get_double("particles.diameter");
   const double rho = s.get_double("particles.density");
@@ -70,7 +72,9 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
   metrics_ = s.get_strings("output.metrics");
 
   for (const auto& name : s.get_strings("dem.effects")) {
-    effects_.push_back(EffectRegistry::instance().make(name, s));
+    auto made = EffectRegistry::instance().make(name, s);
+    if (!own && made->hooks() != kFluidForce) continue;  // the other integrator's
+    effects_.push_back(std::move(made));
     Effect* e = effects_.back().get();
     if (e->hooks() & kFluidForce) fluid_force_effects_.push_back(e);
     if (e->hooks() & kBodyForce) body_force_effects_.push_back(e);
@@ -79,7 +83,9 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
   }
   // Contacts are asked for by contacts.model, not listed in dem.effects: one key says which model.
   const std::string contact_model = s.get_string("contacts.model");
-  if (contact_model == "nscd") {
+  if (!own) {
+    // the other code's contacts
+  } else if (contact_model == "nscd") {
     auto c = std::make_unique<Nscd>(s, grid_);
     nscd_ = c.get();
     impulse_effects_.push_back(nscd_);
@@ -92,7 +98,7 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
     effects_.push_back(std::move(c));
     needs_ |= contacts_->needs();
   }
-  spins_ = contact_model != "none";
+  spins_ = own && contact_model != "none";
 
   // A particle may leave only through an open face of the fluid that no DEM wall closes; through
   // any other it is an error (require_inside).
@@ -100,7 +106,7 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid) : grid_(grid), bed
   for (int f = 0; f < 6; ++f) {
     const std::string face = std::string(1, char('x' + f / 2)) + (f % 2 ? "_hi" : "_lo");
     const std::string key = "fluid.boundary_" + face;
-    outlet_face_[size_t(f)] = s.has(key) && s.get_string(key) == "outlet" &&
+    outlet_face_[size_t(f)] = own && s.has(key) && s.get_string(key) == "outlet" &&
                               std::find(planes.begin(), planes.end(), face) == planes.end();
   }
   initial_count_ = p_.size();
@@ -280,25 +286,51 @@ Eigen::Vector3d DemSolver::advance(double dt) {
   return impulse;
 }
 
-double DemSolver::kinetic_energy() const {
+namespace {
+double kinetic_energy_of(const Particles& p) {
   double k = 0;
-  const size_t n = p_.size();
+  const size_t n = p.size();
   for (size_t i = 0; i < n; ++i)
-    k += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]) +
-         0.5 * p_.inertia[i] * (p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i]);
+    k += 0.5 * p.mass[i] * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]) +
+         0.5 * p.inertia[i] * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]);
   return k;
+}
+}  // namespace
+
+double DemSolver::kinetic_energy() const { return kinetic_energy_of(whole_ ? *whole_ : p_); }
+
+Particles& DemSolver::external_particles(size_t n) {
+  if (integrator_ != Integrator::external)
+    throw std::logic_error("DemSolver::external_particles: this solver integrates its own");
+  if (p_.size() != n) {
+    p_.resize(n);
+    size_particle_arrays();
+  }
+  prepared_ = false;
+  coupled_ = false;
+  return p_;
+}
+
+void DemSolver::moved_externally(double dt, int substeps) {
+  t_ += dt;
+  ++intervals_;
+  substeps_done_ += uint64_t(substeps);
+  bed_.sample(t_, whole_ ? *whole_ : p_);
+  coupled_ = false;
+  prepared_ = false;
 }
 
 nlohmann::json DemSolver::report() const {
   nlohmann::json r;
-  const size_t n = p_.size();
+  const Particles& bed = whole_ ? *whole_ : p_;  // the bed the figures are of
+  const size_t n = bed.size();
   auto& m = r["metrics"] = nlohmann::json::object();
   for (const auto& name : metrics_) {
     if (name == "terminal_velocity") {
       // Mean particle speed at the end of the run: for a settled-out single sphere, v_t.
       double s = 0;
       for (size_t i = 0; i < n; ++i)
-        s += std::sqrt(p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i]);
+        s += std::sqrt(bed.vx[i] * bed.vx[i] + bed.vy[i] * bed.vy[i] + bed.vz[i] * bed.vz[i]);
       m[name] = n ? s / double(n) : 0.0;
     } else if (name == "particle_count") {
       m[name] = n;

@@ -10,6 +10,7 @@
 // fluid_coupling.cpp; advance() and the rest in dem_solver.cpp.
 #include <Eigen/Core>
 #include <array>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -59,9 +60,15 @@ struct CellSums {
   double solid_volume = 0.0;
 };
 
+// Who moves the particles: this solver (advance()), or another DEM code that hands them over every
+// interval (liggghts_node, docs/liggghts.md). With an external integrator only the effects that are
+// fluid forces are built here; contacts, walls and body forces are the other code's, and the
+// particles are whatever external_particles() was last given.
+enum class Integrator { own, external };
+
 class DemSolver {
  public:
-  DemSolver(const scene::Scene& scene, const Grid& grid);
+  DemSolver(const scene::Scene& scene, const Grid& grid, Integrator integrator = Integrator::own);
   ~DemSolver();
 
   // The half of couple() that needs no fluid: particles removed at the outlets, the coupling
@@ -83,6 +90,22 @@ class DemSolver {
   const CellSums& refresh_fluid_forces(const FluidView& fluid);
   // Returns the impulse (N s) the fluid forces delivered to the particles over dt.
   Eigen::Vector3d advance(double dt);
+  // Integrator::external. The particles as the other code holds them now (n of them, in its
+  // order): the caller fills every array of the returned set before the next prepare_coupling().
+  Particles& external_particles(size_t n);
+  // The other code moved them over dt in `substeps` steps: time, counters and the bed's figures
+  // (sampled on set_whole_bed()'s particles when given, else on this solver's).
+  void moved_externally(double dt, int substeps);
+  // The whole bed when this solver holds only a part of it (one MPI rank's particles): the
+  // figures of merit are of these. The caller keeps them alive and current.
+  void set_whole_bed(const Particles* whole) { whole_ = whole; }
+  // Sums the per-cell solid volumes (and solid-velocity numerators, and the total solid volume,
+  // packed in one array) over every part of the bed before the porosity is taken from them: an
+  // MPI all-reduce when each rank holds its own particles. Unset: this solver holds the bed.
+  using CellReduction = std::function<void(std::vector<double>&)>;
+  void set_cell_reduction(CellReduction r) { reduce_cells_ = std::move(r); }
+  // Each particle's fluid force from the last couple() or refresh_fluid_forces(), N.
+  const Forces& fluid_forces() const { return fluid_force_; }
   // Of the last advance()'s impulse, the added mass's share (N s), whose reaction reaches the fluid
   // only with the next exchange.
   const Eigen::Vector3d& deferred_impulse() const { return deferred_; }
@@ -149,6 +172,10 @@ class DemSolver {
   void fluid_forces_and_sums();
 
   int exchange_threads_ = 1;
+  Integrator integrator_ = Integrator::own;
+  const Particles* whole_ = nullptr;  // set_whole_bed()
+  CellReduction reduce_cells_;
+  std::vector<double> reduce_buffer_;
   std::vector<double> cell_vorticity_;  // curl u_f per cell, when an effect needs it
   std::vector<double> thread_sums_;     // per exchange thread: force_on_fluid (3 per cell), beta
   bool implicit_drag_sums_ = true;      // sums_ carries solid_velocity and beta

@@ -102,6 +102,18 @@ void DemSolver::prepare_coupling() {
   }
   // Every cell a weight names, zero weights too (the fluid's value there is still read).
   cells_read_ = {lo, hi};
+  if (reduce_cells_) {  // the other parts of the bed (set_cell_reduction)
+    auto& b = reduce_buffer_;
+    b.assign(solid.begin(), solid.end());
+    if (implicit_drag_sums_)
+      b.insert(b.end(), sums_.solid_velocity.begin(), sums_.solid_velocity.end());
+    b.push_back(sums_.solid_volume);
+    reduce_cells_(b);
+    std::copy(b.begin(), b.begin() + long(nc), solid.begin());
+    if (implicit_drag_sums_)
+      std::copy(b.begin() + long(nc), b.begin() + long(4 * nc), sums_.solid_velocity.begin());
+    sums_.solid_volume = b.back();
+  }
 
   porosity_clamps_last_ = 0;
   for (size_t c = 0; c < nc; ++c) {

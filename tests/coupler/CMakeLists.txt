@@ -32,7 +32,7 @@ foreach(t record_test replay_test schemes_test faults_test scene_from_bus_test n
   target_link_libraries(${t} PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
                                           COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-  add_dependencies(${t} coflux coupler fluid_node dem_node replay_node bus_injector)
+  add_dependencies(${t} coflux coupler fluid_node dem_node liggghts_node replay_node bus_injector)
   # The fault tests time how soon a stopped or killed node is noticed; they run alone, so that a
   # neighbouring test cannot starve the very processes whose lease they time.
   set(serial FALSE)

@@ -1,4 +1,5 @@
-// Three hosts in one machine: the coupler, fluid_node and dem_node each in a network namespace of
+// Three hosts in one machine: the coupler, fluid_node and the particle side (dem_node, or
+// liggghts_node on two MPI ranks) each in a network namespace of
 // its own, joined by veth pairs to a bridge in a fourth namespace, with addresses 10.200.0.1-3
 // that exist only inside those namespaces. Each process gets a DDS configuration naming its own
 // interface and the other two addresses as peers: the run must give the same result, bit for bit,
@@ -83,23 +84,41 @@ std::string dds_config(const std::string& dir, char role, const std::string& ifa
   return path;
 }
 
-TEST(NetworkNamespaces, ThreeHostRunEqualsTheSingleHostRun) {
+// The particle side of a three-host run: its program, the launcher's arguments that choose it for
+// the single-host reference, and how it is started in its namespace.
+struct ParticleSide {
+  const char* name;
+  std::vector<std::string> run_args;  // for `coflux run`
+  std::vector<std::string> scene_sets;
+  bool mpi = false;  // under mpirun -np 2, as `coflux run --dem-ranks 2` starts it
+};
+
+void PrintTo(const ParticleSide& p, std::ostream* os) { *os << p.name; }
+
+class NetworkNamespaces : public ::testing::TestWithParam<ParticleSide> {};
+
+TEST_P(NetworkNamespaces, ThreeHostRunEqualsTheSingleHostRun) {
   if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root (ip netns add)";
   if (ip_path().empty() || sh("ip -V") != 0) GTEST_SKIP() << "the ip command (iproute2) is missing";
   Namespaces spaces;
   if (!spaces.build()) GTEST_SKIP() << "this machine refuses the namespaces: " << spaces.error;
+  const ParticleSide side = GetParam();
 
-  const std::vector<std::string> scene_args{"--scene", source("launch/scenes/settling_sphere.toml"),
-                                            "--set", "scene.duration=0.5"};
-  const std::string local = fresh_dir("netns-local");
-  const auto reference =
-      run({source("launch/scenes/settling_sphere.toml"), "--set", "scene.duration=0.5"}, local);
+  std::vector<std::string> scene_args{"--scene", source("launch/scenes/settling_sphere.toml"),
+                                      "--set", "scene.duration=0.5"};
+  for (const auto& set : side.scene_sets) scene_args.insert(scene_args.end(), {"--set", set});
+  const std::string local = fresh_dir(std::string("netns-local-") + side.name);
+  std::vector<std::string> local_args{source("launch/scenes/settling_sphere.toml"), "--set",
+                                      "scene.duration=0.5"};
+  local_args.insert(local_args.end(), side.run_args.begin(), side.run_args.end());
+  const auto reference = run(local_args, local);
   ASSERT_EQ(reference.exit_code, 0) << reference.output;
 
-  const std::string out = fresh_dir("netns");
+  const std::string out = fresh_dir(std::string("netns-") + side.name);
   const std::string run_id =
       "netns-" + std::to_string(::getpid()) + "-" + std::to_string(std::random_device{}());
-  auto start = [&](char role, const std::string& prog, int self, std::vector<std::string> extra) {
+  auto start = [&](char role, const std::string& prog, int self, std::vector<std::string> extra,
+                   std::vector<std::string> wrapper = {}) {
     std::vector<int> peers;
     for (int p : {1, 2, 3})
       if (p != self) peers.push_back(p);
@@ -107,22 +126,44 @@ TEST(NetworkNamespaces, ThreeHostRunEqualsTheSingleHostRun) {
     o.env["CYCLONEDDS_URI"] = "file://" + dds_config(out, role, std::string("n") + role, peers);
     o.stdout_file = out + "/" + prog + ".log";
     o.stderr_file = "=stdout";
-    std::vector<std::string> argv{ip_path(), "netns",    "exec", spaces.ns(role),
-                                  bin(prog), "--run-id", run_id};
+    std::vector<std::string> argv{ip_path(), "netns", "exec", spaces.ns(role)};
+    argv.insert(argv.end(), wrapper.begin(), wrapper.end());
+    argv.insert(argv.end(), {bin(prog), "--run-id", run_id});
     argv.insert(argv.end(), scene_args.begin(), scene_args.end());
     argv.insert(argv.end(), extra.begin(), extra.end());
     return std::make_unique<runtime::ChildProcess>(argv, o);
   };
   auto coupler = start('c', "coupler", 1, {"--out", out});
   auto fluid = start('f', "fluid_node", 2, {});
-  auto dem = start('d', "dem_node", 3, {});
+  // The LIGGGHTS side's two ranks share their namespace's host: shared memory between them, its
+  // loopback for mpirun's daemons; only rank 0 speaks DDS, over the namespace's own interface.
+  std::vector<std::string> mpirun;
+  if (side.mpi)
+    mpirun = {"/usr/bin/mpirun",
+              "-np",
+              "2",
+              "--bind-to",
+              "none",
+              "--oversubscribe",
+              "--mca",
+              "btl",
+              "self,vader",
+              "--mca",
+              "oob_tcp_if_include",
+              "lo",
+              "--allow-run-as-root"};
+  const std::string program = side.mpi ? "liggghts_node" : "dem_node";
+  auto dem = start('d', program, 3,
+                   side.mpi ? std::vector<std::string>{"--liggghts-log", out + "/liggghts.log"}
+                            : std::vector<std::string>{},
+                   mpirun);
   const auto cc = coupler->wait_for(std::chrono::seconds(60));
   const auto fc = fluid->wait_for(std::chrono::seconds(10)),
              dc = dem->wait_for(std::chrono::seconds(10));
   ASSERT_TRUE(cc && fc && dc) << "a process did not end";
   EXPECT_EQ(*cc, 0) << read_file(out + "/coupler.log");
   EXPECT_EQ(*fc, 0) << read_file(out + "/fluid_node.log");
-  EXPECT_EQ(*dc, 0) << read_file(out + "/dem_node.log");
+  EXPECT_EQ(*dc, 0) << read_file(out + "/" + program + ".log");
   const auto result = read_json(out + "/coupler.json");
   ASSERT_EQ(result.value("status", ""), "ok") << result.dump(2);
   // Deterministic solvers, the same samples over another wire: the same bits.
@@ -131,7 +172,17 @@ TEST(NetworkNamespaces, ThreeHostRunEqualsTheSingleHostRun) {
   EXPECT_EQ(result["balance"]["cum_impulse_particles"],
             reference.summary["balance"]["cum_impulse_particles"]);
   EXPECT_EQ(result["steps"], 500);
+  EXPECT_EQ(result["engine"]["dem"]["name"], reference.summary["engine"]["dem"]["name"]);
 }
+
+INSTANTIATE_TEST_SUITE_P(Sides, NetworkNamespaces,
+                         ::testing::Values(ParticleSide{"dem_node", {}, {}, false},
+                                           ParticleSide{"liggghts_node_2_ranks",
+                                                        {"--set", "dem.engine=\"liggghts\"",
+                                                         "--dem-ranks", "2"},
+                                                        {"dem.engine=\"liggghts\""},
+                                                        true}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace coflux::test

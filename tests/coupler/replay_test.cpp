@@ -228,6 +228,39 @@ TEST_F(ReplayBed, SetChangesTheLiveSideWhichThenDepartsFromTheRecording) {
   EXPECT_EQ(r.summary["effects"]["dem"]["contacts"]["model"], "linear_spring_dashpot");
 }
 
+// The swap the record is for: the flow dem_node's bed made, replayed as the fluid, against another
+// DEM, LIGGGHTS (docs/liggghts.md). The same contact law in the same prescribed flow moves the
+// beads as dem_node did, to within the two codes' round-off growing through the contacts: the
+// particle side's fields stay within a small fraction of the recorded ones over the whole replay.
+TEST_F(ReplayBed, RecordedFluidDrivesLiggghtsAsItDroveDemNode) {
+  const std::string out = fresh_dir("replay-bed-liggghts");
+  const auto r = replay(recording(), "fluid", out, false, {"dem.engine=\"liggghts\""});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.summary["status"], "ok") << r.summary.dump(2);
+  EXPECT_EQ(r.summary["engine"]["dem"]["name"], "liggghts");
+  EXPECT_EQ(r.summary["replay"]["steps_compared"], 500);
+  const File a = File::open_read(recording()), b = File::open_read(out + "/run.h5");
+  const auto fa = all(a, "particles", "force_on_particles"),
+             fb = all(b, "particles", "force_on_particles");
+  ASSERT_EQ(fa.size(), fb.size());
+  double worst = 0;  // the largest difference of the beads' total fluid force, relative to it
+  for (size_t i = 0; i < fa.size(); i += 3) {
+    const double d = std::hypot(fa[i] - fb[i], fa[i + 1] - fb[i + 1], fa[i + 2] - fb[i + 2]);
+    worst = std::max(worst, d / std::hypot(fa[i], fa[i + 1], fa[i + 2]));
+  }
+  EXPECT_LT(worst, 1e-3);
+  const auto pa = all(a, "particles", "porosity"), pb = all(b, "particles", "porosity");
+  double eps = 0;
+  for (size_t i = 0; i < pa.size(); ++i) eps = std::max(eps, std::abs(pa[i] - pb[i]));
+  EXPECT_LT(eps, 1e-3);
+  std::cout << "LIGGGHTS against dem_node's recording: fluid force on the beads within " << worst
+            << " (relative), porosity within " << eps << "\n";
+  // The replayed fluid applies the impulse it recorded, dem_node's: the audit, which only reports
+  // in a replay that changed the live side, measures how far LIGGGHTS's forces are from it.
+  EXPECT_EQ(r.summary["balance"]["enforced"], false);
+  EXPECT_LT(r.summary["balance"]["max_rel_imbalance"].get<double>(), 1e-3);
+}
+
 TEST_F(ReplayBed, SetOfTheRecordedSideOrTheGridIsRefused) {
   for (const std::string& set :
        {std::string("fluid.viscosity=2e-3"), std::string("domain.cells=[4, 4, 12]")}) {

@@ -8,7 +8,8 @@ import re
 import sys
 
 ROOT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..")
-PARTS = ("common", "msgs", "runtime", "participant", "fluid_node", "dem_node", "coupler",
+PARTS = ("common", "msgs", "runtime", "participant", "fluid_node", "dem_node", "liggghts_node",
+         "coupler",
          "launch", "examples", "bench", "tests")
 
 # The parts a part's files may include (its own always). A node binds its solver to the bus.
@@ -23,6 +24,11 @@ MAY = {
     "dem_node/solver": {"common", "dem_node/solver"},
     "dem_node/node": {"common", "msgs", "runtime", "participant", "dem_node/solver",
                       "dem_node/node"},
+    # The LIGGGHTS side: coflux's coupling code (dem_node/solver) around LIGGGHTS; its node takes
+    # dem_node's snapshot filler too.
+    "liggghts_node/solver": {"common", "dem_node/solver", "liggghts_node/solver"},
+    "liggghts_node/node": {"common", "msgs", "runtime", "participant", "dem_node/solver",
+                           "dem_node/node", "liggghts_node/solver", "liggghts_node/node"},
     "coupler": {"common", "msgs", "runtime", "coupler"},
     "examples": {"common", "msgs", "runtime", "participant"},
     # The launcher reads the record the coupler writes, and asks the nodes to check a scene
@@ -32,7 +38,7 @@ MAY = {
 # Cyclone DDS's own headers: the wire's implementation only.
 DDS_ALLOWED = {"msgs/bus.cpp", "msgs/wire_traits.hpp", "tests/cell_span_test.cpp"}
 # Both solvers split in two: the library (solver/) and the node (node/), each its own part.
-SPLIT = ("fluid_node", "dem_node")
+SPLIT = ("fluid_node", "dem_node", "liggghts_node")
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 

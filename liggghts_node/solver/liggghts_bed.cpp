@@ -1,0 +1,106 @@
+#include "liggghts_node/solver/liggghts_bed.hpp"
+
+#include <filesystem>
+#include <numbers>
+#include <stdexcept>
+
+#include "common/scene.hpp"
+#include "liggghts_node/solver/liggghts_input.hpp"
+
+namespace coflux::liggghts {
+
+LiggghtsBed::LiggghtsBed(MPI_Comm comm, const scene::Scene& s, const Grid& grid,
+                         const Particles& initial, const std::string& work_dir,
+                         const std::string& log_file, const std::string& restart_file)
+    : comm_(comm) {
+  substeps_ = int(s.get_int("dem.substeps"));
+  h_ = s.get_double("coupling.interval") / substeps_;
+  int rank = 0;
+  MPI_Comm_rank(comm_, &rank);
+  const std::string data = (std::filesystem::path(work_dir) / "beads.data").string();
+  if (restart_file.empty() && rank == 0) {
+    std::filesystem::create_directories(work_dir);
+    write_data_file(data, initial, grid);
+  }
+  MPI_Barrier(comm_);
+  tail_log_at_exit(log_file);
+  engine_ = std::make_unique<LiggghtsEngine>(comm_, log_file);
+  const LiggghtsInput in = liggghts_input(s, grid, data);
+  engine_->commands(restart_file.empty() ? in.fresh() : in.from_restart(restart_file));
+  engine_->command("run 0");
+}
+
+size_t LiggghtsBed::local_count() const { return size_t(engine_->nlocal()); }
+
+void LiggghtsBed::read_local(Particles& p) const {
+  const int n = engine_->nlocal();
+  double** x = engine_->vec3("x");
+  double** v = engine_->vec3("v");
+  double** w = engine_->vec3("omega");
+  const double* r = engine_->scalar("radius");
+  const double* m = engine_->scalar("rmass");
+  for (int i = 0; i < n; ++i) {
+    p.x[i] = x[i][0], p.y[i] = x[i][1], p.z[i] = x[i][2];
+    p.vx[i] = v[i][0], p.vy[i] = v[i][1], p.vz[i] = v[i][2];
+    p.wx[i] = w[i][0], p.wy[i] = w[i][1], p.wz[i] = w[i][2];
+    const double d = 2.0 * r[i];
+    p.diameter[i] = d;
+    p.volume[i] = std::numbers::pi * d * d * d / 6.0;
+    p.mass[i] = m[i];
+    p.inertia[i] = 0.1 * m[i] * d * d;
+  }
+}
+
+void LiggghtsBed::gather(Particles& all) const {
+  const size_t n = size_t(engine_->natoms());
+  all.resize(n);
+  engine_->gather("x", 1, 3, buffer_);
+  for (size_t i = 0; i < n; ++i)
+    all.x[i] = buffer_[3 * i], all.y[i] = buffer_[3 * i + 1], all.z[i] = buffer_[3 * i + 2];
+  engine_->gather("v", 1, 3, buffer_);
+  for (size_t i = 0; i < n; ++i)
+    all.vx[i] = buffer_[3 * i], all.vy[i] = buffer_[3 * i + 1], all.vz[i] = buffer_[3 * i + 2];
+  engine_->gather("omega", 1, 3, buffer_);
+  for (size_t i = 0; i < n; ++i)
+    all.wx[i] = buffer_[3 * i], all.wy[i] = buffer_[3 * i + 1], all.wz[i] = buffer_[3 * i + 2];
+  engine_->gather("radius", 1, 1, buffer_);
+  for (size_t i = 0; i < n; ++i) {
+    const double d = 2.0 * buffer_[i];
+    all.diameter[i] = d;
+    all.volume[i] = std::numbers::pi * d * d * d / 6.0;
+  }
+  engine_->gather("rmass", 1, 1, buffer_);
+  for (size_t i = 0; i < n; ++i) {
+    all.mass[i] = buffer_[i];
+    all.inertia[i] = 0.1 * buffer_[i] * all.diameter[i] * all.diameter[i];
+  }
+}
+
+void LiggghtsBed::set_fluid_forces(const dem::Forces& f) {
+  const int n = engine_->nlocal();
+  double** held = engine_->fix_vectors(kForceFix);
+  double** total = engine_->vec3("f");
+  for (int i = 0; i < n; ++i) {
+    const double next[3] = {f.fx[size_t(i)], f.fy[size_t(i)], f.fz[size_t(i)]};
+    for (int a = 0; a < 3; ++a) {
+      total[i][a] += next[a] - held[i][a];
+      held[i][a] = next[a];
+    }
+  }
+}
+
+Eigen::Vector3d LiggghtsBed::advance() {
+  engine_->command("run " + std::to_string(substeps_) + " pre no post no");
+  const auto mean = engine_->fix_global3(kImpulseFix);
+  return double(substeps_) * h_ * Eigen::Vector3d(mean[0], mean[1], mean[2]);
+}
+
+void LiggghtsBed::write_restart(const std::string& path) {
+  engine_->command("write_restart " + path);
+}
+
+long long LiggghtsBed::step() const {
+  return static_cast<long long>(engine_->equal_variable(kStepVariable));
+}
+
+}  // namespace coflux::liggghts
