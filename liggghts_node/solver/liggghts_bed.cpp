@@ -1,7 +1,9 @@
 #include "liggghts_node/solver/liggghts_bed.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <numbers>
+#include <numeric>
 #include <stdexcept>
 
 #include "common/scene.hpp"
@@ -28,6 +30,17 @@ LiggghtsBed::LiggghtsBed(MPI_Comm comm, const scene::Scene& s, const Grid& grid,
   const LiggghtsInput in = liggghts_input(s, grid, data);
   engine_->commands(restart_file.empty() ? in.fresh() : in.from_restart(restart_file));
   engine_->command("run 0");
+  if (!restart_file.empty()) {
+    // The set-up pass recomputed the forces with the velocities at the step (its contact damping
+    // takes them), where the step that ended before the checkpoint had taken the half-step
+    // velocities: the forces it left are put back, so the first kick is the one the run without a
+    // stop would have made.
+    const int n = engine_->nlocal();
+    double** saved = engine_->fix_vectors(kSavedForceFix);
+    double** f = engine_->vec3("f");
+    for (int i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a) f[i][a] = saved[i][a];
+  }
 }
 
 size_t LiggghtsBed::local_count() const { return size_t(engine_->nlocal()); }
@@ -39,15 +52,22 @@ void LiggghtsBed::read_local(Particles& p) const {
   double** w = engine_->vec3("omega");
   const double* r = engine_->scalar("radius");
   const double* m = engine_->scalar("rmass");
-  for (int i = 0; i < n; ++i) {
-    p.x[i] = x[i][0], p.y[i] = x[i][1], p.z[i] = x[i][2];
-    p.vx[i] = v[i][0], p.vy[i] = v[i][1], p.vz[i] = v[i][2];
-    p.wx[i] = w[i][0], p.wy[i] = w[i][1], p.wz[i] = w[i][2];
+  // In id order, whatever order LIGGGHTS keeps them in (it sorts them in space now and then, and
+  // a restart hands them over in its own): the coupling's sums then add the beads in one order.
+  const int* id = engine_->ids();
+  order_.resize(size_t(n));
+  std::iota(order_.begin(), order_.end(), 0);
+  std::sort(order_.begin(), order_.end(), [id](int a, int b) { return id[a] < id[b]; });
+  for (int k = 0; k < n; ++k) {
+    const int i = order_[size_t(k)];
+    p.x[k] = x[i][0], p.y[k] = x[i][1], p.z[k] = x[i][2];
+    p.vx[k] = v[i][0], p.vy[k] = v[i][1], p.vz[k] = v[i][2];
+    p.wx[k] = w[i][0], p.wy[k] = w[i][1], p.wz[k] = w[i][2];
     const double d = 2.0 * r[i];
-    p.diameter[i] = d;
-    p.volume[i] = std::numbers::pi * d * d * d / 6.0;
-    p.mass[i] = m[i];
-    p.inertia[i] = 0.1 * m[i] * d * d;
+    p.diameter[k] = d;
+    p.volume[k] = std::numbers::pi * d * d * d / 6.0;
+    p.mass[k] = m[i];
+    p.inertia[k] = 0.1 * m[i] * d * d;
   }
 }
 
@@ -80,8 +100,11 @@ void LiggghtsBed::set_fluid_forces(const dem::Forces& f) {
   const int n = engine_->nlocal();
   double** held = engine_->fix_vectors(kForceFix);
   double** total = engine_->vec3("f");
-  for (int i = 0; i < n; ++i) {
-    const double next[3] = {f.fx[size_t(i)], f.fy[size_t(i)], f.fz[size_t(i)]};
+  if (order_.size() != size_t(n))
+    throw std::logic_error("LiggghtsBed::set_fluid_forces: read_local() first, for these beads");
+  for (int k = 0; k < n; ++k) {
+    const int i = order_[size_t(k)];
+    const double next[3] = {f.fx[size_t(k)], f.fy[size_t(k)], f.fz[size_t(k)]};
     for (int a = 0; a < 3; ++a) {
       total[i][a] += next[a] - held[i][a];
       held[i][a] = next[a];
@@ -96,6 +119,11 @@ Eigen::Vector3d LiggghtsBed::advance() {
 }
 
 void LiggghtsBed::write_restart(const std::string& path) {
+  const int n = engine_->nlocal();
+  double** saved = engine_->fix_vectors(kSavedForceFix);
+  double** f = engine_->vec3("f");
+  for (int i = 0; i < n; ++i)
+    for (int a = 0; a < 3; ++a) saved[i][a] = f[i][a];
   engine_->command("write_restart " + path);
 }
 

@@ -37,12 +37,13 @@ class LiggghtsBed {
               const std::string& work_dir, const std::string& log_file,
               const std::string& restart_file = "");
 
-  // This rank's beads, into `p` (sized to local_count() by the caller).
+  // This rank's beads, in id order, into `p` (sized to local_count() by the caller).
   size_t local_count() const;
   void read_local(Particles& p) const;
   // Every bead, in id order (the scene's order), on every rank.
   void gather(Particles& all) const;
-  // The fluid forces of this rank's beads, in read_local()'s order, for the next advance().
+  // The fluid forces of this rank's beads, in the last read_local()'s order, for the next
+  // advance().
   void set_fluid_forces(const dem::Forces& f);
   // One coupling interval of `substeps` LIGGGHTS steps. Returns the impulse (N s) of the fluid
   // forces as LIGGGHTS integrated them: its own per-step sum over every bead it holds, times the
@@ -59,7 +60,8 @@ class LiggghtsBed {
   std::unique_ptr<LiggghtsEngine> engine_;
   int substeps_ = 1;
   double h_ = 0.0;
-  mutable std::vector<double> buffer_;  // gather()'s scratch
+  mutable std::vector<double> buffer_;
+  mutable std::vector<int> order_;  // read_local()'s k-th bead is LIGGGHTS's local atom order_[k]
 };
 
 }  // namespace coflux::liggghts

@@ -175,6 +175,8 @@ LiggghtsInput liggghts_input(const scene::Scene& s, const Grid& grid,
       std::string("fix ") + kImpulseFix + " all ave/time 1 " + std::to_string(n) + " " +
           std::to_string(n) + " c_coflux_fsum[1] c_coflux_fsum[2] c_coflux_fsum[3]",
       std::string("variable ") + kStepVariable + " equal step",
+      std::string("fix ") + kSavedForceFix + " all property/atom " + kSavedForceFix +
+          " vector yes no no 0 0 0",
       "timestep " + num(h),
       "thermo_style custom step atoms ke",
       "thermo 0",
@@ -195,7 +197,8 @@ std::vector<std::string> LiggghtsInput::from_restart(const std::string& restart_
   for (const auto& c : style)
     if (c.rfind("atom_modify", 0) == 0 || c.rfind("processors", 0) == 0) all.push_back(c);
   all.push_back("read_restart " + restart_file);
-  all.push_back("communicate single vel yes");
+  for (const auto& c : style)  // nor the pair's Newton setting and the ghosts' velocities
+    if (c.rfind("newton", 0) == 0 || c.rfind("communicate", 0) == 0) all.push_back(c);
   for (const auto* part : {&neighbours, &granular, &coupling})
     all.insert(all.end(), part->begin(), part->end());
   return all;

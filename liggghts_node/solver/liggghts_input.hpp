@@ -20,6 +20,8 @@ using dem::Particles;
 inline constexpr const char* kForceFix = "coflux_force";      // property/atom: 3 per atom, N
 inline constexpr const char* kImpulseFix = "coflux_impulse";  // ave/time of the force's sum, N
 inline constexpr const char* kStepVariable = "coflux_step";   // LIGGGHTS's step
+// Each bead's total force at a checkpoint, restored on resume (LiggghtsBed::write_restart).
+inline constexpr const char* kSavedForceFix = "coflux_saved_force";
 
 // Throws (scene.fail: file, line, key) for what this side cannot run as dem_node would: an effect
 // that is neither a fluid force nor gravity, a contact model other than hertz_mindlin or none
@@ -28,8 +30,8 @@ inline constexpr const char* kStepVariable = "coflux_step";   // LIGGGHTS's step
 void check_liggghts_scene(const scene::Scene& s);
 
 struct LiggghtsInput {
-  std::vector<std::string> style;     // units, atom style, boundaries, decomposition
-  std::vector<std::string> atoms;     // the box and its beads, from the data file
+  std::vector<std::string> style;  // units, atom style, boundaries, decomposition
+  std::vector<std::string> atoms;  // the box and its beads, from the data file
   std::vector<std::string> neighbours;
   std::vector<std::string> granular;  // materials, contacts, walls, gravity, integration
   std::vector<std::string> coupling;  // the fluid force, its measurement, the step

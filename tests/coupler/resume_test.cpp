@@ -265,6 +265,13 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"pour_column",
              {source("launch/scenes/pour_column.toml"), "--set", "scene.duration=0.12"},
              "dem_node"},
+        // The same pour with LIGGGHTS moving the beads (docs/liggghts.md): its restart file and
+        // the forces the last step left (LIGGGHTS's set-up pass would recompute them with other
+        // velocities) carry it over the checkpoint bit for bit.
+        Case{"pour_column_liggghts",
+             {source("launch/scenes/pour_column.toml"), "--set", "scene.duration=0.12", "--set",
+              "dem.engine=\"liggghts\""},
+             "dem_node"},
         // The default scene's bed, its figures averaged from the start: the resumed run must
         // average the samples taken before the checkpoint too (the pressure drop's on the fluid
         // side, the bed height's on the DEM side), not only those after it.

@@ -58,6 +58,7 @@ TEST(LiggghtsBed, FluidForceIsIntegratedWholeFromTheFirstKickOfTheInterval) {
   dem::Forces f;
   f.assign(1);
   f.fz[0] = 1e-4;
+  b.read();  // as liggghts_node does: the beads read, their forces handed back in that order
   b.bed.set_fluid_forces(f);
   Vector3d impulse = b.bed.advance();
   EXPECT_NEAR(impulse.z(), 1e-4 * dt, 1e-12 * 1e-4 * dt);
@@ -65,6 +66,7 @@ TEST(LiggghtsBed, FluidForceIsIntegratedWholeFromTheFirstKickOfTheInterval) {
 
   f.fx[0] = 2e-4;
   f.fz[0] = -1e-4;
+  b.read();
   b.bed.set_fluid_forces(f);
   impulse = b.bed.advance();
   EXPECT_NEAR(impulse.x(), 2e-4 * dt, 1e-12 * 2e-4 * dt);
@@ -81,6 +83,7 @@ TEST(LiggghtsBed, GravityOfTheSceneFallsFreely) {
         "gravity");
   dem::Forces none;
   none.assign(1);
+  b.read();
   b.bed.set_fluid_forces(none);
   for (int k = 0; k < 100; ++k) b.bed.advance();
   const double t = 100 * 1e-5;
@@ -100,6 +103,7 @@ TEST(LiggghtsBed, HertzMindlinBounceKeepsTheScenesRestitution) {
           "bounce");
     dem::Forces none;
     none.assign(1);
+    b.read();
     b.bed.set_fluid_forces(none);
     for (int k = 0; k < 200 && !(b.read().z[0] > 0.00105 && b.read().vz[0] > 0); ++k)
       b.bed.advance();
