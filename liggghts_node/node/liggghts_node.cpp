@@ -120,7 +120,7 @@ bool LiggghtsNode::next_step(participant::Step& s) {
 void LiggghtsNode::receive_fluid(uint64_t k) {
   double props[2] = {0, 0};
   if (leader()) {
-    msgs::FluidFields in;
+    msgs::FluidFields& in = in_;
     const auto t0 = steady_clock::now();
     participant_->receive(k, in);
     timing_.wait_s += since(t0);
@@ -154,7 +154,8 @@ void LiggghtsNode::exchange(uint64_t k, double time) {
   t0 = steady_clock::now();
   const size_t nc = grid_.cells();
   reduced_.assign(3 * nc + 4, 0.0);
-  std::vector<double> local(sums.force_on_fluid.begin(), sums.force_on_fluid.end());
+  auto& local = local_sums_;
+  local.assign(sums.force_on_fluid.begin(), sums.force_on_fluid.end());
   local.insert(local.end(), {sums.force_on_particles.x(), sums.force_on_particles.y(),
                              sums.force_on_particles.z(), double(solver_.particles().size())});
   MPI_Reduce(local.data(), reduced_.data(), int(local.size()), MPI_DOUBLE, MPI_SUM, 0, comm_);

@@ -56,8 +56,10 @@ class LiggghtsNode {
   std::unique_ptr<participant::Participant<msgs::Role::dem>> participant_;  // rank 0
   dem::Particles whole_;  // every bead, in id order, after each interval
   bool pressure_gradient_ = false;
-  std::vector<double> velocity_, pressure_gradient_field_, reduced_;
+  std::vector<double> velocity_, pressure_gradient_field_;
+  std::vector<double> local_sums_, reduced_;  // this rank's force sums and count; all ranks' on 0
   double density_ = 0.0, viscosity_ = 0.0;
+  msgs::FluidFields in_;  // rank 0's
   msgs::ParticleFields out_;
   msgs::ParticleSnapshot snapshot_;
   std::string temp_dir_;    // made here, removed at the end

@@ -28,7 +28,12 @@ LiggghtsBed::LiggghtsBed(MPI_Comm comm, const scene::Scene& s, const Grid& grid,
   tail_log_at_exit(log_file);
   engine_ = std::make_unique<LiggghtsEngine>(comm_, log_file);
   const LiggghtsInput in = liggghts_input(s, grid, data);
-  engine_->commands(restart_file.empty() ? in.fresh() : in.from_restart(restart_file));
+  engine_->commands(restart_file.empty() ? in.head() : in.head_from_restart(restart_file));
+  if (in.granular_file.empty())
+    engine_->commands(in.granular);
+  else
+    engine_->file(in.granular_file);
+  engine_->commands(in.coupling);
   engine_->command("run 0");
   if (!restart_file.empty()) {
     // The set-up pass recomputed the forces with the velocities at the step (its contact damping

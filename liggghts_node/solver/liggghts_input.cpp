@@ -98,7 +98,9 @@ LiggghtsInput liggghts_input(const scene::Scene& s, const Grid& grid,
   const std::string script = s.get_string("dem.liggghts_script");
   auto& g = in.granular;
   if (!script.empty()) {
-    g.push_back("include " + script);
+    // Read by LiggghtsEngine::file: an `include` through the library queues the file and reads
+    // none of it.
+    in.granular_file = script;
   } else {
     const std::string model = s.get_string("contacts.model");
     if (model == "hertz_mindlin") {
@@ -184,14 +186,14 @@ LiggghtsInput liggghts_input(const scene::Scene& s, const Grid& grid,
   return in;
 }
 
-std::vector<std::string> LiggghtsInput::fresh() const {
+std::vector<std::string> LiggghtsInput::head() const {
   std::vector<std::string> all;
-  for (const auto* part : {&style, &atoms, &neighbours, &granular, &coupling})
+  for (const auto* part : {&style, &atoms, &neighbours})
     all.insert(all.end(), part->begin(), part->end());
   return all;
 }
 
-std::vector<std::string> LiggghtsInput::from_restart(const std::string& restart_file) const {
+std::vector<std::string> LiggghtsInput::head_from_restart(const std::string& restart_file) const {
   // Before the box: what a restart does not restore (the atom map, the decomposition).
   std::vector<std::string> all;
   for (const auto& c : style)
@@ -199,8 +201,7 @@ std::vector<std::string> LiggghtsInput::from_restart(const std::string& restart_
   all.push_back("read_restart " + restart_file);
   for (const auto& c : style)  // nor the pair's Newton setting and the ghosts' velocities
     if (c.rfind("newton", 0) == 0 || c.rfind("communicate", 0) == 0) all.push_back(c);
-  for (const auto* part : {&neighbours, &granular, &coupling})
-    all.insert(all.end(), part->begin(), part->end());
+  all.insert(all.end(), neighbours.begin(), neighbours.end());
   return all;
 }
 

@@ -34,11 +34,14 @@ struct LiggghtsInput {
   std::vector<std::string> atoms;  // the box and its beads, from the data file
   std::vector<std::string> neighbours;
   std::vector<std::string> granular;  // materials, contacts, walls, gravity, integration
+  // The user's own granular part (dem.liggghts_script), read by LIGGGHTS instead of `granular`.
+  std::string granular_file;
   std::vector<std::string> coupling;  // the fluid force, its measurement, the step
-  // The commands in order for a fresh start, or for one from a LIGGGHTS restart file (which holds
-  // the box, the beads, their per-atom histories and properties, but no style or fix).
-  std::vector<std::string> fresh() const;
-  std::vector<std::string> from_restart(const std::string& restart_file) const;
+  // The commands before the granular part, for a fresh start or for one from a LIGGGHTS restart
+  // file (which holds the box, the beads, their per-atom histories and properties, but no style
+  // or fix).
+  std::vector<std::string> head() const;
+  std::vector<std::string> head_from_restart(const std::string& restart_file) const;
 };
 
 // `data_file` holds the scene's initial beads (write_data_file); dem.substeps LIGGGHTS steps make

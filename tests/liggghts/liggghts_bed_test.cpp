@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "common/scene_grid.hpp"
 #include "dem_node/solver/dem_solver.hpp"
@@ -110,6 +111,36 @@ TEST(LiggghtsBed, HertzMindlinBounceKeepsTheScenesRestitution) {
     // 200 intervals of 1e-5 s hold the whole contact (about 0.4 ms) and the flight back up.
     EXPECT_NEAR(b.read().vz[0] / v0, e, 0.01 * e) << "wall restitution " << e;
   }
+}
+
+// A user's own LIGGGHTS input for the granular part (dem.liggghts_script) takes the place of the
+// one coflux writes: here the same Hertz-Mindlin floor, written by hand with another wall
+// restitution than the scene's, which is the one the bead then keeps.
+TEST(LiggghtsBed, UsersOwnGranularInputReplacesTheScenes) {
+  const std::string script = work_dir("script") + "/in.granular";
+  std::ofstream(script)
+      << R"(# a user's granular part: materials, contact law, the floor, integration
+fix mat1 all property/global youngsModulus peratomtype 5.0e6 5.0e6
+fix mat2 all property/global poissonsRatio peratomtype 0.25 0.25
+fix mat3 all property/global coefficientRestitution peratomtypepair 2 0.9 0.7 0.7 0.9
+fix mat4 all property/global coefficientFriction peratomtypepair 2 0.3 0.3 0.3 0.3
+pair_style gran model hertz tangential history
+pair_coeff * *
+fix floor all wall/gran model hertz tangential history primitive type 2 zplane 0.0
+fix integrate all nve/sphere
+)";
+  const double v0 = 0.5;
+  // The scene asks for no contacts and a wall restitution of 0.9: the script's 0.7 must win.
+  Bed b(bead_scene({{0.01, 0.01, 0.00105}}, {{0, 0, -v0}},
+                   {"dem.liggghts_script=\"" + script + "\"", "contacts.wall_restitution=0.9"}),
+        "script");
+  dem::Forces none;
+  none.assign(1);
+  for (int k = 0; k < 200 && !(b.read().z[0] > 0.00105 && b.read().vz[0] > 0); ++k) {
+    b.bed.set_fluid_forces(none);
+    b.bed.advance();
+  }
+  EXPECT_NEAR(b.read().vz[0] / v0, 0.7, 0.01 * 0.7);
 }
 
 // The beads start where the scene puts them, in the scene's order, and the side reads them back
