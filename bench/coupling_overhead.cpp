@@ -14,6 +14,7 @@
 // default 3) and the median share is the figure.
 //
 //   build/bin/coupling_overhead [--scene FILE] [--set key=value]... [--out DIR] [--repeat N]
+//                               [--insecure]
 // (the launcher it runs puts every process on launch/cyclonedds-loopback.xml)
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -39,6 +40,9 @@ int main(int argc, char** argv) {
   app.add_option("--target", target, "Share to compare against");
   app.add_option("--repeat", repeat, "Runs; the median share is reported")
       ->check(CLI::Range(1, 99));
+  bool insecure = false;
+  app.add_flag("--insecure", insecure,
+               "Run without DDS Security (coflux run --insecure), to measure what it costs");
   CLI11_PARSE(app, argc, argv);
 
   const std::string bin = fs::read_symlink("/proc/self/exe").parent_path().string();
@@ -48,6 +52,7 @@ int main(int argc, char** argv) {
     fs::create_directories(out);
     std::vector<std::string> args{bin + "/coflux", "run", scene, "--out", out, "--quiet"};
     for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+    if (insecure) args.push_back("--insecure");
     coflux::runtime::SpawnOptions o;
     o.stdout_file = out + "/launcher.out";
     o.stderr_file = "=stdout";

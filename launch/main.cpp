@@ -15,6 +15,7 @@
 #include "common/scene_schema.hpp"
 #include "launch/plot_command.hpp"
 #include "launch/replay_launcher.hpp"
+#include "launch/run_credentials.hpp"
 #include "launch/run_launcher.hpp"
 #include "launch/side_scene_check.hpp"
 #include "launch/study_command.hpp"
@@ -38,6 +39,9 @@ int main(int argc, char** argv) {
        "Cyclone DDS configuration (default: launch/cyclonedds-loopback.xml, loopback only)")
       ->check(CLI::ExistingFile);
   r->add_flag("--quiet", run.quiet, "No progress or summary on the terminal");
+  r->add_flag("--insecure", run.insecure,
+              "Run without DDS Security (docs/security.md): any process on the host can then read "
+              "and steer the run; every log line says so");
   std::string fluid_program, dem_program;
   auto* fp = r->add_option("--fluid-program", fluid_program,
                            "A program of your own that takes fluid_node's place (it is given the "
@@ -86,6 +90,18 @@ int main(int argc, char** argv) {
       "plateaus, v_mf) with the solvers' own code: a JSON request on stdin, the answer on stdout "
       "(dem_node/node/formula_eval.hpp)");
 
+  std::string cred_dir, cred_run, cred_base;
+  auto* cred = app.add_subcommand(
+      "credentials",
+      "Make a run's DDS Security credentials in a folder, for processes started by hand on "
+      "several hosts (docs/security.md): copy the folder to each host and prefix its "
+      "CYCLONEDDS_URI with what this prints");
+  cred->add_option("dir", cred_dir, "The folder to make (its keys are readable by you only)")
+      ->required();
+  cred->add_option("--run-id", cred_run, "The run id every process is given")->required();
+  cred->add_option("--dds-config", cred_base,
+                   "The host's own Cyclone DDS configuration (default: the loopback one)");
+
   auto* keys = app.add_subcommand("scene-keys",
                                   "List every scene key with its type, default, range and unit");
 
@@ -108,6 +124,19 @@ int main(int argc, char** argv) {
     return coflux::launch::run_scene(run);
   }
   if (*rp) return coflux::launch::replay_run(replay);
+  if (*cred) {
+    try {
+      const auto c = coflux::launch::make_run_credentials(cred_dir, cred_run);
+      std::cout << "CYCLONEDDS_URI="
+                << coflux::launch::secured_dds_uri(
+                       cred_base.empty() ? coflux::launch::default_dds_config() : cred_base, c)
+                << "\n";
+      return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "coflux credentials: " << e.what() << "\n";
+      return 1;
+    }
+  }
   if (*ev) {
     // The DEM's program holds the formulas; the launcher links no solver (docs/architecture.md).
     const std::string program = (std::filesystem::path(run.bin_dir) / "dem_eval").string();

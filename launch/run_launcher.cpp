@@ -21,6 +21,7 @@
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "launch/default_scene.hpp"
+#include "launch/run_credentials.hpp"
 #include "launch/side_scene_check.hpp"
 #include "runtime/child_process.hpp"
 
@@ -236,6 +237,24 @@ int run_scene(const RunRequest& given) {
 
   runtime::SpawnOptions base;
   base.env["CYCLONEDDS_URI"] = "file://" + fs::absolute(dds).string();
+  if (req.insecure) {
+    if (!req.quiet)
+      std::cerr << "coflux: UNSECURED run (--insecure): its bus has no authentication, access "
+                   "control or encryption; any process on this host can read and steer it\n";
+  } else {
+    // The run's own authority, identity and signed documents (docs/security.md): only the
+    // processes given them join the run's bus, and all it carries is encrypted.
+    try {
+      const RunCredentials creds =
+          make_run_credentials((fs::path(out) / "security").string(), run_id);
+      base.env["CYCLONEDDS_URI"] = secured_dds_uri(dds, creds);
+    } catch (const std::exception& e) {
+      std::cerr << "coflux: " << e.what() << "\n";
+      summary["error"] = e.what();
+      write_json(out + "/summary.json", summary);
+      return 2;
+    }
+  }
   // Both solvers advance at once in the explicit scheme, so each gets its share of the cores:
   // OpenMP teams of all cores in two processes spin against each other (bench-results/
   // coupling_overhead.txt). A user's own OMP_NUM_THREADS wins.

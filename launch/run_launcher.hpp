@@ -32,6 +32,9 @@ struct RunRequest {
   // A checkpoint folder (RUN_DIR/checkpoints/step_<K>) every process starts from; set by
   // resume_run.
   std::string resume_step_dir;
+  // No DDS Security (docs/security.md): no authentication, access control or encryption. Every
+  // process of the run then says so in each log line.
+  bool insecure = false;
   // MPI ranks of the particle side when LIGGGHTS moves the beads (mpirun -np; docs/liggghts.md).
   int dem_ranks = 1;
 };

@@ -6,8 +6,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 namespace coflux::runtime {
@@ -55,11 +57,36 @@ void tune_allocator_for_large_samples() {
   mallopt(M_ARENA_MAX, 1);
 }
 
+bool dds_config_is_secured() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (!uri) return false;
+  std::istringstream parts(uri);
+  for (std::string part; std::getline(parts, part, ',');) {
+    part.erase(0, part.find_first_not_of(" \t\n"));
+    std::string text = part;
+    if (part.rfind("file://", 0) == 0) {
+      std::ifstream f(part.substr(7));
+      std::stringstream s;
+      s << f.rdbuf();
+      text = s.str();
+    }
+    if (text.find("<Security>") != std::string::npos) return true;
+  }
+  return false;
+}
+
 void setup_logging(const std::string& process, const std::string& level) {
   // Logs go to stderr: stdout is kept for machine-readable output (the coupler's progress).
   spdlog::set_default_logger(spdlog::stderr_color_mt(process));
-  spdlog::set_pattern("[%H:%M:%S.%e] [" + process + "] [%^%l%$] %v");
+  // A process on a bus without DDS Security says so in every line (docs/security.md).
+  const bool secured = dds_config_is_secured();
+  spdlog::set_pattern("[%H:%M:%S.%e] [" + process + "] " + (secured ? "" : "[UNSECURED] ") +
+                      "[%^%l%$] %v");
   spdlog::set_level(spdlog::level::from_str(level));
+  if (!secured)
+    spdlog::warn(
+        "the bus has no DDS Security (CYCLONEDDS_URI names no <Security>): any process that can "
+        "reach it can read and steer this run");
 }
 
 scene::Scene load_given_scene(const NodeOptions& o) {

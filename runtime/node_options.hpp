@@ -51,7 +51,12 @@ uint64_t coupling_steps(const scene::Scene& s);
 // trips). Call before the first Bus.
 void tune_allocator_for_large_samples();
 
-// Sets spdlog's level and a pattern that names the process.
+// Whether the Cyclone DDS configuration (CYCLONEDDS_URI: files or inline XML, comma-separated)
+// turns DDS Security on.
+bool dds_config_is_secured();
+
+// Sets spdlog's level and a pattern that names the process, and marks every line [UNSECURED] on a
+// bus without DDS Security.
 void setup_logging(const std::string& process, const std::string& level);
 
 // The scene from --scene/--set; throws naming what to give when there is none.

@@ -81,7 +81,10 @@ LiggghtsInput liggghts_input(const scene::Scene& s, const Grid& grid,
   in.style = {
       "units si",
       "atom_style granular",
-      "atom_modify map array",
+      // No spatial sort: LIGGGHTS sorts its atoms now and then, and on the first run after a
+      // restart, so a resumed run would sum them in another order than the run that never
+      // stopped (LIGGGHTS's own sums, such as the impulse the audit reads, too).
+      "atom_modify map array sort 0 0.0",
       "boundary " + boundary,
       "newton off",
       "communicate single vel yes",
@@ -147,7 +150,6 @@ LiggghtsInput liggghts_input(const scene::Scene& s, const Grid& grid,
       }
     } else {
       g.push_back("pair_style none");
-      g.push_back("atom_modify sort 0 0.0");  // LIGGGHTS bins its sort by the pair cut-off
     }
     const auto effects = s.get_strings("dem.effects");
     if (std::find(effects.begin(), effects.end(), "gravity") != effects.end()) {

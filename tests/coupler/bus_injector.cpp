@@ -1,8 +1,10 @@
 // bus_injector: a test program that joins a run's bus as an intruder and, at each of the first
 // --count coupling steps, publishes one malformed FluidFields and one malformed ParticleFields for
 // that step: of the wrong length, with a NaN, of a stale step or of a foreign run id (in turn).
-// The nodes must refuse every one, say why, and go on with the real samples (faults_test).
-//   bus_injector --run-id RUN --scene SCENE.toml [--count N]
+// The nodes must refuse every one, say why, and go on with the real samples (faults_test). It also
+// reads what it can of the run (its scene, commands and fluid fields) and says so at the end: on a
+// run with DDS Security it must reach nothing (docs/security.md).
+//   bus_injector --run-id RUN --scene SCENE.toml [--count N] [--give-up-after S]
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -53,9 +55,11 @@ int main(int argc, char** argv) {
   CLI::App app{"Publishes malformed coupling samples into a run (a fault-injection test program)"};
   std::string run_id, scene_file;
   int count = 40;
+  double give_up_s = 60;
   app.add_option("--run-id", run_id)->required();
   app.add_option("--scene", scene_file)->required();
   app.add_option("--count", count);
+  app.add_option("--give-up-after", give_up_s, "seconds to try for (default 60)");
   CLI11_PARSE(app, argc, argv);
   const auto scene = scene::Scene::load_file(scene_file);
   const Grid grid = grid_from_scene(scene);
@@ -63,6 +67,15 @@ int main(int argc, char** argv) {
 
   msgs::Bus bus(run_id);
   msgs::Subscriber<msgs::StepCommand> commands(bus);
+  // What an eavesdropper would read: the run's scene (kept for late joiners) and its fields.
+  msgs::Subscriber<msgs::Scene> scenes(bus);
+  msgs::Subscriber<msgs::FluidFields> fluid_in(bus);
+  size_t commands_seen = 0, scenes_seen = 0, fields_seen = 0;
+  auto read_all = [&] {
+    scenes_seen += scenes.take().size();
+    fields_seen += fluid_in.take().size();
+  };
+  const auto give_up = std::chrono::milliseconds(int64_t(1000 * give_up_s));
   msgs::Publisher<msgs::FluidFields> fluid_out(bus);
   msgs::Publisher<msgs::ParticleFields> particles_out(bus);
 
@@ -70,24 +83,30 @@ int main(int argc, char** argv) {
   // both writers have matched readers and their counts held for 0.3 s (the nodes' readers and
   // any other). Before, a first injection could go out ahead of discovery and be lost.
   const auto start = std::chrono::steady_clock::now();
+  // The FluidFields reader above is this program's own: its writer's other readers are the run's.
   auto counts = [&] {
-    return std::pair{fluid_out.matched_readers(), particles_out.matched_readers()};
+    return std::pair{fluid_out.matched_readers() - 1, particles_out.matched_readers()};
   };
   auto seen = counts();
   auto steady_since = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - start < std::chrono::seconds(20)) {
+  while (std::chrono::steady_clock::now() - start <
+         std::min<std::chrono::milliseconds>(std::chrono::seconds(20), give_up)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    read_all();
     const auto now = counts();
     if (now != seen) seen = now, steady_since = std::chrono::steady_clock::now();
     if (seen.first > 0 && seen.second > 0 &&
         std::chrono::steady_clock::now() - steady_since > std::chrono::milliseconds(300))
       break;
   }
-  commands.take();  // the steps released while waiting are past
+  commands_seen += commands.take().size();  // the steps released while waiting are past
   int sent = 0;
-  while (sent < count && std::chrono::steady_clock::now() - start < std::chrono::seconds(60)) {
+  while (sent < count && std::chrono::steady_clock::now() - start < give_up) {
     bus.wait(std::chrono::milliseconds(100));
-    for (auto& s : commands.take()) {
+    read_all();
+    auto taken = commands.take();
+    commands_seen += taken.size();
+    for (auto& s : taken) {
       if (!s.valid || s.data.command != msgs::Command::advance || s.data.header.step == 0) continue;
       const uint64_t k = s.data.header.step;
       const Fault f = Fault(sent % 4);
@@ -119,5 +138,12 @@ int main(int argc, char** argv) {
       if (++sent >= count) break;
     }
   }
+  read_all();
+  // What it reached, for the tests to hold against what a secured run must give away (nothing).
+  std::printf(
+      "intruder: matched readers %u %u, commands seen %zu, scenes seen %zu, fluid fields "
+      "seen %zu, injected %d\n",
+      unsigned(counts().first), unsigned(counts().second), commands_seen, scenes_seen, fields_seen,
+      sent);
   return sent >= count ? 0 : 1;
 }

@@ -36,8 +36,13 @@ TEST(Faults, MalformedSamplesAreRefusedWithAReasonAndNotUsed) {
   const auto clean = run(scene, clean_dir);
   ASSERT_EQ(clean.exit_code, 0) << clean.output;
 
+  // Without DDS Security, as `coflux run --insecure` runs it: the nodes' own checks are then the
+  // only guard, and this is what they must catch (with security the injector does not even join,
+  // Security.IntruderNeitherReadsNorSteersASecuredRun).
   const std::string out = fresh_dir("faults-injected");
-  auto launcher = start_run(scene, out);
+  auto insecure = scene;
+  insecure.push_back("--insecure");
+  auto launcher = start_run(insecure, out);
   const auto t0 = steady_clock::now();
   while (!std::filesystem::exists(out + "/processes.json") &&
          steady_clock::now() - t0 < seconds(20))
@@ -194,6 +199,62 @@ TEST(Faults, ACouplerHeldOffTheCpuLongerThanItsLeaseIsWaitedFor) {
     EXPECT_NE(read_file(out + log).find("process " + std::to_string(coupler) + " is alive"),
               std::string::npos)
         << log;
+}
+
+// The same intruder against a run with DDS Security, the default (docs/security.md): it holds no
+// identity of the run's authority, so it is never matched. It reads nothing (not the scene, kept
+// for late joiners, not one command or field), injects nothing, and the run ends bit for bit as
+// the undisturbed one, its nodes having had nothing to refuse.
+TEST(Security, IntruderNeitherReadsNorSteersASecuredRun) {
+  const std::vector<std::string> scene{source("launch/scenes/settling_sphere.toml"),
+                                       "--set",
+                                       "scene.duration=20",
+                                       "--set",
+                                       "fluid.velocity=[0.0, 0.0, 0.25]",
+                                       "--set",
+                                       "output.record_every=0"};
+  const std::string clean_dir = fresh_dir("security-clean");
+  const auto clean = run(scene, clean_dir);
+  ASSERT_EQ(clean.exit_code, 0) << clean.output;
+
+  const std::string out = fresh_dir("security-intruded");
+  auto launcher = start_run(scene, out);
+  const auto t0 = steady_clock::now();
+  while (!std::filesystem::exists(out + "/processes.json") &&
+         steady_clock::now() - t0 < seconds(20))
+    std::this_thread::sleep_for(milliseconds(10));
+  const auto procs = read_json(out + "/processes.json");
+  ASSERT_TRUE(procs.contains("run_id"));
+  runtime::SpawnOptions o;
+  o.stdout_file = out + "/injector.log";
+  o.stderr_file = "=stdout";
+  o.env = loopback_env();  // the loopback bus, without the run's credentials
+  runtime::ChildProcess injector(
+      {bin("bus_injector"), "--run-id", procs["run_id"].get<std::string>(), "--scene",
+       source("launch/scenes/settling_sphere.toml"), "--count", "40", "--give-up-after", "3"},
+      o);
+  const auto ic = injector.wait_for(seconds(20));
+  const auto r = finish_run(*launcher, out, seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(ic.has_value());
+  const std::string said = read_file(out + "/injector.log");
+  EXPECT_EQ(*ic, 1) << said;  // it could not inject
+  EXPECT_NE(said.find("intruder: matched readers 0 0, commands seen 0, scenes seen 0, fluid "
+                      "fields seen 0, injected 0"),
+            std::string::npos)
+      << said;
+  for (const char* node : {"dem_node", "fluid_node"}) {
+    const std::string log = read_file(out + "/" + node + ".log");
+    EXPECT_EQ(count_of(log, "refused"), 0u) << log;
+    EXPECT_EQ(count_of(log, "UNSECURED"), 0u) << log;
+  }
+  EXPECT_EQ(r.summary["metrics"]["terminal_velocity"].get<double>(),
+            clean.summary["metrics"]["terminal_velocity"].get<double>());
+  EXPECT_EQ(r.summary["balance"]["cum_impulse_particles"],
+            clean.summary["balance"]["cum_impulse_particles"]);
+  // The run's credentials: its authority's key is gone once it has signed.
+  EXPECT_TRUE(std::filesystem::exists(out + "/security/identity.pem"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/security/ca.key"));
 }
 
 }  // namespace

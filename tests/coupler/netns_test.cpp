@@ -2,8 +2,9 @@
 // liggghts_node on two MPI ranks) each in a network namespace of
 // its own, joined by veth pairs to a bridge in a fourth namespace, with addresses 10.200.0.1-3
 // that exist only inside those namespaces. Each process gets a DDS configuration naming its own
-// interface and the other two addresses as peers: the run must give the same result, bit for bit,
-// as the single-host run over loopback. The namespaces are removed afterwards; where the machine
+// interface and the other two addresses as peers, and the run's DDS Security credentials
+// (`coflux credentials`, docs/security.md): the run must give the same result, bit for bit, as the
+// single-host run over loopback. The namespaces are removed afterwards; where the machine
 // refuses to make them (no root, no CAP_NET_ADMIN), the test is skipped and says why.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -117,13 +118,22 @@ TEST_P(NetworkNamespaces, ThreeHostRunEqualsTheSingleHostRun) {
   const std::string out = fresh_dir(std::string("netns-") + side.name);
   const std::string run_id =
       "netns-" + std::to_string(::getpid()) + "-" + std::to_string(std::random_device{}());
+  // The run's credentials, as a user starting the nodes on several hosts makes them
+  // (docs/security.md): every process then holds the run's identity and the bus is secured.
+  runtime::SpawnOptions quiet;
+  quiet.stdout_file = out + "/credentials.out";
+  runtime::ChildProcess credentials(
+      {bin("coflux"), "credentials", out + "/security", "--run-id", run_id}, quiet);
+  const auto made = credentials.wait_for(std::chrono::seconds(30));
+  ASSERT_TRUE(made && *made == 0) << read_file(quiet.stdout_file);
   auto start = [&](char role, const std::string& prog, int self, std::vector<std::string> extra,
                    std::vector<std::string> wrapper = {}) {
     std::vector<int> peers;
     for (int p : {1, 2, 3})
       if (p != self) peers.push_back(p);
     runtime::SpawnOptions o;
-    o.env["CYCLONEDDS_URI"] = "file://" + dds_config(out, role, std::string("n") + role, peers);
+    o.env["CYCLONEDDS_URI"] = "file://" + dds_config(out, role, std::string("n") + role, peers) +
+                              ",file://" + out + "/security/security.xml";
     o.stdout_file = out + "/" + prog + ".log";
     o.stderr_file = "=stdout";
     std::vector<std::string> argv{ip_path(), "netns", "exec", spaces.ns(role)};
@@ -164,6 +174,8 @@ TEST_P(NetworkNamespaces, ThreeHostRunEqualsTheSingleHostRun) {
   EXPECT_EQ(*cc, 0) << read_file(out + "/coupler.log");
   EXPECT_EQ(*fc, 0) << read_file(out + "/fluid_node.log");
   EXPECT_EQ(*dc, 0) << read_file(out + "/" + program + ".log");
+  for (const std::string& log : {std::string("coupler"), std::string("fluid_node"), program})
+    EXPECT_EQ(read_file(out + "/" + log + ".log").find("UNSECURED"), std::string::npos) << log;
   const auto result = read_json(out + "/coupler.json");
   ASSERT_EQ(result.value("status", ""), "ok") << result.dump(2);
   // Deterministic solvers, the same samples over another wire: the same bits.
