@@ -60,9 +60,9 @@ void write(const fs::path& p, const std::string& text) {
 }
 
 // Every participant must authenticate (no unauthenticated participant is matched), may join only
-// with its permissions, and every topic's discovery, liveliness, submessages and data are
-// encrypted (AES-GCM, which also authenticates them: a sample nobody of the run wrote is
-// dropped).
+// with its permissions; every topic's discovery, liveliness and data are encrypted (AES-GCM, which
+// also authenticates them: a sample nobody of the run wrote is dropped) and its submessages signed
+// (encrypting them as well encrypts each sample twice: bench-results/security_overhead.txt).
 const char* kGovernance = R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
@@ -81,7 +81,7 @@ const char* kGovernance = R"(<?xml version="1.0" encoding="UTF-8"?>
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <metadata_protection_kind>SIGN</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
