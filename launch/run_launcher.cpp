@@ -22,6 +22,7 @@
 #include "common/scene_grid.hpp"
 #include "launch/default_scene.hpp"
 #include "launch/run_credentials.hpp"
+#include "launch/run_folder.hpp"
 #include "launch/side_scene_check.hpp"
 #include "runtime/child_process.hpp"
 
@@ -201,27 +202,34 @@ int run_scene(const RunRequest& given) {
   // The scene is checked here first, so a bad key fails at once with its file, line and key.
   std::unique_ptr<scene::Scene> sc;
   std::string out = req.out_dir;
+  std::unique_ptr<RunFolder> folder;  // the run's folder, locked for it alone
   try {
+    if (!out.empty()) folder = std::make_unique<RunFolder>(out);
     sc = std::make_unique<scene::Scene>(
         req.scene_file.empty() ? default_scene(req.overrides)
                                : scene::Scene::load_file(req.scene_file, req.overrides));
     summary["scene"] = sc->get_string("scene.name");
     grid_from_scene(*sc);
-    if (out.empty()) out = default_out_dir(sc->get_string("scene.name"));
+    if (out.empty()) {
+      out = default_out_dir(sc->get_string("scene.name"));
+      folder = std::make_unique<RunFolder>(out);
+    }
     if (req.scene_file.empty()) {
       // Every process is given its scene: the default one as a file of the run, which also shows
       // the user what ran.
-      fs::create_directories(out);
       req.scene_file = (fs::path(out) / "default_scene.toml").string();
       std::ofstream(req.scene_file) << default_scene_text();
     }
     check_scene_with_sides(req, *sc);
   } catch (const std::exception& e) {
     std::cerr << "coflux: " << e.what() << "\n";
-    if (!out.empty()) {
-      fs::create_directories(out);
+    if (folder) {  // a folder of this run's own, which another run's summary is not in
       summary["error"] = e.what();
-      write_json(out + "/summary.json", summary);
+      try {
+        write_json(out + "/summary.json", summary);
+      } catch (const std::exception& w) {
+        std::cerr << "coflux: could not write " << out << "/summary.json: " << w.what() << "\n";
+      }
     }
     return 2;
   }
@@ -231,7 +239,6 @@ int run_scene(const RunRequest& given) {
                  "threads from OMP_NUM_THREADS)\n";
     return 2;
   }
-  fs::create_directories(out);
   const std::string run_id = fresh_run_id();
   const std::string dds = req.dds_config.empty() ? default_dds_config() : req.dds_config;
 

@@ -1,6 +1,7 @@
 // How a run fails, end to end with real processes: a bad scene is refused before anything starts,
 // with its file, line and key; a node killed mid-run is noticed by the coupler within 3 s and the
-// run reports it; nodes started with different scenes are refused at the handshake.
+// run reports it; nodes started with different scenes are refused at the handshake; an output
+// folder that cannot be, or that another run holds, is refused with the reason.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -156,6 +157,64 @@ TEST(RunFailures, DifferentScenesAreRefusedAtTheHandshake) {
   // The nodes are told to stop and do not wait forever.
   EXPECT_TRUE(fluid.wait_for(seconds(10)).has_value());
   EXPECT_TRUE(dem.wait_for(seconds(10)).has_value());
+}
+
+// An output folder that cannot be one is refused with the reason, before anything starts (the
+// launcher once aborted here, leaving no word but a C++ exception).
+TEST(RunFailures, OutputFolderThatCannotBeMadeIsRefusedWithTheReason) {
+  const std::string dir = fresh_dir("bad-out");
+  const std::string file = dir + "/a-file";
+  std::ofstream(file) << "not a folder\n";
+  for (const auto& [out, why] : std::vector<std::pair<std::string, std::string>>{
+           {file, "is a file, not a folder"},
+           {file + "/below", "cannot make the run's folder"},
+           {"/proc/no-such-folder/run", "cannot make the run's folder"}}) {
+    runtime::SpawnOptions o;
+    o.stdout_file = dir + "/launcher.out";
+    o.stderr_file = "=stdout";
+    o.env = loopback_env();
+    runtime::ChildProcess p({bin("coflux"), "run", "--out", out, "--quiet"}, o);
+    const auto code = p.wait_for(seconds(20));
+    ASSERT_TRUE(code.has_value());
+    EXPECT_EQ(*code, 2) << out;
+    const std::string said = read_file(dir + "/launcher.out");
+    EXPECT_NE(said.find(why), std::string::npos) << out << ": " << said;
+    EXPECT_EQ(said.find("terminate called"), std::string::npos) << said;
+  }
+  EXPECT_EQ(read_file(file), "not a folder\n");
+}
+
+// Two runs into one folder: the second is refused while the first goes on, naming the folder, and
+// the first's record and summary are its own (the second once truncated the first's run.h5, which
+// then still reported ok).
+TEST(RunFailures, SecondRunIntoTheSameFolderIsRefusedAndTheFirstIsUntouched) {
+  const std::string out = fresh_dir("same-out");
+  // The bead held still (no gravity) for 20,000 steps, a few seconds.
+  auto first = start_run({source("launch/scenes/settling_sphere.toml"), "--set",
+                          "scene.duration=20", "--set", "gravity.g=[0,0,0]"},
+                         out);
+  const auto t0 = steady_clock::now();
+  while (!std::filesystem::exists(out + "/processes.json") &&
+         steady_clock::now() - t0 < seconds(20))
+    std::this_thread::sleep_for(milliseconds(20));
+  const std::string second_dir = fresh_dir("same-out-second");
+  runtime::SpawnOptions o;
+  o.stdout_file = second_dir + "/launcher.out";
+  o.stderr_file = "=stdout";
+  o.env = loopback_env();
+  runtime::ChildProcess second(
+      {bin("coflux"), "run", source("launch/scenes/settling_sphere.toml"), "--out", out, "--quiet"},
+      o);
+  const auto code = second.wait_for(seconds(20));
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 2);
+  EXPECT_NE(read_file(second_dir + "/launcher.out").find("is the folder of a run still going"),
+            std::string::npos)
+      << read_file(second_dir + "/launcher.out");
+  const auto r = finish_run(*first, out, seconds(60));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.summary.value("status", ""), "ok");
+  EXPECT_EQ(r.summary["steps"].get<int>(), 20000);
 }
 
 // A coupler asked to record with nowhere to write says so at once (its nodes would otherwise
