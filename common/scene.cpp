@@ -3,7 +3,10 @@
 #include "common/scene.hpp"
 
 #include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -43,7 +46,60 @@ const T& get_as(const Scene::Impl& impl, std::string_view key, Kind kind, std::s
 
 Scene::Scene(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
 
+namespace {
+
+// Far above any scene (a listed bed of 100,000 beads is about 6 MB), far below what would exhaust
+// memory: a device or a runaway file is refused, not read until the allocator gives up.
+constexpr std::uintmax_t kMaxSceneBytes = 64u << 20;
+
+bool valid_utf8(std::string_view s) {
+  for (size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const size_t n = c < 0x80           ? 1
+                     : (c >> 5) == 0x6  ? 2
+                     : (c >> 4) == 0xe  ? 3
+                     : (c >> 3) == 0x1e ? 4
+                                        : 0;
+    if (n == 0 || i + n > s.size()) return false;
+    for (size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
+    i += n;
+  }
+  return true;
+}
+
+// The text with every byte outside printable ASCII as \xNN, for a message that must itself be
+// valid UTF-8 (summary.json holds it).
+std::string escaped(std::string_view s) {
+  std::string out;
+  char buf[8];
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f) {
+      out += ch;
+    } else {
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 Scene Scene::load_file(const std::string& path, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (!ec && fs::exists(status) && !fs::is_regular_file(status))
+    throw SceneError(path +
+                     ": not a regular file (a device, a FIFO or a folder): a scene is a "
+                     "TOML file");
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > kMaxSceneBytes)
+    throw SceneError(path + ": " + std::to_string(size) + " bytes; a scene is at most " +
+                     std::to_string(kMaxSceneBytes >> 20) + " MiB (give many beads as " +
+                     "particles.file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw SceneError(path + ": cannot open scene file: " + std::strerror(errno));
@@ -56,6 +112,9 @@ Scene Scene::load_file(const std::string& path, const std::vector<std::string>& 
 
 Scene Scene::load_text(std::string_view text, std::string_view source_name,
                        const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides)
+    if (!valid_utf8(o))
+      throw SceneError("--set " + escaped(o) + ": not valid UTF-8 (a scene is UTF-8 text)");
   return Scene(std::make_shared<const Impl>(detail::load_scene(text, source_name, overrides)));
 }
 

@@ -67,7 +67,9 @@ void write_json(const std::string& path, const json& j) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp);
-    f << j.dump(2) << "\n";
+    // Whatever a scene or a message holds, the summary is written (a byte that is not UTF-8
+    // becomes U+FFFD rather than an exception).
+    f << j.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
   }
   fs::rename(tmp, path);
 }

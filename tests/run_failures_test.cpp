@@ -184,6 +184,25 @@ TEST(RunFailures, OutputFolderThatCannotBeMadeIsRefusedWithTheReason) {
   EXPECT_EQ(read_file(file), "not a folder\n");
 }
 
+// Bytes that are not text, as the scene or in an override, are refused with exit 2 and a summary
+// that is valid JSON (the launcher once aborted writing it).
+TEST(RunFailures, BinaryScenesAndOverridesAreRefusedWithAReadableSummary) {
+  const std::string dir = fresh_dir("binary-scene");
+  std::string garbage;
+  for (int i = 0; i < 3000; ++i) garbage += char((i * 7919 + 13) % 256);
+  std::ofstream(dir + "/garbage.toml", std::ios::binary) << garbage;
+  const std::vector<std::vector<std::string>> cases = {
+      {dir + "/garbage.toml"}, {"--set", std::string("scene.name=\"\xff\xfe\"")}};
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string out = dir + "/run" + std::to_string(i);
+    std::filesystem::create_directories(out);
+    const auto r = run(cases[i], out, seconds(20));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(r.summary.value("status", ""), "error") << read_file(out + "/summary.json");
+    EXPECT_FALSE(r.summary.value("error", "").empty());
+  }
+}
+
 // Two runs into one folder: the second is refused while the first goes on, naming the folder, and
 // the first's record and summary are its own (the second once truncated the first's run.h5, which
 // then still reported ok).

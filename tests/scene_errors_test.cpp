@@ -1,8 +1,11 @@
 // Error messages: fail() pointing where a key was set, and every malformed scene fixture refused
 // at its file, line and key.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -138,6 +141,37 @@ TEST(BadScenes, MissingFileNamesThePath) {
   const std::string path = kBadDir + "does_not_exist.toml";
   const std::string e = error_of([&] { Scene::load_file(path); });
   EXPECT_EQ(e.rfind(path + ": cannot open scene file", 0), 0u) << e;
+}
+
+// What is not a scene file is refused before it is read: a device (/dev/zero was read until the
+// allocator gave up), a FIFO (read forever), a folder, a file past the size bound.
+TEST(BadScenes, SpecialAndOversizedFilesAreRefusedUnread) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("coflux-scene-special-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string fifo = (dir / "scene.fifo").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& path : {std::string("/dev/zero"), fifo, dir.string()}) {
+    const std::string e = error_of([&] { Scene::load_file(path); });
+    EXPECT_EQ(e,
+              path + ": not a regular file (a device, a FIFO or a folder): a scene is a TOML file");
+  }
+  const std::string big = (dir / "big.toml").string();
+  {
+    std::ofstream f(big);
+    f << "# " << std::string((64u << 20) + 1, 'x') << "\n";
+  }
+  const std::string e = error_of([&] { Scene::load_file(big); });
+  EXPECT_NE(e.find("bytes; a scene is at most 64 MiB"), std::string::npos) << e;
+  std::filesystem::remove_all(dir);
+}
+
+// An override that is not UTF-8 is refused naming it, its bytes escaped: the message goes into
+// summary.json, which must stay valid (the launcher once aborted there).
+TEST(BadScenes, OverrideThatIsNotUtf8IsRefusedWithItsBytesEscaped) {
+  const std::string e =
+      error_of([] { Scene::load_file(kSettlingSphere, {std::string("scene.name=\"\xff\xfe\"")}); });
+  EXPECT_EQ(e, "--set scene.name=\"\\xff\\xfe\": not valid UTF-8 (a scene is UTF-8 text)");
 }
 
 TEST(BadScenes, LoadTextUsesTheGivenSourceName) {
