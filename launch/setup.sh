@@ -12,6 +12,7 @@ packages=(
   python3 python3-matplotlib python3-h5py python3-numpy
   iproute2
   liggghts libliggghts-dev libopenmpi-dev openmpi-bin
+  openssl
 )
 
 missing=()
