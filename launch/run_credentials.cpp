@@ -20,11 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string openssl_path() {
-  const char* path = std::getenv("PATH");
-  std::istringstream dirs(path ? path : "/usr/bin");
-  for (std::string d; std::getline(dirs, d, ':');)
-    if (!d.empty() && ::access((fs::path(d) / "openssl").c_str(), X_OK) == 0)
-      return (fs::path(d) / "openssl").string();
+  if (auto p = runtime::program_in_path("openssl"); !p.empty()) return p;
   throw std::runtime_error(
       "the run's DDS credentials need the openssl command (Debian openssl; launch/setup.sh), or "
       "run with --insecure");

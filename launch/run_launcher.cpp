@@ -100,12 +100,7 @@ std::vector<std::string> liggghts_argv(std::vector<std::string> node, const std:
                                        int ranks) {
   node.insert(node.end(), {"--liggghts-log", fs::absolute(fs::path(out) / "liggghts.log")});
   if (ranks <= 1) return node;
-  std::string mpirun;
-  const char* path = std::getenv("PATH");
-  std::istringstream dirs(path ? path : "/usr/bin");
-  for (std::string d; std::getline(dirs, d, ':') && mpirun.empty();)
-    if (!d.empty() && ::access((fs::path(d) / "mpirun").c_str(), X_OK) == 0)
-      mpirun = (fs::path(d) / "mpirun").string();
+  const std::string mpirun = runtime::program_in_path("mpirun");
   if (mpirun.empty())
     throw std::runtime_error("--dem-ranks needs mpirun (Debian openmpi-bin; launch/setup.sh)");
   std::vector<std::string> a{mpirun,

@@ -7,11 +7,24 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
 namespace coflux::runtime {
+
+std::string program_in_path(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::istringstream dirs(path ? path : "/usr/bin:/bin");
+  for (std::string d; std::getline(dirs, d, ':');) {
+    const auto p = std::filesystem::path(d) / name;
+    if (!d.empty() && ::access(p.c_str(), X_OK) == 0) return p.string();
+  }
+  return {};
+}
 
 namespace {
 int open_out(const std::string& path) {

@@ -18,6 +18,10 @@ struct SpawnOptions {
   std::map<std::string, std::string> env;  // added to (or replacing in) the inherited environment
 };
 
+// The program `name` as the shell would find it on PATH (ChildProcess execs without a search), or
+// empty when no executable of that name is there.
+std::string program_in_path(const std::string& name);
+
 class ChildProcess {
  public:
   ChildProcess(const std::vector<std::string>& argv, const SpawnOptions& opt);

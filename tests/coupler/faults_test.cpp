@@ -21,6 +21,26 @@ size_t count_of(const std::string& text, const std::string& what) {
   return n;
 }
 
+// bus_injector against the run the launcher is starting into `out`, once its processes are named:
+// on the loopback bus alone, without the run's credentials.
+std::unique_ptr<runtime::ChildProcess> start_injector(const std::string& out,
+                                                      const std::vector<std::string>& extra) {
+  const auto t0 = steady_clock::now();
+  while (!std::filesystem::exists(out + "/processes.json") &&
+         steady_clock::now() - t0 < seconds(20))
+    std::this_thread::sleep_for(milliseconds(10));
+  const auto procs = read_json(out + "/processes.json");
+  if (!procs.contains("run_id")) return nullptr;
+  runtime::SpawnOptions o;
+  o.stdout_file = out + "/injector.log";
+  o.stderr_file = "=stdout";
+  o.env = loopback_env();
+  std::vector<std::string> argv{bin("bus_injector"), "--run-id", procs["run_id"].get<std::string>(),
+                                "--scene", source("launch/scenes/settling_sphere.toml")};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return std::make_unique<runtime::ChildProcess>(argv, o);
+}
+
 TEST(Faults, MalformedSamplesAreRefusedWithAReasonAndNotUsed) {
   // 40 s (40,000 steps, about 8 s of wall time) gives the injector time to join and inject 40
   // steps' worth; water rising at 0.25 m/s, just below v_t, keeps the bead from reaching the
@@ -43,22 +63,10 @@ TEST(Faults, MalformedSamplesAreRefusedWithAReasonAndNotUsed) {
   auto insecure = scene;
   insecure.push_back("--insecure");
   auto launcher = start_run(insecure, out);
-  const auto t0 = steady_clock::now();
-  while (!std::filesystem::exists(out + "/processes.json") &&
-         steady_clock::now() - t0 < seconds(20))
-    std::this_thread::sleep_for(milliseconds(10));
-  const auto procs = read_json(out + "/processes.json");
-  ASSERT_TRUE(procs.contains("run_id"));
-  runtime::SpawnOptions o;
-  o.stdout_file = out + "/injector.log";
-  o.stderr_file = "=stdout";
-  o.env = loopback_env();
-  runtime::ChildProcess injector(
-      {bin("bus_injector"), "--run-id", procs["run_id"].get<std::string>(), "--scene",
-       source("launch/scenes/settling_sphere.toml"), "--count", "40"},
-      o);
+  const auto injector = start_injector(out, {"--count", "40"});
+  ASSERT_TRUE(injector);
   const auto r = finish_run(*launcher, out, seconds(60));
-  const auto ic = injector.wait_for(seconds(10));
+  const auto ic = injector->wait_for(seconds(10));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(ic.has_value());
   ASSERT_EQ(*ic, 0) << "the injector did not inject everything before the run ended: "
@@ -219,21 +227,9 @@ TEST(Security, IntruderNeitherReadsNorSteersASecuredRun) {
 
   const std::string out = fresh_dir("security-intruded");
   auto launcher = start_run(scene, out);
-  const auto t0 = steady_clock::now();
-  while (!std::filesystem::exists(out + "/processes.json") &&
-         steady_clock::now() - t0 < seconds(20))
-    std::this_thread::sleep_for(milliseconds(10));
-  const auto procs = read_json(out + "/processes.json");
-  ASSERT_TRUE(procs.contains("run_id"));
-  runtime::SpawnOptions o;
-  o.stdout_file = out + "/injector.log";
-  o.stderr_file = "=stdout";
-  o.env = loopback_env();  // the loopback bus, without the run's credentials
-  runtime::ChildProcess injector(
-      {bin("bus_injector"), "--run-id", procs["run_id"].get<std::string>(), "--scene",
-       source("launch/scenes/settling_sphere.toml"), "--count", "40", "--give-up-after", "3"},
-      o);
-  const auto ic = injector.wait_for(seconds(20));
+  const auto injector = start_injector(out, {"--count", "40", "--give-up-after", "3"});
+  ASSERT_TRUE(injector);
+  const auto ic = injector->wait_for(seconds(20));
   const auto r = finish_run(*launcher, out, seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(ic.has_value());
