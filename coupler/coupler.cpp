@@ -109,6 +109,9 @@ void Coupler::write_checkpoint_file(uint64_t k, double t) {
 int Coupler::run() {
   try {
     protocol_.handshake(first_step_, sim_time_);
+    if (record_)
+      record_->accept_only(protocol_.node_participants().at(msgs::Role::fluid),
+                           protocol_.node_participants().at(msgs::Role::dem));
     protocol_.watch_processes(true);
     const double dt = scene_.get_double("coupling.interval");
     const uint64_t n = runtime::coupling_steps(scene_);
@@ -227,7 +230,11 @@ void Coupler::write_result(const std::string& status, const std::string& error) 
                       .first_step = first_step_},
       .timing = timing_,
       .wakeups = bus_.wakeups(),
-      .reports = protocol_.reports()};
+      .reports = protocol_.reports(),
+      .refused = {.foreign_writer =
+                      protocol_.refused_foreign() + (record_ ? record_->refused_foreign() : 0),
+                  .malformed =
+                      protocol_.refused_malformed() + (record_ ? record_->refused_malformed() : 0)}};
   if (opt_.out_dir.empty()) return;
   summary.write(opt_.out_dir);
 }

@@ -7,6 +7,7 @@
 #include "common/scene_grid.hpp"
 #include "coupler/run_failure.hpp"
 #include "msgs/validate.hpp"
+#include "runtime/node_link.hpp"
 
 namespace coflux::coupler {
 
@@ -26,11 +27,14 @@ msgs::Expected expected_for(uint64_t sample_step, uint64_t lo, uint64_t hi,
 // wrong with; warns of the others, naming the message as `name`.
 template <class T, class WhyRefused>
 void take_checked(msgs::Subscriber<T>& in, const char* name, std::map<uint64_t, T>& by_step,
-                  WhyRefused why_refused) {
-  for (auto& s : in.take()) {
+                  WhyRefused why_refused, uint64_t& refused, uint64_t& foreign_seen) {
+  auto samples = in.take();
+  runtime::warn_refused_writers(in, name, foreign_seen);
+  for (auto& s : samples) {
     if (!s.valid) continue;
     if (auto why = why_refused(s.data); !why.empty()) {
       spdlog::warn("record: refused {}: {}", name, why);
+      ++refused;
       continue;
     }
     by_step[s.data.header.step] = std::move(s.data);
@@ -65,15 +69,26 @@ void RecordPacing::take_copies(uint64_t steps_done) {
   };
   take_checked(*fluid_in_, "FluidFields", fluid_by_step_, [&](const msgs::FluidFields& m) {
     return msgs::check(m, expected(m.header.step, grid_cells_));
-  });
+  }, refused_malformed_, fluid_refused_seen_);
   take_checked(*particles_in_, "ParticleFields", particles_by_step_,
                [&](const msgs::ParticleFields& m) {
                  return msgs::check(m, expected(m.header.step, grid_cells_));
-               });
+               }, refused_malformed_, particles_refused_seen_);
   take_checked(*snapshots_in_, "ParticleSnapshot", snapshot_by_step_,
                [&](const msgs::ParticleSnapshot& m) {
                  return msgs::check(m, expected(m.header.step, 0), m.count);
-               });
+               }, refused_malformed_, snapshots_refused_seen_);
+}
+
+void RecordPacing::accept_only(const msgs::ParticipantId& fluid, const msgs::ParticipantId& dem) {
+  fluid_in_->accept_only({fluid});
+  particles_in_->accept_only({dem});
+  snapshots_in_->accept_only({dem});
+}
+
+uint64_t RecordPacing::refused_foreign() const {
+  return fluid_in_->refused_writers() + particles_in_->refused_writers() +
+         snapshots_in_->refused_writers();
 }
 
 bool RecordPacing::have_copies(uint64_t k) const {

@@ -39,6 +39,11 @@ class RecordPacing {
   // the step deadline fail it too.
   void wait(size_t left, uint64_t steps_done, const std::function<void()>& between);
 
+  // The copies come from these nodes' participants alone from now on (the handshake's).
+  void accept_only(const msgs::ParticipantId& fluid, const msgs::ParticipantId& dem);
+  uint64_t refused_foreign() const;
+  uint64_t refused_malformed() const { return refused_malformed_; }
+
   RecordWriter& writer() { return *writer_; }
   const RecordWriter& writer() const { return *writer_; }
 
@@ -57,6 +62,8 @@ class RecordPacing {
   std::unique_ptr<msgs::Subscriber<msgs::FluidFields>> fluid_in_;
   std::unique_ptr<msgs::Subscriber<msgs::ParticleFields>> particles_in_;
   std::unique_ptr<msgs::Subscriber<msgs::ParticleSnapshot>> snapshots_in_;
+  uint64_t refused_malformed_ = 0;
+  uint64_t fluid_refused_seen_ = 0, particles_refused_seen_ = 0, snapshots_refused_seen_ = 0;
   std::map<uint64_t, msgs::FluidFields> fluid_by_step_;
   std::map<uint64_t, msgs::ParticleFields> particles_by_step_;
   std::map<uint64_t, msgs::ParticleSnapshot> snapshot_by_step_;

@@ -66,6 +66,21 @@ nlohmann::json RunSummary::to_json() const {
     // Which code ran the side, on how many processes or threads (docs/liggghts.md).
     if (rep.contains("engine")) j["engine"][side] = rep["engine"];
   }
+  // Every sample refused by any process of the run: of a writer that is not the run's peer, and
+  // malformed ones (a run with a non-zero "total" was disturbed, though its result stands).
+  nlohmann::json refused = {
+      {"coupler", {{"foreign_writer", this->refused.foreign_writer},
+                   {"malformed", this->refused.malformed}}}};
+  uint64_t foreign = this->refused.foreign_writer, malformed = this->refused.malformed;
+  for (const auto& [role, rep] : reports)
+    if (rep.contains("refused")) {
+      refused[role == Role::fluid ? "fluid" : "dem"] = rep["refused"];
+      foreign += rep["refused"].value("foreign_writer", uint64_t(0));
+      malformed += rep["refused"].value("malformed", uint64_t(0));
+    }
+  refused["foreign_writer"] = foreign;
+  refused["malformed"] = malformed;
+  j["refused"] = refused;
   j["metrics"] = metrics;
   j["effects"] = effects;
   return j;

@@ -39,6 +39,10 @@ struct RunSummary {
   const LoopTiming& timing;
   uint64_t wakeups;  // the coupler's, from its bus
   const std::map<msgs::Role, nlohmann::json>& reports;
+  // Samples the coupler refused (docs/protocol.md "Who may write").
+  struct Refused {
+    uint64_t foreign_writer = 0, malformed = 0;
+  } refused;
 
   nlohmann::json to_json() const;
   // Writes OUT_DIR/coupler.json; logs an error when it cannot.

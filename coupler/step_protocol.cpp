@@ -39,19 +39,24 @@ void StepProtocol::announce_scene() {
 std::vector<msgs::NodeStatus> StepProtocol::take_status() {
   std::vector<msgs::NodeStatus> out;
   const auto now = steady_clock::now();
-  for (auto& s : status_in_.take()) {
+  auto samples = status_in_.take();
+  runtime::warn_refused_writers(status_in_, "NodeStatus", refused_seen_);
+  for (auto& s : samples) {
     if (!s.valid) {
       liveness_.lost_writer(s.instance, now);
       continue;
     }
     if (s.data.run_id != bus_.run_id()) {
       spdlog::warn("dropped a NodeStatus of foreign run '{}'", s.data.run_id);
+      ++refused_malformed_;
       continue;
     }
     if (s.data.role != Role::fluid && s.data.role != Role::dem) {
       spdlog::warn("dropped a NodeStatus with unknown role {}", int(s.data.role));
+      ++refused_malformed_;
       continue;
     }
+    last_writer_[s.data.role] = s.writer;
     liveness_.wrote(s.instance, s.data, s.instance_alive, now);
     if (s.data.state == NodeState::error)
       throw RunFailure(std::string(msgs::role_name(s.data.role)) + " failed: " + s.data.message);
@@ -131,6 +136,23 @@ void StepProtocol::handshake(uint64_t first_step, double t) {
                      " within " + std::to_string(timeout.count() / 1000.0) +
                      " s (started? same run id and DDS configuration?)");
   }
+  // From now on the statuses come from these two participants alone (docs/protocol.md "Who may
+  // write"). Any third one writing NodeStatus now is another process in the run's partition: the
+  // coupler cannot tell which is the node, and does not start.
+  for (Role r : kNodes)
+    if (auto id = status_in_.participant_of(last_writer_[r])) participants_[r] = *id;
+  const auto writers = status_in_.writer_participants();
+  if (participants_.size() != 2 || writers.size() != 2 ||
+      participants_[Role::fluid] == participants_[Role::dem]) {
+    std::string list;
+    for (const auto& id : writers) list += (list.empty() ? "" : ", ") + id.str();
+    refuse(fmt::format("refusing to start: {} participants write NodeStatus in this run's "
+                       "partition ({}), where the run has its two nodes: another process has "
+                       "joined the run's bus (without DDS Security any process on the host can)",
+                       writers.size(), list),
+           first_step, t);
+  }
+  status_in_.accept_only({participants_[Role::fluid], participants_[Role::dem]});
   spdlog::info("fluid_node and dem_node ready; grid {:016x}, scene {:016x}", grid_hash_,
                scene_.hash());
 }

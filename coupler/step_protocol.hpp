@@ -52,6 +52,13 @@ class StepProtocol {
   // The nodes' final reports and wall times, as far as they came.
   const std::map<msgs::Role, nlohmann::json>& reports() const { return reports_; }
   const std::map<msgs::Role, double>& node_wall() const { return node_wall_; }
+  // Each node's participant, as matched at the handshake: the only writer accepted from then on.
+  const std::map<msgs::Role, msgs::ParticipantId>& node_participants() const {
+    return participants_;
+  }
+  // NodeStatus samples refused: of writers that are not the run's nodes, and malformed ones.
+  uint64_t refused_foreign() const { return status_in_.refused_writers(); }
+  uint64_t refused_malformed() const { return refused_malformed_; }
 
  private:
   // Stops both nodes, including one that matches the command topic a moment later, and throws
@@ -73,6 +80,9 @@ class StepProtocol {
   std::vector<msgs::NodeStatus> status_backlog_;
   std::map<msgs::Role, nlohmann::json> reports_;
   std::map<msgs::Role, double> node_wall_;
+  std::map<msgs::Role, uint64_t> last_writer_;  // of each role's last status
+  std::map<msgs::Role, msgs::ParticipantId> participants_;
+  uint64_t refused_malformed_ = 0, refused_seen_ = 0;
 };
 
 }  // namespace coflux::coupler

@@ -64,6 +64,17 @@ int32_t make_topic(Bus& bus) {
 
 }  // namespace
 
+std::string ParticipantId::str() const {
+  static const char* hex = "0123456789abcdef";
+  std::string s;
+  for (size_t i = 0; i < guid.size(); ++i) {
+    if (i > 0 && i % 4 == 0) s += ':';
+    s += hex[guid[i] >> 4];
+    s += hex[guid[i] & 15];
+  }
+  return s;
+}
+
 const char* role_name(Role r) {
   switch (r) {
     case Role::coupler:
@@ -258,7 +269,13 @@ std::vector<Sample<T>> Subscriber<T>::take_from_reader() {
   for (;;) {
     std::fill(std::begin(buf), std::end(buf), nullptr);  // null buffers: Cyclone loans them
     const dds_return_t n = check(dds_take(reader_, buf, info, kBatch, kBatch), "dds_take");
+    std::lock_guard accept_lock(accept_mutex_);
     for (dds_return_t i = 0; i < n; ++i) {
+      // A writer that is no peer of the handshake: its sample is dropped before it is read.
+      if (info[i].publication_handle != 0 && !accepted(info[i].publication_handle)) {
+        ++refused_writers_;
+        continue;
+      }
       Sample<T> s;
       s.valid = info[i].valid_data;
       s.writer = info[i].publication_handle;
@@ -282,6 +299,75 @@ uint32_t Subscriber<T>::matched_writers() const {
   dds_subscription_matched_status_t st;
   check(dds_get_subscription_matched_status(reader_, &st), "dds_get_subscription_matched_status");
   return st.current_count;
+}
+
+namespace {
+std::optional<ParticipantId> participant_of_writer(int32_t reader, uint64_t writer) {
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
+  if (!ep) return std::nullopt;
+  ParticipantId id;
+  static_assert(sizeof id.guid == sizeof ep->participant_key.v);
+  std::memcpy(id.guid.data(), ep->participant_key.v, id.guid.size());
+  dds_builtintopic_free_endpoint(ep);
+  return id;
+}
+}  // namespace
+
+template <class T>
+std::vector<ParticipantId> Subscriber<T>::writer_participants() const {
+  dds_instance_handle_t handles[64];
+  const dds_return_t n =
+      check(dds_get_matched_publications(reader_, handles, std::size(handles)),
+            "dds_get_matched_publications");
+  std::vector<ParticipantId> out;
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, std::size(handles)); ++i)
+    if (auto id = participant_of_writer(reader_, handles[i]);
+        id && std::find(out.begin(), out.end(), *id) == out.end())
+      out.push_back(*id);
+  return out;
+}
+
+template <class T>
+std::optional<ParticipantId> Subscriber<T>::participant_of(uint64_t writer) const {
+  return participant_of_writer(reader_, writer);
+}
+
+template <class T>
+void Subscriber<T>::accept_only(std::vector<ParticipantId> ids) {
+  std::lock_guard lock(accept_mutex_);
+  accepted_participants_ = std::move(ids);
+  writer_accepted_.clear();
+  // The writers matched now are looked up at once: a peer's writer that is deleted (its node
+  // exits) before its last samples are taken cannot be looked up then.
+  dds_instance_handle_t handles[64];
+  const dds_return_t n = dds_get_matched_publications(reader_, handles, std::size(handles));
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, std::size(handles)); ++i)
+    accepted(handles[i]);
+}
+
+template <class T>
+bool Subscriber<T>::accepted(uint64_t writer) {
+  if (!accepted_participants_) return true;
+  if (auto it = writer_accepted_.find(writer); it != writer_accepted_.end()) return it->second;
+  // A writer no longer matched when its sample is taken cannot be placed: it is refused.
+  const auto id = participant_of_writer(reader_, writer);
+  const bool ok = id && std::find(accepted_participants_->begin(), accepted_participants_->end(),
+                                  *id) != accepted_participants_->end();
+  if (!ok && id) last_refused_ = id;
+  if (id) writer_accepted_[writer] = ok;
+  return ok;
+}
+
+template <class T>
+uint64_t Subscriber<T>::refused_writers() const {
+  std::lock_guard lock(accept_mutex_);
+  return refused_writers_;
+}
+
+template <class T>
+std::optional<ParticipantId> Subscriber<T>::last_refused() const {
+  std::lock_guard lock(accept_mutex_);
+  return last_refused_;
 }
 
 template <class T>

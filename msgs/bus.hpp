@@ -2,9 +2,12 @@
 // The only door to DDS. A Bus is one participant in the run's partition; Publisher<T> and
 // Subscriber<T> are typed endpoints with the QoS profile of their topic (bus.cpp). Solvers
 // and nodes include this header and messages.hpp, never dds.h.
+#include <array>
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -17,6 +20,14 @@ namespace coflux::msgs {
 class BusError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// A participant's DDS GUID: which process (which participant) a sample's writer belongs to.
+struct ParticipantId {
+  std::array<uint8_t, 16> guid{};
+  bool operator==(const ParticipantId&) const = default;
+  auto operator<=>(const ParticipantId&) const = default;
+  std::string str() const;  // hex, as Cyclone's tools print a GUID
 };
 
 // A taken sample with what the bus knows of where it came from. A sample that is not `valid`
@@ -106,12 +117,30 @@ class Subscriber {
   // liveliness changed.
   uint32_t alive_writers() const;
 
+  // The participants whose writers of this topic are matched now, each once.
+  std::vector<ParticipantId> writer_participants() const;
+  // The participant a writer (Sample::writer) belongs to, while it is matched.
+  std::optional<ParticipantId> participant_of(uint64_t writer) const;
+  // From now on take() hands over only samples whose writer belongs to one of `ids` (the peers
+  // matched at the handshake, docs/protocol.md "Who may write"); every other sample is dropped and
+  // counted. Without security this is what keeps another process on the host from steering a run.
+  void accept_only(std::vector<ParticipantId> ids);
+  // Samples dropped because their writer was not accepted, and the last such writer's participant.
+  uint64_t refused_writers() const;
+  std::optional<ParticipantId> last_refused() const;
+
  private:
   int32_t topic_ = 0;
   int32_t reader_ = 0;
   int32_t read_condition_ = 0;
   int32_t status_condition_ = 0;
   std::vector<Sample<T>> take_from_reader();
+  bool accepted(uint64_t writer);  // under accept_mutex_
+  mutable std::mutex accept_mutex_;
+  std::optional<std::vector<ParticipantId>> accepted_participants_;
+  std::map<uint64_t, bool> writer_accepted_;  // by publication handle, once looked up
+  uint64_t refused_writers_ = 0;
+  std::optional<ParticipantId> last_refused_;
   struct Arrivals;  // Taking::on_arrival's thread and what it took
   std::unique_ptr<Arrivals> arrivals_;
 };

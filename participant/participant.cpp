@@ -57,6 +57,12 @@ void Participant<R>::initialize(uint64_t first_step) {
                (!record_pair_out_ || record_pair_out_->matched());
       },
       first_step);
+  // The peer's fields, and the particle side's cell requests, come from the peer's participant
+  // alone from now on (docs/protocol.md "Who may write").
+  const auto peer = runtime::accept_only_the_one_writer(
+      in_, R == Role::fluid ? "ParticleFields" : "FluidFields",
+      R == Role::fluid ? "particle side" : "fluid side");
+  if (requests_in_) requests_in_->accept_only({peer});
 }
 
 template <Role R>
@@ -86,9 +92,10 @@ bool Participant<R>::receive(uint64_t k, In& in, bool stop_ends) {
   const msgs::Expected e = expected(k);
   bool got = false;
   auto take = [&] {
-    return got = runtime::take_checked(in_, e, R == Role::fluid ? "ParticleFields" : "FluidFields",
-                                       in) ||
-                 got;
+    const char* topic = R == Role::fluid ? "ParticleFields" : "FluidFields";
+    got = runtime::take_checked(in_, e, topic, in, &refused_malformed_) || got;
+    runtime::warn_refused_writers(in_, topic, refused_seen_);
+    return got;
   };
   const std::string what = std::string(R == Role::fluid ? "ParticleFields" : "FluidFields") +
                            " for step " + std::to_string(k);
@@ -119,10 +126,12 @@ void Participant<R>::prepare_send(Out& out, uint64_t k, double time) {
       if (!s.valid || (s.data.header.run_id == e.run_id && s.data.header.step < k)) continue;
       if (auto why = msgs::check(s.data, e); !why.empty()) {
         spdlog::warn("refused FieldRequest: {}", why);
+        ++refused_malformed_;
         continue;
       }
       out.sent = s.data.cells;
     }
+    runtime::warn_refused_writers(*requests_in_, "FieldRequest", requests_refused_seen_);
     if (!out.sent.all()) ++partial_sends_, cells_sent_ += out.sent.count;
   }
 }
@@ -184,6 +193,13 @@ void Participant<R>::finalize(nlohmann::json report) {
   if (record_pair_out_) record_pair_out_->flush();
   if (!report.contains("timing")) report["timing"] = nlohmann::json::object();
   report["timing"]["wakeups"] = bus_.wakeups();
+  // What this side refused (summary.json "refused"): samples of writers that are not the run's
+  // peers, and malformed ones of any writer.
+  report["refused"] = {
+      {"foreign_writer",
+       in_.refused_writers() + link_.refused_foreign() +
+           (requests_in_ ? requests_in_->refused_writers() : 0)},
+      {"malformed", refused_malformed_ + link_.refused_malformed()}};
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
 }
 

@@ -151,6 +151,7 @@ class Participant {
   std::unique_ptr<msgs::ThreadedPublisher<msgs::FieldRequest>> requests_out_;
   std::optional<msgs::FieldRequest> last_request_;
   uint64_t partial_sends_ = 0, cells_sent_ = 0;
+  uint64_t refused_malformed_ = 0, refused_seen_ = 0, requests_refused_seen_ = 0;
 };
 
 extern template class Participant<Role::fluid>;

@@ -92,11 +92,14 @@ void NodeLink::handshake(std::chrono::milliseconds timeout, const std::function<
     throw LinkError("no coupler or peer found within " + std::to_string(timeout.count() / 1000.0) +
                     " s (is the coupler running with the same run id and DDS configuration?)");
   coupler_seen_ = true;
+  // Commands come from the coupler's participant alone from now on.
+  accept_only_the_one_writer(commands_, "StepCommand", "coupler");
   announce(NodeState::ready, first_step);
 }
 
 std::vector<Sample<StepCommand>> NodeLink::take_commands() {
   auto samples = commands_.take();
+  warn_refused_writers(commands_, "StepCommand", refused_seen_);
   std::erase_if(samples, [&](const Sample<StepCommand>& s) {
     if (!s.valid) return true;
     if (s.data.command != Command::hello) return false;
@@ -156,6 +159,7 @@ StepCommand NodeLink::next_command(uint64_t expected, std::chrono::milliseconds 
       if (s.data.command == Command::stop) for_this.step = s.data.header.step;
       if (auto why = check(s.data, for_this); !why.empty()) {
         spdlog::warn("dropped a StepCommand: {}", why);
+        ++malformed_commands_;
         continue;
       }
       pending_.push_back(std::move(s.data));

@@ -61,6 +61,9 @@ class NodeLink {
   double wall_s() const;
   // The node's cumulative time inside its solver, sent with every status from now on (the coupler
   // splits its loop's wall time with it).
+  // Samples this link refused: from a writer not matched at the handshake, and malformed ones.
+  uint64_t refused_foreign() const { return commands_.refused_writers(); }
+  uint64_t refused_malformed() const { return malformed_commands_; }
   void set_solver_s(double s, double exchange_s = 0.0) {
     solver_s_ = s;
     exchange_solver_s_ = exchange_s;
@@ -87,6 +90,7 @@ class NodeLink {
   Subscriber<StepCommand> commands_;
   std::vector<StepCommand> pending_;
   bool coupler_seen_ = false;
+  uint64_t refused_seen_ = 0, malformed_commands_ = 0;
   double solver_s_ = 0.0, exchange_solver_s_ = 0.0;
   static constexpr std::chrono::milliseconds kCouplerGrace{2000};
   std::optional<std::chrono::steady_clock::time_point> coupler_lapsed_since_;
@@ -97,15 +101,51 @@ class NodeLink {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-// Takes every sample `sub` holds; those that pass check(sample, e) replace `into` (the last one
-// wins), the others are refused with a warning naming `what`. True when one was taken.
+// Pins `sub` to the one participant that writes it at the handshake (docs/protocol.md "Who may
+// write"): from then on samples of any other writer are dropped and counted. Throws LinkError
+// when more than one participant writes `topic` in the run's partition: the run cannot tell its
+// peer from another process, and does not start.
 template <class T>
-bool take_checked(Subscriber<T>& sub, const Expected& e, const char* what, T& into) {
+ParticipantId accept_only_the_one_writer(Subscriber<T>& sub, const std::string& topic,
+                                         const std::string& peer) {
+  const auto ids = sub.writer_participants();
+  if (ids.size() != 1) {
+    std::string list;
+    for (const auto& id : ids) list += (list.empty() ? "" : ", ") + id.str();
+    throw LinkError(std::to_string(ids.size()) + " participants write " + topic +
+                    " in this run's partition (" + list + "), where the run has only its " + peer +
+                    ": another process has joined the run's bus (without DDS Security any process "
+                    "on the host can); refusing to start");
+  }
+  sub.accept_only(ids);
+  return ids.front();
+}
+
+// Counts the samples a pinned subscriber refused since the last call into `seen`, with one
+// warning for each new batch naming the writer's participant.
+template <class T>
+void warn_refused_writers(const Subscriber<T>& sub, const char* topic, uint64_t& seen) {
+  const uint64_t now = sub.refused_writers();
+  if (now == seen) return;
+  const auto who = sub.last_refused();
+  spdlog::warn("refused {} {} sample(s) from participant {}, which is not this run's peer matched "
+               "at the handshake",
+               now - seen, topic, who ? who->str() : std::string("(already gone)"));
+  seen = now;
+}
+
+// Takes every sample `sub` holds; those that pass check(sample, e) replace `into` (the last one
+// wins), the others are refused with a warning naming `what` and counted in `refused`. True when
+// one was taken.
+template <class T>
+bool take_checked(Subscriber<T>& sub, const Expected& e, const char* what, T& into,
+                  uint64_t* refused = nullptr) {
   bool got = false;
   for (auto& s : sub.take()) {
     if (!s.valid) continue;
     if (auto why = check(s.data, e); !why.empty()) {
       spdlog::warn("refused {}: {}", what, why);
+      if (refused) ++*refused;
       continue;
     }
     into = std::move(s.data);

@@ -54,6 +54,7 @@ endforeach()
 # Each area keeps its own tests in its own folder.
 add_subdirectory(dem)
 add_subdirectory(fluid)
+add_subdirectory(intruder)
 add_subdirectory(coupler)
 add_subdirectory(launch)
 add_subdirectory(bed)

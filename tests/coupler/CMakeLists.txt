@@ -22,17 +22,13 @@ target_link_libraries(checkpoint_state_test PRIVATE coflux_dem coflux_fluid GTes
 target_compile_definitions(checkpoint_state_test PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}")
 coflux_discover_tests(checkpoint_state_test)
 
-# bus_injector: a small program that joins a run's bus and publishes malformed samples (faults_test).
-add_executable(bus_injector bus_injector.cpp)
-target_link_libraries(bus_injector PRIVATE coflux_msgs coflux_common CLI11::CLI11)
-
 # Integration tests: the real launcher, coupler, nodes and replay_node over DDS on loopback.
 foreach(t record_test replay_test schemes_test faults_test scene_from_bus_test netns_test resume_test)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
                                           COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-  add_dependencies(${t} coflux coupler fluid_node dem_node liggghts_node replay_node bus_injector)
+  add_dependencies(${t} coflux coupler fluid_node dem_node liggghts_node replay_node intruder)
   # The fault tests time how soon a stopped or killed node is noticed; they run alone, so that a
   # neighbouring test cannot starve the very processes whose lease they time.
   set(serial FALSE)

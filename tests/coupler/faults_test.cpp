@@ -1,7 +1,8 @@
-// Faults over the real bus: malformed samples injected into a running settling sphere (by
-// bus_injector) are refused by the nodes with their reason and never used, so the run's result
-// is bit for bit that of an undisturbed run; a node that is alive but stuck past
-// coupling.step_deadline ends the run with an error naming it.
+// Faults over the real bus. A stranger on the host (tests/intruder) forges samples into an
+// unsecured run: each is refused as not of the run's peers, counted, and never used, so the run's
+// result is bit for bit that of an undisturbed run; one already there at the handshake stops the
+// run from starting; under DDS Security it reads and reaches nothing. A node stuck past
+// coupling.step_deadline, or stopped, ends the run with an error naming it.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -21,9 +22,10 @@ size_t count_of(const std::string& text, const std::string& what) {
   return n;
 }
 
-// bus_injector against the run the launcher is starting into `out`, once its processes are named:
-// on the loopback bus alone, without the run's credentials.
-std::unique_ptr<runtime::ChildProcess> start_injector(const std::string& out,
+// The intruder (tests/intruder, made from msgs/coflux.idl alone) against the run the launcher is
+// starting into `out`, once its processes are named: on the loopback bus alone, without the run's
+// credentials.
+std::unique_ptr<runtime::ChildProcess> start_intruder(const std::string& out,
                                                       const std::vector<std::string>& extra) {
   const auto t0 = steady_clock::now();
   while (!std::filesystem::exists(out + "/processes.json") &&
@@ -32,68 +34,101 @@ std::unique_ptr<runtime::ChildProcess> start_injector(const std::string& out,
   const auto procs = read_json(out + "/processes.json");
   if (!procs.contains("run_id")) return nullptr;
   runtime::SpawnOptions o;
-  o.stdout_file = out + "/injector.log";
+  o.stdout_file = out + "/intruder.log";
   o.stderr_file = "=stdout";
   o.env = loopback_env();
-  std::vector<std::string> argv{bin("bus_injector"), "--run-id", procs["run_id"].get<std::string>(),
-                                "--scene", source("launch/scenes/settling_sphere.toml")};
+  std::vector<std::string> argv{bin("intruder"), "--partition",
+                                procs["run_id"].get<std::string>()};
   argv.insert(argv.end(), extra.begin(), extra.end());
   return std::make_unique<runtime::ChildProcess>(argv, o);
 }
 
-TEST(Faults, MalformedSamplesAreRefusedWithAReasonAndNotUsed) {
-  // 40 s (40,000 steps, about 8 s of wall time) gives the injector time to join and inject 40
-  // steps' worth; water rising at 0.25 m/s, just below v_t, keeps the bead from reaching the
-  // bottom in that time.
-  const std::vector<std::string> scene{source("launch/scenes/settling_sphere.toml"),
-                                       "--set",
-                                       "scene.duration=40",
-                                       "--set",
-                                       "fluid.velocity=[0.0, 0.0, 0.25]",
-                                       "--set",
-                                       "output.record_every=0"};
-  const std::string clean_dir = fresh_dir("faults-clean");
-  const auto clean = run(scene, clean_dir);
-  ASSERT_EQ(clean.exit_code, 0) << clean.output;
+// The intruder's closing line, "... forged F, delivered D": F and D.
+std::pair<uint64_t, uint64_t> forged_and_delivered(const std::string& said) {
+  unsigned long long f = 0, d = 0;
+  const auto at = said.find("forged ", said.rfind("intruder: "));
+  if (at == std::string::npos ||
+      std::sscanf(said.c_str() + at, "forged %llu, delivered %llu", &f, &d) != 2)
+    return {0, 0};
+  return {f, d};
+}
 
-  // Without DDS Security, as `coflux run --insecure` runs it: the nodes' own checks are then the
-  // only guard, and this is what they must catch (with security the injector does not even join,
-  // Security.IntruderNeitherReadsNorSteersASecuredRun).
-  const std::string out = fresh_dir("faults-injected");
-  auto insecure = scene;
+const std::vector<std::string> kSettlingInRisingWater{source("launch/scenes/settling_sphere.toml"),
+                                                      "--set",
+                                                      "scene.duration=20",
+                                                      "--set",
+                                                      "fluid.velocity=[0.0, 0.0, 0.25]",
+                                                      "--set",
+                                                      "output.record_every=0"};
+
+// Without DDS Security (`coflux run --insecure`), a stranger on the host reads the run, and forges
+// the four samples that once steered it: a stop, an error status, the fluid's fields of the next
+// step, and well-formed fields of the step with the water 0.05 m/s faster. Each node and the
+// coupler accept only the participants matched at the handshake (docs/protocol.md "Who may
+// write"), so every forged sample that reached a reader is refused and counted, exactly, in
+// summary.json, and the run ends ok bit for bit as the undisturbed one.
+TEST(Faults, ForgedSamplesOfAStrangerAreRefusedCountedAndNotUsed) {
+  const std::string clean_dir = fresh_dir("faults-clean");
+  const auto clean = run(kSettlingInRisingWater, clean_dir);
+  ASSERT_EQ(clean.exit_code, 0) << clean.output;
+  EXPECT_EQ(clean.summary["refused"].value("foreign_writer", -1), 0) << clean.summary.dump(2);
+
+  const std::string out = fresh_dir("faults-forged");
+  auto insecure = kSettlingInRisingWater;
   insecure.push_back("--insecure");
   auto launcher = start_run(insecure, out);
-  const auto injector = start_injector(out, {"--count", "40"});
-  ASSERT_TRUE(injector);
+  const auto intruder = start_intruder(out, {"--count", "40"});
+  ASSERT_TRUE(intruder);
   const auto r = finish_run(*launcher, out, seconds(60));
-  const auto ic = injector->wait_for(seconds(10));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto ic = intruder->wait_for(seconds(10));
+  const std::string said = read_file(out + "/intruder.log");
+  ASSERT_EQ(r.exit_code, 0) << r.output << said;
   ASSERT_TRUE(ic.has_value());
-  ASSERT_EQ(*ic, 0) << "the injector did not inject everything before the run ended: "
-                    << read_file(out + "/injector.log");
-
-  const std::string dem = read_file(out + "/dem_node.log"),
-                    fluid = read_file(out + "/fluid_node.log");
-  // Each kind was injected ten times into each node; each refusal names its reason (the checks
-  // look at a sample's content before its step, so the reason does not depend on timing).
-  EXPECT_EQ(count_of(dem, "refused FluidFields: velocity has 3 values, expected 3750"), 10u) << dem;
-  EXPECT_EQ(count_of(dem, "refused FluidFields: velocity[1875] is not finite (nan)"), 10u) << dem;
-  EXPECT_EQ(count_of(dem, "refused FluidFields: stale step"), 10u) << dem;
-  EXPECT_EQ(count_of(dem, "refused FluidFields: foreign run id 'intruder-run'"), 10u) << dem;
-  EXPECT_EQ(count_of(fluid, "refused ParticleFields: porosity has 3 values, expected 1250"), 10u)
-      << fluid;
-  EXPECT_EQ(count_of(fluid, "refused ParticleFields: porosity[625] is not finite (nan)"), 10u)
-      << fluid;
-  EXPECT_EQ(count_of(fluid, "refused ParticleFields: stale step"), 10u) << fluid;
-  EXPECT_EQ(count_of(fluid, "refused ParticleFields: foreign run id 'intruder-run'"), 10u) << fluid;
-  EXPECT_EQ(count_of(dem, "refused FluidFields"), 40u) << dem;
-  EXPECT_EQ(count_of(fluid, "refused ParticleFields"), 40u) << fluid;
-  // None was used: the bead settled exactly as in the undisturbed run (the injected fluid moved
-  // up at 10 m/s, which would have changed every later digit).
+  ASSERT_EQ(*ic, 0) << "the intruder did not forge everything before the run ended: " << said;
+  // Unsecured, it reads the run: the scene, the commands and the fields.
+  EXPECT_EQ(said.find("scenes seen 0"), std::string::npos) << said;
+  EXPECT_EQ(said.find("fluid fields seen 0"), std::string::npos) << said;
+  const auto [forged, delivered] = forged_and_delivered(said);
+  EXPECT_EQ(forged, 40u) << said;
+  // Stops reach both nodes, statuses the coupler, fields the particle side: 10 of each, 50 in all.
+  EXPECT_EQ(delivered, 50u) << said;
+  EXPECT_EQ(r.summary["refused"].value("foreign_writer", uint64_t(0)), delivered)
+      << r.summary["refused"].dump(2);
+  EXPECT_EQ(r.summary["refused"]["coupler"].value("foreign_writer", uint64_t(0)), 10u);
+  EXPECT_EQ(r.summary["refused"]["fluid"].value("foreign_writer", uint64_t(0)), 10u);
+  EXPECT_EQ(r.summary["refused"]["dem"].value("foreign_writer", uint64_t(0)), 30u);
+  EXPECT_NE(read_file(out + "/dem_node.log").find("which is not this run's peer"),
+            std::string::npos);
   EXPECT_EQ(r.summary["metrics"]["terminal_velocity"].get<double>(),
             clean.summary["metrics"]["terminal_velocity"].get<double>());
   EXPECT_EQ(r.summary["balance"]["cum_impulse_particles"],
             clean.summary["balance"]["cum_impulse_particles"]);
+}
+
+// A stranger already writing the run's topics when the nodes meet (here with the partition
+// wildcard, so into every run): neither the nodes nor the coupler can tell it from a peer, and the
+// run refuses to start, saying so, within the ready timeout rather than running beside it.
+TEST(Faults, AStrangerWritingBeforeTheHandshakeStopsTheRunFromStarting) {
+  runtime::SpawnOptions o;
+  const std::string out = fresh_dir("faults-stranger-first");
+  o.stdout_file = out + "-intruder.log";
+  o.stderr_file = "=stdout";
+  o.env = loopback_env();
+  runtime::ChildProcess intruder(
+      {bin("intruder"), "--partition", "*", "--blind", "--count", "1000000", "--give-up-after",
+       "30"},
+      o);
+  std::this_thread::sleep_for(milliseconds(800));  // its writers are there
+  auto insecure = kSettlingInRisingWater;
+  insecure.push_back("--insecure");
+  const auto r = run(insecure, out, seconds(60));
+  intruder.signal(SIGKILL);
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.summary.value("status", ""), "error");
+  const std::string why = r.summary.value("error", "");
+  EXPECT_NE(why.find("participants write"), std::string::npos) << why;
+  EXPECT_NE(why.find("another process has joined the run's bus"), std::string::npos) << why;
+  EXPECT_EQ(r.summary.value("steps", -1), 0) << r.summary.dump(2);
 }
 
 TEST(Faults, NodeStuckPastTheStepDeadlineIsNamed) {
@@ -214,31 +249,27 @@ TEST(Faults, ACouplerHeldOffTheCpuLongerThanItsLeaseIsWaitedFor) {
 // for late joiners, not one command or field), injects nothing, and the run ends bit for bit as
 // the undisturbed one, its nodes having had nothing to refuse.
 TEST(Security, IntruderNeitherReadsNorSteersASecuredRun) {
-  const std::vector<std::string> scene{source("launch/scenes/settling_sphere.toml"),
-                                       "--set",
-                                       "scene.duration=20",
-                                       "--set",
-                                       "fluid.velocity=[0.0, 0.0, 0.25]",
-                                       "--set",
-                                       "output.record_every=0"};
   const std::string clean_dir = fresh_dir("security-clean");
-  const auto clean = run(scene, clean_dir);
+  const auto clean = run(kSettlingInRisingWater, clean_dir);
   ASSERT_EQ(clean.exit_code, 0) << clean.output;
 
   const std::string out = fresh_dir("security-intruded");
-  auto launcher = start_run(scene, out);
-  const auto injector = start_injector(out, {"--count", "40", "--give-up-after", "3"});
-  ASSERT_TRUE(injector);
-  const auto ic = injector->wait_for(seconds(20));
+  auto launcher = start_run(kSettlingInRisingWater, out);
+  // Blind: it reads nothing to forge from, so it forges stops and error statuses for the first
+  // steps, into the run's partition.
+  const auto intruder = start_intruder(out, {"--blind", "--count", "200", "--give-up-after", "5"});
+  ASSERT_TRUE(intruder);
+  const auto ic = intruder->wait_for(seconds(20));
   const auto r = finish_run(*launcher, out, seconds(60));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(ic.has_value());
-  const std::string said = read_file(out + "/injector.log");
-  EXPECT_EQ(*ic, 1) << said;  // it could not inject
-  EXPECT_NE(said.find("intruder: matched readers 0 0, commands seen 0, scenes seen 0, fluid "
-                      "fields seen 0, injected 0"),
+  const std::string said = read_file(out + "/intruder.log");
+  EXPECT_EQ(*ic, 0) << said;
+  EXPECT_NE(said.find("intruder: runs seen 0, scenes seen 0 (0 bytes of scene text), commands "
+                      "seen 0, fluid fields seen 0, forged 200, delivered 0"),
             std::string::npos)
       << said;
+  EXPECT_EQ(r.summary["refused"].value("foreign_writer", -1), 0) << r.summary.dump(2);
   for (const char* node : {"dem_node", "fluid_node"}) {
     const std::string log = read_file(out + "/" + node + ".log");
     EXPECT_EQ(count_of(log, "refused"), 0u) << log;
