@@ -3,6 +3,7 @@
 
 #include "common/graded_axis.hpp"
 #include "common/grid.hpp"
+#include "common/run_bounds.hpp"
 #include "common/scene.hpp"
 
 namespace coflux {
@@ -13,6 +14,7 @@ inline Grid grid_from_scene(const scene::Scene& s) {
   g.lo = s.get_vec3("domain.lo");
   g.hi = s.get_vec3("domain.hi");
   const auto c = s.get_int3("domain.cells");
+  check_grid_fits(s, double(c[0]) * double(c[1]) * double(c[2]));
   for (int a = 0; a < 3; ++a) g.n[a] = int(c[a]);
   if (!(g.hi.array() > g.lo.array()).all())
     s.fail("domain.hi", "must be above domain.lo in every component");

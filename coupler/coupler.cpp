@@ -3,9 +3,12 @@
 #include "coupler/coupler.hpp"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 
+#include "common/atomic_file.hpp"
 #include "common/scene_grid.hpp"
 #include "coupler/checkpoint.hpp"
 #include "coupler/run_summary.hpp"
@@ -237,6 +240,21 @@ void Coupler::write_result(const std::string& status, const std::string& error) 
                       protocol_.refused_malformed() + (record_ ? record_->refused_malformed() : 0)}};
   if (opt_.out_dir.empty()) return;
   summary.write(opt_.out_dir);
+  // Started by `coflux run` whose launcher is gone (killed): no one else will write the run's
+  // summary, so the coupler writes it, with the reason it stopped.
+  if (const char* launcher = std::getenv("COFLUX_LAUNCHER_PID");
+      launcher && std::atoi(launcher) != int(::getppid())) {
+    auto j = summary.to_json();
+    j["status"] = "error";
+    j["out_dir"] = opt_.out_dir;
+    try {
+      write_file_atomically(
+          opt_.out_dir + "/summary.json",
+          j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+    }
+  }
 }
 
 }  // namespace coflux::coupler

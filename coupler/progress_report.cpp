@@ -9,6 +9,15 @@ namespace coflux::coupler {
 
 using namespace std::chrono;
 
+void ProgressReport::begin(uint64_t first_step, steady_clock::time_point start) {
+  first_step_ = first_step;
+  start_ = start;
+  if (machine_readable_) {
+    std::printf("started step %llu\n", (unsigned long long)first_step);
+    std::fflush(stdout);
+  }
+}
+
 void ProgressReport::step(uint64_t k, uint64_t n, double t, bool last) {
   const auto now = steady_clock::now();
   if (!last && now - last_ < milliseconds(500)) return;

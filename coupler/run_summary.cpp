@@ -3,7 +3,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include <fstream>
+#include <cstdio>
+
+#include "common/atomic_file.hpp"
 
 namespace coflux::coupler {
 
@@ -88,9 +90,16 @@ nlohmann::json RunSummary::to_json() const {
 
 void RunSummary::write(const std::string& out_dir) const {
   const nlohmann::json j = to_json();
-  std::ofstream f(out_dir + "/coupler.json");
-  f << j.dump(2) << "\n";
-  if (!f) spdlog::error("could not write {}/coupler.json", out_dir);
+  // One line on stdout first: the launcher reads the account there, so a disk too full for the
+  // file (or the log) does not lose it.
+  std::printf("result %s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  std::fflush(stdout);
+  try {
+    write_file_atomically(out_dir + "/coupler.json",
+                          j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+  }
 }
 
 }  // namespace coflux::coupler

@@ -63,7 +63,7 @@ std::vector<msgs::NodeStatus> StepProtocol::take_status() {
     out.push_back(std::move(s.data));
   }
   liveness_.check(now, status_in_);
-  if (runtime::interrupted()) throw RunFailure("interrupted by the user");
+  if (runtime::interrupted()) throw RunFailure(runtime::interrupt_reason());
   return out;
 }
 

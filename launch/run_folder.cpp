@@ -12,6 +12,10 @@
 namespace coflux::launch {
 namespace fs = std::filesystem;
 
+namespace {
+constexpr off_t kReserveBytes = 1 << 20;
+}  // namespace
+
 RunFolder::RunFolder(const std::string& path) : path_(path) {
   std::error_code ec;
   if (fs::exists(path, ec) && !fs::is_directory(path, ec))
@@ -37,9 +41,26 @@ RunFolder::RunFolder(const std::string& path) : path_(path) {
   if (::ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, me.data(), me.size(), 0) < 0) {
     // The lock holds without the pid; the pid is only for the message above.
   }
+  // Blocks that are the folder's whatever fills the disk later (the summary needs a few KiB; the
+  // rest is margin for its copy beside it before the rename).
+  const std::string reserve = (fs::path(path) / ".coflux-reserve").string();
+  const int fd = ::open(reserve.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0 || ::posix_fallocate(fd, 0, kReserveBytes) != 0) {
+    if (fd >= 0) ::close(fd);
+    ::unlink(reserve.c_str());
+    throw std::runtime_error("no room in the run's folder " + path +
+                             " (not even 1 MiB for its summary): the disk is full");
+  }
+  ::close(fd);
+}
+
+void RunFolder::release_reserve() {
+  std::error_code ec;
+  fs::remove(fs::path(path_) / ".coflux-reserve", ec);
 }
 
 RunFolder::~RunFolder() {
+  release_reserve();
   if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
 }
 

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -17,14 +18,17 @@
 #include <sstream>
 #include <thread>
 
+#include "common/atomic_file.hpp"
 #include "common/h5/checkpoint_file.hpp"
 #include "common/scene.hpp"
+#include "common/run_bounds.hpp"
 #include "common/scene_grid.hpp"
 #include "launch/default_scene.hpp"
 #include "launch/run_credentials.hpp"
 #include "launch/run_folder.hpp"
 #include "launch/side_scene_check.hpp"
 #include "runtime/child_process.hpp"
+#include "runtime/local_process.hpp"
 
 namespace coflux::launch {
 
@@ -34,8 +38,11 @@ using nlohmann::json;
 
 namespace {
 
-volatile sig_atomic_t g_interrupts = 0;
-void on_interrupt(int) { g_interrupts = g_interrupts + 1; }
+volatile sig_atomic_t g_interrupts = 0, g_hung_up = 0;
+void on_interrupt(int sig) {
+  g_interrupts = g_interrupts + 1;
+  if (sig == SIGHUP) g_hung_up = 1;
+}
 
 std::string fresh_run_id() {
   std::random_device rd;
@@ -52,6 +59,12 @@ std::string default_out_dir(const std::string& scene_name) {
   return "runs/" + scene_name + "-" + buf;
 }
 
+std::string fmt_seconds(milliseconds d) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g s", double(d.count()) / 1000.0);
+  return buf;
+}
+
 std::string tail_of(const std::string& path, size_t lines) {
   std::ifstream f(path);
   std::vector<std::string> all;
@@ -62,25 +75,46 @@ std::string tail_of(const std::string& path, size_t lines) {
   return out;
 }
 
+// Whatever a scene or a message holds, the JSON is written (a byte that is not UTF-8 becomes
+// U+FFFD rather than an exception), whole or not at all (common/atomic_file.hpp).
 void write_json(const std::string& path, const json& j) {
-  // Written beside and renamed, so a reader (a test, a monitor) never sees half a file.
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    // Whatever a scene or a message holds, the summary is written (a byte that is not UTF-8
-    // becomes U+FFFD rather than an exception).
-    f << j.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
-  }
-  fs::rename(tmp, path);
+  write_file_atomically(path, j.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
 }
 
-// Parses the coupler's "progress step K/N t=T s wall=W s eta=E s" line.
-bool render_progress(const std::string& line, bool tty) {
+// The run's summary.json. On a full disk the folder's reserve is given back and the summary
+// written into it; false (with the reason on stderr) when even that fails.
+bool write_summary(RunFolder* folder, const std::string& out, const json& summary) {
+  const std::string path = out + "/summary.json";
+  try {
+    write_json(path, summary);
+    return true;
+  } catch (const std::exception& first) {
+    if (folder) {
+      folder->release_reserve();
+      try {
+        write_json(path, summary);
+        return true;
+      } catch (const std::exception&) {
+      }
+    }
+    std::cerr << "coflux: " << first.what() << " (the run's status was "
+              << summary.value("status", "?") << ": " << summary.value("error", "") << ")\n";
+    return false;
+  }
+}
+
+// Parses the coupler's "progress step K/N t=T s wall=W s eta=E s" line; K and T into `steps` and
+// `sim_time` (what the summary says of a coupler that could say nothing more).
+bool render_progress(const std::string& line, bool print, bool tty, uint64_t& steps,
+                     double& sim_time) {
   unsigned long long k = 0, n = 0;
   double t = 0, wall = 0, eta = 0;
   if (std::sscanf(line.c_str(), "progress step %llu/%llu t=%lf s wall=%lf s eta=%lf s", &k, &n, &t,
                   &wall, &eta) != 5)
     return false;
+  steps = k;
+  sim_time = t;
+  if (!print) return true;
   char buf[160];
   std::snprintf(buf, sizeof buf, "  step %llu/%llu  t = %.4g s  wall %.1f s  ETA %.1f s", k, n, t,
                 wall, eta);
@@ -130,14 +164,21 @@ int resume_run(const std::string& run_dir, RunRequest req) {
       throw std::runtime_error(
           "--resume continues with the scene stored in the checkpoint; a scene file or --set "
           "would make it another run (start a new one instead)");
-    const auto found =
-        checkpoint::complete_checkpoints((fs::path(run_dir) / "checkpoints").string());
-    if (found.empty())
-      throw std::runtime_error("no complete checkpoint in " + run_dir +
-                               "/checkpoints (did the run set output.checkpoint_every, and reach "
-                               "its first checkpoint?)");
-    step = found.back().first;
-    step_dir = found.back().second;
+    // The newest checkpoint that reads back intact: one damaged (a bit flipped, a file cut short)
+    // is passed over, saying why, for the one before it.
+    std::vector<std::string> skipped;
+    const auto found = checkpoint::newest_intact_checkpoint(
+        (fs::path(run_dir) / "checkpoints").string(), &skipped);
+    for (const auto& why : skipped)
+      std::cerr << "coflux: passing over a damaged checkpoint: " << why << "\n";
+    if (!found)
+      throw std::runtime_error(
+          "no complete and intact checkpoint in " + run_dir +
+          "/checkpoints (did the run set output.checkpoint_every, and reach its first "
+          "checkpoint?)" +
+          (skipped.empty() ? std::string() : "; " + std::to_string(skipped.size()) + " damaged"));
+    step = found->first;
+    step_dir = found->second;
     const auto c = checkpoint::read(checkpoint::file_in(step_dir, "coupler"));
     // The checkpoint's own scene, as the coupler resolved it: every process of the resumed run
     // reads this file.
@@ -207,6 +248,7 @@ int run_scene(const RunRequest& given) {
                                : scene::Scene::load_file(req.scene_file, req.overrides));
     summary["scene"] = sc->get_string("scene.name");
     grid_from_scene(*sc);
+    bounded_coupling_steps(*sc);
     if (out.empty()) {
       out = default_out_dir(sc->get_string("scene.name"));
       folder = std::make_unique<RunFolder>(out);
@@ -222,11 +264,7 @@ int run_scene(const RunRequest& given) {
     std::cerr << "coflux: " << e.what() << "\n";
     if (folder) {  // a folder of this run's own, which another run's summary is not in
       summary["error"] = e.what();
-      try {
-        write_json(out + "/summary.json", summary);
-      } catch (const std::exception& w) {
-        std::cerr << "coflux: could not write " << out << "/summary.json: " << w.what() << "\n";
-      }
+      write_summary(folder.get(), out, summary);
     }
     return 2;
   }
@@ -255,7 +293,7 @@ int run_scene(const RunRequest& given) {
     } catch (const std::exception& e) {
       std::cerr << "coflux: " << e.what() << "\n";
       summary["error"] = e.what();
-      write_json(out + "/summary.json", summary);
+      write_summary(folder.get(), out, summary);
       return 2;
     }
   }
@@ -293,12 +331,17 @@ int run_scene(const RunRequest& given) {
   sa.sa_handler = on_interrupt;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A closed terminal ends the run as Ctrl-C does, and its summary says so.
+  sigaction(SIGHUP, &sa, nullptr);
 
   if (!req.quiet)
     std::cerr << "coflux: run " << run_id << " of '" << sc->get_string("scene.name") << "' into "
               << out << "\n";
   runtime::SpawnOptions copt = base;
   copt.capture_stdout = true;
+  // The coupler ends the run, and writes its summary, if the launcher is killed.
+  copt.parent_death_signal = SIGTERM;
+  copt.env["COFLUX_LAUNCHER_PID"] = std::to_string(::getpid());
   copt.stderr_file = out + "/coupler.log";
   runtime::SpawnOptions fopt = base, dopt = base;
   fopt.stdout_file = fopt.stderr_file = out + "/fluid_node.log";
@@ -326,60 +369,147 @@ int run_scene(const RunRequest& given) {
   };
   runtime::ChildProcess fluid(node_argv("fluid_node", fopt), fopt);
   runtime::ChildProcess dem(node_argv("dem_node", dopt), dopt);
-  write_json(out + "/processes.json", {{"run_id", run_id},
-                                       {"coupler", coupler.pid()},
-                                       {"fluid_node", fluid.pid()},
-                                       {"dem_node", dem.pid()}});
+  try {
+    write_json(out + "/processes.json", {{"run_id", run_id},
+                                         {"coupler", coupler.pid()},
+                                         {"fluid_node", fluid.pid()},
+                                         {"dem_node", dem.pid()}});
+  } catch (const std::exception& e) {
+    std::cerr << "coflux: " << e.what() << "\n";  // for tools only: the run goes on
+  }
 
   const bool tty = ::isatty(STDERR_FILENO) && !req.quiet;
   int forwarded = 0;
+  std::string result_line, watch_error;
+  bool started = false;  // the handshake is done: the coupler watches its nodes
+  uint64_t progress_steps = 0;
+  double progress_time = 0.0;
+  const auto step_deadline =
+      milliseconds(int64_t(1000 * sc->get_double("coupling.step_deadline")));
+  auto last_watch = steady_clock::now();
+  // When the coupler was first seen stopped, both nodes ended, the watch gave up: none yet.
+  constexpr steady_clock::time_point kNever{};
+  steady_clock::time_point coupler_stopped_since = kNever, nodes_end = kNever,
+                           watch_since = kNever;
   std::optional<steady_clock::time_point> coupler_end;
   while (coupler.running() || fluid.running() || dem.running()) {
     if (auto line = coupler.read_line(milliseconds(100))) {
-      if (!req.quiet && !render_progress(*line, tty)) std::cerr << *line << "\n";
+      // The coupler's account comes over this pipe too: on a full disk its coupler.json (and its
+      // log) may not be written.
+      if (line->rfind("result ", 0) == 0)
+        result_line = line->substr(7);
+      else if (line->rfind("started ", 0) == 0)
+        started = true;
+      else if (!render_progress(*line, !req.quiet, tty, progress_steps, progress_time) &&
+               !req.quiet)
+        std::cerr << *line << "\n";
     }
     // Ctrl-C: first the coupler (it stops the nodes cleanly), a second one kills everything.
     if (g_interrupts > forwarded) {
       forwarded = g_interrupts;
       if (forwarded == 1) {
         std::cerr << "\ncoflux: interrupted, stopping the run (Ctrl-C again to kill)\n";
-        coupler.signal(SIGINT);
+        coupler.signal(g_hung_up ? SIGHUP : SIGINT);
       } else {
         for (auto* p : {&coupler, &fluid, &dem}) p->signal(SIGKILL);
       }
     }
+    // A coupler stopped (SIGSTOP, a debugger) for longer than a step may take holds the run as a
+    // stuck node would; one still there well after both nodes ended is stuck itself.
+    const auto now = steady_clock::now();
+    if (coupler.running() && !watch_error.empty() && watch_since != kNever &&
+        now - watch_since > seconds(5)) {
+      coupler.signal(SIGKILL);
+    } else if (coupler.running() && now - last_watch > milliseconds(500)) {
+      last_watch = now;
+      if (runtime::local_process_state(coupler.pid()) == runtime::ProcessState::stopped) {
+        if (coupler_stopped_since == kNever) coupler_stopped_since = now;
+        if (now - coupler_stopped_since > step_deadline) {
+          watch_error = "the coupler (pid " + std::to_string(coupler.pid()) +
+                        ") was stopped (SIGSTOP or a debugger) for longer than "
+                        "coupling.step_deadline = " + fmt_seconds(step_deadline) +
+                        ": the run was ended";
+          for (auto* p : {&fluid, &dem}) p->signal(SIGTERM);
+          coupler.signal(SIGKILL);
+        }
+      } else {
+        coupler_stopped_since = kNever;
+      }
+      // A node that failed before the handshake, which the coupler would wait for until its ready
+      // timeout, ends the run, named.
+      for (auto [name, node] : {std::pair{"fluid_node", &fluid}, {"dem_node", &dem}}) {
+        const auto code = node->poll();
+        if (started || !code || *code == 0 || !watch_error.empty() || !node->exit_time())
+          continue;
+        if (now - *node->exit_time() > seconds(5)) {
+          watch_error = std::string(name) + " exited with code " + std::to_string(*code) +
+                        " before the run started; see " + out + "/" + name + ".log";
+          coupler.signal(SIGTERM);
+        }
+      }
+      if (!fluid.running() && !dem.running()) {
+        if (nodes_end == kNever) nodes_end = now;
+        if (now - nodes_end > seconds(10) && watch_error.empty()) {
+          watch_error = "the coupler (pid " + std::to_string(coupler.pid()) +
+                        ") did not end within 10 s of its nodes: it was ended";
+          coupler.signal(SIGKILL);
+        }
+      }
+    }
+    if (!watch_error.empty() && watch_since == kNever) watch_since = now;
     if (!coupler.running() && !coupler_end) coupler_end = steady_clock::now();
     // A node outliving the coupler by a few seconds is stuck: it is told, then made, to stop.
     if (coupler_end && steady_clock::now() - *coupler_end > seconds(5))
       for (auto* p : {&fluid, &dem})
         p->signal(steady_clock::now() - *coupler_end > seconds(8) ? SIGKILL : SIGTERM);
   }
-  while (coupler.read_line(milliseconds(0))) {
-  }
+  while (auto line = coupler.read_line(milliseconds(0)))
+    if (line->rfind("result ", 0) == 0) result_line = line->substr(7);
 
   const int cc = *coupler.poll(), fc = *fluid.poll(), dc = *dem.poll();
-  std::ifstream cj(out + "/coupler.json");
-  json result;
-  if (cj) try {
+  json result = json::object();  // what the coupler said; nothing when it was killed
+  try {
+    if (!result_line.empty()) {
+      result = json::parse(result_line);
+    } else if (std::ifstream cj(out + "/coupler.json"); cj) {
       result = json::parse(cj);
-    } catch (const std::exception&) {
     }
+  } catch (const std::exception&) {
+  }
+  if (!result.is_object()) result = json::object();
+  if (result.empty()) {  // the coupler said nothing: the steps its progress last showed
+    summary["steps"] = progress_steps;
+    summary["sim_time"] = progress_time;
+  }
   for (const auto& [k, v] : result.items()) summary[k] = v;
+  if (!watch_error.empty()) {
+    summary["status"] = "error";
+    const std::string said = result.value("error", "");
+    summary["error"] = said.empty() ? watch_error : said + " (then " + watch_error + ")";
+  }
   summary["wall_s"]["total"] = duration<double>(steady_clock::now() - t0).count();
   summary["exit_codes"] = {{"coupler", cc}, {"fluid_node", fc}, {"dem_node", dc}};
   summary["out_dir"] = out;
-  const bool ok = result.value("status", "") == "ok" && cc == 0 && fc == 0 && dc == 0;
+  const bool ok = watch_error.empty() && result.value("status", "") == "ok" && cc == 0 &&
+                  fc == 0 && dc == 0;
   summary["status"] = ok ? "ok" : "error";
   if (!ok && summary.value("error", "").empty()) {
     std::string why;
     for (auto [name, code] : {std::pair{"coupler", cc}, {"fluid_node", fc}, {"dem_node", dc}})
-      if (code != 0)
+      if (code > 128)  // ChildProcess: 128 + the signal that ended it
+        why += std::string(why.empty() ? "" : "; ") + name + " was killed by signal " +
+               std::to_string(code - 128) + " (" + ::strsignal(code - 128) + ")";
+      else if (code != 0)
         why += std::string(why.empty() ? "" : "; ") + name + " exited with code " +
                std::to_string(code);
     if (why.empty()) why = "the coupler wrote no result";
     summary["error"] = why + "; see the logs in " + out;
   }
-  write_json(out + "/summary.json", summary);
+  const bool written = write_summary(folder.get(), out, summary);
+  if (!written) {
+    std::cerr << "coflux: the run's summary could not be written: the run is not reported ok\n";
+    return 1;
+  }
 
   if (!req.quiet) {
     if (ok) {

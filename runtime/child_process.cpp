@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -60,12 +61,17 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const SpawnOpti
   for (auto& s : env_strings) envp.push_back(s.data());
   envp.push_back(nullptr);
 
+  const pid_t parent = ::getpid();
   pid_ = ::fork();
   if (pid_ < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid_ == 0) {
     // The child leaves the launcher's process group so that the launcher alone decides when
     // Ctrl-C reaches it (the coupler first, then the nodes).
     ::setpgid(0, 0);
+    if (opt.parent_death_signal != 0) {
+      ::prctl(PR_SET_PDEATHSIG, opt.parent_death_signal);
+      if (::getppid() != parent) ::raise(opt.parent_death_signal);  // it died before the prctl
+    }
     if (out >= 0) ::dup2(out, STDOUT_FILENO);
     if (err >= 0) ::dup2(err, STDERR_FILENO);
     ::execve(args[0], args.data(), envp.data());

@@ -16,6 +16,9 @@ struct SpawnOptions {
   std::string stderr_file;                 // empty: inherit; "=stdout" to share stdout's target
   bool capture_stdout = false;             // stdout to a pipe readable with read_line()
   std::map<std::string, std::string> env;  // added to (or replacing in) the inherited environment
+  // A signal the child gets when its parent dies (prctl PR_SET_PDEATHSIG), however it dies; 0:
+  // none. The launcher's coupler gets SIGTERM and ends the run with its nodes.
+  int parent_death_signal = 0;
 };
 
 // The program `name` as the shell would find it on PATH (ChildProcess execs without a search), or

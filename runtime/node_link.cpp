@@ -1,6 +1,7 @@
 #include "runtime/node_link.hpp"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <csignal>
@@ -12,15 +13,34 @@
 namespace coflux::runtime {
 
 namespace {
-volatile std::sig_atomic_t g_interrupted = 0;
-void on_signal(int) { g_interrupted = 1; }
+volatile std::sig_atomic_t g_interrupted = 0, g_signal = 0;
+void on_signal(int sig) {
+  g_interrupted = 1;
+  g_signal = sig;
+}
+pid_t g_parent = 0;  // the parent when the handlers were installed
 }  // namespace
 
 void install_interrupt_handlers() {
+  g_parent = ::getppid();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::signal(SIGHUP, on_signal);
+  // A launcher that is gone leaves the pipe of the coupler's progress lines without a reader: the
+  // write fails (EPIPE) instead of killing the process before it has stopped the run.
+  std::signal(SIGPIPE, SIG_IGN);
 }
 bool interrupted() { return g_interrupted != 0; }
+
+std::string interrupt_reason() {
+  // A parent that is gone has made this process init's (or a subreaper's) child: the launcher was
+  // killed, and its death signal (SIGTERM) is what interrupted.
+  if (g_parent > 1 && ::getppid() != g_parent)
+    return "the launcher that started the run (pid " + std::to_string(g_parent) +
+           ") is gone (killed?): the run stops with it";
+  if (g_signal == SIGHUP) return "hung up (SIGHUP: the terminal closed?)";
+  return "interrupted by the user";
+}
 
 NodeLink::NodeLink(Bus& bus, Role role, uint64_t grid_hash, uint64_t scene_hash)
     : bus_(bus),

@@ -31,6 +31,8 @@ class LinkError : public std::runtime_error {
 // SIGINT/SIGTERM set a flag that every wait checks.
 void install_interrupt_handlers();
 bool interrupted();
+// Why: "interrupted by the user" (SIGINT, SIGTERM), a hang-up, or the launcher's death.
+std::string interrupt_reason();
 
 class NodeLink {
  public:

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include "common/run_bounds.hpp"
+
 namespace coflux::runtime {
 
 void add_node_options(CLI::App& app, NodeOptions& o, bool allow_scene_from_bus) {
@@ -107,6 +109,12 @@ scene::Scene obtain_scene(Bus& bus, const NodeOptions& o) {
     return got.has_value();
   });
   if (!got) throw BusError("no scene on the bus within " + std::to_string(o.bus_timeout_s) + " s");
+  // The scene only the coupler writes: from two participants, one is not the run's, and which
+  // is cannot be told (docs/protocol.md "Who may write").
+  if (const auto writers = sub.writer_participants(); writers.size() > 1)
+    throw BusError(std::to_string(writers.size()) +
+                   " participants write a Scene in this run's partition, where only its coupler "
+                   "does: another process has joined the run's bus; refusing to take it");
   auto sc = scene::Scene::load_text(got->text, got->source + " (from the bus)", o.overrides);
   if (o.overrides.empty() && sc.hash() != got->hash)
     throw BusError("the scene from the bus does not match its hash");
@@ -157,7 +165,7 @@ int run_node(const NodeOptions& o, Role role,
 }
 
 uint64_t coupling_steps(const scene::Scene& s) {
-  return uint64_t(std::llround(s.get_double("scene.duration") / s.get_double("coupling.interval")));
+  return bounded_coupling_steps(s);
 }
 
 }  // namespace coflux::runtime

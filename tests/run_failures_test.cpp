@@ -236,6 +236,35 @@ TEST(RunFailures, SecondRunIntoTheSameFolderIsRefusedAndTheFirstIsUntouched) {
   EXPECT_EQ(r.summary["steps"].get<int>(), 20000);
 }
 
+// Scenes that ask more than a run can give are refused before any process starts, naming the key
+// and the figure: 2^63 steps (an interval of 1e-300 s, a duration of 1e30 s) once wrapped into
+// an undefined cast, and a grid too large for the bus or for this host's memory ended in an HDF5
+// error that hid the cause.
+TEST(RunFailures, StepsAndGridsBeyondWhatARunCanHoldAreRefusedAtStart) {
+  const std::pair<std::string, std::vector<std::string>> cases[] = {
+      {"coupling.interval", {"coupling.interval=1e-300"}},
+      {"coupling.interval", {"scene.duration=1e30"}},
+      {"domain.cells", {"domain.cells=[2000, 2000, 1000]"}},
+      {"domain.cells", {"domain.cells=[500, 500, 500]"}},
+  };
+  for (const auto& [key, sets] : cases) {
+    std::vector<std::string> args{source("launch/scenes/settling_sphere.toml")};
+    for (const auto& set : sets) args.insert(args.end(), {"--set", set});
+    const std::string out = fresh_dir("bounds");
+    const auto t0 = steady_clock::now();
+    const auto r = run(args, out, seconds(30));
+    EXPECT_EQ(r.exit_code, 2) << sets[0] << ": " << r.output;
+    EXPECT_LT(duration<double>(steady_clock::now() - t0).count(), 10.0) << sets[0];
+    const std::string why = r.summary.value("error", "");
+    EXPECT_NE(why.find(key), std::string::npos) << sets[0] << ": " << why;
+    EXPECT_TRUE(why.find("coupling steps") != std::string::npos ||
+                why.find("DDS sequence") != std::string::npos ||
+                why.find("of memory") != std::string::npos)
+        << sets[0] << ": " << why;
+    EXPECT_FALSE(std::filesystem::exists(out + "/processes.json")) << sets[0];
+  }
+}
+
 // A coupler asked to record with nowhere to write says so at once (its nodes would otherwise
 // wait for the record's readers until the handshake timed out).
 TEST(RunFailures, ACouplerWithoutOutRefusesARecordingScene) {

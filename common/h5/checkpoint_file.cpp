@@ -36,6 +36,47 @@ void sync_file(const std::string& path) {
   if (rc != 0) throw StateError(path + ": fsync failed");
 }
 
+// FNV-1a, 64 bits, over everything the file holds: a bit flipped anywhere in the state, the scene
+// or the header changes it (docs/reliability.md).
+class Checksum {
+ public:
+  void add(const void* data, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < n; ++i) h_ = (h_ ^ b[i]) * 0x100000001b3ULL;
+  }
+  void add(const std::string& s) {
+    add_count(s.size());
+    add(s.data(), s.size());
+  }
+  void add_count(uint64_t v) { add(&v, sizeof v); }
+  uint64_t value() const { return h_; }
+
+ private:
+  uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
+uint64_t checksum_of(const Header& h, const StateBlock& state) {
+  Checksum c;
+  c.add(h.role);
+  c.add_count(h.step);
+  c.add(&h.time, sizeof h.time);
+  c.add_count(h.scene_hash);
+  c.add_count(h.grid_hash);
+  c.add(h.scene_text);
+  c.add(h.run_id);
+  for (const auto& [k, v] : state.reals) {
+    c.add(k);
+    c.add_count(v.size());
+    c.add(v.data(), v.size() * sizeof(double));
+  }
+  for (const auto& [k, v] : state.counts) {
+    c.add(k);
+    c.add_count(v.size());
+    c.add(v.data(), v.size() * sizeof(uint64_t));
+  }
+  return c.value();
+}
+
 std::vector<std::string> split_lines(const std::string& s) {
   std::vector<std::string> out;
   std::istringstream in(s);
@@ -84,6 +125,7 @@ std::string write(const std::string& step_dir, const Header& h, const StateBlock
     }
     root.set_attribute("real_keys", reals);
     root.set_attribute("count_keys", counts);
+    root.set_attribute("checksum", std::vector<uint64_t>{checksum_of(h, state)});
     f.flush();
   }
   sync_file(tmp);
@@ -110,6 +152,14 @@ Contents read(const std::string& file) {
     c.state.reals[k] = g.read_array_double(k);
   for (const auto& k : split_lines(root.string_attribute("count_keys")))
     c.state.counts[k] = g.read_array_u64(k);
+  const uint64_t stored = root.u64_attribute("checksum").at(0), now = checksum_of(c.header, c.state);
+  if (stored != now) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  ": damaged (its checksum is %016llx, what it holds gives %016llx)",
+                  static_cast<unsigned long long>(stored), static_cast<unsigned long long>(now));
+    throw StateError(file + buf);
+  }
   return c;
 }
 
@@ -145,6 +195,28 @@ std::vector<std::pair<uint64_t, std::string>> complete_checkpoints(const std::st
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+std::optional<std::pair<uint64_t, std::string>> newest_intact_checkpoint(
+    const std::string& root, std::vector<std::string>* skipped) {
+  auto found = complete_checkpoints(root);
+  for (auto it = found.rbegin(); it != found.rend(); ++it) {
+    std::string why;
+    for (const auto& role : kRoles) {
+      try {
+        const Contents c = read(file_in(it->second, role));
+        if (c.header.role != role || c.header.step != it->first)
+          why = file_in(it->second, role) + ": holds the " + c.header.role + " side's step " +
+                std::to_string(c.header.step);
+      } catch (const std::exception& e) {
+        why = e.what();
+      }
+      if (!why.empty()) break;
+    }
+    if (why.empty()) return *it;
+    if (skipped) skipped->push_back(why);
+  }
+  return std::nullopt;
 }
 
 }  // namespace coflux::checkpoint

@@ -2,11 +2,12 @@
 // One side's checkpoint as a self-describing HDF5 file (docs/protocol.md "Checkpoint"), written by
 // fluid_node, dem_node and the coupler into RUN_DIR/checkpoints/step_<K>/<role>.h5:
 //
-//   /          attributes format ("coflux-checkpoint 1"), role ("fluid", "dem", "coupler"),
+//   /          attributes format ("coflux-checkpoint 2"), role ("fluid", "dem", "coupler"),
 //              step K (u64: coupling steps done; the run continues with step K), time t_K (s),
 //              scene_hash, grid_hash (u64), scene (canonical TOML), run_id (of the run that wrote
 //              it), real_keys and count_keys (the state's f64 and u64 array names, one a
-//              line), what (a sentence for a reader)
+//              line), what (a sentence for a reader), checksum (u64: FNV-1a of the header and
+//              every array, checked on every read)
 //   /state/<key>  one 1-D dataset per state array (f64 or u64), e.g. /state/particles.x
 //
 // A file is written beside its final name and renamed into place after an fsync, so a process
@@ -20,7 +21,7 @@
 
 namespace coflux::checkpoint {
 
-inline constexpr const char* kFormat = "coflux-checkpoint 1";
+inline constexpr const char* kFormat = "coflux-checkpoint 2";
 inline const std::vector<std::string> kRoles{"fluid", "dem", "coupler"};
 
 struct Header {
@@ -45,7 +46,8 @@ struct Contents {
   Header header;
   StateBlock state;
 };
-// Reads a checkpoint file; throws (h5::Error, StateError) naming the file when it is not one.
+// Reads a checkpoint file; throws (h5::Error, StateError) naming the file when it is not one, or
+// when what it holds does not give its checksum (a damaged file).
 Contents read(const std::string& file);
 
 // Refuses (StateError naming the file and what differs) a checkpoint of another role, scene or
@@ -56,5 +58,10 @@ void check_matches(const std::string& file, const Header& h, const std::string& 
 // The checkpoints under ROOT (RUN_DIR/checkpoints) whose three files are all in place, by step
 // ascending. A folder missing a file (a run killed while checkpointing) is left out.
 std::vector<std::pair<uint64_t, std::string>> complete_checkpoints(const std::string& root);
+
+// The newest complete checkpoint whose three files all read back intact (format, checksum, role
+// and step); the reason each newer one was passed over goes to `skipped`.
+std::optional<std::pair<uint64_t, std::string>> newest_intact_checkpoint(
+    const std::string& root, std::vector<std::string>* skipped = nullptr);
 
 }  // namespace coflux::checkpoint

@@ -110,13 +110,40 @@ std::vector<T> get_numeric(hid_t obj, const std::string& what, const std::string
 
 }  // namespace
 
+namespace {
+// The innermost cause on HDF5's error stack: for a failed system call, its own message ("No space
+// left on device"), which the outer entries ("H5Fflush failed") hide.
+std::string innermost_cause() {
+  std::string cause;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned n, const H5E_error2_t* e, void* out) -> herr_t {
+        if (n == 0 && e->desc) *static_cast<std::string*>(out) = e->desc;
+        return 0;
+      },
+      &cause);
+  const std::string tag = "error message = '";
+  if (const auto at = cause.find(tag); at != std::string::npos) {
+    const auto end = cause.find('\'', at + tag.size());
+    cause = cause.substr(at + tag.size(), end == std::string::npos ? end : end - at - tag.size());
+  }
+  H5Eclear2(H5E_DEFAULT);
+  return cause;
+}
+
+Error call_failed(const std::string& what) {
+  const std::string cause = innermost_cause();
+  return Error(what + ": HDF5 call failed" + (cause.empty() ? "" : " (" + cause + ")"));
+}
+}  // namespace
+
 int64_t check(int64_t rc, const std::string& what) {
-  if (rc < 0) throw Error(what + ": HDF5 call failed");
+  if (rc < 0) throw call_failed(what);
   return rc;
 }
 
 Id::Id(hid_t id, Closer close, const std::string& what) : id_(id), close_(close) {
-  if (id < 0) throw Error(what + ": HDF5 call failed");
+  if (id < 0) throw call_failed(what);
 }
 
 Id& Id::operator=(Id&& o) noexcept {
@@ -134,9 +161,19 @@ void Id::reset() {
   id_ = -1;
 }
 
+namespace {
+// Attributes in dense storage from the first one: a compact attribute holds at most 64 KiB, and
+// a scene's text (an attribute, so that h5dump and h5py show it with its group) can be longer.
+void dense_attributes(hid_t creation_plist, const std::string& what) {
+  check(H5Pset_attr_phase_change(creation_plist, 0, 0), what + ": H5Pset_attr_phase_change");
+}
+}  // namespace
+
 Group Group::create_group(const std::string& name) {
   const std::string full = join(path_, name);
-  return Group(Id(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+  Id gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, full + ": H5Pcreate");
+  dense_attributes(gcpl.get(), full);
+  return Group(Id(H5Gcreate2(id(), name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose,
                   full + ": H5Gcreate2"),
                full);
 }
@@ -277,7 +314,14 @@ File::File(Id id, std::string path)
       root_(Id(H5Gopen2(id_.get(), "/", H5P_DEFAULT), H5Gclose, path_ + ": H5Gopen2 /"), "/") {}
 
 File File::create(const std::string& path) {
-  return File(Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+  // Dense attribute storage needs the 1.8 file format at least; HDF5 1.8 and later, h5py and
+  // ParaView read it.
+  Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose, path + ": H5Pcreate");
+  dense_attributes(fcpl.get(), path);
+  Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, path + ": H5Pcreate");
+  check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST),
+        path + ": H5Pset_libver_bounds");
+  return File(Id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose,
                  path + ": H5Fcreate (is the folder writable?)"),
               path);
 }

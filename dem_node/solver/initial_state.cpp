@@ -1,6 +1,7 @@
 #include "dem_node/solver/initial_state.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -120,21 +121,39 @@ InitialState from_file(const scene::Scene& s) {
   InitialState st;
   std::string line;
   for (int n = 1; std::getline(f, line); ++n) {
-    if (line.empty() || line[0] == '#') continue;
-    for (char& c : line)
-      if (c == ',') c = ' ';
-    std::istringstream in(line);
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // a file written on Windows
+    const size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string where = p.string() + ":" + std::to_string(n);
+    // Fields split by commas (or, without any comma, by blanks); each must be a number and
+    // nothing else, so "0.5xyz" or a fourth column is refused rather than read in part.
+    std::vector<std::string> fields;
+    if (line.find(',') != std::string::npos) {
+      std::istringstream in(line);
+      for (std::string cell; std::getline(in, cell, ',');) fields.push_back(cell);
+      if (line.back() == ',') fields.emplace_back();
+    } else {
+      std::istringstream in(line);
+      for (std::string cell; in >> cell;) fields.push_back(cell);
+    }
+    if (fields.size() != 3 && fields.size() != 6)
+      s.fail("particles.file", where + ": " + std::to_string(fields.size()) +
+                                   " fields; expected x,y,z or x,y,z,vx,vy,vz (m, m/s)");
     double v[6];
-    int got = 0;
-    while (got < 6 && in >> v[got]) ++got;
-    if (got != 3 && got != 6)
-      s.fail("particles.file",
-             p.string() + ":" + std::to_string(n) + ": expected x,y,z or x,y,z,vx,vy,vz");
-    for (int a = 0; a < got; ++a)
+    for (size_t a = 0; a < fields.size(); ++a) {
+      std::string cell = fields[a];
+      const size_t b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
+      cell = b == std::string::npos ? std::string() : cell.substr(b, e - b + 1);
+      const char* end = cell.data() + cell.size();
+      const auto [stop, ec] = std::from_chars(cell.data(), end, v[a]);
+      if (cell.empty() || ec != std::errc() || stop != end)
+        s.fail("particles.file", where + ": field " + std::to_string(a + 1) + " '" + cell +
+                                     "' is not a number");
       if (!std::isfinite(v[a]))
-        s.fail("particles.file", p.string() + ":" + std::to_string(n) + ": not a finite number");
+        s.fail("particles.file", where + ": field " + std::to_string(a + 1) + " is not finite");
+    }
     st.positions.emplace_back(v[0], v[1], v[2]);
-    if (got == 6) st.velocities.emplace_back(v[3], v[4], v[5]);
+    if (fields.size() == 6) st.velocities.emplace_back(v[3], v[4], v[5]);
   }
   if (!st.velocities.empty() && st.velocities.size() != st.positions.size())
     s.fail("particles.file", p.string() + ": give velocities on every line or on none");

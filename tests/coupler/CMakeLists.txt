@@ -23,7 +23,7 @@ target_compile_definitions(checkpoint_state_test PRIVATE COFLUX_SOURCE_DIR="${CO
 coflux_discover_tests(checkpoint_state_test)
 
 # Integration tests: the real launcher, coupler, nodes and replay_node over DDS on loopback.
-foreach(t record_test replay_test schemes_test faults_test scene_from_bus_test netns_test resume_test)
+foreach(t record_test replay_test schemes_test faults_test fault_suite_test scene_from_bus_test netns_test resume_test)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
@@ -32,7 +32,7 @@ foreach(t record_test replay_test schemes_test faults_test scene_from_bus_test n
   # The fault tests time how soon a stopped or killed node is noticed; they run alone, so that a
   # neighbouring test cannot starve the very processes whose lease they time.
   set(serial FALSE)
-  if(t STREQUAL "faults_test" OR t STREQUAL "resume_test")
+  if(t STREQUAL "faults_test" OR t STREQUAL "fault_suite_test" OR t STREQUAL "resume_test")
     set(serial TRUE)
   endif()
   coflux_discover_tests(${t} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
@@ -74,3 +74,6 @@ target_compile_definitions(protocol_version_test PRIVATE COFLUX_SOURCE_DIR="${CO
 add_dependencies(protocol_version_test coflux coupler fluid_node old_protocol_node)
 coflux_discover_tests(protocol_version_test PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
                      DISCOVERY_TIMEOUT 30)
+
+# The fault suite asks the kernel whether each process of a run is gone.
+target_link_libraries(fault_suite_test PRIVATE coflux_runtime)

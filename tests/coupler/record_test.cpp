@@ -7,10 +7,12 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <numbers>
 #include <regex>
 #include <thread>
 
+#include "common/h5/checkpoint_file.hpp"
 #include "common/h5/dataset.hpp"
 #include "common/h5/file.hpp"
 #include "tests/run_helpers.hpp"
@@ -37,6 +39,39 @@ std::vector<double> row(const File& f, const std::string& path, uint64_t r) {
   std::vector<double> v;
   dataset(f, path).read_row(r, v);
   return v;
+}
+
+// A scene of any size: 3,000 listed beads make a canonical text of over 64 KiB, more than an HDF5
+// attribute in compact storage holds. The run records it, checkpoints it and ends ok, and both
+// files give the text back whole.
+TEST(Record, ASceneOverSixtyFourKiBIsRecordedAndCheckpointedWhole) {
+  std::string text = read_file(source("launch/scenes/settling_sphere.toml"));
+  std::string beads = "positions = [";
+  for (int i = 0; i < 3000; ++i) {
+    char b[96];
+    std::snprintf(b, sizeof b, "%s[%.4f, %.4f, %.4f]", i ? ", " : "", 0.0045 + 0.003 * (i % 30),
+                  0.0045 + 0.003 * ((i / 30) % 30), 0.5 + 0.003 * (i / 900));
+    beads += b;
+  }
+  beads += "]";
+  const std::string one = "positions = [[0.05, 0.05, 0.95]]";
+  ASSERT_NE(text.find(one), std::string::npos);
+  text.replace(text.find(one), one.size(), beads);
+  const std::string dir = fresh_dir("record-big-scene");
+  const std::string scene_file = dir + "/big.toml";
+  std::ofstream(scene_file) << text;
+  const auto r = run({scene_file, "--set", "scene.duration=0.02", "--set", "output.record_every=1",
+                      "--set", "output.checkpoint_every=10", "--set", "output.metrics=[]"},
+                     dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output << read_file(dir + "/coupler.log");
+  const File f = File::open_read(dir + "/run.h5");
+  const std::string canonical = f.root().open_group("scene").string_attribute("canonical");
+  EXPECT_GT(canonical.size(), 65536u);
+  EXPECT_GE(std::count(canonical.begin(), canonical.end(), '['), 3001);  // every bead
+  EXPECT_EQ(f.root().open_group("scene").string_attribute("original"), text);
+  const auto c = checkpoint::read(dir + "/checkpoints/" + checkpoint::step_dir_name(10) +
+                                  "/coupler.h5");
+  EXPECT_EQ(c.header.scene_text, canonical);
 }
 
 TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {

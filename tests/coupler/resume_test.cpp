@@ -20,6 +20,8 @@
 #include "common/h5/file.hpp"
 #include "tests/run_helpers.hpp"
 
+#include <hdf5.h>
+
 namespace coflux::test {
 namespace {
 
@@ -280,6 +282,71 @@ INSTANTIATE_TEST_SUITE_P(
               "--set", "output.average_from=0.0", "--set", "output.record_every=1"},
              "fluid_node"}),
     [](const auto& info) { return info.param.name; });
+
+// Flips one bit of the first value of /state/<key> in a checkpoint file, in place: HDF5 reads the
+// file as before, only the value differs.
+void flip_a_bit_of(const std::string& file, const std::string& key) {
+  haddr_t offset = HADDR_UNDEF;
+  {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0) << file;
+    const hid_t d = H5Dopen2(f, ("/state/" + key).c_str(), H5P_DEFAULT);
+    ASSERT_GE(d, 0) << key;
+    offset = H5Dget_offset(d);
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  ASSERT_NE(offset, HADDR_UNDEF) << key << " is not stored contiguously";
+  std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
+  io.seekg(std::streamoff(offset));
+  char byte = 0;
+  io.read(&byte, 1);
+  byte = char(byte ^ 0x10);
+  io.seekp(std::streamoff(offset));
+  io.write(&byte, 1);
+  ASSERT_TRUE(io.good());
+}
+
+// A checkpoint damaged after it was written (one bit of one bead's position) is caught by its
+// checksum, and the resume passes over it, saying why, for the newest intact one before it, and
+// still ends as the uninterrupted run. A checkpoint cut short is passed over the same way.
+TEST(Resume, ADamagedCheckpointIsPassedOverForTheNewestIntactOne) {
+  const std::vector<std::string> scene{source("launch/scenes/pour_column.toml"), "--set",
+                                       "scene.duration=0.1", "--set",
+                                       "output.checkpoint_every=20"};
+  const std::string dir = fresh_dir("resume-damaged");
+  const auto ref = run(scene, dir);
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  const auto cks = checkpoint::complete_checkpoints(dir + "/checkpoints");
+  ASSERT_GE(cks.size(), 3u);
+  const auto& newest = cks[cks.size() - 1];
+  const auto& before = cks[cks.size() - 2];
+  flip_a_bit_of(checkpoint::file_in(newest.second, "dem"), "particles.z");
+  fs::resize_file(checkpoint::file_in(before.second, "fluid"),
+                  fs::file_size(checkpoint::file_in(before.second, "fluid")) / 2);
+  const uint64_t want_step = cks[cks.size() - 3].first;
+
+  runtime::SpawnOptions o;
+  o.stdout_file = dir + "/resume.out";
+  o.stderr_file = "=stdout";
+  o.env = loopback_env();
+  runtime::ChildProcess p({bin("coflux"), "run", "--resume", dir, "--quiet"}, o);
+  ASSERT_EQ(p.wait_for(seconds(120)).value_or(-1), 0) << read_file(dir + "/resume.out");
+  const std::string said = read_file(dir + "/resume.out");
+  EXPECT_NE(said.find("passing over a damaged checkpoint: " +
+                      checkpoint::file_in(newest.second, "dem") + ": damaged (its checksum"),
+            std::string::npos)
+      << said;
+  EXPECT_NE(said.find("passing over a damaged checkpoint: " +
+                      checkpoint::file_in(before.second, "fluid")),
+            std::string::npos)
+      << said;
+  const auto summary = read_json(dir + "/summary.json");
+  EXPECT_EQ(summary["checkpoints"]["first_step"].get<uint64_t>(), want_step);
+  EXPECT_EQ(summary["metrics"], ref.summary["metrics"]);
+  EXPECT_EQ(summary["balance"]["cum_impulse_particles"],
+            ref.summary["balance"]["cum_impulse_particles"]);
+}
 
 TEST(Resume, RefusesARunWithoutCheckpointsAndASceneChange) {
   const std::string dir = fresh_dir("resume-none");

@@ -136,10 +136,46 @@ TEST(InitialState, CsvBedIsReadBackExactly) {
     initial_state(s, g);
     FAIL() << "expected a refusal";
   } catch (const scene::SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("bed.csv:4: expected x,y,z"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("bed.csv:4: 2 fields; expected x,y,z"),
+              std::string::npos)
         << e.what();
     EXPECT_NE(std::string(e.what()).find("particles.file"), std::string::npos) << e.what();
   }
+}
+
+// A line read only in part is a bed other than the file's: trailing junk in a number, a column
+// too many, an empty field or a non-finite value is refused naming the line and the field.
+TEST(InitialState, CsvLinesAreParsedStrictly) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("coflux-strict-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string scene_path = (dir / "scene.toml").string();
+  std::string text = kColumn;
+  text.replace(text.find("init = \"lattice\""), 16, "init = \"file\"\nfile = \"bed.csv\"");
+  std::ofstream(scene_path) << text;
+  const auto s = scene::Scene::load_file(scene_path);
+  const Grid g = grid_from_scene(s);
+  const std::pair<const char*, const char*> cases[] = {
+      {"0.01,0.01,0.5xyz", "bed.csv:2: field 3 '0.5xyz' is not a number"},
+      {"0.01,0.01,0.01,abc", "bed.csv:2: 4 fields; expected x,y,z"},
+      {"0.01,,0.01", "bed.csv:2: field 2 '' is not a number"},
+      {"0.01,0.01,0.01,", "bed.csv:2: 4 fields"},
+      {"0.01 0.01 0.01 7", "bed.csv:2: 4 fields"},
+      {"0.01,0.01,inf", "bed.csv:2: field 3 is not finite"},
+      {"0.01,0.01,0x10", "bed.csv:2: field 3 '0x10' is not a number"},
+  };
+  for (const auto& [line, why] : cases) {
+    std::ofstream(dir / "bed.csv") << "0.01,0.01,0.02\n" << line << "\n";
+    try {
+      initial_state(s, g);
+      ADD_FAILURE() << "accepted: " << line;
+    } catch (const scene::SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << line << ": " << e.what();
+    }
+  }
+  // Blanks around fields, blank and comment lines, and CRLF endings are a CSV's own.
+  std::ofstream(dir / "bed.csv") << "# x, y, z\r\n 0.01 , 0.01 , 0.02\r\n\r\n0.02 0.02 0.02\n";
+  EXPECT_EQ(initial_state(s, g).positions.size(), 2u);
 }
 
 TEST(InitialState, ListWithoutPositionsIsRefused) {

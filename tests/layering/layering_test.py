@@ -35,8 +35,10 @@ MAY = {
     # (--check-scene) rather than linking a solver.
     "launch": {"common", "msgs", "runtime", "participant", "coupler", "launch"},
 }
-# Cyclone DDS's own headers: the wire's implementation only.
-DDS_ALLOWED = {"msgs/bus.cpp", "msgs/wire_traits.hpp", "tests/cell_span_test.cpp"}
+# Cyclone DDS's own headers: the wire's implementation only, and the stranger of the security
+# tests, which is written against the IDL and Cyclone alone on purpose.
+DDS_ALLOWED = {"msgs/bus.cpp", "msgs/wire_traits.hpp", "tests/cell_span_test.cpp",
+               "tests/intruder/intruder.cpp"}
 # Both solvers split in two: the library (solver/) and the node (node/), each its own part.
 SPLIT = ("fluid_node", "dem_node", "liggghts_node")
 
