@@ -19,8 +19,8 @@ namespace coflux {
 inline constexpr double kMaxCouplingSteps = 1e9;
 
 // Memory the three processes of one run hold per grid cell together, measured on the vans fluid
-// with recording (docs/reliability.md "Bounds checked at start").
-inline constexpr double kRunBytesPerCell = 4000.0;
+// with recording (bench/memory_per_cell.sh, bench-results/memory_per_cell.txt).
+inline constexpr double kRunBytesPerCell = 1800.0;
 
 // scene.duration / coupling.interval, rounded: refused past kMaxCouplingSteps.
 inline uint64_t bounded_coupling_steps(const scene::Scene& s) {

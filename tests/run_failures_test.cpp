@@ -245,7 +245,7 @@ TEST(RunFailures, StepsAndGridsBeyondWhatARunCanHoldAreRefusedAtStart) {
       {"coupling.interval", {"coupling.interval=1e-300"}},
       {"coupling.interval", {"scene.duration=1e30"}},
       {"domain.cells", {"domain.cells=[2000, 2000, 1000]"}},
-      {"domain.cells", {"domain.cells=[500, 500, 500]"}},
+      {"domain.cells", {"domain.cells=[1000, 1000, 1000]"}},
   };
   for (const auto& [key, sets] : cases) {
     std::vector<std::string> args{source("launch/scenes/settling_sphere.toml")};
