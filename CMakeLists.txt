@@ -50,7 +50,7 @@ set(COFLUX_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 # A solver library is built on no header of the bus: coflux_forbid_dds(target) puts a header
 # ahead of the real ones for each name below that stops the compile with the reason, so a solver
-# file that includes one fails the build (docs/architecture.md, "The floors").
+# file that includes one fails the build (docs/architecture.md, "The parts and their floors").
 function(coflux_forbid_dds target)
   target_include_directories(${target} BEFORE PRIVATE ${CMAKE_SOURCE_DIR}/cmake/forbidden_in_solvers)
 endfunction()

@@ -1,4 +1,4 @@
-add_library(coflux_coupler STATIC coupler.cpp step_protocol.cpp node_liveness.cpp record_pacing.cpp
+add_library(coflux_coupler STATIC coupler.cpp step_protocol.cpp node_liveness.cpp record_pacing.cpp run_checks.cpp
                                   progress_report.cpp run_summary.cpp recorder.cpp xdmf_writer.cpp
                                   checkpoint.cpp)
 target_include_directories(coflux_coupler PUBLIC ${CMAKE_SOURCE_DIR})

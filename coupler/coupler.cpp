@@ -11,6 +11,7 @@
 #include "common/atomic_file.hpp"
 #include "common/scene_grid.hpp"
 #include "coupler/checkpoint.hpp"
+#include "coupler/run_checks.hpp"
 #include "coupler/run_summary.hpp"
 #include "runtime/node_options.hpp"
 
@@ -207,6 +208,15 @@ int Coupler::run() {
   }
 }
 
+nlohmann::json Coupler::checks() const {
+  nlohmann::json metrics = nlohmann::json::object(), references = nlohmann::json::object();
+  for (const auto& [role, rep] : protocol_.reports()) {
+    if (rep.contains("metrics")) metrics.update(rep["metrics"]);
+    if (rep.contains("references")) references.update(rep["references"]);
+  }
+  return run_checks(scene_, metrics, references);
+}
+
 void Coupler::write_result(const std::string& status, const std::string& error) {
   std::optional<RunSummary::Record> record;
   if (record_)
@@ -234,10 +244,11 @@ void Coupler::write_result(const std::string& status, const std::string& error) 
       .timing = timing_,
       .wakeups = bus_.wakeups(),
       .reports = protocol_.reports(),
+      .checks = checks(),
       .refused = {.foreign_writer =
                       protocol_.refused_foreign() + (record_ ? record_->refused_foreign() : 0),
-                  .malformed =
-                      protocol_.refused_malformed() + (record_ ? record_->refused_malformed() : 0)}};
+                  .malformed = protocol_.refused_malformed() +
+                               (record_ ? record_->refused_malformed() : 0)}};
   if (opt_.out_dir.empty()) return;
   summary.write(opt_.out_dir);
   // Started by `coflux run` whose launcher is gone (killed): no one else will write the run's
@@ -248,9 +259,8 @@ void Coupler::write_result(const std::string& status, const std::string& error) 
     j["status"] = "error";
     j["out_dir"] = opt_.out_dir;
     try {
-      write_file_atomically(
-          opt_.out_dir + "/summary.json",
-          j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+      write_file_atomically(opt_.out_dir + "/summary.json",
+                            j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
     }

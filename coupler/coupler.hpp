@@ -46,6 +46,8 @@ class Coupler {
   // Until at most `left` done steps wait for their record, taking the nodes' statuses meanwhile.
   void wait_records(size_t left);
   void write_result(const std::string& status, const std::string& error);
+  // The scene's checks against the nodes' reports (coupler/run_checks.hpp).
+  nlohmann::json checks() const;
 
   msgs::Bus& bus_;
   const scene::Scene& scene_;

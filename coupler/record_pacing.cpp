@@ -67,17 +67,24 @@ void RecordPacing::take_copies(uint64_t steps_done) {
   auto expected = [&](uint64_t step, uint32_t cells) {
     return expected_for(step, lo, hi, bus_.run_id(), grid_hash_, cells, exchanged_);
   };
-  take_checked(*fluid_in_, "FluidFields", fluid_by_step_, [&](const msgs::FluidFields& m) {
-    return msgs::check(m, expected(m.header.step, grid_cells_));
-  }, refused_malformed_, fluid_refused_seen_);
-  take_checked(*particles_in_, "ParticleFields", particles_by_step_,
-               [&](const msgs::ParticleFields& m) {
-                 return msgs::check(m, expected(m.header.step, grid_cells_));
-               }, refused_malformed_, particles_refused_seen_);
-  take_checked(*snapshots_in_, "ParticleSnapshot", snapshot_by_step_,
-               [&](const msgs::ParticleSnapshot& m) {
-                 return msgs::check(m, expected(m.header.step, 0), m.count);
-               }, refused_malformed_, snapshots_refused_seen_);
+  take_checked(
+      *fluid_in_, "FluidFields", fluid_by_step_,
+      [&](const msgs::FluidFields& m) {
+        return msgs::check(m, expected(m.header.step, grid_cells_));
+      },
+      refused_malformed_, fluid_refused_seen_);
+  take_checked(
+      *particles_in_, "ParticleFields", particles_by_step_,
+      [&](const msgs::ParticleFields& m) {
+        return msgs::check(m, expected(m.header.step, grid_cells_));
+      },
+      refused_malformed_, particles_refused_seen_);
+  take_checked(
+      *snapshots_in_, "ParticleSnapshot", snapshot_by_step_,
+      [&](const msgs::ParticleSnapshot& m) {
+        return msgs::check(m, expected(m.header.step, 0), m.count);
+      },
+      refused_malformed_, snapshots_refused_seen_);
 }
 
 void RecordPacing::accept_only(const msgs::ParticipantId& fluid, const msgs::ParticipantId& dem) {

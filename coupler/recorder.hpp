@@ -1,8 +1,9 @@
 #pragma once
-// The run record (README "Running scenes"): every exchanged field at every recorded step, the
-// momentum balance of every step, the scene and the grid, the particle snapshots, in run.h5
-// (layout in record_layout.hpp), with run.xdmf beside it for ParaView. Like rosbag2, it stores
-// what went over the bus without interpreting it; the coupler hands it samples it has validated.
+// The run record (docs/running.md "What a run writes"): every exchanged field at every recorded
+// step, the momentum balance of every step, the scene and the grid, the particle snapshots, in
+// run.h5 (layout in record_layout.hpp), with run.xdmf beside it for ParaView. Like rosbag2, it
+// stores what went over the bus without interpreting it; the coupler hands it samples it has
+// validated.
 #include <cstdint>
 #include <map>
 #include <optional>

@@ -71,8 +71,8 @@ nlohmann::json RunSummary::to_json() const {
   // Every sample refused by any process of the run: of a writer that is not the run's peer, and
   // malformed ones (a run with a non-zero "total" was disturbed, though its result stands).
   nlohmann::json refused = {
-      {"coupler", {{"foreign_writer", this->refused.foreign_writer},
-                   {"malformed", this->refused.malformed}}}};
+      {"coupler",
+       {{"foreign_writer", this->refused.foreign_writer}, {"malformed", this->refused.malformed}}}};
   uint64_t foreign = this->refused.foreign_writer, malformed = this->refused.malformed;
   for (const auto& [role, rep] : reports)
     if (rep.contains("refused")) {
@@ -84,6 +84,7 @@ nlohmann::json RunSummary::to_json() const {
   refused["malformed"] = malformed;
   j["refused"] = refused;
   j["metrics"] = metrics;
+  j["checks"] = checks.is_array() ? checks : nlohmann::json::array();
   j["effects"] = effects;
   return j;
 }
@@ -92,7 +93,8 @@ void RunSummary::write(const std::string& out_dir) const {
   const nlohmann::json j = to_json();
   // One line on stdout first: the launcher reads the account there, so a disk too full for the
   // file (or the log) does not lose it.
-  std::printf("result %s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  std::printf("result %s\n",
+              j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   std::fflush(stdout);
   try {
     write_file_atomically(out_dir + "/coupler.json",

@@ -39,6 +39,8 @@ struct RunSummary {
   const LoopTiming& timing;
   uint64_t wakeups;  // the coupler's, from its bus
   const std::map<msgs::Role, nlohmann::json>& reports;
+  // The run's verdict (coupler/run_checks.hpp); an empty array when the scene asks none.
+  nlohmann::json checks;
   // Samples the coupler refused (docs/protocol.md "Who may write").
   struct Refused {
     uint64_t foreign_writer = 0, malformed = 0;

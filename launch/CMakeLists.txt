@@ -55,7 +55,8 @@ target_compile_definitions(coflux_study PRIVATE COFLUX_SOURCE_DIR="${CMAKE_SOURC
 target_link_libraries(coflux_study PUBLIC coflux_process nlohmann_json::nlohmann_json)
 
 add_executable(coflux main.cpp run_launcher.cpp run_credentials.cpp run_folder.cpp side_scene_check.cpp replay_launcher.cpp plot_command.cpp study_command.cpp)
-target_compile_definitions(coflux PRIVATE COFLUX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(coflux PRIVATE COFLUX_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                         COFLUX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(coflux PRIVATE coflux_study coflux_process coflux_recording coflux_runtime coflux_default_scene coflux_common CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The loopback DDS configuration travels with the binaries.
 configure_file(cyclonedds-loopback.xml ${CMAKE_BINARY_DIR}/bin/cyclonedds-loopback.xml COPYONLY)

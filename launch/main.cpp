@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -20,9 +21,70 @@
 #include "launch/side_scene_check.hpp"
 #include "launch/study_command.hpp"
 
+namespace {
+
+// The commands `./launch/coflux` knows: this program's subcommands, and `test` and `build`, which
+// the script runs itself (they build first).
+const std::vector<std::string> kCommands{"run",         "replay",     "plot", "study", "eval",
+                                         "credentials", "scene-keys", "test", "build"};
+
+// Levenshtein distance, for "did you mean".
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string closest(const std::string& word, const std::vector<std::string>& among) {
+  std::string best;
+  size_t best_d = 3;  // a slip of at most two letters
+  for (const auto& c : among)
+    if (const size_t d = edit_distance(word, c); d < best_d) best_d = d, best = c;
+  return best;
+}
+
+// The options a subcommand takes, for naming the one an unknown option was meant to be.
+std::vector<std::string> option_names(const CLI::App& sub) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : sub.get_options())
+    for (const auto& n : o->get_lnames()) names.push_back("--" + n);
+  return names;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"coflux: CFD-DEM co-simulation over Cyclone DDS"};
+  app.set_version_flag("--version", std::string("coflux ") + COFLUX_VERSION);
   app.require_subcommand(1);
+  app.footer(
+      "Through ./launch/coflux, which installs what is missing and builds first, also:\n"
+      "  test    build and run every test (ctest)\n"
+      "  build   install what is missing and build");
+  // An unknown command is named, with the nearest one, rather than "A subcommand is required".
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::find(kCommands.begin(), kCommands.end(), argv[1]) == kCommands.end()) {
+    const std::string guess = closest(argv[1], kCommands);
+    std::cerr << "coflux: unknown command '" << argv[1] << "'"
+              << (guess.empty() ? "" : "; did you mean '" + guess + "'?")
+              << " The commands: run, replay, plot, study, eval, credentials, scene-keys, test, "
+                 "build (coflux --help)\n";
+    return 2;
+  }
+  if (argc > 1 && (std::string(argv[1]) == "test" || std::string(argv[1]) == "build")) {
+    std::cerr << "coflux: '" << argv[1] << "' is run by ./launch/coflux " << argv[1]
+              << ", which builds first\n";
+    return 2;
+  }
 
   coflux::launch::RunRequest run;
   run.bin_dir = std::filesystem::read_symlink("/proc/self/exe").parent_path().string();
@@ -32,13 +94,16 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   r->add_option("--out", run.out_dir, "Output folder (default: runs/<scene>-<date>-<time>)");
   r->add_option("--set", run.overrides,
-                "Override a scene key, e.g. --set particles.diameter=3e-3 (repeatable)")
-      ->take_all();
+                "Override a scene key, e.g. --set particles.diameter=3e-3 (repeat --set for "
+                "more; each takes one key=value)")
+      ->allow_extra_args(false);
   r->add_option(
        "--dds-config", run.dds_config,
        "Cyclone DDS configuration (default: launch/cyclonedds-loopback.xml, loopback only)")
       ->check(CLI::ExistingFile);
   r->add_flag("--quiet", run.quiet, "No progress or summary on the terminal");
+  r->add_flag("--require-checks", run.require_checks,
+              "Exit 3 when a check of the scene's [checks] fails (the run itself ended ok)");
   r->add_flag("--insecure", run.insecure,
               "Run without DDS Security (docs/security.md): any process on the host can then read "
               "and steer the run; every log line says so");
@@ -74,8 +139,8 @@ int main(int argc, char** argv) {
   rp->add_option("--out", replay.out_dir, "Output folder (default: runs/replay-<date>-<time>)");
   rp->add_option("--set", replay.overrides,
                  "Override a key of the live side, e.g. --set contacts.model=\"hertz_mindlin\" "
-                 "(repeatable)")
-      ->take_all();
+                 "(repeat --set for more)")
+      ->allow_extra_args(false);
   rp->add_flag("--verify", replay.verify,
                "Exit non-zero (3) when a field of the live node differs from the recording, naming "
                "the first");
@@ -111,7 +176,27 @@ int main(int argc, char** argv) {
   study.bin_dir = run.bin_dir;
   auto* st = coflux::launch::add_study_command(app, study);
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // An unknown option of a subcommand ("--outt") is named with the nearest one: CLI11 would
+    // otherwise take the word after it for a positional ("scene: File does not exist: X").
+    for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+      for (int i = 2; i < argc && std::string(argv[1]) == sub->get_name(); ++i) {
+        const std::string a = argv[i];
+        if (a.rfind("--", 0) != 0) continue;
+        const std::string name = a.substr(0, a.find('='));
+        const auto names = option_names(*sub);
+        if (name == "--help" || std::find(names.begin(), names.end(), name) != names.end())
+          continue;
+        const std::string guess = closest(name, names);
+        std::cerr << "coflux " << sub->get_name() << ": unknown option " << name
+                  << (guess.empty() ? "" : "; did you mean " + guess + "?") << " (coflux "
+                  << sub->get_name() << " --help)\n";
+        return 2;
+      }
+    return app.exit(e);
+  }
   if (*pl) return coflux::launch::plot_run(plot);
   if (*st) return coflux::launch::run_study(study);
   if (*r && !resume_dir.empty()) return coflux::launch::resume_run(resume_dir, run);

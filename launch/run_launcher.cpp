@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -20,8 +21,8 @@
 
 #include "common/atomic_file.hpp"
 #include "common/h5/checkpoint_file.hpp"
-#include "common/scene.hpp"
 #include "common/run_bounds.hpp"
+#include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "launch/default_scene.hpp"
 #include "launch/run_credentials.hpp"
@@ -57,6 +58,26 @@ std::string default_out_dir(const std::string& scene_name) {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&now));
   return "runs/" + scene_name + "-" + buf;
+}
+
+// "  check pressure_drop = 296.9 Pa, expected 296.2 Pa (buoyant_weight): error +0.24%, within 2%:
+// pass", and what the reference is.
+std::string check_line(const json& c) {
+  char buf[400];
+  const std::string unit = c.value("unit", std::string());
+  auto num = [](const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
+  if (c["error"].is_number())
+    std::snprintf(buf, sizeof buf,
+                  "  check %s = %.6g %s, expected %.6g %s (%s): error %+.2f%%, within %.3g%%: %s\n"
+                  "        %s\n",
+                  c.value("figure", "").c_str(), num(c["computed"]), unit.c_str(),
+                  num(c["expected"]), unit.c_str(), c.value("reference", "").c_str(),
+                  100 * num(c["error"]), 100 * num(c["tolerance"]),
+                  c.value("pass", false) ? "pass" : "FAIL", c.value("what", "").c_str());
+  else
+    std::snprintf(buf, sizeof buf, "  check %s (%s): FAIL, %s\n", c.value("figure", "").c_str(),
+                  c.value("reference", "").c_str(), c.value("why", "").c_str());
+  return buf;
 }
 
 std::string fmt_seconds(milliseconds d) {
@@ -384,13 +405,11 @@ int run_scene(const RunRequest& given) {
   bool started = false;  // the handshake is done: the coupler watches its nodes
   uint64_t progress_steps = 0;
   double progress_time = 0.0;
-  const auto step_deadline =
-      milliseconds(int64_t(1000 * sc->get_double("coupling.step_deadline")));
+  const auto step_deadline = milliseconds(int64_t(1000 * sc->get_double("coupling.step_deadline")));
   auto last_watch = steady_clock::now();
   // When the coupler was first seen stopped, both nodes ended, the watch gave up: none yet.
   constexpr steady_clock::time_point kNever{};
-  steady_clock::time_point coupler_stopped_since = kNever, nodes_end = kNever,
-                           watch_since = kNever;
+  steady_clock::time_point coupler_stopped_since = kNever, nodes_end = kNever, watch_since = kNever;
   std::optional<steady_clock::time_point> coupler_end;
   while (coupler.running() || fluid.running() || dem.running()) {
     if (auto line = coupler.read_line(milliseconds(100))) {
@@ -427,8 +446,8 @@ int run_scene(const RunRequest& given) {
         if (now - coupler_stopped_since > step_deadline) {
           watch_error = "the coupler (pid " + std::to_string(coupler.pid()) +
                         ") was stopped (SIGSTOP or a debugger) for longer than "
-                        "coupling.step_deadline = " + fmt_seconds(step_deadline) +
-                        ": the run was ended";
+                        "coupling.step_deadline = " +
+                        fmt_seconds(step_deadline) + ": the run was ended";
           for (auto* p : {&fluid, &dem}) p->signal(SIGTERM);
           coupler.signal(SIGKILL);
         }
@@ -439,10 +458,11 @@ int run_scene(const RunRequest& given) {
       // timeout, ends the run, named.
       for (auto [name, node] : {std::pair{"fluid_node", &fluid}, {"dem_node", &dem}}) {
         const auto code = node->poll();
-        if (started || !code || *code == 0 || !watch_error.empty() || !node->exit_time())
-          continue;
+        if (started || !code || *code == 0 || !watch_error.empty() || !node->exit_time()) continue;
         if (now - *node->exit_time() > seconds(5)) {
-          watch_error = std::string(name) + " exited with code " + std::to_string(*code) +
+          watch_error = std::string(name) +
+                        (*code > 128 ? " was killed by signal " + std::to_string(*code - 128)
+                                     : " exited with code " + std::to_string(*code)) +
                         " before the run started; see " + out + "/" + name + ".log";
           coupler.signal(SIGTERM);
         }
@@ -485,13 +505,13 @@ int run_scene(const RunRequest& given) {
   if (!watch_error.empty()) {
     summary["status"] = "error";
     const std::string said = result.value("error", "");
-    summary["error"] = said.empty() ? watch_error : said + " (then " + watch_error + ")";
+    summary["error"] = said.empty() ? watch_error : watch_error + " (the coupler: " + said + ")";
   }
   summary["wall_s"]["total"] = duration<double>(steady_clock::now() - t0).count();
   summary["exit_codes"] = {{"coupler", cc}, {"fluid_node", fc}, {"dem_node", dc}};
   summary["out_dir"] = out;
-  const bool ok = watch_error.empty() && result.value("status", "") == "ok" && cc == 0 &&
-                  fc == 0 && dc == 0;
+  const bool ok =
+      watch_error.empty() && result.value("status", "") == "ok" && cc == 0 && fc == 0 && dc == 0;
   summary["status"] = ok ? "ok" : "error";
   if (!ok && summary.value("error", "").empty()) {
     std::string why;
@@ -519,6 +539,7 @@ int run_scene(const RunRequest& given) {
         std::cerr << "  metrics." << k << " = " << v << "\n";
       std::cerr << "  balance.max_rel_imbalance = "
                 << summary["balance"].value("max_rel_imbalance", 0.0) << "\n";
+      for (const auto& c : summary.value("checks", json::array())) std::cerr << check_line(c);
     } else {
       std::cerr << "coflux: run failed: " << summary["error"].get<std::string>() << "\n";
       for (const char* log : {"coupler.log", "fluid_node.log", "dem_node.log", "replay_node.log"}) {
@@ -527,11 +548,29 @@ int run_scene(const RunRequest& given) {
       }
     }
     std::cerr << "coflux: summary in " << out << "/summary.json\n";
-    if (std::filesystem::exists(out + "/run.xdmf"))
+    if (ok && std::filesystem::exists(out + "/run.xdmf"))
       std::cerr << "coflux: open " << out << "/run.xdmf in ParaView (fields and particles over "
                 << "time); draw the plots with: ./launch/coflux plot " << out << "\n";
+  } else if (!ok) {
+    // Quiet or not, a failure is said: one line with the reason and where the rest is.
+    std::cerr << "coflux: run failed: " << summary["error"].get<std::string>() << " (summary in "
+              << out << "/summary.json)\n";
   }
-  return ok ? 0 : 1;
+  if (!ok) return 1;
+  // A run that ran well but whose figures miss their references: with --require-checks, exit 3
+  // (as replay --verify); the verdict is in summary.json and on the terminal either way.
+  size_t failed = 0, all = 0;
+  for (const auto& c : summary.value("checks", json::array())) {
+    ++all;
+    if (!c.value("pass", false)) {
+      ++failed;
+      if (req.quiet && req.require_checks)
+        std::cerr << "coflux: a check failed:\n" << check_line(c);
+    }
+  }
+  if (all > 0 && !req.quiet)
+    std::cerr << "coflux: checks: " << all - failed << " of " << all << " passed\n";
+  return failed > 0 && req.require_checks ? 3 : 0;
 }
 
 }  // namespace coflux::launch

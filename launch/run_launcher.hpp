@@ -35,6 +35,7 @@ struct RunRequest {
   // No DDS Security (docs/security.md): no authentication, access control or encryption. Every
   // process of the run then says so in each log line.
   bool insecure = false;
+  bool require_checks = false;  // --require-checks: a failed check makes the exit code 3
   // MPI ranks of the particle side when LIGGGHTS moves the beads (mpirun -np; docs/liggghts.md).
   int dem_ranks = 1;
 };

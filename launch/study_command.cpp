@@ -12,20 +12,20 @@ CLI::App* add_study_command(CLI::App& app, StudyRequest& req) {
                 "KEY=V1,V2,...: a scene key and its values (repeatable; commas inside [] or "
                 "quotes belong to a value)")
       ->required()
-      ->take_all();
+      ->allow_extra_args(false);
   s->add_option("--metric", req.metrics,
                 "A figure of merit, summary.json metrics.NAME (repeatable; default: the names of "
                 "--reference NAME=VALUE)")
-      ->take_all();
+      ->allow_extra_args(false);
   s->add_option("--reference", req.references,
                 "What the error is against: 'finest' (the --finest variant, else the last) or "
                 "NAME=VALUE, an analytic or correlation value (repeatable)")
       ->required()
-      ->take_all();
+      ->allow_extra_args(false);
   s->add_option("--finest", req.finest, "KEY=V: the variant --reference finest means (repeatable)")
-      ->take_all();
+      ->allow_extra_args(false);
   s->add_option("--set", req.overrides, "Override a scene key in every variant (repeatable)")
-      ->take_all();
+      ->allow_extra_args(false);
   s->add_option("--out", req.out_dir,
                 "Output folder (default: runs/study-<scene>-<date>-<time>); variant_NN/ in it");
   s->add_option("--dds-config", req.dds_config, "Cyclone DDS configuration (default: loopback)")

@@ -316,9 +316,8 @@ std::optional<ParticipantId> participant_of_writer(int32_t reader, uint64_t writ
 template <class T>
 std::vector<ParticipantId> Subscriber<T>::writer_participants() const {
   dds_instance_handle_t handles[64];
-  const dds_return_t n =
-      check(dds_get_matched_publications(reader_, handles, std::size(handles)),
-            "dds_get_matched_publications");
+  const dds_return_t n = check(dds_get_matched_publications(reader_, handles, std::size(handles)),
+                               "dds_get_matched_publications");
   std::vector<ParticipantId> out;
   for (dds_return_t i = 0; i < std::min<dds_return_t>(n, std::size(handles)); ++i)
     if (auto id = participant_of_writer(reader_, handles[i]);

@@ -59,9 +59,9 @@ void Participant<R>::initialize(uint64_t first_step) {
       first_step);
   // The peer's fields, and the particle side's cell requests, come from the peer's participant
   // alone from now on (docs/protocol.md "Who may write").
-  const auto peer = runtime::accept_only_the_one_writer(
-      in_, R == Role::fluid ? "ParticleFields" : "FluidFields",
-      R == Role::fluid ? "particle side" : "fluid side");
+  const auto peer =
+      runtime::accept_only_the_one_writer(in_, R == Role::fluid ? "ParticleFields" : "FluidFields",
+                                          R == Role::fluid ? "particle side" : "fluid side");
   if (requests_in_) requests_in_->accept_only({peer});
 }
 
@@ -195,11 +195,9 @@ void Participant<R>::finalize(nlohmann::json report) {
   report["timing"]["wakeups"] = bus_.wakeups();
   // What this side refused (summary.json "refused"): samples of writers that are not the run's
   // peers, and malformed ones of any writer.
-  report["refused"] = {
-      {"foreign_writer",
-       in_.refused_writers() + link_.refused_foreign() +
-           (requests_in_ ? requests_in_->refused_writers() : 0)},
-      {"malformed", refused_malformed_ + link_.refused_malformed()}};
+  report["refused"] = {{"foreign_writer", in_.refused_writers() + link_.refused_foreign() +
+                                              (requests_in_ ? requests_in_->refused_writers() : 0)},
+                       {"malformed", refused_malformed_ + link_.refused_malformed()}};
   link_.announce(msgs::NodeState::done, 0, {}, {}, report.dump());
 }
 

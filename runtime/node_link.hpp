@@ -130,9 +130,10 @@ void warn_refused_writers(const Subscriber<T>& sub, const char* topic, uint64_t&
   const uint64_t now = sub.refused_writers();
   if (now == seen) return;
   const auto who = sub.last_refused();
-  spdlog::warn("refused {} {} sample(s) from participant {}, which is not this run's peer matched "
-               "at the handshake",
-               now - seen, topic, who ? who->str() : std::string("(already gone)"));
+  spdlog::warn(
+      "refused {} {} sample(s) from participant {}, which is not this run's peer matched "
+      "at the handshake",
+      now - seen, topic, who ? who->str() : std::string("(already gone)"));
   seen = now;
 }
 

@@ -164,8 +164,6 @@ int run_node(const NodeOptions& o, Role role,
   return code;
 }
 
-uint64_t coupling_steps(const scene::Scene& s) {
-  return bounded_coupling_steps(s);
-}
+uint64_t coupling_steps(const scene::Scene& s) { return bounded_coupling_steps(s); }
 
 }  // namespace coflux::runtime

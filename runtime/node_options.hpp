@@ -23,7 +23,7 @@ struct NodeOptions {
 
 void add_node_options(CLI::App& app, NodeOptions& o, bool allow_scene_from_bus);
 
-// Checkpoints and resume (README "Checkpoints and resume"): where this process writes its
+// Checkpoints and resume (docs/running.md "Checkpoints and resume"): where this process writes its
 // checkpoint files when the coupler asks (output.checkpoint_every), and the checkpoint folder
 // (RUN_DIR/checkpoints/step_<K>) it starts from instead of the scene's initial state.
 struct CheckpointOptions {

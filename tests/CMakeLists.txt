@@ -66,3 +66,5 @@ add_test(NAME Layering.EveryIncludeKeepsToItsFloor
 # The build step that collects the scene keys the styles declare beside their code.
 add_test(NAME Layering.StyleKeysAreCollectedWholeFromCodeNotFromComments
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/collect_scene_keys_test.py)
+add_test(NAME Layering.EveryDocumentReferenceResolves
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering/doc_links_test.py ${COFLUX_SOURCE_DIR})

@@ -152,7 +152,8 @@ Contents read(const std::string& file) {
     c.state.reals[k] = g.read_array_double(k);
   for (const auto& k : split_lines(root.string_attribute("count_keys")))
     c.state.counts[k] = g.read_array_u64(k);
-  const uint64_t stored = root.u64_attribute("checksum").at(0), now = checksum_of(c.header, c.state);
+  const uint64_t stored = root.u64_attribute("checksum").at(0),
+                 now = checksum_of(c.header, c.state);
   if (stored != now) {
     char buf[160];
     std::snprintf(buf, sizeof buf,

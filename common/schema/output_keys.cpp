@@ -6,11 +6,49 @@ namespace coflux::scene::schema {
 void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys) {
   using K = Kind;
   sections.push_back({"output", false, "what a run reports"});
+  sections.push_back({"checks", false,
+                      "what the run's figures are held against: a reference each, and a "
+                      "tolerance (docs/validation.md \"Checks\")"});
   keys.insert(
       keys.end(),
       {
           // A metric listed twice would be computed and recorded twice under one name.
           // The names are checked against what the two solvers can compute (their metric_names()).
+          // Each check holds one figure of output.metrics against a reference the particle side
+          // computes from the scene and the run (dem_node/solver/check_references.hpp).
+          Key("checks.pressure_drop", K::String,
+              "the reference for metrics.pressure_drop: \"buoyant_weight\" (of the beads, per "
+              "area of the column or the domain) or \"ergun\" (at the bed's measured porosity "
+              "and height)")
+              .one_of({"buoyant_weight", "ergun"}),
+          Key("checks.pressure_drop_tolerance", K::Double,
+              "largest relative error of the pressure-drop check that passes")
+              .gt(0)
+              .or_default("0.02"),
+          Key("checks.bed_height", K::String,
+              "the reference for metrics.bed_height: \"drag_balance\" (the height of the 1-D "
+              "bed whose drag carries each bead's buoyant weight at the inlet velocity)")
+              .one_of({"drag_balance"}),
+          Key("checks.bed_height_tolerance", K::Double,
+              "largest relative error of the bed-height check that passes")
+              .gt(0)
+              .or_default("0.05"),
+          Key("checks.bed_height_uniform", K::String,
+              "the reference for metrics.bed_height_uniform (the height the bed's solid volume "
+              "would have at its mean porosity): \"drag_balance\", as for checks.bed_height")
+              .one_of({"drag_balance"}),
+          Key("checks.bed_height_uniform_tolerance", K::Double,
+              "largest relative error of the uniform-bed-height check that passes")
+              .gt(0)
+              .or_default("0.03"),
+          Key("checks.terminal_velocity", K::String,
+              "the reference for metrics.terminal_velocity: \"drag_law\" (one bead settling "
+              "alone under the scene's drag law)")
+              .one_of({"drag_law"}),
+          Key("checks.terminal_velocity_tolerance", K::Double,
+              "largest relative error of the terminal-velocity check that passes")
+              .gt(0)
+              .or_default("0.01"),
           Key("output.metrics", K::StringList, "figures of merit the run computes and reports")
               .or_default("[]")
               .no_repeats(),

@@ -9,6 +9,7 @@
 #include "common/h5/checkpoint_file.hpp"
 #include "common/scene_grid.hpp"
 #include "dem_node/solver/bed_file.hpp"
+#include "dem_node/solver/check_references.hpp"
 #include "dem_node/solver/checkpoint.hpp"
 #include "msgs/validate.hpp"
 
@@ -207,6 +208,7 @@ void DemNode::run() {
     spdlog::info("wrote the final bed to {}", saved);
   post_record_copies();
   auto report = solver_.report();
+  add_check_references(report, scene_);
   report["solver_s"] = timing_.solver_s;
   report["engine"] = {{"name", "coflux"}, {"threads", omp_get_max_threads()}};
   report["timing"] = {{"couple_s", timing_.couple_s},

@@ -147,8 +147,8 @@ InitialState from_file(const scene::Scene& s) {
       const char* end = cell.data() + cell.size();
       const auto [stop, ec] = std::from_chars(cell.data(), end, v[a]);
       if (cell.empty() || ec != std::errc() || stop != end)
-        s.fail("particles.file", where + ": field " + std::to_string(a + 1) + " '" + cell +
-                                     "' is not a number");
+        s.fail("particles.file",
+               where + ": field " + std::to_string(a + 1) + " '" + cell + "' is not a number");
       if (!std::isfinite(v[a]))
         s.fail("particles.file", where + ": field " + std::to_string(a + 1) + " is not finite");
     }

@@ -10,6 +10,7 @@
 #include "common/scene_grid.hpp"
 #include "dem_node/node/snapshot_worker.hpp"
 #include "dem_node/solver/bed_file.hpp"
+#include "dem_node/solver/check_references.hpp"
 #include "dem_node/solver/checkpoint.hpp"
 #include "liggghts_node/solver/liggghts_input.hpp"
 
@@ -242,6 +243,7 @@ void LiggghtsNode::run() {
 
 nlohmann::json LiggghtsNode::report() const {
   auto r = solver_.report();
+  dem::add_check_references(r, scene_);
   if (!effects_.is_null()) r["effects"] = effects_;
   r["engine"] = {{"name", "liggghts"}, {"ranks", ranks_}, {"log", options_.log_file}};
   r["solver_s"] = timing_.couple_s + timing_.advance_s + timing_.gather_s;

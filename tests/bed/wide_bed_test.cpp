@@ -70,6 +70,13 @@ TEST_P(WideBed, HeightLandsOnTheOneDimensionalBalanceOfItsDragLaw) {
   std::printf("%s U = %.3f m/s: H = %.2f mm, 1-D balance %.2f mm (%+.2f%%)\n", c.law.c_str(),
               c.velocity, 1e3 * h, 1e3 * want, 100 * (h / want - 1));
   EXPECT_NEAR(h, want, 0.03 * want);
+  // The run's own check of the same height (summary.json "checks") has the same reference,
+  // computed by the particle side with the scene's law.
+  for (const auto& c : r.summary["checks"]) {
+    if (c.value("figure", "") == "bed_height_uniform") {
+      EXPECT_NEAR(c["expected"].get<double>(), want, 1e-6 * want) << c.dump();
+    }
+  }
   // And momentum: the pressure drop carries the buoyant weight per area.
   const double weight = kN * kVp * (kRhoP - kRhoF) * kG / kArea;
   EXPECT_NEAR(m["pressure_drop"].get<double>(), weight, 0.02 * weight);

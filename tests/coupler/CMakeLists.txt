@@ -23,7 +23,7 @@ target_compile_definitions(checkpoint_state_test PRIVATE COFLUX_SOURCE_DIR="${CO
 coflux_discover_tests(checkpoint_state_test)
 
 # Integration tests: the real launcher, coupler, nodes and replay_node over DDS on loopback.
-foreach(t record_test replay_test schemes_test faults_test fault_suite_test scene_from_bus_test netns_test resume_test)
+foreach(t record_test replay_test schemes_test faults_test fault_suite_test checks_test scene_from_bus_test netns_test resume_test)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"

@@ -44,8 +44,7 @@ TEST_P(SignalAtARandomStep, EndsTheRunWithItsReasonAndLeavesNoProcessBehind) {
   // after the step deadline.
   auto launcher = start_run({source("launch/scenes/settling_sphere.toml"), "--set",
                              "scene.duration=20", "--set", "fluid.velocity=[0.0, 0.0, 0.25]",
-                             "--set", "output.record_every=0", "--set",
-                             "coupling.step_deadline=4"},
+                             "--set", "output.record_every=0", "--set", "coupling.step_deadline=4"},
                             out);
   const auto t0 = steady_clock::now();
   while (read_file(out + "/coupler.log").find("dem_node ready") == std::string::npos &&
@@ -68,8 +67,8 @@ TEST_P(SignalAtARandomStep, EndsTheRunWithItsReasonAndLeavesNoProcessBehind) {
   EXPECT_TRUE(all_gone(procs)) << "a process of the run is still there";
   const auto summary = read_json(out + "/summary.json");
   std::cout << c.name << ": signalled " << after.count() << " ms into the run, at step "
-            << summary.value("steps", 0) << "; everything ended " << ended_s << " s later: "
-            << summary.value("error", "") << "\n";
+            << summary.value("steps", 0) << "; everything ended " << ended_s
+            << " s later: " << summary.value("error", "") << "\n";
   EXPECT_NE(*code, 0);
   EXPECT_EQ(summary.value("status", ""), "error") << summary.dump(2);
   EXPECT_NE(summary.value("error", "").find(c.reason), std::string::npos) << summary.dump(2);
@@ -89,6 +88,32 @@ INSTANTIATE_TEST_SUITE_P(
         SignalCase{"launcher_hung_up", "launcher", SIGHUP, "hung up (SIGHUP"},
         SignalCase{"launcher_terminated", "launcher", SIGTERM, "interrupted by the user"}),
     [](const auto& info) { return info.param.name; });
+
+// A node killed before the handshake: the coupler, waiting for it to say ready, would wait its
+// whole ready timeout (30 s); the launcher sees the node gone and ends the run within seconds,
+// naming it.
+TEST(Faults, ANodeKilledBeforeTheHandshakeEndsTheRunNamedWithinSeconds) {
+  const std::string out = fresh_dir("killed-before-handshake");
+  auto launcher = start_run({source("launch/scenes/settling_sphere.toml")}, out);
+  const auto t0 = steady_clock::now();
+  while (!fs::exists(out + "/processes.json") && steady_clock::now() - t0 < seconds(20))
+    std::this_thread::sleep_for(milliseconds(2));
+  const auto procs = read_json(out + "/processes.json");
+  ASSERT_EQ(::kill(procs["dem_node"].get<int>(), SIGKILL), 0);
+  const auto killed = steady_clock::now();
+  const auto r = finish_run(*launcher, out, seconds(40));
+  const double ended_s = duration<double>(steady_clock::now() - killed).count();
+  std::cout << "ended " << ended_s << " s after the kill: " << r.summary.value("error", "") << "\n";
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_LT(ended_s, 15.0);
+  EXPECT_EQ(r.summary.value("status", ""), "error");
+  EXPECT_NE(r.summary.value("error", "")
+                .find("dem_node was killed by signal 9 before the run "
+                      "started"),
+            std::string::npos)
+      << r.summary.dump(2);
+  EXPECT_TRUE(all_gone(procs));
+}
 
 // A tmpfs of `size` mounted on `dir` for one test (root only: CI runs the suite as root).
 class SmallDisk {

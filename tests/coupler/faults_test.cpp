@@ -37,8 +37,7 @@ std::unique_ptr<runtime::ChildProcess> start_intruder(const std::string& out,
   o.stdout_file = out + "/intruder.log";
   o.stderr_file = "=stdout";
   o.env = loopback_env();
-  std::vector<std::string> argv{bin("intruder"), "--partition",
-                                procs["run_id"].get<std::string>()};
+  std::vector<std::string> argv{bin("intruder"), "--partition", procs["run_id"].get<std::string>()};
   argv.insert(argv.end(), extra.begin(), extra.end());
   return std::make_unique<runtime::ChildProcess>(argv, o);
 }
@@ -114,10 +113,9 @@ TEST(Faults, AStrangerWritingBeforeTheHandshakeStopsTheRunFromStarting) {
   o.stdout_file = out + "-intruder.log";
   o.stderr_file = "=stdout";
   o.env = loopback_env();
-  runtime::ChildProcess intruder(
-      {bin("intruder"), "--partition", "*", "--blind", "--count", "1000000", "--give-up-after",
-       "30"},
-      o);
+  runtime::ChildProcess intruder({bin("intruder"), "--partition", "*", "--blind", "--count",
+                                  "1000000", "--give-up-after", "30"},
+                                 o);
   std::this_thread::sleep_for(milliseconds(800));  // its writers are there
   auto insecure = kSettlingInRisingWater;
   insecure.push_back("--insecure");

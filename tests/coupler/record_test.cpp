@@ -69,8 +69,8 @@ TEST(Record, ASceneOverSixtyFourKiBIsRecordedAndCheckpointedWhole) {
   EXPECT_GT(canonical.size(), 65536u);
   EXPECT_GE(std::count(canonical.begin(), canonical.end(), '['), 3001);  // every bead
   EXPECT_EQ(f.root().open_group("scene").string_attribute("original"), text);
-  const auto c = checkpoint::read(dir + "/checkpoints/" + checkpoint::step_dir_name(10) +
-                                  "/coupler.h5");
+  const auto c =
+      checkpoint::read(dir + "/checkpoints/" + checkpoint::step_dir_name(10) + "/coupler.h5");
   EXPECT_EQ(c.header.scene_text, canonical);
 }
 

@@ -5,6 +5,7 @@
 // OpenMP thread per node as the launcher gives on this 2-core machine, so nothing but the restored
 // state can make a difference).
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <signal.h>
 
 #include <algorithm>
@@ -19,8 +20,6 @@
 #include "common/h5/dataset.hpp"
 #include "common/h5/file.hpp"
 #include "tests/run_helpers.hpp"
-
-#include <hdf5.h>
 
 namespace coflux::test {
 namespace {
@@ -312,8 +311,7 @@ void flip_a_bit_of(const std::string& file, const std::string& key) {
 // still ends as the uninterrupted run. A checkpoint cut short is passed over the same way.
 TEST(Resume, ADamagedCheckpointIsPassedOverForTheNewestIntactOne) {
   const std::vector<std::string> scene{source("launch/scenes/pour_column.toml"), "--set",
-                                       "scene.duration=0.1", "--set",
-                                       "output.checkpoint_every=20"};
+                                       "scene.duration=0.1", "--set", "output.checkpoint_every=20"};
   const std::string dir = fresh_dir("resume-damaged");
   const auto ref = run(scene, dir);
   ASSERT_EQ(ref.exit_code, 0) << ref.output;

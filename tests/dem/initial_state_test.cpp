@@ -136,8 +136,7 @@ TEST(InitialState, CsvBedIsReadBackExactly) {
     initial_state(s, g);
     FAIL() << "expected a refusal";
   } catch (const scene::SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("bed.csv:4: 2 fields; expected x,y,z"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("bed.csv:4: 2 fields; expected x,y,z"), std::string::npos)
         << e.what();
     EXPECT_NE(std::string(e.what()).find("particles.file"), std::string::npos) << e.what();
   }

@@ -159,8 +159,7 @@ int main(int argc, char** argv) {
   const auto scenes_in =
       make(pp, &coflux_wire_Scene_desc, "coflux_Scene", "*", true, false, false).entity;
   const auto commands_in =
-      make(pp, &coflux_wire_StepCommand_desc, "coflux_StepCommand", "*", false, true, false)
-          .entity;
+      make(pp, &coflux_wire_StepCommand_desc, "coflux_StepCommand", "*", false, true, false).entity;
   const auto fluid_in =
       make(pp, &coflux_wire_FluidFields_desc, "coflux_FluidFields", "*", false, false, false)
           .entity;
@@ -173,8 +172,7 @@ int main(int argc, char** argv) {
     status_out =
         make(pp, &coflux_wire_NodeStatus_desc, "coflux_NodeStatus", p, false, true, true).entity;
     fluid_out =
-        make(pp, &coflux_wire_FluidFields_desc, "coflux_FluidFields", p, false, false, true)
-            .entity;
+        make(pp, &coflux_wire_FluidFields_desc, "coflux_FluidFields", p, false, false, true).entity;
     for (auto w : {commands_out, status_out, fluid_out}) {
       dds_instance_handle_t h = 0;
       checked(dds_get_instance_handle(w, &h), "dds_get_instance_handle");

@@ -10,13 +10,14 @@ target_compile_definitions(default_scene_test PRIVATE COFLUX_SOURCE_DIR="${COFLU
 coflux_discover_tests(default_scene_test)
 
 # Real runs over DDS on loopback, then the tools on their output.
-foreach(t plot_test study_test side_tools_test)
+foreach(t plot_test study_test side_tools_test cli_test)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
   target_include_directories(${t} PRIVATE ${COFLUX_SOURCE_DIR})
   target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"
                                           COFLUX_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   add_dependencies(${t} coflux coupler fluid_node dem_node dem_eval)
+  target_compile_definitions(${t} PRIVATE COFLUX_VERSION="${PROJECT_VERSION}")
   coflux_discover_tests(${t} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${COFLUX_SOURCE_DIR}/launch/cyclonedds-loopback.xml"
                        DISCOVERY_TIMEOUT 30)
 endforeach()

@@ -1,0 +1,58 @@
+#include "coupler/run_checks.hpp"
+
+#include <cmath>
+#include <optional>
+
+namespace coflux::coupler {
+
+using nlohmann::json;
+
+namespace {
+
+// A figure as the run reports it: a number, or the last of its plateaus.
+std::optional<double> figure(const json& metrics, const std::string& name) {
+  if (!metrics.contains(name)) return std::nullopt;
+  const json& m = metrics[name];
+  if (m.is_number()) return m.get<double>();
+  if (m.is_array() && !m.empty() && m.back().is_object() && m.back().contains(name) &&
+      m.back()[name].is_number())
+    return m.back()[name].get<double>();
+  return std::nullopt;
+}
+
+}  // namespace
+
+json run_checks(const scene::Scene& s, const json& metrics, const json& references) {
+  json out = json::array();
+  for (const char* name :
+       {"pressure_drop", "bed_height", "bed_height_uniform", "terminal_velocity"}) {
+    const std::string key = std::string("checks.") + name;
+    if (!s.has(key)) continue;
+    const std::string reference = s.get_string(key);
+    const double tolerance = s.get_double(key + "_tolerance");
+    json c = {{"figure", name},      {"reference", reference}, {"tolerance", tolerance},
+              {"computed", nullptr}, {"expected", nullptr},    {"error", nullptr},
+              {"pass", false}};
+    const json ref = references.value(reference, json::object());
+    c["what"] = ref.value("what", std::string());
+    c["unit"] = ref.value("unit", std::string());
+    const auto computed = figure(metrics, name);
+    const bool has_expected = ref.contains("value") && ref["value"].is_number();
+    if (computed) c["computed"] = *computed;
+    if (has_expected) c["expected"] = ref["value"];
+    if (!computed) {
+      c["why"] = std::string("the run reported no metrics.") + name + " (is it in output.metrics?)";
+    } else if (!has_expected) {
+      c["why"] = "no reference: " + c["what"].get<std::string>();
+    } else {
+      const double expected = ref["value"].get<double>();
+      const double error = (*computed - expected) / expected;
+      c["error"] = error;
+      c["pass"] = std::isfinite(error) && std::abs(error) <= tolerance;
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace coflux::coupler

@@ -1,0 +1,111 @@
+#include "dem_node/solver/check_references.hpp"
+
+#include <numbers>
+#include <optional>
+
+#include "common/bed_correlations.hpp"
+#include "dem_node/solver/drag_balance.hpp"
+#include "dem_node/solver/drag_law.hpp"
+
+namespace coflux::dem {
+
+namespace {
+
+using nlohmann::json;
+
+// The bed's cross-section: the column's where there is one, else the domain's.
+double bed_area(const scene::Scene& s) {
+  if (s.has("walls.cylinder_radius")) {
+    const double r = s.get_double("walls.cylinder_radius");
+    return std::numbers::pi * r * r;
+  }
+  const auto lo = s.get_vec3("domain.lo"), hi = s.get_vec3("domain.hi");
+  return (hi.x() - lo.x()) * (hi.y() - lo.y());
+}
+
+// A figure as the run reports it: a number, or a list of plateaus whose last one is the figure
+// of the run's final velocity (then `velocity` is set to it).
+std::optional<double> last_figure(const json& metrics, const std::string& name,
+                                  std::optional<double>* velocity = nullptr) {
+  if (!metrics.contains(name)) return std::nullopt;
+  const json& m = metrics[name];
+  if (m.is_number()) return m.get<double>();
+  if (m.is_array() && !m.empty() && m.back().is_object() && m.back().contains(name) &&
+      m.back()[name].is_number()) {
+    if (velocity && m.back().contains("velocity")) *velocity = m.back()["velocity"].get<double>();
+    return m.back()[name].get<double>();
+  }
+  return std::nullopt;
+}
+
+// The superficial velocity at the inlet at the end of the run, m/s.
+std::optional<double> inlet_velocity(const scene::Scene& s) {
+  if (s.has("fluid.inlet_table")) {
+    const auto t = s.get_doubles("fluid.inlet_table");  // t0, U0, t1, U1, ...
+    if (t.size() >= 2) return t.back();
+  }
+  if (s.has("fluid.inlet_velocity")) return s.get_double("fluid.inlet_velocity");
+  return std::nullopt;
+}
+
+json value(std::optional<double> v, const char* unit, const std::string& what) {
+  return {{"value", v ? json(*v) : json(nullptr)}, {"unit", unit}, {"what", what}};
+}
+
+}  // namespace
+
+json check_references(const scene::Scene& s, const BedCount& bed, const json& metrics) {
+  json out = json::object();
+  const bool height = s.has("checks.bed_height") || s.has("checks.bed_height_uniform");
+  const bool any = s.has("checks.pressure_drop") || height || s.has("checks.terminal_velocity");
+  if (!any) return out;
+  const auto law = DragLawRegistry::instance().make(s.get_string("drag.law"), s);
+  const BeadInFluid b = bead_in_fluid(s);
+  const double area = bed_area(s), d = bed.diameter;
+  const double solid = double(bed.particles) * std::numbers::pi * d * d * d / 6.0;
+
+  if (s.has("checks.pressure_drop") && s.get_string("checks.pressure_drop") == "buoyant_weight")
+    out["buoyant_weight"] = value(double(bed.particles) * b.buoyant_weight() / area, "Pa",
+                                  std::to_string(bed.particles) + " beads' buoyant weight over " +
+                                      std::to_string(area) + " m^2");
+  if (s.has("checks.pressure_drop") && s.get_string("checks.pressure_drop") == "ergun") {
+    std::optional<double> u = inlet_velocity(s);
+    const auto eps = last_figure(metrics, "bed_porosity", &u);
+    const auto h = last_figure(metrics, "bed_height", &u);
+    if (eps && h && u)
+      out["ergun"] =
+          value(ergun_pressure_gradient(*eps, *u, d, b.fluid_density, b.viscosity) * *h, "Pa",
+                "Ergun at the bed's porosity " + std::to_string(*eps) + " and height " +
+                    std::to_string(*h) + " m, U = " + std::to_string(*u) + " m/s");
+    else
+      out["ergun"] = value(std::nullopt, "Pa",
+                           "needs metrics bed_porosity and bed_height and an inlet velocity");
+  }
+  if (height) {
+    std::optional<double> u = inlet_velocity(s);
+    last_figure(metrics, "bed_height", &u);
+    const auto eps = u ? homogeneous_bed_porosity(*law, b, *u) : std::nullopt;
+    out["drag_balance"] =
+        eps ? value(solid / (area * (1.0 - *eps)), "m",
+                    std::string(law->name()) + "'s 1-D bed at U = " + std::to_string(*u) +
+                        " m/s: porosity " + std::to_string(*eps))
+            : value(std::nullopt, "m",
+                    u ? "no uniform bed at this velocity (packed below, carried out above)"
+                      : "no inlet velocity");
+  }
+  if (s.has("checks.terminal_velocity"))
+    out["drag_law"] = value(terminal_velocity(*law, b), "m/s",
+                            "one bead settling alone under " + std::string(law->name()));
+  return out;
+}
+
+void add_check_references(json& report, const scene::Scene& s) {
+  const json refs =
+      check_references(s,
+                       {report.value("counters", json::object()).value("particles", size_t(0)),
+                        s.get_double("particles.diameter")},
+                       report.value("metrics", json::object()));
+  if (!refs.empty()) report["references"] = refs;
+}
+
+}  // namespace coflux::dem
