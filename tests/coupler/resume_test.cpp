@@ -357,7 +357,7 @@ TEST(Resume, RefusesARunWithoutCheckpointsAndASceneChange) {
   o.env = loopback_env();
   runtime::ChildProcess p({bin("coflux"), "run", "--resume", dir}, o);
   EXPECT_EQ(p.wait_for(seconds(30)).value_or(-1), 2);
-  EXPECT_NE(read_file(dir + "/resume.out").find("no complete checkpoint in"), std::string::npos)
+  EXPECT_NE(read_file(dir + "/resume.out").find("no complete and intact checkpoint in"), std::string::npos)
       << read_file(dir + "/resume.out");
   o.stdout_file = dir + "/resume-set.out";
   runtime::ChildProcess q({bin("coflux"), "run", "--resume", dir, "--set", "fluid.density=900"}, o);
