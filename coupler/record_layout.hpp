@@ -13,6 +13,9 @@
 //                        source (file name), hash (u64, FNV-1a of canonical)
 //   /grid                attributes lo [3], hi [3] (m), cells [3] (u64), hash (u64); on a stretched
 //                        grid also x_faces, y_faces, z_faces [cells + 1] (m)
+//   /grid/open_share     [C] f64, with a column (walls.cylinder_radius): the share of each cell
+//                        the fluid and the beads may fill, 0 outside the column
+//                        (common/column_cells.hpp)
 //   /steps/step          [S] u64      coupling step k of each recorded row
 //   /steps/time          [S]          t_k (s)
 //   /fields/fluid/velocity           [S, C, 3]  interstitial u_f (m/s)

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "common/column_cells.hpp"
 #include "common/exchanged_fields.hpp"
 #include "coupler/record_layout.hpp"
 #include "coupler/xdmf_writer.hpp"
@@ -60,6 +61,15 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
   if (grid.stretched())  // face coordinates per axis, m (domain.core_*)
     for (int a = 0; a < 3; ++a)
       g.set_attribute(std::string(1, char('x' + a)) + "_faces", grid.faces[size_t(a)]);
+
+  // The column's mask: the share of each cell the fluid and the beads may fill (0 outside the
+  // column), so that a reader tells the wall from water of porosity 1.
+  if (const auto column = ColumnCells::from_scene(scene, grid)) {
+    std::vector<double> share(grid.cells());
+    for (size_t i = 0; i < share.size(); ++i) share[i] = column->open_share(i);
+    g.write_array("open_share", share);
+    open_share_ = true;
+  }
 
   const uint64_t c = grid.cells();
   h5::Group steps = root.create_group("steps");
@@ -246,6 +256,7 @@ void Recorder::write_xdmf() const {
   if (particles_recorded_) r.particle_precision = int(sets_.at(kParticleSets[0]).value_bytes());
   r.pressure_gradient = sets_.count("/fields/fluid/pressure_gradient") > 0;
   r.implicit_drag = sets_.count("/fields/particles/beta") > 0;
+  r.open_share = open_share_;
   write_xdmf_file((std::filesystem::path(out_dir_) / "run.xdmf").string(), r);
 }
 

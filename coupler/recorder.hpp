@@ -75,6 +75,7 @@ class Recorder {
   std::vector<double> recorded_times_;
   uint64_t particle_count_ = 0;
   bool particles_recorded_ = false;
+  bool open_share_ = false;  // /grid/open_share: the column's mask
   std::vector<uint64_t> recorded_counts_;  // particles in each recorded row
   std::vector<double> particle_times_;     // t_k of each snapshot row
   std::vector<float> pad_;                 // a short snapshot's row, padded

@@ -92,6 +92,13 @@ std::string xdmf_text(const XdmfRecord& r) {
                      : row_of(r, f.path, s, {c}, cells))
         << "</Attribute>\n";
     }
+    if (r.open_share)  // the same for every step: the whole dataset, shaped as the cells
+      x << "<Attribute Name=\"open_share\" AttributeType=\"Scalar\" Center=\"Cell\"><DataItem "
+           "ItemType=\"HyperSlab\" Dimensions=\""
+        << cells << "\" Type=\"HyperSlab\"><DataItem Dimensions=\"3 1\" Format=\"XML\">0 1 " << c
+        << "</DataItem><DataItem Dimensions=\"" << c
+        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << r.h5_name
+        << ":/grid/open_share</DataItem></DataItem></Attribute>\n";
     x << "</Grid>\n";
   }
   x << "</Grid>\n";

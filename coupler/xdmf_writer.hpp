@@ -22,6 +22,8 @@ struct XdmfRecord {
   int particle_precision = 4;
   // The optional field arrays the run's exchange carried (common/exchanged_fields.hpp).
   bool pressure_gradient = true, implicit_drag = true;
+  // /grid/open_share, one value per cell for the whole run: the column's mask.
+  bool open_share = false;
 };
 
 std::string xdmf_text(const XdmfRecord& r);

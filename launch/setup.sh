@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libhdf5-dev hdf5-tools
   libspdlog-dev libfmt-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   googletest libgtest-dev libbenchmark-dev
-  python3 python3-matplotlib python3-h5py python3-numpy
+  python3 python3-matplotlib python3-h5py python3-numpy python3-paraview python3-meshio
   iproute2
   liggghts libliggghts-dev libopenmpi-dev openmpi-bin
   openssl
