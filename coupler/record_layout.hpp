@@ -33,7 +33,9 @@
 //                        is the first snapshot's count; particles removed at an outlet shorten
 //                        later rows, which hold count particles first and NaN after; step [P] u64
 //                        and time [P] (s) of each snapshot (a record without them has a snapshot
-//                        on every recorded row, P = S)
+//                        on every recorded row, P = S); id [P, N] u64 (the bead's index in
+//                        the initial bed; 2^64 - 1 past count), spin [P, N, 3] (rad/s) and, from
+//                        a side that gives it, fluid_force [P, N, 3] (N), in records of protocol 4
 //   /balance/step        [K] u64, time [K] (s), one row per coupling step, recorded or not:
 //   /balance/impulse_particles, impulse_fluid, impulse_boundary, source_applied,
 //            impulse_deferred,

@@ -167,7 +167,7 @@ h5::Dataset& Recorder::set(const std::string& path) {
   return it->second;
 }
 
-void Recorder::create_particle_sets(uint64_t n, double bead_size) {
+void Recorder::create_particle_sets(uint64_t n, double bead_size, bool fluid_force) {
   h5::Group p = file_.root().open_group("particles");
   // Single precision, as they cross the bus (msgs/coflux.idl says why).
   sets_.emplace(kParticleSets[0], p.create_rows_float("position", {n, 3}, compression_));
@@ -177,6 +177,11 @@ void Recorder::create_particle_sets(uint64_t n, double bead_size) {
   sets_.emplace(kParticleSets[3], p.create_rows_u64("count", {1}));
   sets_.emplace(kParticleSets[4], p.create_rows_u64("step", {}));
   sets_.emplace(kParticleSets[5], p.create_rows_double("time", {}));
+  sets_.emplace("/particles/id", p.create_rows_u64("id", {n}));
+  sets_.emplace("/particles/spin", p.create_rows_float("spin", {n, 3}, compression_));
+  if (fluid_force)
+    sets_.emplace("/particles/fluid_force",
+                  p.create_rows_float("fluid_force", {n, 3}, compression_));
   particle_count_ = n;
 }
 
@@ -198,7 +203,8 @@ void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields
   if (snap && snap->count > 0) {
     // Rows are as wide as the first snapshot: particles are removed at outlets, never inserted.
     // A row of fewer particles holds them first and NaN after; /particles/count says how many.
-    if (!particles_recorded_) create_particle_sets(snap->count, snap->diameter.at(0));
+    if (!particles_recorded_)
+      create_particle_sets(snap->count, snap->diameter.at(0), !snap->fluid_force.empty());
     if (snap->count > particle_count_)
       throw h5::Error(path_ + ": the particle count grew from " + std::to_string(particle_count_) +
                       " to " + std::to_string(snap->count) + "; the record's rows hold " +
@@ -212,6 +218,17 @@ void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields
     set("/particles/position").append(padded(snap->position, 3));
     set("/particles/velocity").append(padded(snap->velocity, 3));
     set("/particles/diameter").append(padded(snap->diameter, 1));
+    if (sets_.count("/particles/id")) {  // records written before protocol 4 have none
+      ids_.assign(snap->id.begin(), snap->id.end());
+      ids_.resize(particle_count_, std::numeric_limits<uint64_t>::max());
+      set("/particles/id").append(ids_);
+      set("/particles/spin").append(padded(snap->spin, 3));
+    }
+    if (sets_.count("/particles/fluid_force")) {
+      if (snap->fluid_force.size() != 3 * size_t(snap->count))
+        throw h5::Error(path_ + ": a snapshot without the fluid forces the record's first had");
+      set("/particles/fluid_force").append(padded(snap->fluid_force, 3));
+    }
     set("/particles/count").append(uint64_t(snap->count));
     set("/particles/time").append(snap->header.time);
     set("/particles/step").append(uint64_t(snap->header.step));
@@ -257,6 +274,8 @@ void Recorder::write_xdmf() const {
   r.pressure_gradient = sets_.count("/fields/fluid/pressure_gradient") > 0;
   r.implicit_drag = sets_.count("/fields/particles/beta") > 0;
   r.open_share = open_share_;
+  r.particle_ids = sets_.count("/particles/id") > 0;
+  r.particle_fluid_force = sets_.count("/particles/fluid_force") > 0;
   write_xdmf_file((std::filesystem::path(out_dir_) / "run.xdmf").string(), r);
 }
 

@@ -52,7 +52,7 @@ class Recorder {
   // when the particle count is known.
   h5::Dataset& set(const std::string& path);
   // `bead_size`: the first particle's diameter, the value most of a diameter row holds.
-  void create_particle_sets(uint64_t particles, double bead_size);
+  void create_particle_sets(uint64_t particles, double bead_size, bool fluid_force);
   void reopen(const scene::Scene& scene, const std::string& run_id, const StateBlock& resume);
 
   std::string out_dir_, path_;
@@ -75,7 +75,8 @@ class Recorder {
   std::vector<double> recorded_times_;
   uint64_t particle_count_ = 0;
   bool particles_recorded_ = false;
-  bool open_share_ = false;  // /grid/open_share: the column's mask
+  bool open_share_ = false;                // /grid/open_share: the column's mask
+  std::vector<uint64_t> ids_;              // a snapshot's ids as the record stores them
   std::vector<uint64_t> recorded_counts_;  // particles in each recorded row
   std::vector<double> particle_times_;     // t_k of each snapshot row
   std::vector<float> pad_;                 // a short snapshot's row, padded

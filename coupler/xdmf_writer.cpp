@@ -16,7 +16,8 @@ namespace {
 // particles holds `tail[0]` of them and NaN after).
 std::string row_of(const XdmfRecord& r, const std::string& path, size_t row,
                    const std::vector<uint64_t>& tail, const std::string& shown,
-                   const std::vector<uint64_t>& width = {}, int precision = 8) {
+                   const std::vector<uint64_t>& width = {}, int precision = 8,
+                   const char* number_type = "Float") {
   const size_t rows = r.times.size();
   std::ostringstream start, stride, count, dims;
   start << row;
@@ -33,8 +34,9 @@ std::string row_of(const XdmfRecord& r, const std::string& path, size_t row,
   s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << shown << "\" Type=\"HyperSlab\">"
     << "<DataItem Dimensions=\"3 " << tail.size() + 1 << "\" Format=\"XML\">" << start.str() << " "
     << stride.str() << " " << count.str() << "</DataItem>"
-    << "<DataItem Dimensions=\"" << dims.str() << "\" NumberType=\"Float\" Precision=\""
-    << precision << "\" Format=\"HDF\">" << r.h5_name << ":" << path << "</DataItem></DataItem>";
+    << "<DataItem Dimensions=\"" << dims.str() << "\" NumberType=\"" << number_type
+    << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << r.h5_name << ":" << path
+    << "</DataItem></DataItem>";
   return s.str();
 }
 
@@ -125,8 +127,18 @@ std::string xdmf_text(const XdmfRecord& r) {
         << "</Attribute>\n"
         << "<Attribute Name=\"diameter\" AttributeType=\"Scalar\" Center=\"Node\">"
         << row_of(r, "/particles/diameter", s, {here}, n, {r.particles}, r.particle_precision)
-        << "</Attribute>\n"
-        << "</Grid>\n";
+        << "</Attribute>\n";
+      if (r.particle_ids)
+        x << "<Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\">"
+          << row_of(r, "/particles/id", s, {here}, n, {r.particles}, 8, "UInt") << "</Attribute>\n"
+          << "<Attribute Name=\"spin\" AttributeType=\"Vector\" Center=\"Node\">"
+          << row_of(r, "/particles/spin", s, {here, 3}, n + " 3", {r.particles, 3}, 4)
+          << "</Attribute>\n";
+      if (r.particle_fluid_force)
+        x << "<Attribute Name=\"fluid_force\" AttributeType=\"Vector\" Center=\"Node\">"
+          << row_of(r, "/particles/fluid_force", s, {here, 3}, n + " 3", {r.particles, 3}, 4)
+          << "</Attribute>\n";
+      x << "</Grid>\n";
     }
     x << "</Grid>\n";
   }

@@ -24,6 +24,8 @@ struct XdmfRecord {
   bool pressure_gradient = true, implicit_drag = true;
   // /grid/open_share, one value per cell for the whole run: the column's mask.
   bool open_share = false;
+  // /particles/id and spin (protocol 4), and fluid_force when the particle side gave it.
+  bool particle_ids = false, particle_fluid_force = false;
 };
 
 std::string xdmf_text(const XdmfRecord& r);

@@ -125,6 +125,22 @@ void Recording::snapshot(uint64_t row, msgs::ParticleSnapshot& out) const {
   p.open_dataset("velocity").read_row(row, out.velocity);
   p.open_dataset("diameter").read_row(row, out.diameter);
   out.count = uint32_t(out.diameter.size());
+  // Records of protocol 4 have each bead's id and spin (and its fluid force from dem_node); an
+  // older record's beads are in their first order and are given no spin.
+  if (p.has("id")) {
+    std::vector<uint64_t> ids;
+    p.open_dataset("id").read_row(row, ids);
+    out.id.assign(ids.begin(), ids.end());
+    p.open_dataset("spin").read_row(row, out.spin);
+  } else {
+    out.id.resize(out.count);
+    for (uint32_t i = 0; i < out.count; ++i) out.id[i] = i;
+    out.spin.assign(3 * size_t(out.count), 0.0f);
+  }
+  if (p.has("fluid_force"))
+    p.open_dataset("fluid_force").read_row(row, out.fluid_force);
+  else
+    out.fluid_force.clear();
 }
 
 msgs::Vec3 Recording::balance_row(const char* name, uint64_t step) const {

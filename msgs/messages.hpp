@@ -13,7 +13,7 @@ using Vec3 = std::array<double, 3>;
 
 // The wire's version (docs/protocol.md, "Versions"): every Header and NodeStatus carries it, and a
 // sample or node of another version is refused with both numbers.
-inline constexpr uint32_t kProtocolVersion = 3;
+inline constexpr uint32_t kProtocolVersion = 4;
 
 enum class Role : int32_t { coupler = 0, fluid = 1, dem = 2 };
 enum class NodeState : int32_t { starting = 0, ready = 1, stepped = 2, done = 3, error = 4 };
@@ -86,7 +86,7 @@ struct FieldRequest {
 struct ParticleFields {
   Header header;
   uint32_t cells = 0;
-  std::vector<double> porosity;        // 1 per cell
+  std::vector<double> porosity;  // 1 per cell
   // docs/protocol.md, "The interphase momentum": per cell totals.
   std::vector<double> solid_velocity;  // 3 per cell, m/s (semi_implicit)
   std::vector<double> force_on_fluid;  // 3 per cell, N, taken explicitly
@@ -103,9 +103,12 @@ struct ParticleSnapshot {
   Header header;
   uint32_t count = 0;
   // Single precision (coflux.idl says why).
-  std::vector<float> position;  // 3 per particle
-  std::vector<float> velocity;  // 3 per particle
-  std::vector<float> diameter;  // 1 per particle
+  std::vector<float> position;     // 3 per particle
+  std::vector<float> velocity;     // 3 per particle
+  std::vector<float> diameter;     // 1 per particle
+  std::vector<uint32_t> id;        // 1 per particle
+  std::vector<float> spin;         // 3 per particle
+  std::vector<float> fluid_force;  // 3 per particle, or none
 };
 
 // A side's momentum for one interval as its own discretization applied it (NodeStatus).

@@ -132,6 +132,13 @@ std::string check(const ParticleSnapshot& m, const Expected& e, uint32_t particl
   if (auto r = check_array("diameter", m.diameter, particles); !r.empty()) return r;
   for (size_t i = 0; i < m.diameter.size(); ++i)
     if (!(m.diameter[i] > 0)) return "diameter[" + std::to_string(i) + "] is not positive";
+  if (m.id.size() != particles)
+    return "id has " + std::to_string(m.id.size()) + " values, expected " +
+           std::to_string(particles);
+  if (auto r = check_array("spin", m.spin, 3 * size_t{particles}); !r.empty()) return r;
+  if (!m.fluid_force.empty())
+    if (auto r = check_array("fluid_force", m.fluid_force, 3 * size_t{particles}); !r.empty())
+      return r;
   return {};
 }
 

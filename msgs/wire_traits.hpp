@@ -46,6 +46,14 @@ inline void borrow(const std::vector<float>& v, dds_sequence_float& seq) {
 inline void own(const dds_sequence_float& seq, std::vector<float>& v) {
   v.assign(seq._buffer, seq._buffer + seq._length);
 }
+inline void borrow(const std::vector<uint32_t>& v, dds_sequence_uint32& seq) {
+  seq._buffer = const_cast<uint32_t*>(v.data());
+  seq._length = seq._maximum = static_cast<uint32_t>(v.size());
+  seq._release = false;
+}
+inline void own(const dds_sequence_uint32& seq, std::vector<uint32_t>& v) {
+  v.assign(seq._buffer, seq._buffer + seq._length);
+}
 inline void copy3(const Vec3& a, double (&b)[3]) { std::copy(a.begin(), a.end(), b); }
 inline void copy3(const double (&b)[3], Vec3& a) { std::copy(b, b + 3, a.begin()); }
 
@@ -243,6 +251,9 @@ struct WireTraits<ParticleSnapshot> {
     wire::borrow(m.position, w.position);
     wire::borrow(m.velocity, w.velocity);
     wire::borrow(m.diameter, w.diameter);
+    wire::borrow(m.id, w.id);
+    wire::borrow(m.spin, w.spin);
+    wire::borrow(m.fluid_force, w.fluid_force);
   }
   static void from_wire(const Wire& w, ParticleSnapshot& m) {
     wire::from_wire(w.header, m.header);
@@ -250,6 +261,9 @@ struct WireTraits<ParticleSnapshot> {
     wire::own(w.position, m.position);
     wire::own(w.velocity, m.velocity);
     wire::own(w.diameter, m.diameter);
+    wire::own(w.id, m.id);
+    wire::own(w.spin, m.spin);
+    wire::own(w.fluid_force, m.fluid_force);
   }
 };
 

@@ -105,7 +105,10 @@ void DemNode::take_snapshot(uint64_t step, double time) {
   snapshot_.header.time = time;
   // Begun once the particles reached t_k (after the last step's preparation); the first step's
   // has no earlier moment.
-  if (!snapshots_->pending()) fill_snapshot(solver_.particles(), snapshot_);
+  if (!snapshots_->pending()) {
+    fill_snapshot(solver_.particles(), snapshot_);
+    fill_fluid_force(&solver_.fluid_forces(), solver_.particles().size(), snapshot_);
+  }
 }
 
 void DemNode::run() {
@@ -187,7 +190,7 @@ void DemNode::run() {
     if (k + 1 < steps && p.snapshot_recorded(k + 1)) {
       // The particles are at t_{k+1} and stay there until the next advance.
       t0 = steady_clock::now();
-      snapshots_->begin(solver_.particles(), snapshot_);
+      snapshots_->begin(solver_.particles(), &solver_.fluid_forces(), snapshot_);
       timing_.publish_s += since(t0);
       timing_.snapshot_s += since(t0);
     }

@@ -119,8 +119,9 @@ auto particle_arrays(P& p) {
 void DemSolver::save_state(StateBlock& s) const {
   // The whole bed when this solver holds a part of it (set_whole_bed): a resumed run's parts are
   // the other integrator's to hand over again.
-  for (const auto& [name, v] : particle_arrays(whole_ ? *whole_ : p_))
-    s.put(std::string("particles.") + name, *v);
+  const Particles& bed = whole_ ? *whole_ : p_;
+  for (const auto& [name, v] : particle_arrays(bed)) s.put(std::string("particles.") + name, *v);
+  s.put("particles.id", std::vector<uint64_t>(bed.id.begin(), bed.id.end()));
   s.put_real("solver.time", t_);
   s.put_count("solver.removed", removed_);
   s.put_real("solver.removed_volume", removed_volume_);
@@ -147,6 +148,9 @@ void DemSolver::load_state(const StateBlock& s) {
   p_.resize(initial_count_ - removed_);
   for (const auto& [name, v] : particle_arrays(p_))
     s.get_into(std::string("particles.") + name, *v);
+  const auto& ids = s.counts_of("particles.id");
+  if (ids.size() != p_.size()) throw StateError("checkpoint: particles.id has the wrong length");
+  for (size_t i = 0; i < ids.size(); ++i) p_.id[i] = uint32_t(ids[i]);
   if (!vm_rx_.empty()) {
     for (auto* v : {&vm_rx_, &vm_ry_, &vm_rz_}) v->assign(p_.size(), 0.0);
     s.get_into("solver.vm_reaction_x", vm_rx_);

@@ -33,15 +33,21 @@ struct Particles {
   std::vector<double> mass;        // kg
   std::vector<double> volume;      // m^3
   std::vector<double> inertia;     // moment of inertia about the centre, kg m^2 (2/5 m r^2)
+  // Each bead's index in the initial bed, kept for life: beads leave at outlets, and the others
+  // close ranks, so a bead's place in the arrays is not who it is.
+  std::vector<uint32_t> id;
 
   size_t size() const { return x.size(); }
   void resize(size_t n) {
     for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &diameter, &mass, &volume, &inertia})
       v->assign(n, 0.0);
+    id.resize(n);
+    for (size_t i = 0; i < n; ++i) id[i] = uint32_t(i);
   }
   void remove(const std::vector<uint32_t>& new_index) {
     for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &diameter, &mass, &volume, &inertia})
       compact(*v, new_index);
+    compact(id, new_index);
   }
 };
 

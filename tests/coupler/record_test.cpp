@@ -174,8 +174,26 @@ TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
       EXPECT_EQ(dataset(f, (*it)[1]).rows(), kSteps) << (*it)[1];
     }
   // Per step the four exchanged cell fields (no solid velocity or beta in explicit coupling) and
-  // the particles' position, velocity and diameter.
-  EXPECT_EQ(refs, kSteps * (4 + 3));
+  // the particles' position, velocity, diameter, id, spin and fluid force.
+  EXPECT_EQ(refs, kSteps * (4 + 6));
+
+  // Each snapshot's fluid force is the one the bead was moved by over the interval that ended at
+  // its time: the force the particle side summed into that interval's exchange
+  // (force_on_particles of the step before), to single precision.
+  std::vector<float> snap_force, id_row;
+  std::vector<double> summed;
+  std::vector<uint64_t> ids;
+  for (uint64_t k = 1; k < kSteps; ++k) {
+    dataset(f, "/particles/fluid_force").read_row(k, snap_force);
+    dataset(f, "/fields/particles/force_on_particles").read_row(k - 1, summed);
+    ASSERT_EQ(snap_force.size(), 3u);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(snap_force[a], summed[a], 1e-6 * std::abs(summed[2]) + 1e-12)
+          << "step " << k << " axis " << a;
+    dataset(f, "/particles/id").read_row(k, ids);
+    EXPECT_EQ(ids, std::vector<uint64_t>{0});
+  }
+  EXPECT_GT(std::abs(summed[2]), 1e-6);  // the bead is falling: its drag is not zero
 }
 
 // A stretched grid (domain.core_*) records its face coordinates, and run.xdmf describes it as a

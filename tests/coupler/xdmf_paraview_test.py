@@ -2,7 +2,8 @@
 headless by ParaView's own Python (Debian's python3-paraview). The fields carry the column's mask,
 open_share, which tells the wall from water of porosity 1: zero outside the circle, where the
 beads' porosity is 1, and over a layer of cells it sums to the column's true section pi R^2
-(common/column_cells.hpp). The particles arrive as points with their velocity and diameter.
+(common/column_cells.hpp). The particles arrive as points with velocity, diameter, id, spin and
+fluid force, each bead's id once.
 
     python3 xdmf_paraview_test.py BIN_DIR SOURCE_DIR
 """
@@ -78,6 +79,12 @@ if particles is not None:
            f"20,100 beads, ParaView has {particles.GetNumberOfPoints()}")
     d = particles.PointData["diameter"]
     expect(abs(min(d) - 2e-3) < 1e-9 and abs(max(d) - 2e-3) < 1e-9, "every bead 2 mm")
+    keys = particles.PointData.keys()
+    for name in ("velocity", "id", "spin", "fluid_force"):
+        expect(name in keys, f"the particles carry {name} (ParaView has {keys})")
+    if "id" in keys:
+        ids = sorted(int(i) for i in particles.PointData["id"])
+        expect(ids == list(range(20100)), "each bead's id once, 0 to 20,099")
 
 if failures:
     print("\n".join("FAIL: " + f for f in failures))
