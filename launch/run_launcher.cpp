@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -78,6 +79,25 @@ std::string check_line(const json& c) {
     std::snprintf(buf, sizeof buf, "  check %s (%s): FAIL, %s\n", c.value("figure", "").c_str(),
                   c.value("reference", "").c_str(), c.value("why", "").c_str());
   return buf;
+}
+
+// The SI unit of a figure the solvers report, as printed after it.
+std::string metric_unit(const std::string& name) {
+  static const std::map<std::string, std::string> units{{"pressure_drop", " Pa"},
+                                                        {"pressure_drop_fluctuation", " Pa"},
+                                                        {"dp_fluidized", " Pa"},
+                                                        {"bed_height", " m"},
+                                                        {"bed_height_uniform", " m"},
+                                                        {"terminal_velocity", " m/s"},
+                                                        {"v_mf", " m/s"},
+                                                        {"kinetic_energy", " J"},
+                                                        {"drag_force", " N"},
+                                                        {"bed_porosity", " (fluid fraction)"},
+                                                        {"particle_count", " beads"},
+                                                        {"drag_coefficient", ""},
+                                                        {"reynolds", ""}};
+  const auto it = units.find(name);
+  return it == units.end() ? "" : it->second;
 }
 
 std::string fmt_seconds(milliseconds d) {
@@ -536,7 +556,8 @@ int run_scene(const RunRequest& given) {
       std::cerr << "coflux: done, " << summary["steps"] << " steps, " << summary["sim_time"]
                 << " s simulated in " << summary["wall_s"]["total"].get<double>() << " s\n";
       for (const auto& [k, v] : summary["metrics"].items())
-        std::cerr << "  metrics." << k << " = " << v << "\n";
+        std::cerr << "  metrics." << k << " = " << v << (v.is_number() ? metric_unit(k) : "")
+                  << "\n";
       std::cerr << "  balance.max_rel_imbalance = "
                 << summary["balance"].value("max_rel_imbalance", 0.0) << "\n";
       for (const auto& c : summary.value("checks", json::array())) std::cerr << check_line(c);
