@@ -3,24 +3,11 @@
 #include <cmath>
 #include <optional>
 
+#include "common/reported_figure.hpp"
+
 namespace coflux::coupler {
 
 using nlohmann::json;
-
-namespace {
-
-// A figure as the run reports it: a number, or the last of its plateaus.
-std::optional<double> figure(const json& metrics, const std::string& name) {
-  if (!metrics.contains(name)) return std::nullopt;
-  const json& m = metrics[name];
-  if (m.is_number()) return m.get<double>();
-  if (m.is_array() && !m.empty() && m.back().is_object() && m.back().contains(name) &&
-      m.back()[name].is_number())
-    return m.back()[name].get<double>();
-  return std::nullopt;
-}
-
-}  // namespace
 
 json run_checks(const scene::Scene& s, const json& metrics, const json& references) {
   json out = json::array();
@@ -36,7 +23,7 @@ json run_checks(const scene::Scene& s, const json& metrics, const json& referenc
     const json ref = references.value(reference, json::object());
     c["what"] = ref.value("what", std::string());
     c["unit"] = ref.value("unit", std::string());
-    const auto computed = figure(metrics, name);
+    const auto computed = reported_figure(metrics, name);
     const bool has_expected = ref.contains("value") && ref["value"].is_number();
     if (computed) c["computed"] = *computed;
     if (has_expected) c["expected"] = ref["value"];

@@ -21,10 +21,17 @@ namespace wire {
 inline char* borrow(const std::string& s) { return const_cast<char*>(s.c_str()); }
 inline std::string own(const char* s) { return s ? std::string(s) : std::string(); }
 
-inline void borrow(const std::vector<double>& v, dds_sequence_double& seq) {
-  seq._buffer = const_cast<double*>(v.data());
+// A vector lent to a DDS sequence of its element type (dds_sequence_double, _float, _uint32):
+// no copy before serialization, and DDS does not free it.
+template <class T, class Seq>
+void borrow(const std::vector<T>& v, Seq& seq) {
+  seq._buffer = const_cast<T*>(v.data());
   seq._length = seq._maximum = static_cast<uint32_t>(v.size());
   seq._release = false;
+}
+template <class Seq, class T>
+void own(const Seq& seq, std::vector<T>& v) {
+  v.assign(seq._buffer, seq._buffer + seq._length);
 }
 // The cells of `span` of a whole-grid array with `per` values per cell. An empty array (left out)
 // and a malformed one go as they are: the receiver's validation names what is wrong with it.
@@ -34,25 +41,6 @@ inline void borrow_span(const std::vector<double>& v, unsigned per, uint32_t cel
   if (v.size() != size_t{per} * cells) return;
   seq._buffer += size_t{per} * span.first;
   seq._length = seq._maximum = per * span.count;
-}
-inline void own(const dds_sequence_double& seq, std::vector<double>& v) {
-  v.assign(seq._buffer, seq._buffer + seq._length);
-}
-inline void borrow(const std::vector<float>& v, dds_sequence_float& seq) {
-  seq._buffer = const_cast<float*>(v.data());
-  seq._length = seq._maximum = static_cast<uint32_t>(v.size());
-  seq._release = false;
-}
-inline void own(const dds_sequence_float& seq, std::vector<float>& v) {
-  v.assign(seq._buffer, seq._buffer + seq._length);
-}
-inline void borrow(const std::vector<uint32_t>& v, dds_sequence_uint32& seq) {
-  seq._buffer = const_cast<uint32_t*>(v.data());
-  seq._length = seq._maximum = static_cast<uint32_t>(v.size());
-  seq._release = false;
-}
-inline void own(const dds_sequence_uint32& seq, std::vector<uint32_t>& v) {
-  v.assign(seq._buffer, seq._buffer + seq._length);
 }
 inline void copy3(const Vec3& a, double (&b)[3]) { std::copy(a.begin(), a.end(), b); }
 inline void copy3(const double (&b)[3], Vec3& a) { std::copy(b, b + 3, a.begin()); }

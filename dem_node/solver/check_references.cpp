@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "common/bed_correlations.hpp"
+#include "common/reported_figure.hpp"
 #include "dem_node/solver/drag_balance.hpp"
 #include "dem_node/solver/drag_law.hpp"
 
@@ -21,21 +22,6 @@ double bed_area(const scene::Scene& s) {
   }
   const auto lo = s.get_vec3("domain.lo"), hi = s.get_vec3("domain.hi");
   return (hi.x() - lo.x()) * (hi.y() - lo.y());
-}
-
-// A figure as the run reports it: a number, or a list of plateaus whose last one is the figure
-// of the run's final velocity (then `velocity` is set to it).
-std::optional<double> last_figure(const json& metrics, const std::string& name,
-                                  std::optional<double>* velocity = nullptr) {
-  if (!metrics.contains(name)) return std::nullopt;
-  const json& m = metrics[name];
-  if (m.is_number()) return m.get<double>();
-  if (m.is_array() && !m.empty() && m.back().is_object() && m.back().contains(name) &&
-      m.back()[name].is_number()) {
-    if (velocity && m.back().contains("velocity")) *velocity = m.back()["velocity"].get<double>();
-    return m.back()[name].get<double>();
-  }
-  return std::nullopt;
 }
 
 // The superficial velocity at the inlet at the end of the run, m/s.
@@ -70,8 +56,8 @@ json check_references(const scene::Scene& s, const BedCount& bed, const json& me
                                       std::to_string(area) + " m^2");
   if (s.has("checks.pressure_drop") && s.get_string("checks.pressure_drop") == "ergun") {
     std::optional<double> u = inlet_velocity(s);
-    const auto eps = last_figure(metrics, "bed_porosity", &u);
-    const auto h = last_figure(metrics, "bed_height", &u);
+    const auto eps = reported_figure(metrics, "bed_porosity", &u);
+    const auto h = reported_figure(metrics, "bed_height", &u);
     if (eps && h && u)
       out["ergun"] =
           value(ergun_pressure_gradient(*eps, *u, d, b.fluid_density, b.viscosity) * *h, "Pa",
@@ -83,7 +69,7 @@ json check_references(const scene::Scene& s, const BedCount& bed, const json& me
   }
   if (height) {
     std::optional<double> u = inlet_velocity(s);
-    last_figure(metrics, "bed_height", &u);
+    reported_figure(metrics, "bed_height", &u);
     const auto eps = u ? homogeneous_bed_porosity(*law, b, *u) : std::nullopt;
     out["drag_balance"] =
         eps ? value(solid / (area * (1.0 - *eps)), "m",

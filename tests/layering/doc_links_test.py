@@ -9,8 +9,9 @@ In README.md, docs/**/*.md and bench-results/**/*.md:
     bare (protocol.md: beside the citing file, in docs/ or at the root).
 In the sources (C++, Python, shell, TOML, CMake, IDL, text files):
   * every docs/... or bench-results/... document they cite exists;
-  * none cites the background documents DESIGN.md or REFERENCE.md, which are not in the
-    repository (their content is in docs/architecture.md, docs/design-notes.md, docs/reference.md).
+  * none cites the brief's two background documents (the DESIGN and REFERENCE .md files),
+    which are not in the repository (their content is in docs/architecture.md,
+    docs/design-notes.md, docs/reference.md).
 Everywhere: a section cited by its title, as `docs/protocol.md, "Who may write"`,
 `[running.md](running.md), "Replay"` or `README "Quick start (fresh Debian 12)"`, is a heading (or
 the start of one, or a bold lead-in) of that document.
@@ -45,7 +46,7 @@ DOC_CITE = re.compile(r"(?<![\w./-])((?:docs|bench-results)/[A-Za-z0-9_./-]+\."
                       r"(?:md|txt|csv|png|svg))")
 BARE_DOC = re.compile(r"(?<![\w./-])([A-Za-z0-9_-]+\.md)\b")
 BACKGROUND = re.compile(r"(?<![\w./-])((?:[A-Za-z0-9_.-]+/)*(?:DESIGN|REFERENCE)\.md)")
-# A section cited by title after the document: `X.md, "Title"`, `[x](X.md) "Title"`,
+# A section cited by title after the document: `NAME.md, "Title"`, `[x](NAME.md) "Title"`,
 # `README's "Title"`. The title may start on the next line.
 SECTION = re.compile(r"(?<![\w./-])(?:\[[^\]]*\]\(([^()\s]+\.md)\)|((?:[A-Za-z0-9_.-]+/)*"
                      r"[A-Za-z0-9_.-]+\.md)|(README)(?:'s)?)\)?,?[ \t]*\n?[ \t]*\(?\"([^\"\n]+)\"")
