@@ -1,6 +1,7 @@
 #include "common/bed_correlations.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace coflux {
 
@@ -20,6 +21,15 @@ double richardson_zaki_intercept(double terminal_velocity, double diameter,
                                  double column_diameter) {
   if (!(column_diameter > 0.0)) return terminal_velocity;
   return std::pow(10.0, std::log10(terminal_velocity) - diameter / column_diameter);
+}
+
+double standard_drag_coefficient(double re) {
+  if (!(re >= 0.01 && re <= 12000)) return std::numeric_limits<double>::quiet_NaN();
+  const double w = std::log10(re);
+  if (re < 20) return 24 / re * (1 + 0.1315 * std::pow(re, 0.82 - 0.05 * w));
+  if (re < 260) return 24 / re * (1 + 0.1935 * std::pow(re, 0.6305));
+  if (re < 1500) return std::pow(10.0, 1.6435 - 1.1242 * w + 0.1558 * w * w);
+  return std::pow(10.0, -2.4571 + 2.5558 * w - 0.9295 * w * w + 0.1049 * w * w * w);
 }
 
 }  // namespace coflux

@@ -19,4 +19,10 @@ double richardson_zaki_exponent(double terminal_reynolds);
 // (D <= 0: no wall, v_i = v_t). U = v_i eps^n.
 double richardson_zaki_intercept(double terminal_velocity, double diameter, double column_diameter);
 
+// The standard drag curve of Clift, Grace & Weber for a sphere, C_D = F / (rho_f U^2 pi d^2 / 8) at
+// Re = rho_f U d / mu, in its four ranges from 0.01 to 12000 (docs/reference.md, "Single fixed
+// sphere"); NaN outside them. Each range begins at its lower bound: the curve is not continuous
+// there (at Re 20 the first range gives 2.715, the second 2.735).
+double standard_drag_coefficient(double reynolds);
+
 }  // namespace coflux

@@ -4,6 +4,7 @@
 // output.snapshot_every (by default the same): the snapshots are the record's largest stream and
 // what ParaView and the plots look at, the fields what a replay needs.
 #include <cstdint>
+#include <string>
 
 #include "common/scene.hpp"
 
@@ -15,9 +16,22 @@ struct RecordCadence {
   static RecordCadence from_scene(const scene::Scene& s) {
     RecordCadence c;
     c.fields = uint64_t(s.get_int("output.record_every"));
-    if (c.fields == 0) return c;  // no record: no snapshots either
+    if (c.fields == 0) {  // no record: no snapshots either
+      if (s.get_int("output.vtk_every") > 0)
+        s.fail("output.vtk_every",
+               "needs the record (output.record_every > 0): the VTK files are written from it");
+      return c;
+    }
     c.snapshots =
         s.has("output.snapshot_every") ? uint64_t(s.get_int("output.snapshot_every")) : c.fields;
+    // The VTK files are written from the record's samples, on steps that have a snapshot.
+    const auto vtk = uint64_t(s.get_int("output.vtk_every"));
+    if (vtk > 0 && (c.snapshots == 0 || vtk % c.fields != 0 || vtk % c.snapshots != 0))
+      s.fail("output.vtk_every",
+             std::to_string(vtk) + " is not a multiple of output.record_every (" +
+                 std::to_string(c.fields) + ") and of output.snapshot_every (" +
+                 std::to_string(c.snapshots) +
+                 "): the VTK files are written on the steps the record keeps with their particles");
     return c;
   }
   bool fields_at(uint64_t k) const { return fields > 0 && k % fields == 0; }

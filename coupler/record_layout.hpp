@@ -20,6 +20,9 @@
 //   /steps/time          [S]          t_k (s)
 //   /fields/fluid/velocity           [S, C, 3]  interstitial u_f (m/s)
 //   /fields/fluid/pressure_gradient  [S, C, 3]  (Pa/m); only when the particles read it
+//   /fields/fluid/pressure           [S, C]     (Pa) at the cell centres, hydrostatic part
+//                                               included, when the fluid gives it (its record
+//                                               copy alone carries it); NaN in a row it did not
 //   /fields/fluid/density, viscosity [S]
 //   /fields/fluid/pressure_drop      [S]        (Pa) over the bed, as the fluid measures it for
 //                                               its metrics; NaN when the scene asks for none
@@ -36,6 +39,10 @@
 //                        on every recorded row, P = S); id [P, N] u64 (the bead's index in
 //                        the initial bed; 2^64 - 1 past count), spin [P, N, 3] (rad/s) and, from
 //                        a side that gives it, fluid_force [P, N, 3] (N), in records of protocol 4
+//   /xdmf/mesh/points    [(nx+1)(ny+1)(nz+1), 3] f64 (m), hexahedra [C, 8] u64 (VTK's corner
+//                        order): the fields' mesh for run.xdmf (coupler/xdmf_writer.hpp)
+//   /xdmf/steps/<s>/<field>  virtual datasets [C] or [C, 3], each reading row s of its /fields
+//                        dataset, for readers that take whole datasets only (meshio)
 //   /balance/step        [K] u64, time [K] (s), one row per coupling step, recorded or not:
 //   /balance/impulse_particles, impulse_fluid, impulse_boundary, source_applied,
 //            impulse_deferred,

@@ -1,6 +1,7 @@
 #include "coupler/recorder.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 
@@ -20,6 +21,10 @@ h5::Compression deflate_if(bool yes) {
   return yes ? h5::Compression::deflate : h5::Compression::none;
 }
 
+// Every step stays in run.h5 (and output.vtk_every writes any cadence); ParaView and meshio get
+// an animation of at most this many frames.
+constexpr uint64_t kMaxXdmfFrames = 1000;
+
 const char* const kParticleSets[] = {"/particles/position", "/particles/velocity",
                                      "/particles/diameter", "/particles/count",
                                      "/particles/step",     "/particles/time"};
@@ -35,6 +40,22 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
       compression_(deflate_if(scene.get_string("output.compression") == "all")),
       skip_empty_(scene.get_string("output.compression") != "none"),
       file_(resume ? h5::File::open_write(path_) : h5::File::create(path_)) {
+  {
+    const uint64_t base =
+        cadence_.snapshots > 0 ? cadence_.snapshots : std::max<uint64_t>(1, every_);
+    const auto steps = uint64_t(
+        std::llround(scene.get_double("scene.duration") / scene.get_double("coupling.interval")));
+    const uint64_t frames = steps / base + 1;
+    frame_every_ = base * ((frames + kMaxXdmfFrames - 1) / kMaxXdmfFrames);
+  }
+  if (scene.get_int("output.vtk_every") > 0) {
+    std::vector<double> share;
+    if (const auto column = ColumnCells::from_scene(scene, grid)) {
+      share.resize(grid.cells());
+      for (size_t i = 0; i < share.size(); ++i) share[i] = column->open_share(i);
+    }
+    vtk_.emplace(out_dir, scene, grid, std::move(share));
+  }
   if (resume) {
     reopen(scene, run_id, *resume);
     return;
@@ -69,6 +90,12 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
     for (size_t i = 0; i < share.size(); ++i) share[i] = column->open_share(i);
     g.write_array("open_share", share);
     open_share_ = true;
+  }
+
+  {  // the fields' mesh for run.xdmf, once (coupler/xdmf_writer.hpp)
+    h5::Group x = root.create_group("xdmf");
+    write_xdmf_mesh(x, grid);
+    x.create_group("steps");
   }
 
   const uint64_t c = grid.cells();
@@ -144,6 +171,9 @@ void Recorder::reopen(const scene::Scene& scene, const std::string& run_id,
     particle_times_ = sets_.at("/particles/time").read_all_double();
   }
   recorded_times_ = sets_.at("/steps/time").read_all_double();
+  const auto steps = sets_.at("/steps/step").read_all_u64();
+  for (size_t row = 0; row < steps.size(); ++row)
+    if (steps[row] % frame_every_ == 0) frame_rows_.push_back(row);
   std::string resumed = root.has_attribute("resumed") ? root.string_attribute("resumed") : "";
   resumed +=
       "step " + std::to_string(sets_.at("/balance/step").rows()) + " by run " + run_id + "\n";
@@ -190,6 +220,7 @@ void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields
   set("/fields/fluid/velocity").append(f.velocity);
   if (!f.pressure_gradient.empty())
     set("/fields/fluid/pressure_gradient").append(f.pressure_gradient);
+  add_pressure(f.pressure);
   set("/fields/fluid/density").append(f.density);
   set("/fields/fluid/viscosity").append(f.viscosity);
   set("/fields/fluid/pressure_drop").append(f.pressure_drop);
@@ -236,9 +267,39 @@ void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields
     particle_times_.push_back(snap->header.time);
     particles_recorded_ = true;
   }
+  if (vtk_ && vtk_->writes(f.header.step)) vtk_->write(f, p, snap);
+  if (f.header.step % frame_every_ == 0) {
+    frame_rows_.push_back(set("/steps/step").rows());
+    add_views(frame_rows_.back());
+  }
   set("/steps/time").append(f.header.time);
   set("/steps/step").append(uint64_t(f.header.step));  // last: a row counts once this is written
   recorded_times_.push_back(f.header.time);
+}
+
+void Recorder::add_pressure(const std::vector<double>& pressure) {
+  const char* const path = "/fields/fluid/pressure";
+  const bool recorded = sets_.count(path) > 0;
+  if (pressure.empty() && !recorded) return;
+  if (!recorded) {
+    // A fluid that gives its pressure from some step on: the rows before it are NaN, so that row
+    // k is still step k's.
+    h5::Group fl = file_.root().open_group("fields").open_group("fluid");
+    sets_.emplace(path, fl.create_rows_double("pressure", {grid_.cells()}, compression_));
+    nan_row_.assign(grid_.cells(), std::numeric_limits<double>::quiet_NaN());
+    h5::Group views = file_.root().open_group("xdmf").open_group("steps");
+    for (uint64_t k = 0; k < set("/steps/step").rows(); ++k) {
+      set(path).append(nan_row_);
+      const std::string row = std::to_string(k);
+      if (views.has(row)) views.open_group(row).create_row_view("pressure", set(path), k);
+    }
+  }
+  if (pressure.empty()) {
+    nan_row_.assign(grid_.cells(), std::numeric_limits<double>::quiet_NaN());
+    set(path).append(nan_row_);
+  } else {
+    set(path).append(pressure);
+  }
 }
 
 void Recorder::add_balance(const msgs::Balance& b) {
@@ -262,20 +323,42 @@ void Recorder::add_balance(const msgs::Balance& b) {
   file_.flush();
 }
 
-void Recorder::write_xdmf() const {
+void Recorder::add_views(uint64_t row) {
+  h5::Group& root = file_.root();
+  if (!root.has("xdmf")) {  // a record begun before run.xdmf took its mesh from run.h5
+    h5::Group x = root.create_group("xdmf");
+    write_xdmf_mesh(x, grid_);
+    x.create_group("steps");
+  }
+  h5::Group views = root.open_group("xdmf").open_group("steps");
+  const std::string name = std::to_string(row);
+  if (views.has(name)) return;  // a resumed run keeps those of the steps before its checkpoint
+  h5::Group step = views.create_group(name);
+  for (const auto& f : xdmf_fields(xdmf_flags())) step.create_row_view(f.name, set(f.path), row);
+}
+
+XdmfRecord Recorder::xdmf_flags() const {
   XdmfRecord r;
   r.h5_name = "run.h5";
+  r.pressure_gradient = sets_.count("/fields/fluid/pressure_gradient") > 0;
+  r.pressure = sets_.count("/fields/fluid/pressure") > 0;
+  r.implicit_drag = sets_.count("/fields/particles/beta") > 0;
+  r.open_share = open_share_;
+  r.particle_ids = sets_.count("/particles/id") > 0;
+  r.particle_fluid_force = sets_.count("/particles/fluid_force") > 0;
+  return r;
+}
+
+void Recorder::write_xdmf() {
+  XdmfRecord r = xdmf_flags();
   r.grid = grid_;
   r.times = recorded_times_;
   r.particles = particles_recorded_ ? particle_count_ : 0;
   r.particle_counts = recorded_counts_;
   r.particle_times = particle_times_;
   if (particles_recorded_) r.particle_precision = int(sets_.at(kParticleSets[0]).value_bytes());
-  r.pressure_gradient = sets_.count("/fields/fluid/pressure_gradient") > 0;
-  r.implicit_drag = sets_.count("/fields/particles/beta") > 0;
-  r.open_share = open_share_;
-  r.particle_ids = sets_.count("/particles/id") > 0;
-  r.particle_fluid_force = sets_.count("/particles/fluid_force") > 0;
+  r.field_rows = frame_rows_;
+  file_.flush();
   write_xdmf_file((std::filesystem::path(out_dir_) / "run.xdmf").string(), r);
 }
 

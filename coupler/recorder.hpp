@@ -16,6 +16,8 @@
 #include "common/record_cadence.hpp"
 #include "common/scene.hpp"
 #include "common/state_block.hpp"
+#include "coupler/vtk_writer.hpp"
+#include "coupler/xdmf_writer.hpp"
 #include "msgs/messages.hpp"
 
 namespace coflux::coupler {
@@ -43,8 +45,9 @@ class Recorder {
   // Step k's balance, every step; then the file is flushed.
   void add_balance(const msgs::Balance& b);
 
-  // Rewrites run.xdmf for the steps recorded so far.
-  void write_xdmf() const;
+  // Rewrites run.xdmf for the steps recorded so far, and adds to run.h5 the views it reads
+  // (coupler/xdmf_writer.hpp).
+  void write_xdmf();
   const std::string& path() const { return path_; }
 
  private:
@@ -54,11 +57,23 @@ class Recorder {
   // `bead_size`: the first particle's diameter, the value most of a diameter row holds.
   void create_particle_sets(uint64_t particles, double bead_size, bool fluid_force);
   void reopen(const scene::Scene& scene, const std::string& run_id, const StateBlock& resume);
+  // The fluid's pressure of the step being recorded (FluidFields.pressure, possibly empty).
+  void add_pressure(const std::vector<double>& pressure);
+  // Recorded row `row`'s fields as datasets of their own, for run.xdmf (coupler/xdmf_writer.hpp),
+  // made as the row is recorded so the end of a long run does not wait for them.
+  void add_views(uint64_t row);
+  // What the record holds, for run.xdmf: the name and the flags, not the rows.
+  XdmfRecord xdmf_flags() const;
 
   std::string out_dir_, path_;
   Grid grid_;
   uint64_t every_;
   RecordCadence cadence_;
+  // run.xdmf's fields are shown at the recorded steps that are multiples of this: the snapshots'
+  // cadence (the record's without snapshots), times the stride that keeps a run to at most
+  // kMaxXdmfFrames frames. Each frame costs six virtual datasets, about 2.5 ms to make.
+  uint64_t frame_every_ = 1;
+  std::vector<uint64_t> frame_rows_;  // the recorded rows shown
   // How the fields of every cell or particle are stored (output.compression). Deflate costs the
   // record thread much time on dense doubles (positions, velocities, the fluid's fields) for a
   // small gain in size, so only "all" deflates them. The sparse ones (porosity, solid velocity,
@@ -80,6 +95,8 @@ class Recorder {
   std::vector<uint64_t> recorded_counts_;  // particles in each recorded row
   std::vector<double> particle_times_;     // t_k of each snapshot row
   std::vector<float> pad_;                 // a short snapshot's row, padded
+  std::vector<double> nan_row_;            // a step the fluid gave no pressure for
+  std::optional<VtkWriter> vtk_;           // output.vtk_every > 0
 };
 
 }  // namespace coflux::coupler

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <optional>
 
+#include "common/bed_correlations.hpp"
 #include "common/reported_figure.hpp"
 
 namespace coflux::coupler {
@@ -11,8 +12,8 @@ using nlohmann::json;
 
 json run_checks(const scene::Scene& s, const json& metrics, const json& references) {
   json out = json::array();
-  for (const char* name :
-       {"pressure_drop", "bed_height", "bed_height_uniform", "terminal_velocity"}) {
+  for (const char* name : {"pressure_drop", "dp_fluidized", "bed_height", "bed_height_uniform",
+                           "terminal_velocity", "drag_coefficient"}) {
     const std::string key = std::string("checks.") + name;
     if (!s.has(key)) continue;
     const std::string reference = s.get_string(key);
@@ -20,7 +21,17 @@ json run_checks(const scene::Scene& s, const json& metrics, const json& referenc
     json c = {{"figure", name},      {"reference", reference}, {"tolerance", tolerance},
               {"computed", nullptr}, {"expected", nullptr},    {"error", nullptr},
               {"pass", false}};
-    const json ref = references.value(reference, json::object());
+    // The standard drag curve needs the fluid's Reynolds number: the coupler, which has both
+    // sides' metrics, takes it here; the particle side computes every other reference.
+    json ref = references.value(reference, json::object());
+    if (reference == "standard_curve") {
+      const auto re = reported_figure(metrics, "reynolds");
+      ref = {{"unit", ""},
+             {"what", re ? "the standard drag curve at Re = " + std::to_string(*re)
+                         : std::string("needs metrics.reynolds")}};
+      if (re && std::isfinite(standard_drag_coefficient(*re)))
+        ref["value"] = standard_drag_coefficient(*re);
+    }
     c["what"] = ref.value("what", std::string());
     c["unit"] = ref.value("unit", std::string());
     const auto computed = reported_figure(metrics, name);

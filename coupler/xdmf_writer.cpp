@@ -42,69 +42,55 @@ std::string row_of(const XdmfRecord& r, const std::string& path, size_t row,
 
 }  // namespace
 
+std::vector<XdmfField> xdmf_fields(const XdmfRecord& r) {
+  std::vector<XdmfField> f{{"fluid_velocity", "/fields/fluid/velocity", true}};
+  if (r.pressure) f.push_back({"pressure", "/fields/fluid/pressure", false});
+  if (r.pressure_gradient)
+    f.push_back({"pressure_gradient", "/fields/fluid/pressure_gradient", true});
+  f.push_back({"porosity", "/fields/particles/porosity", false});
+  if (r.implicit_drag) f.push_back({"solid_velocity", "/fields/particles/solid_velocity", true});
+  f.push_back({"force_on_fluid", "/fields/particles/force_on_fluid", true});
+  if (r.implicit_drag) f.push_back({"beta", "/fields/particles/beta", false});
+  return f;
+}
+
+void write_xdmf_mesh(h5::Group& xdmf, const Grid& g) {
+  const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
+  const auto h = g.spacing();
+  auto at = [&](int a, int i) {
+    return g.stretched() ? g.faces[size_t(a)][size_t(i)] : g.lo[a] + i * h[a];
+  };
+  std::vector<double> points;
+  points.reserve(3 * size_t(nx + 1) * size_t(ny + 1) * size_t(nz + 1));
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) points.insert(points.end(), {at(0, i), at(1, j), at(2, k)});
+  auto point = [&](int i, int j, int k) {
+    return uint64_t(i) + uint64_t(nx + 1) * (uint64_t(j) + uint64_t(ny + 1) * uint64_t(k));
+  };
+  std::vector<uint64_t> hexahedra;
+  hexahedra.reserve(8 * g.cells());
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        hexahedra.insert(hexahedra.end(),
+                         {point(i, j, k), point(i + 1, j, k), point(i + 1, j + 1, k),
+                          point(i, j + 1, k), point(i, j, k + 1), point(i + 1, j, k + 1),
+                          point(i + 1, j + 1, k + 1), point(i, j + 1, k + 1)});
+  h5::Group m = xdmf.create_group("mesh");
+  m.write_table("points", points, 3);
+  m.write_table("hexahedra", hexahedra, 8);
+}
+
 std::string xdmf_text(const XdmfRecord& r) {
   const uint64_t c = r.grid.cells();
-  const auto h = r.grid.spacing();
-  const int nx = r.grid.n[0], ny = r.grid.n[1], nz = r.grid.n[2];
-  const std::string cells =
-      std::to_string(nz) + " " + std::to_string(ny) + " " + std::to_string(nx);
+  const uint64_t points =
+      uint64_t(r.grid.n[0] + 1) * uint64_t(r.grid.n[1] + 1) * uint64_t(r.grid.n[2] + 1);
   std::ostringstream x;
   x.precision(17);
   x << "<?xml version=\"1.0\" ?>\n<!-- coflux run record: " << r.h5_name
     << " (layout in coupler/record_layout.hpp) -->\n"
-    << "<Xdmf Version=\"2.0\">\n<Domain>\n";
-
-  x << "<Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (size_t s = 0; s < r.times.size(); ++s) {
-    x << "<Grid Name=\"fields_" << s << "\" GridType=\"Uniform\">\n<Time Value=\"" << r.times[s]
-      << "\"/>\n"
-      << "<Topology TopologyType=\"" << (r.grid.stretched() ? "3DRectMesh" : "3DCoRectMesh")
-      << "\" Dimensions=\"" << nz + 1 << " " << ny + 1 << " " << nx + 1 << "\"/>\n";
-    if (r.grid.stretched()) {  // a stretched grid: each axis's face coordinates
-      x << "<Geometry GeometryType=\"VXVYVZ\">";
-      for (const auto& f : r.grid.faces) {
-        x << "<DataItem Dimensions=\"" << f.size() << "\" Format=\"XML\">";
-        for (size_t i = 0; i < f.size(); ++i) x << (i ? " " : "") << f[i];
-        x << "</DataItem>";
-      }
-      x << "</Geometry>\n";
-    } else {
-      x << "<Geometry GeometryType=\"ORIGIN_DXDYDZ\">"
-        << "<DataItem Dimensions=\"3\" Format=\"XML\">" << r.grid.lo.z() << " " << r.grid.lo.y()
-        << " " << r.grid.lo.x() << "</DataItem><DataItem Dimensions=\"3\" Format=\"XML\">" << h.z()
-        << " " << h.y() << " " << h.x() << "</DataItem></Geometry>\n";
-    }
-    const struct {
-      const char* name;
-      const char* path;
-      bool vector;
-      bool recorded;
-    } fields[] = {
-        {"fluid_velocity", "/fields/fluid/velocity", true, true},
-        {"pressure_gradient", "/fields/fluid/pressure_gradient", true, r.pressure_gradient},
-        {"porosity", "/fields/particles/porosity", false, true},
-        {"solid_velocity", "/fields/particles/solid_velocity", true, r.implicit_drag},
-        {"force_on_fluid", "/fields/particles/force_on_fluid", true, true},
-        {"beta", "/fields/particles/beta", false, r.implicit_drag}};
-    for (const auto& f : fields) {
-      if (!f.recorded) continue;
-      x << "<Attribute Name=\"" << f.name << "\" AttributeType=\""
-        << (f.vector ? "Vector" : "Scalar") << "\" Center=\"Cell\">"
-        << (f.vector ? row_of(r, f.path, s, {c, 3}, cells + " 3")
-                     : row_of(r, f.path, s, {c}, cells))
-        << "</Attribute>\n";
-    }
-    if (r.open_share)  // the same for every step: the whole dataset, shaped as the cells
-      x << "<Attribute Name=\"open_share\" AttributeType=\"Scalar\" Center=\"Cell\"><DataItem "
-           "ItemType=\"HyperSlab\" Dimensions=\""
-        << cells << "\" Type=\"HyperSlab\"><DataItem Dimensions=\"3 1\" Format=\"XML\">0 1 " << c
-        << "</DataItem><DataItem Dimensions=\"" << c
-        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << r.h5_name
-        << ":/grid/open_share</DataItem></DataItem></Attribute>\n";
-    x << "</Grid>\n";
-  }
-  x << "</Grid>\n";
-
+    << "<Xdmf Version=\"3.0\">\n<Domain>\n";
   if (r.particles > 0) {
     x << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     // The snapshots' own times; a record written before they had a cadence of their own has one
@@ -142,7 +128,32 @@ std::string xdmf_text(const XdmfRecord& r) {
     }
     x << "</Grid>\n";
   }
-  x << "</Domain>\n</Xdmf>\n";
+  x << "<Grid Name=\"fields\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  const std::string cells = std::to_string(c);
+  const auto fields = xdmf_fields(r);
+  for (const uint64_t s : r.field_rows) {
+    x << "<Grid Name=\"fields_" << s << "\" GridType=\"Uniform\">\n<Time Value=\"" << r.times.at(s)
+      << "\"/>\n"
+      << "<Topology TopologyType=\"Hexahedron\" NumberOfElements=\"" << c
+      << "\"><DataItem Dimensions=\"" << c
+      << " 8\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << r.h5_name
+      << ":/xdmf/mesh/hexahedra</DataItem></Topology>\n"
+      << "<Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << points
+      << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << r.h5_name
+      << ":/xdmf/mesh/points</DataItem></Geometry>\n";
+    for (const auto& f : fields)
+      x << "<Attribute Name=\"" << f.name << "\" AttributeType=\""
+        << (f.vector ? "Vector" : "Scalar") << "\" Center=\"Cell\"><DataItem Dimensions=\"" << cells
+        << (f.vector ? " 3" : "") << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
+        << r.h5_name << ":/xdmf/steps/" << s << "/" << f.name << "</DataItem></Attribute>\n";
+    if (r.open_share)  // the same for every step
+      x << "<Attribute Name=\"open_share\" AttributeType=\"Scalar\" Center=\"Cell\"><DataItem "
+           "Dimensions=\""
+        << cells << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << r.h5_name
+        << ":/grid/open_share</DataItem></Attribute>\n";
+    x << "</Grid>\n";
+  }
+  x << "</Grid>\n</Domain>\n</Xdmf>\n";
   return x.str();
 }
 

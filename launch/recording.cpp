@@ -74,6 +74,7 @@ void Recording::fluid(uint64_t row, msgs::FluidFields& out) const {
   f.open_dataset("velocity").read_row(row, out.velocity);
   // Arrays the run's exchange left out (common/exchanged_fields.hpp) are not in the record.
   read_if_recorded(f, "pressure_gradient", row, out.pressure_gradient);
+  read_if_recorded(f, "pressure", row, out.pressure);  // the record's alone: replayed into its copy
   out.cells = uint32_t(out.velocity.size() / 3);
   f.open_dataset("density").read_row(row, scalar);
   out.density = scalar.at(0);

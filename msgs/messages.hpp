@@ -13,7 +13,7 @@ using Vec3 = std::array<double, 3>;
 
 // The wire's version (docs/protocol.md, "Versions"): every Header and NodeStatus carries it, and a
 // sample or node of another version is refused with both numbers.
-inline constexpr uint32_t kProtocolVersion = 4;
+inline constexpr uint32_t kProtocolVersion = 5;
 
 enum class Role : int32_t { coupler = 0, fluid = 1, dem = 2 };
 enum class NodeState : int32_t { starting = 0, ready = 1, stepped = 2, done = 3, error = 4 };
@@ -71,6 +71,9 @@ struct FluidFields {
   // Pa, the bed's, for the record (a run whose particles do not read the gradient does not send
   // it, and its plots would have none); NaN when the fluid does not measure it.
   double pressure_drop = std::numeric_limits<double>::quiet_NaN();
+  // Pa, 1 per cell, every cell, for the record only: the participant strips it from the exchange's
+  // sample and keeps it in the record's copy; empty when the fluid gives none.
+  std::vector<double> pressure;
   // Writing: the cells the peer asked for (FieldRequest), the only ones that cross the bus.
   // Received: the cells that did; the arrays are whole-grid, NaN in the cells that were not sent.
   CellRange sent;

@@ -86,6 +86,8 @@ std::string check(const FluidFields& m, const Expected& e) {
                               e.fields.pressure_gradient, from, to);
       !r.empty())
     return r;
+  if (!m.pressure.empty())
+    if (auto r = check_array("pressure", m.pressure, e.cells); !r.empty()) return r;
   return check(m.header, e);
 }
 

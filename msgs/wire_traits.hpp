@@ -126,6 +126,7 @@ struct WireTraits<FluidFields> {
     w.span_cells = span.count;
     wire::borrow_span(m.velocity, 3, m.cells, span, w.velocity);
     wire::borrow_span(m.pressure_gradient, 3, m.cells, span, w.pressure_gradient);
+    wire::borrow(m.pressure, w.pressure);  // every cell or none, whatever the span
   }
   static void from_wire(const Wire& w, FluidFields& m) {
     wire::from_wire(w.header, m.header);
@@ -134,6 +135,7 @@ struct WireTraits<FluidFields> {
     m.viscosity = w.viscosity;
     m.pressure_drop = w.pressure_drop;
     m.malformed.clear();
+    wire::own(w.pressure, m.pressure);
     const wire::CellSpan span{w.first_cell, w.span_cells};
     m.sent = {span.first, span.count == w.cells ? 0u : span.count};
     if (uint64_t{span.first} + span.count > w.cells || (w.cells > 0 && span.count == 0)) {

@@ -155,7 +155,11 @@ void Participant<R>::send_consuming(uint64_t k, double time, Out& out) {
   if constexpr (R == Role::dem) {
     out_.post(out);
   } else {
+    // The pressure is the record's: the particles do not read it.
+    std::vector<double> pressure;
+    pressure.swap(out.pressure);
     out_.write(out);
+    out.pressure.swap(pressure);
     out.sent = {};  // the record's copy carries every cell
   }
   if (record_out_ && recorded(k)) record_out_->post_swapping(out);

@@ -91,8 +91,9 @@ class Participant {
   bool receive(uint64_t k, In& in, bool stop_ends = false);
   // Stamps `out`'s header as this side's fields of step k at t_k = time and sends a copy, with
   // the coupler's copy on the steps the scene records (unless send_record() sends it). The fluid
-  // sends only the cells the particle side asked for. send_consuming may leave `out` holding an
-  // earlier step's sample (it swaps instead of copying).
+  // sends only the cells the particle side asked for, and its pressure (FluidFields.pressure)
+  // only in the record's copy. send_consuming may leave `out` holding an earlier step's sample (it
+  // swaps instead of copying).
   void send(uint64_t k, double time, Out& out);
   void send_consuming(uint64_t k, double time, Out& out);
   // The particle side: the cells its next exchange (of step k) reads from the fluid.

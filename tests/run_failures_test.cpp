@@ -230,7 +230,8 @@ TEST(RunFailures, SecondRunIntoTheSameFolderIsRefusedAndTheFirstIsUntouched) {
   EXPECT_NE(read_file(second_dir + "/launcher.out").find("is the folder of a run still going"),
             std::string::npos)
       << read_file(second_dir + "/launcher.out");
-  const auto r = finish_run(*first, out, seconds(60));
+  // Twenty thousand steps take 25 s alone; on a loaded machine more.
+  const auto r = finish_run(*first, out, seconds(180));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.summary.value("status", ""), "ok");
   EXPECT_EQ(r.summary["steps"].get<int>(), 20000);

@@ -17,6 +17,7 @@ class Dataset {
  public:
   Dataset(Id id, std::string path);
   const std::string& path() const { return path_; }
+  hid_t id() const { return id_.get(); }
 
   uint64_t rows() const;
   const std::vector<uint64_t>& row_shape() const { return row_shape_; }

@@ -214,17 +214,25 @@ Dataset Group::open_dataset(const std::string& name) const {
 
 namespace {
 
+// A contiguous dataset of `rank` dimensions `dims` holding v.
 template <class T>
-void write_fixed(hid_t parent, const std::string& full, const std::string& name,
-                 const std::vector<T>& v, hid_t file_type, hid_t mem_type) {
-  const hsize_t dims[1] = {hsize_t(v.size())};
-  Id space(H5Screate_simple(1, dims, nullptr), H5Sclose, full + ": H5Screate_simple");
+void write_shaped(hid_t parent, const std::string& full, const std::string& name,
+                  const std::vector<T>& v, int rank, const hsize_t* dims, hid_t file_type,
+                  hid_t mem_type) {
+  Id space(H5Screate_simple(rank, dims, nullptr), H5Sclose, full + ": H5Screate_simple");
   Id ds(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
                    H5P_DEFAULT),
         H5Dclose, full + ": H5Dcreate2");
   if (!v.empty())
     check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()),
           full + ": H5Dwrite");
+}
+
+template <class T>
+void write_fixed(hid_t parent, const std::string& full, const std::string& name,
+                 const std::vector<T>& v, hid_t file_type, hid_t mem_type) {
+  const hsize_t dims[1] = {hsize_t(v.size())};
+  write_shaped(parent, full, name, v, 1, dims, file_type, mem_type);
 }
 
 template <class T>
@@ -248,6 +256,61 @@ void Group::write_array(const std::string& name, const std::vector<double>& v) {
 
 void Group::write_array(const std::string& name, const std::vector<uint64_t>& v) {
   write_fixed(id(), join(path_, name), name, v, H5T_STD_U64LE, H5T_NATIVE_UINT64);
+}
+
+namespace {
+
+template <class T>
+void write_table_of(hid_t parent, const std::string& full, const std::string& name,
+                    const std::vector<T>& v, uint64_t columns, hid_t file_type, hid_t mem_type) {
+  if (columns == 0 || v.size() % columns != 0)
+    throw Error(full + ": " + std::to_string(v.size()) + " values are not rows of " +
+                std::to_string(columns));
+  const hsize_t dims[2] = {hsize_t(v.size() / columns), hsize_t(columns)};
+  write_shaped(parent, full, name, v, 2, dims, file_type, mem_type);
+}
+
+}  // namespace
+
+void Group::write_table(const std::string& name, const std::vector<double>& v, uint64_t columns) {
+  write_table_of(id(), join(path_, name), name, v, columns, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+}
+
+void Group::write_table(const std::string& name, const std::vector<uint64_t>& v, uint64_t columns) {
+  write_table_of(id(), join(path_, name), name, v, columns, H5T_STD_U64LE, H5T_NATIVE_UINT64);
+}
+
+void Group::create_row_view(const std::string& name, const Dataset& source, uint64_t row) {
+  const std::string full = join(path_, name);
+  Id source_space(H5Dget_space(source.id()), H5Sclose, full + ": H5Dget_space");
+  const int rank = int(
+      check(H5Sget_simple_extent_ndims(source_space.get()), full + ": H5Sget_simple_extent_ndims"));
+  const size_t n = static_cast<size_t>(rank);
+  std::vector<hsize_t> dims(n), start(n, 0), count(n);
+  check(H5Sget_simple_extent_dims(source_space.get(), dims.data(), nullptr),
+        full + ": H5Sget_simple_extent_dims");
+  // The mapping may name a row beyond the source's extent now: it is read once written.
+  dims[0] = std::max<hsize_t>(dims[0], row + 1);
+  Id mapped(H5Screate_simple(rank, dims.data(), nullptr), H5Sclose, full + ": H5Screate_simple");
+  start[0] = row;
+  count[0] = 1;
+  for (int k = 1; k < rank; ++k) count[size_t(k)] = dims[size_t(k)];
+  check(H5Sselect_hyperslab(mapped.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                            nullptr),
+        full + ": H5Sselect_hyperslab");
+  const int view_rank = std::max(1, rank - 1);
+  std::vector<hsize_t> view_dims(count.begin() + 1, count.end());
+  if (view_dims.empty()) view_dims.push_back(1);
+  Id view_space(H5Screate_simple(view_rank, view_dims.data(), nullptr), H5Sclose,
+                full + ": H5Screate_simple");
+  Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, full + ": H5Pcreate");
+  // "." is this file: the view lives beside its source.
+  check(H5Pset_virtual(dcpl.get(), view_space.get(), ".", source.path().c_str(), mapped.get()),
+        full + ": H5Pset_virtual");
+  Id type(H5Dget_type(source.id()), H5Tclose, full + ": H5Dget_type");
+  Id ds(H5Dcreate2(id(), name.c_str(), type.get(), view_space.get(), H5P_DEFAULT, dcpl.get(),
+                   H5P_DEFAULT),
+        H5Dclose, full + ": H5Dcreate2 (virtual)");
 }
 
 std::vector<double> Group::read_array_double(const std::string& name) const {

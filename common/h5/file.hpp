@@ -80,6 +80,14 @@ class Group {
   // particle, face or pair); contiguous, so writing one costs no compression time.
   void write_array(const std::string& name, const std::vector<double>& v);
   void write_array(const std::string& name, const std::vector<uint64_t>& v);
+  // A fixed two-dimensional table of `v.size() / columns` rows (the record's mesh for XDMF
+  // readers that take whole datasets: points, hexahedra).
+  void write_table(const std::string& name, const std::vector<double>& v, uint64_t columns);
+  void write_table(const std::string& name, const std::vector<uint64_t>& v, uint64_t columns);
+  // A virtual dataset of the shape of one row of `source`, reading row `row` of it: the row seen
+  // as a dataset of its own, for readers that cannot select a hyperslab, without a copy. The row
+  // need not be written yet.
+  void create_row_view(const std::string& name, const Dataset& source, uint64_t row);
   std::vector<double> read_array_double(const std::string& name) const;
   std::vector<uint64_t> read_array_u64(const std::string& name) const;
 

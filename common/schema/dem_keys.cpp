@@ -103,9 +103,11 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
 
           // The porosity model names are checked against their registry
           // (dem_node/solver/scene_check.cpp).
+          // The kernel by default: smooth in the beads' positions, so a bed's pressure drop is
+          // steady; divided and centre jump as a bead crosses a face (docs/validation.md).
           Key("dem.porosity_model", K::String,
               "how particle volume is spread over the cells (name of a porosity model)")
-              .or_default(R"("divided")"),
+              .or_default(R"("kernel")"),
           Key("dem.min_porosity", K::Double,
               "lowest void fraction passed to the fluid and the drag (each clamp is counted)")
               .gt(0)

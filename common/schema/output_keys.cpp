@@ -25,6 +25,22 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
               "largest relative error of the pressure-drop check that passes")
               .gt(0)
               .or_default("0.02"),
+          Key("checks.dp_fluidized", K::String,
+              "the reference for metrics.dp_fluidized (a sweep's fluidized pressure-drop level): "
+              "\"buoyant_weight\", as for checks.pressure_drop")
+              .one_of({"buoyant_weight"}),
+          Key("checks.dp_fluidized_tolerance", K::Double,
+              "largest relative error of the fluidized-level check that passes")
+              .gt(0)
+              .or_default("0.02"),
+          Key("checks.drag_coefficient", K::String,
+              "the reference for metrics.drag_coefficient (a fixed sphere's): "
+              "\"standard_curve\" (Clift, Grace & Weber's, at metrics.reynolds)")
+              .one_of({"standard_curve"}),
+          Key("checks.drag_coefficient_tolerance", K::Double,
+              "largest relative error of the drag-coefficient check that passes")
+              .gt(0)
+              .or_default("0.05"),
           Key("checks.bed_height", K::String,
               "the reference for metrics.bed_height: \"drag_balance\" (the height of the 1-D "
               "bed whose drag carries each bead's buoyant weight at the inlet velocity)")
@@ -62,6 +78,12 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
               "particle snapshots on the recorded steps that are multiples of this (0: none; "
               "default: output.record_every)")
               .ge(0),
+          Key("output.vtk_every", K::Int,
+              "coupling steps between two VTK files in RUN_DIR/vtk (fields .vtr, particles .vtp) "
+              "listed in RUN_DIR/run.pvd for ParaView (0: none); a multiple of the recorded "
+              "snapshots' cadence")
+              .ge(0)
+              .or_default("0"),
           // Each side writes its whole state (RUN_DIR/checkpoints/step_<K>/{fluid,dem,coupler}.h5)
           // before step K, K a multiple of this; `coflux run --resume RUN_DIR` continues from the
           // latest complete one.

@@ -43,14 +43,18 @@ json value(std::optional<double> v, const char* unit, const std::string& what) {
 json check_references(const scene::Scene& s, const BedCount& bed, const json& metrics) {
   json out = json::object();
   const bool height = s.has("checks.bed_height") || s.has("checks.bed_height_uniform");
-  const bool any = s.has("checks.pressure_drop") || height || s.has("checks.terminal_velocity");
+  const bool any = s.has("checks.pressure_drop") || s.has("checks.dp_fluidized") || height ||
+                   s.has("checks.terminal_velocity");
   if (!any) return out;
   const auto law = DragLawRegistry::instance().make(s.get_string("drag.law"), s);
   const BeadInFluid b = bead_in_fluid(s);
   const double area = bed_area(s), d = bed.diameter;
   const double solid = double(bed.particles) * std::numbers::pi * d * d * d / 6.0;
 
-  if (s.has("checks.pressure_drop") && s.get_string("checks.pressure_drop") == "buoyant_weight")
+  const bool weight =
+      (s.has("checks.pressure_drop") && s.get_string("checks.pressure_drop") == "buoyant_weight") ||
+      s.has("checks.dp_fluidized");
+  if (weight)
     out["buoyant_weight"] = value(double(bed.particles) * b.buoyant_weight() / area, "Pa",
                                   std::to_string(bed.particles) + " beads' buoyant weight over " +
                                       std::to_string(area) + " m^2");

@@ -69,6 +69,11 @@ void FluidNode::run() {
     } else {
       model_->velocity_field(out.velocity);
     }
+    // The pressure goes to the record alone, on the steps it keeps.
+    if (p.recorded(step))
+      model_->pressure_field(out.pressure);
+    else
+      out.pressure.clear();
     const auto t1 = steady_clock::now();
     solver_s += duration<double>(t1 - t0).count();
     fields_s += duration<double>(t1 - t0).count();

@@ -52,6 +52,9 @@ class FluidModel {
   // The velocity alone, for the steps whose exchange leaves the pressure gradient out and where no
   // probe reads it (common/exchanged_fields.hpp): the gradient is the costlier half.
   virtual void velocity_field(std::vector<double>& velocity) const = 0;
+  // The pressure at the cell centres now (Pa, 1 per cell), hydrostatic part included, for the
+  // record (FluidFields.pressure): the field a user opens beside the velocity.
+  virtual void pressure_field(std::vector<double>& pressure) const = 0;
   // Advance by dt with the particles' forces on the fluid and an extra momentum source (N s over
   // the interval, the coupler's correction); returns what the model applied of both over dt,
   // summed where it applied them.

@@ -99,7 +99,8 @@ TEST(HardCases, BeadsThrownAtWallsStayInsideAndLoseEnergy) {
 // viscous beta is 5.6e6 kg/(m^3 s), so explicit drag is stable only for intervals below
 // 2 rho_f eps / beta = 0.196 ms. At 1 ms explicit is refused at start, naming the limit and the
 // factor; semi_implicit (beta on the fluid's diagonal) runs, and the pressure drop is Ergun's at
-// the bed's porosity within 3% (the top edge, as in PackedBed).
+// the bed's porosity within 3% (on cells of 1.25 pitches with the kernel porosity: the top edge
+// costs what it costs in PackedBed's kernel case).
 TEST(HardCases, FineParticlesRunSemiImplicitWhereExplicitIsRefused) {
   const std::vector<std::string> bed{source("launch/scenes/packed_bed.toml"),
                                      "--set",
@@ -110,6 +111,10 @@ TEST(HardCases, FineParticlesRunSemiImplicitWhereExplicitIsRefused) {
                                      "domain.hi=[0.0021, 0.0021, 0.0147]",
                                      "--set",
                                      "particles.lattice_hi=[0.0021, 0.0021, 0.01]",
+                                     "--set",
+                                     "domain.cells=[8, 8, 56]",
+                                     "--set",
+                                     "dem.porosity_model=\"kernel\"",
                                      "--set",
                                      "fluid.inlet_velocity=2e-4",
                                      "--set",
@@ -230,10 +235,11 @@ TEST(HardCases, ParticlesLeavingThroughTheOutletAreRemovedAndCounted) {
   EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
   // The first frame shows all eight, the last the four that stayed.
   const std::string xdmf = read_file(out + "/run.xdmf");
-  EXPECT_NE(xdmf.find("NumberOfElements=\"8\""), std::string::npos);
-  const size_t last = xdmf.rfind("NumberOfElements=");
+  const std::string points = "TopologyType=\"Polyvertex\" NumberOfElements=";
+  EXPECT_NE(xdmf.find(points + "\"8\""), std::string::npos);
+  const size_t last = xdmf.rfind(points);
   ASSERT_NE(last, std::string::npos);
-  EXPECT_EQ(xdmf.substr(last, 20), "NumberOfElements=\"4\"");
+  EXPECT_EQ(xdmf.substr(last + points.size(), 3), "\"4\"");
 }
 
 // Beads nearly as light as the water (rho_p = 1050 kg/m^3) with virtual mass on: half their volume

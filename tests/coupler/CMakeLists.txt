@@ -78,7 +78,8 @@ coflux_discover_tests(protocol_version_test PROPERTIES ENVIRONMENT "CYCLONEDDS_U
 # The fault suite asks the kernel whether each process of a run is gone.
 target_link_libraries(fault_suite_test PRIVATE coflux_runtime)
 
-# The record as ParaView opens it, headless, with Debian's python3-paraview (launch/setup.sh).
-add_test(NAME Record.ParaViewReadsTheRecordAndTheColumnsMask
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/xdmf_paraview_test.py
+# The outputs as ParaView and meshio open them, headless, with Debian's python3-paraview and
+# python3-meshio (launch/setup.sh).
+add_test(NAME Record.ParaViewAndMeshioReadTheOutputs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output_readers_test.py
                  ${CMAKE_BINARY_DIR}/bin ${COFLUX_SOURCE_DIR})

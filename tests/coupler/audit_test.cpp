@@ -37,9 +37,9 @@ TEST(Audit, ALeakingFluidIsCaughtAtTheFirstIntervalWithTheFigure) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(error, m, std::regex("relative imbalance ([0-9.e+-]+)"))) << error;
   // The leak takes COFLUX_DROPPED_SHARE of what the solved faces get, which is all of the force
-  // but the inlet's half layer (1.35% of it in this bed).
+  // but the inlet's half layer: the bed's 47 layers drag alike, so half of one in 47.
   const double rel = std::stod(m[1].str());
-  EXPECT_NEAR(rel, 1e-3 * (1 - 0.0135), 2e-5) << error;
+  EXPECT_NEAR(rel, 1e-3 * (1 - 0.5 / 47), 1e-6) << error;
   std::vector<double> recorded;
   h5::File::open_read(out + "/run.h5")
       .root()

@@ -4,6 +4,7 @@
 // turns a failed check into exit code 3.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 
 #include "tests/run_helpers.hpp"
@@ -104,6 +105,32 @@ TEST(Checks, BuoyantWeightAndErgunReferencesAreTheirFormulas) {
               (*c)["computed"].get<double>(), (*c)["expected"].get<double>(), ergun,
               100 * (*c)["error"].get<double>());
   EXPECT_NEAR((*c)["expected"].get<double>(), ergun, 1e-9 * ergun);
+}
+
+// The fixed sphere's drag coefficient against Clift, Grace & Weber's standard curve at the run's
+// own Reynolds number (the coupler takes it from the fluid's metrics). A run of a few steps is far
+// from the settled wake, so the check must fail there, saying by how much; the reference must be
+// the curve's, which at Re 20 (20 to 260: 24/Re (1 + 0.1935 Re^0.6305)) is 2.735 and at Re 100
+// 1.087 (docs/reference.md, docs/sphere-drag.md).
+TEST(Checks, TheFixedSpheresDragIsHeldAgainstTheStandardCurveAtItsReynoldsNumber) {
+  const std::string out = fresh_dir("checks-sphere-drag");
+  const auto r =
+      run({source("launch/scenes/sphere_drag.toml"), "--set", "domain.cells=[8,8,24]", "--set",
+           "scene.duration=0.004", "--set", "checks.drag_coefficient=\"standard_curve\""},
+          out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto* c = check_of(r.summary, "drag_coefficient");
+  ASSERT_TRUE(c) << r.summary.dump(2);
+  const double re = r.summary["metrics"]["reynolds"].get<double>();
+  EXPECT_NEAR(re, 20.0, 1e-9);
+  const double curve = 24 / re * (1 + 0.1935 * std::pow(re, 0.6305));
+  EXPECT_NEAR(curve, 2.735, 5e-4);
+  EXPECT_NEAR((*c)["expected"].get<double>(), curve, 1e-12 * curve);
+  const double error = (*c)["error"].get<double>();
+  EXPECT_NEAR(error, r.summary["metrics"]["drag_coefficient"].get<double>() / curve - 1, 1e-12);
+  EXPECT_EQ((*c)["pass"].get<bool>(), std::abs(error) <= 0.05) << c->dump(2);
+  const double re100 = 100, curve100 = 24 / re100 * (1 + 0.1935 * std::pow(re100, 0.6305));
+  EXPECT_NEAR(curve100, 1.087, 5e-4);
 }
 
 }  // namespace

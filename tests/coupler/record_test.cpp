@@ -8,6 +8,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <map>
 #include <numbers>
 #include <regex>
 #include <thread>
@@ -128,6 +129,11 @@ TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
     for (size_t c = 0; c < gp.size() / 3; ++c)
       EXPECT_DOUBLE_EQ(gp[3 * c + 2], -9810.0) << "cell " << c;
     for (double u : row(f, "/fields/fluid/velocity", k)) EXPECT_EQ(u, 0.0);
+    // The pressure, for the record alone: hydrostatic, rho_f g.(x - lo) at each cell's centre.
+    const auto pressure = row(f, "/fields/fluid/pressure", k);
+    ASSERT_EQ(pressure.size(), 1250u);
+    for (size_t c = 0; c < pressure.size(); ++c)
+      EXPECT_DOUBLE_EQ(pressure[c], -9810.0 * 0.02 * (double(c / 25) + 0.5)) << "cell " << c;
 
     // The bead's cell, from its recorded position (20 mm cells, 5 x 5 x 50).
     const auto x = row(f, "/particles/position", k);
@@ -158,24 +164,46 @@ TEST(Record, EveryExchangedFieldOfTheSettlingSphereIsRecorded) {
   EXPECT_LE(row(f, "/balance/cum_rel_imbalance", kSteps - 1)[0], 1e-12);
 
   // run.xdmf: one fields grid and one particle grid per recorded step, and every dataset it
-  // points at exists in run.h5.
+  // points at exists in run.h5: the particles' recorded rows, the fields' mesh, and each step's
+  // view of a field, which must read that step's row of the recorded field, value for value.
   const std::string xdmf = read_file(out + "/run.xdmf");
   size_t times_listed = 0;
   for (size_t at = 0; (at = xdmf.find("<Time Value=", at)) != std::string::npos; ++at)
     ++times_listed;
   EXPECT_EQ(times_listed, 2 * kSteps);
-  EXPECT_NE(xdmf.find("TopologyType=\"3DCoRectMesh\" Dimensions=\"51 6 6\""), std::string::npos);
+  EXPECT_NE(xdmf.find("<Xdmf Version=\"3.0\">"), std::string::npos);
+  EXPECT_NE(xdmf.find("TopologyType=\"Hexahedron\" NumberOfElements=\"1250\""), std::string::npos);
   EXPECT_NE(xdmf.find("TopologyType=\"Polyvertex\" NumberOfElements=\"1\""), std::string::npos);
-  const std::regex ref("run\\.h5:(/[a-z_/]+)");
-  size_t refs = 0;
+  EXPECT_EQ(dataset(f, "/xdmf/mesh/points").rows(), 6u * 6u * 51u);
+  EXPECT_EQ(dataset(f, "/xdmf/mesh/hexahedra").rows(), 1250u);
+  const std::regex ref("run\\.h5:(/[a-z_/0-9]+)");
+  const std::regex view("/xdmf/steps/([0-9]+)/([a-z_]+)");
+  const std::map<std::string, std::string> viewed{
+      {"fluid_velocity", "/fields/fluid/velocity"},
+      {"pressure_gradient", "/fields/fluid/pressure_gradient"},
+      {"pressure", "/fields/fluid/pressure"},
+      {"porosity", "/fields/particles/porosity"},
+      {"force_on_fluid", "/fields/particles/force_on_fluid"}};
+  size_t refs = 0, views = 0;
   for (auto it = std::sregex_iterator(xdmf.begin(), xdmf.end(), ref); it != std::sregex_iterator();
-       ++it, ++refs)
-    if (refs < 20) {
-      EXPECT_EQ(dataset(f, (*it)[1]).rows(), kSteps) << (*it)[1];
+       ++it, ++refs) {
+    const std::string path = (*it)[1];
+    std::smatch v;
+    if (std::regex_match(path, v, view)) {
+      ASSERT_TRUE(viewed.count(v[2])) << path;
+      std::vector<double> source;
+      dataset(f, viewed.at(v[2])).read_row(std::stoul(v[1]), source);
+      EXPECT_EQ(dataset(f, path).read_all_double(), source) << path;
+      ++views;
+    } else if (path.rfind("/xdmf/mesh/", 0) != 0) {
+      EXPECT_EQ(dataset(f, path).rows(), kSteps) << path;
     }
-  // Per step the four exchanged cell fields (no solid velocity or beta in explicit coupling) and
-  // the particles' position, velocity, diameter, id, spin and fluid force.
-  EXPECT_EQ(refs, kSteps * (4 + 6));
+  }
+  // Per step the mesh's points and hexahedra, the four exchanged cell fields (no solid velocity or
+  // beta in explicit coupling) and the pressure, and the particles' position, velocity, diameter,
+  // id, spin and fluid force.
+  EXPECT_EQ(refs, kSteps * (2 + 5 + 6));
+  EXPECT_EQ(views, kSteps * 5);
 
   // Each snapshot's fluid force is the one the bead was moved by over the interval that ended at
   // its time: the force the particle side summed into that interval's exchange
@@ -218,10 +246,18 @@ TEST(Record, AStretchedGridRecordsItsFacesAndTheXdmfPlacesTheCellsOnThem) {
   for (size_t i = 1; i < z.size(); ++i) smallest = std::min(smallest, z[i] - z[i - 1]);
   EXPECT_NEAR(smallest, 0.125e-3, 1e-12);
   EXPECT_GT(z.back() - z[z.size() - 2], 2 * smallest);
+  // The mesh's points stand on the recorded faces: point (i, j, k) at (x_i, y_j, z_k).
+  const auto x = grid.double_attribute("x_faces");
+  const auto points = dataset(f, "/xdmf/mesh/points").read_all_double();
+  ASSERT_EQ(points.size(), 3u * 17u * 17u * 37u);
+  for (size_t k = 0; k < 37; ++k)
+    for (size_t i = 0; i < 17; ++i) {
+      const size_t p = i + 17 * 17 * k;
+      EXPECT_EQ(points[3 * p], x[i]) << i << " " << k;
+      EXPECT_EQ(points[3 * p + 2], z[k]) << i << " " << k;
+    }
   const std::string xdmf = read_file(out + "/run.xdmf");
-  EXPECT_NE(xdmf.find("TopologyType=\"3DRectMesh\" Dimensions=\"37 17 17\""), std::string::npos);
-  EXPECT_NE(xdmf.find("GeometryType=\"VXVYVZ\""), std::string::npos);
-  EXPECT_NE(xdmf.find("<DataItem Dimensions=\"37\" Format=\"XML\">0 "), std::string::npos);
+  EXPECT_NE(xdmf.find("TopologyType=\"Hexahedron\" NumberOfElements=\"9216\""), std::string::npos);
 }
 
 TEST(Record, RecordEveryThinsTheFieldsButKeepsEveryBalance) {

@@ -36,6 +36,15 @@ class Reservoir final : public FluidModel {
       }
   }
 
+  // Hydrostatic, zero at the domain's lower corner: a reservoir holds no other pressure.
+  void pressure_field(std::vector<double>& pressure) const override {
+    pressure.resize(grid_.cells());
+    for (int k = 0; k < grid_.n[2]; ++k)
+      for (int j = 0; j < grid_.n[1]; ++j)
+        for (int i = 0; i < grid_.n[0]; ++i)
+          pressure[grid_.index(i, j, k)] = rho_ * g_.dot(grid_.centre(i, j, k) - grid_.lo);
+  }
+
   void velocity_field(std::vector<double>& velocity) const override {
     velocity.resize(3 * grid_.cells());
     for (size_t c = 0; c < grid_.cells(); ++c)

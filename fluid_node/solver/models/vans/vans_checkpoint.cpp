@@ -33,6 +33,8 @@ void VansSolver::save_state(StateBlock& s) const {
   s.put_real("vans.time", state_.time);
   s.put("vans.pressure", pressure_);
   s.put("vans.eps_prev", eps_prev_);
+  if (!particle_force_density_.empty())
+    s.put("vans.particle_force_density", particle_force_density_);
   s.put_vec3("vans.received", received_);
   s.put_vec3("vans.corrections", corrections_);
   s.put_real("vans.initial_fluid_volume", initial_fluid_volume_);
@@ -65,6 +67,9 @@ void VansSolver::load_state(const StateBlock& s) {
   state_.time = s.real("vans.time");
   s.get_into("vans.pressure", pressure_);
   s.get_into("vans.eps_prev", eps_prev_);
+  // Present when model A ran with an explicit particle force: the next fields' local gradient.
+  if (s.has("vans.particle_force_density"))
+    particle_force_density_ = s.reals_of("vans.particle_force_density", 3 * mac_.cells());
   received_ = s.vec3("vans.received");
   corrections_ = s.vec3("vans.corrections");
   initial_fluid_volume_ = s.real("vans.initial_fluid_volume");

@@ -258,6 +258,13 @@ AppliedMomentum VansSolver::advance(double interval, const ParticleView& p,
     tau += dt;
   }
   source_density_.setZero();
+  if (state_.model == VansModel::A && reads_particles_ && !semi_implicit_ &&
+      p.force_on_fluid != nullptr) {
+    const double inv_v = 1.0 / mac_.uniform_cell_volume();  // particles need a uniform grid
+    particle_force_density_.resize(3 * mac_.cells());
+    for (size_t e = 0; e < particle_force_density_.size(); ++e)
+      particle_force_density_[e] = p.force_on_fluid[e] * inv_v;
+  }
   eps_prev_ = eps_new;
   applied_.from_particles += interval_drag_impulse_;
   received_ += applied_.from_particles + applied_.boundary;

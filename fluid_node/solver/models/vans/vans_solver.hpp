@@ -44,6 +44,7 @@ class VansSolver final : public FluidModel {
   const char* name() const override { return "vans"; }
   void fields(std::vector<double>& velocity, std::vector<double>& pressure_gradient) const override;
   void velocity_field(std::vector<double>& velocity) const override;
+  void pressure_field(std::vector<double>& pressure) const override;
   AppliedMomentum advance(double dt, const ParticleView& particles,
                           const Eigen::Vector3d& momentum_source) override;
   double density() const override { return state_.density; }
@@ -110,9 +111,12 @@ class VansSolver final : public FluidModel {
   }
   bool reads_particles_ = false, semi_implicit_ = false;
 
-  std::vector<double> pressure_;        // p', cells
-  std::vector<double> eps_prev_;        // porosity at the start of the interval
-  FaceField coefficient_;               // c_f of the last assembly
+  std::vector<double> pressure_;  // p', cells
+  // Model A, explicit particle force: the last interval's F_pf / V_cell (N/m^3, 3 per cell), the
+  // local part of the cell's pressure gradient (vans_fields.cpp); empty otherwise.
+  std::vector<double> particle_force_density_;
+  std::vector<double> eps_prev_;  // porosity at the start of the interval
+  FaceField coefficient_;         // c_f of the last assembly
   // The viscous step's solve when fluid.viscous_scheme = implicit (implicit_viscosity.hpp).
   std::unique_ptr<ImplicitViscosity> implicit_;
   bool matrix_valid_ = false;
