@@ -94,6 +94,7 @@ std::string metric_unit(const std::string& name) {
                                                         {"drag_force", " N"},
                                                         {"bed_porosity", " (fluid fraction)"},
                                                         {"particle_count", " beads"},
+                                                        {"size_segregation", " (height ratio)"},
                                                         {"drag_coefficient", ""},
                                                         {"reynolds", ""}};
   const auto it = units.find(name);

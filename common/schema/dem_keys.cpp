@@ -25,7 +25,29 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
   keys.insert(
       keys.end(),
       {
-          Key("particles.diameter", K::Double, "particle diameter").gt(0).le(1).mandatory().in("m"),
+          Key("particles.diameter", K::Double,
+              "particle diameter; with particles.diameters, the largest of them (the size the "
+              "walls, the lattice pitch, the kernel's width and the neighbour cells are made for)")
+              .gt(0)
+              .le(1)
+              .mandatory()
+              .in("m"),
+          Key("particles.diameters", K::DoubleList,
+              "several sizes (a polydisperse bed, docs/polydisperse.md): each bead of a list, "
+              "lattice or pour takes one of them, in the shares particles.fractions, in an order "
+              "shuffled from particles.size_seed")
+              .in("m"),
+          Key("particles.fractions", K::DoubleList,
+              "the share of each of particles.diameters, summing to 1 (by number, or by volume: "
+              "particles.fractions_by; default equal numbers)"),
+          Key("particles.fractions_by", K::String,
+              "what particles.fractions count: beads (number) or their solid volume (volume)")
+              .one_of({"number", "volume"})
+              .or_default(R"("number")"),
+          Key("particles.size_seed", K::Int,
+              "seed of the order in which the sizes of particles.diameters are dealt to the beads")
+              .ge(0)
+              .or_default("1"),
           Key("particles.density", K::Double, "particle material density")
               .gt(0)
               .mandatory()
@@ -72,7 +94,9 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .ge(1)
               .le(100000000),
           Key("particles.file", K::String,
-              "file: CSV of x,y,z[,vx,vy,vz] per particle, an .h5 bed (particles.save_file) or a "
+              "file: CSV of x,y,z[,d] or x,y,z,vx,vy,vz[,d] per particle (d: its diameter, within "
+              "the "
+              "scene's sizes), an .h5 bed (particles.save_file) or a "
               "dem_node checkpoint (RUN/checkpoints/step_K/dem.h5: that run's bed at t_K), "
               "relative to the scene"),
           Key("particles.save_file", K::String,

@@ -19,7 +19,7 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
           Key("checks.pressure_drop", K::String,
               "the reference for metrics.pressure_drop: \"buoyant_weight\" (of the beads, per "
               "area of the column or the domain) or \"ergun\" (at the bed's measured porosity "
-              "and height)")
+              "and height; several sizes: at their Sauter mean diameter)")
               .one_of({"buoyant_weight", "ergun"}),
           Key("checks.pressure_drop_tolerance", K::Double,
               "largest relative error of the pressure-drop check that passes")

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/bead_sizes.hpp"
+
 namespace coflux::dem {
 
 std::vector<std::string> BedFigures::metric_names() {
-  return {"bed_height", "bed_porosity", "bed_height_uniform"};
+  return {"bed_height", "bed_porosity", "bed_height_uniform", "size_segregation"};
 }
 
 BedFigures::BedFigures(const scene::Scene& s) {
@@ -21,12 +23,19 @@ BedFigures::BedFigures(const scene::Scene& s) {
   area_ = s.has("walls.cylinder_radius")
               ? std::numbers::pi * std::pow(s.get_double("walls.cylinder_radius"), 2)
               : (hi.x() - lo.x()) * (hi.y() - lo.y());
+  const BeadSizes sizes = BeadSizes::from_scene(s);
+  if (std::count(wanted_.begin(), wanted_.end(), "size_segregation") && !sizes.several())
+    s.fail("output.metrics",
+           "size_segregation compares the small beads with the large, and the "
+           "bed has one size (give particles.diameters)");
+  split_ = 0.5 * (sizes.smallest() + sizes.largest());
   plateaus_ = plateaus_from_scene(s);
   const auto intervals =
       size_t(s.get_double("scene.duration") / s.get_double("coupling.interval")) + 2;
   height_.reserve(intervals);
   porosity_.reserve(intervals);
   uniform_.reserve(intervals);
+  segregation_.reserve(intervals);
 }
 
 double BedFigures::bed_height(const Particles& p) {
@@ -53,11 +62,26 @@ double BedFigures::uniform_height(const Particles& p) const {
   return 2.0 * sum / double(p.size());
 }
 
+double BedFigures::size_segregation(const Particles& p, double floor, double split) {
+  double small = 0.0, large = 0.0;
+  size_t n_small = 0, n_large = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (p.diameter[i] < split)
+      small += p.z[i] - floor, ++n_small;
+    else
+      large += p.z[i] - floor, ++n_large;
+  }
+  if (n_small == 0 || n_large == 0 || large <= 0.0) return std::nan("");
+  return (small / double(n_small)) / (large / double(n_large));
+}
+
 void BedFigures::save_state(StateBlock& s) const {
   if (!active_) return;
   height_.save_state(s, "figures.bed_height.");
   porosity_.save_state(s, "figures.bed_porosity.");
   uniform_.save_state(s, "figures.bed_height_uniform.");
+  if (split_ > 0.0 && std::count(wanted_.begin(), wanted_.end(), "size_segregation"))
+    segregation_.save_state(s, "figures.size_segregation.");
 }
 
 bool BedFigures::load_state(const StateBlock& s) {
@@ -65,7 +89,9 @@ bool BedFigures::load_state(const StateBlock& s) {
   const bool h = height_.load_state(s, "figures.bed_height.");
   const bool e = porosity_.load_state(s, "figures.bed_porosity.");
   const bool u = uniform_.load_state(s, "figures.bed_height_uniform.");
-  return h && e && u;
+  const bool g = !std::count(wanted_.begin(), wanted_.end(), "size_segregation") ||
+                 segregation_.load_state(s, "figures.size_segregation.");
+  return h && e && u && g;
 }
 
 void BedFigures::sample(double time, const Particles& p) {
@@ -74,6 +100,8 @@ void BedFigures::sample(double time, const Particles& p) {
   height_.add(time, h);
   porosity_.add(time, bed_porosity(p, h));
   uniform_.add(time, uniform_height(p));
+  if (std::count(wanted_.begin(), wanted_.end(), "size_segregation"))
+    segregation_.add(time, size_segregation(p, floor_, split_));
 }
 
 void BedFigures::report(nlohmann::json& m) const {
@@ -84,14 +112,17 @@ void BedFigures::report(nlohmann::json& m) const {
     if (wanted("bed_height")) m["bed_height"] = height_.over(p.begin, p.end).mean;
     if (wanted("bed_porosity")) m["bed_porosity"] = porosity_.over(p.begin, p.end).mean;
     if (wanted("bed_height_uniform")) m["bed_height_uniform"] = uniform_.over(p.begin, p.end).mean;
+    if (wanted("size_segregation")) m["size_segregation"] = segregation_.over(p.begin, p.end).mean;
     return;
   }
-  for (const char* name : {"bed_height", "bed_porosity", "bed_height_uniform"}) {
+  for (const char* name :
+       {"bed_height", "bed_porosity", "bed_height_uniform", "size_segregation"}) {
     if (!wanted(name)) continue;
     const std::string n(name);
-    const FigureHistory& h = n == "bed_height"     ? height_
-                             : n == "bed_porosity" ? porosity_
-                                                   : uniform_;
+    const FigureHistory& h = n == "bed_height"           ? height_
+                             : n == "bed_porosity"       ? porosity_
+                             : n == "bed_height_uniform" ? uniform_
+                                                         : segregation_;
     nlohmann::json table = nlohmann::json::array();
     for (const Plateau& p : plateaus_) {
       const WindowStats w = h.over(p.begin, p.end);

@@ -10,6 +10,9 @@
 //     uniform bed with the same centre of mass (a uniform bed from 0 to H has its centres' mean at
 //     H / 2). Unlike the quantile it does not count the loose top layer, so it is the figure to
 //     hold against the 1-D balance of a homogeneous bed (docs/reference.md).
+//   size_segregation (several sizes, particles.diameters): the mean height above the floor of the
+//     beads smaller than the midpoint of the smallest and largest sizes, over that of the others:
+//     about 1 in a mixed bed, above 1 when the small ride on top (docs/polydisperse.md).
 // Sampled once per coupling interval, averaged like the fluid's pressure drop
 // (common/plateaus.hpp): over the second half of a steady run, or of each plateau of a sweep.
 #include <nlohmann/json.hpp>
@@ -32,6 +35,8 @@ class BedFigures {
   double bed_height(const Particles& p);  // m; reuses a scratch buffer, no allocation once sized
   double bed_porosity(const Particles& p, double height) const;
   double uniform_height(const Particles& p) const;  // m
+  // NaN when either class is empty.
+  static double size_segregation(const Particles& p, double floor, double split);
   void sample(double time, const Particles& p);
   void report(nlohmann::json& metrics) const;
   // The samples, for a checkpoint: a resumed run averages the same ones as one that never stopped.
@@ -41,12 +46,12 @@ class BedFigures {
   bool load_state(const StateBlock& s);
 
  private:
-  double floor_ = 0.0, area_ = 0.0;
+  double floor_ = 0.0, area_ = 0.0, split_ = 0.0;
   std::vector<Plateau> plateaus_;
   std::vector<std::string> wanted_;
   bool active_ = false;
   std::vector<double> scratch_;
-  FigureHistory height_, porosity_, uniform_;
+  FigureHistory height_, porosity_, uniform_, segregation_;
 };
 
 }  // namespace coflux::dem

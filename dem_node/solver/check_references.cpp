@@ -48,12 +48,15 @@ json check_references(const scene::Scene& s, const BedCount& bed, const json& me
   const auto law = DragLawRegistry::instance().make(s.get_string("drag.law"), s);
   const BeadInFluid b = bead_in_fluid(s);
   const double area = bed_area(s), d = bed.diameter;
-  const double solid = double(bed.particles) * std::numbers::pi * d * d * d / 6.0;
+  const double solid = bed.solid_volume > 0
+                           ? bed.solid_volume
+                           : double(bed.particles) * std::numbers::pi * d * d * d / 6.0;
 
   if (s.has("checks.pressure_drop") && s.get_string("checks.pressure_drop") == "buoyant_weight")
-    out["buoyant_weight"] = value(double(bed.particles) * b.buoyant_weight() / area, "Pa",
-                                  std::to_string(bed.particles) + " beads' buoyant weight over " +
-                                      std::to_string(area) + " m^2");
+    out["buoyant_weight"] =
+        value(solid * (b.particle_density - b.fluid_density) * b.gravity / area, "Pa",
+              std::to_string(bed.particles) + " beads' buoyant weight over " +
+                  std::to_string(area) + " m^2");
   if (s.has("checks.pressure_drop") && s.get_string("checks.pressure_drop") == "ergun") {
     std::optional<double> u = inlet_velocity(s);
     const auto eps = reported_figure(metrics, "bed_porosity", &u);
@@ -62,7 +65,10 @@ json check_references(const scene::Scene& s, const BedCount& bed, const json& me
       out["ergun"] =
           value(ergun_pressure_gradient(*eps, *u, d, b.fluid_density, b.viscosity) * *h, "Pa",
                 "Ergun at the bed's porosity " + std::to_string(*eps) + " and height " +
-                    std::to_string(*h) + " m, U = " + std::to_string(*u) + " m/s");
+                    std::to_string(*h) + " m, U = " + std::to_string(*u) + " m/s" +
+                    (s.has("particles.diameters")
+                         ? ", at the beads' Sauter mean diameter " + std::to_string(d) + " m"
+                         : std::string()));
     else
       out["ergun"] = value(std::nullopt, "Pa",
                            "needs metrics bed_porosity and bed_height and an inlet velocity");
@@ -86,10 +92,13 @@ json check_references(const scene::Scene& s, const BedCount& bed, const json& me
 }
 
 void add_check_references(json& report, const scene::Scene& s) {
+  const json counters = report.value("counters", json::object());
+  // The bed's own sizes where the side counts them (dem_node), else the scene's one size.
   const json refs =
       check_references(s,
-                       {report.value("counters", json::object()).value("particles", size_t(0)),
-                        s.get_double("particles.diameter")},
+                       {counters.value("particles", size_t(0)),
+                        counters.value("sauter_diameter", s.get_double("particles.diameter")),
+                        counters.value("solid_volume", 0.0)},
                        report.value("metrics", json::object()));
   if (!refs.empty()) report["references"] = refs;
 }

@@ -11,8 +11,9 @@
 namespace coflux::dem {
 
 struct BedCount {
-  size_t particles = 0;  // beads in the bed at the end of the run
-  double diameter = 0;   // m
+  size_t particles = 0;     // beads in the bed at the end of the run
+  double diameter = 0;      // m; several sizes: their Sauter mean, sum d^3 / sum d^2
+  double solid_volume = 0;  // m^3, the beads' own; 0: particles of `diameter`
 };
 
 // {"<reference>": {"value": x, "unit": "...", "what": "..."}} for each reference the scene's

@@ -24,6 +24,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "common/bead_sizes.hpp"
 #include "common/scene.hpp"
 
 namespace coflux::dem {
@@ -346,8 +347,9 @@ void check_contact_step(const scene::Scene& s) {
   if (name == "none") return;
   const auto model = ContactModelRegistry::instance().make(name, s);
   // The shortest collisions: the pair of two particles (m/2, r/2) and a particle on a wall (m, r),
-  // at the highest impact speed the scene declares.
-  const double r = 0.5 * s.get_double("particles.diameter");
+  // at the highest impact speed the scene declares, of the smallest beads: a pair's contact time
+  // grows with its effective radius and mass, which the smallest pair has least of.
+  const double r = 0.5 * BeadSizes::from_scene(s).smallest();
   const double m = s.get_double("particles.density") * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double v = s.get_double("contacts.max_impact_speed");
   const double tc = std::min(model->contact_time(0.5 * r, 0.5 * m, v, Pair::kParticle),

@@ -346,9 +346,16 @@ nlohmann::json DemSolver::report() const {
   if (contacts_) eff[contacts_->name()] = contacts_->counters_json();
   if (nscd_) eff[nscd_->name()] = nscd_->counters_json();
   const nlohmann::json contacts = contacts_ ? contacts_->counters_json() : nlohmann::json();
+  double solid = 0.0, d2 = 0.0, d3 = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    const double d = bed.diameter[i];
+    solid += bed.volume[i], d2 += d * d, d3 += d * d * d;
+  }
   r["counters"] = {{"intervals", intervals_},
                    {"substeps", substeps_done_},
                    {"particles", n},
+                   {"solid_volume", solid},
+                   {"sauter_diameter", n ? d3 / d2 : 0.0},
                    {"removed_at_outlets", removed_},
                    {"removed_volume", removed_volume_},
                    {"kinetic_energy", kinetic_energy()},

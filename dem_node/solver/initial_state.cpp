@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <sstream>
 #include <tuple>
 #include <unordered_map>
 
+#include "common/bead_sizes.hpp"
 #include "common/scene.hpp"
 #include "dem_node/solver/bed_file.hpp"
 #include "dem_node/solver/plane_of_motion.hpp"
@@ -40,6 +42,24 @@ struct ColumnBound {
     return active && std::hypot(x.x() - cx, x.y() - cy) > r_max;
   }
 };
+
+std::string shortest(double v) {  // the shortest text that reads back as v
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
+}
+
+// Why a bead of diameter d cannot be in the scene ("" when it can): the checks of the time step,
+// the walls and the neighbour cells are made for the scene's smallest and largest sizes.
+std::string outside_sizes(double d, const BeadSizes& sizes) {
+  if (!(d > 0.0) || !std::isfinite(d))
+    return ": the diameter " + shortest(d) + " m is not a positive number";
+  if (d < sizes.smallest() || d > sizes.largest())
+    return ": the diameter " + shortest(d) + " m is outside the scene's sizes, " +
+           shortest(sizes.smallest()) + " to " + shortest(sizes.largest()) +
+           " m (particles.diameter, or particles.diameters for several)";
+  return "";
+}
 
 InitialState from_list(const scene::Scene& s) {
   if (!s.has("particles.positions"))
@@ -108,18 +128,18 @@ InitialState from_file(const scene::Scene& s) {
       s.fail("particles.file", e.what());
     }
     if (st.positions.empty()) s.fail("particles.file", p.string() + " holds no particle");
-    // The contact-step and wall checks are made for particles.diameter: one size only.
-    for (double d : st.diameters)
-      if (d != s.get_double("particles.diameter"))
-        s.fail("particles.file", p.string() + ": a bead of diameter " + std::to_string(d) +
-                                     " m, and particles.diameter is " +
-                                     std::to_string(s.get_double("particles.diameter")) + " m");
+    const BeadSizes sizes = BeadSizes::from_scene(s);
+    for (size_t i = 0; i < st.diameters.size(); ++i)
+      if (const std::string why = outside_sizes(st.diameters[i], sizes); !why.empty())
+        s.fail("particles.file", p.string() + ": bead " + std::to_string(i) + why);
     return st;
   }
   std::ifstream f(p);
   if (!f) s.fail("particles.file", "cannot open " + p.string());
+  const BeadSizes sizes = BeadSizes::from_scene(s);
   InitialState st;
   std::string line;
+  size_t first_fields = 0;
   for (int n = 1; std::getline(f, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();  // a file written on Windows
     const size_t first = line.find_first_not_of(" \t");
@@ -136,10 +156,17 @@ InitialState from_file(const scene::Scene& s) {
       std::istringstream in(line);
       for (std::string cell; in >> cell;) fields.push_back(cell);
     }
-    if (fields.size() != 3 && fields.size() != 6)
+    if (fields.size() < 3 || fields.size() > 7 || fields.size() == 5)
       s.fail("particles.file", where + ": " + std::to_string(fields.size()) +
-                                   " fields; expected x,y,z or x,y,z,vx,vy,vz (m, m/s)");
-    double v[6];
+                                   " fields; expected x,y,z or x,y,z,vx,vy,vz, each optionally "
+                                   "followed by the diameter d (m, m/s, m)");
+    // Every line alike: a diameter on some lines only is more likely a slip than a mixture.
+    if (first_fields == 0) first_fields = fields.size();
+    if (fields.size() != first_fields)
+      s.fail("particles.file", where + ": " + std::to_string(fields.size()) +
+                                   " fields, and the first particle's line has " +
+                                   std::to_string(first_fields));
+    double v[7];
     for (size_t a = 0; a < fields.size(); ++a) {
       std::string cell = fields[a];
       const size_t b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
@@ -153,7 +180,13 @@ InitialState from_file(const scene::Scene& s) {
         s.fail("particles.file", where + ": field " + std::to_string(a + 1) + " is not finite");
     }
     st.positions.emplace_back(v[0], v[1], v[2]);
-    if (fields.size() == 6) st.velocities.emplace_back(v[3], v[4], v[5]);
+    if (fields.size() >= 6) st.velocities.emplace_back(v[3], v[4], v[5]);
+    if (fields.size() == 4 || fields.size() == 7) {
+      const double d = v[fields.size() - 1];
+      if (const std::string why = outside_sizes(d, sizes); !why.empty())
+        s.fail("particles.file", where + ": field " + std::to_string(fields.size()) + why);
+      st.diameters.push_back(d);
+    }
   }
   if (!st.velocities.empty() && st.velocities.size() != st.positions.size())
     s.fail("particles.file", p.string() + ": give velocities on every line or on none");
@@ -185,6 +218,12 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
   }
   if (plane.active()) a[plane.normal] = b[plane.normal] = plane.coordinate;
   const size_t count = size_t(s.get_int("particles.count"));
+  const BeadSizes sizes = BeadSizes::from_scene(s);
+  // Several sizes: the box is cut by the largest radius for all (r is the largest), and each
+  // pair is kept apart by the sum of its own radii.
+  std::vector<double> diameter =
+      sizes.several() ? sizes.assign(count, uint64_t(s.get_int("particles.size_seed")))
+                      : std::vector<double>(count, d);
   std::mt19937_64 rng(uint64_t(s.get_int("particles.pour_seed")));
   std::uniform_real_distribution<double> ux(a.x(), b.x()), uy(a.y(), b.y()), uz(a.z(), b.z());
   // Bins one diameter wide: a new centre can only overlap beads in its own and the 26 next bins.
@@ -213,6 +252,7 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
     if (plane.active()) x[plane.normal] = plane.coordinate;
     if (column.outside(x)) continue;
     const Eigen::Vector3i c = bin(x);
+    const double di = diameter[st.positions.size()];
     bool free = true;
     for (int k = c.z() - 1; k <= c.z() + 1 && free; ++k)
       for (int j = c.y() - 1; j <= c.y() + 1 && free; ++j)
@@ -220,7 +260,8 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
           const auto it = bins.find(key(i, j, k));
           if (it == bins.end()) continue;
           for (uint32_t o : it->second)
-            if ((st.positions[o] - x).squaredNorm() < d * d) {
+            if ((st.positions[o] - x).squaredNorm() <
+                0.25 * (di + diameter[o]) * (di + diameter[o])) {
               free = false;
               break;
             }
@@ -235,20 +276,32 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
     const Eigen::Vector3i c = bin(x);
     return std::tuple(c.z(), c.y(), x.x());
   };
-  std::sort(
-      st.positions.begin(), st.positions.end(),
-      [&](const Eigen::Vector3d& l, const Eigen::Vector3d& r) { return order(l) < order(r); });
-  return st;
+  std::vector<size_t> by(st.positions.size());
+  std::iota(by.begin(), by.end(), size_t(0));
+  std::sort(by.begin(), by.end(),
+            [&](size_t l, size_t r) { return order(st.positions[l]) < order(st.positions[r]); });
+  InitialState sorted;
+  sorted.positions.reserve(by.size());
+  for (size_t i : by) sorted.positions.push_back(st.positions[i]);
+  if (sizes.several())
+    for (size_t i : by) sorted.diameters.push_back(diameter[i]);
+  return sorted;
 }
 
 }  // namespace
 
 InitialState initial_state(const scene::Scene& s, const Grid& g) {
   const std::string how = s.get_string("particles.init");
-  if (how == "list") return from_list(s);
-  if (how == "lattice") return from_lattice(s, g);
-  if (how == "pour") return from_pour(s, g);
-  return from_file(s);
+  InitialState st = how == "list"      ? from_list(s)
+                    : how == "lattice" ? from_lattice(s, g)
+                    : how == "pour"    ? from_pour(s, g)
+                                       : from_file(s);
+  // Beads without a diameter of their own (a list, a lattice, a file without the column) are
+  // dealt the scene's sizes.
+  const BeadSizes sizes = BeadSizes::from_scene(s);
+  if (st.diameters.empty() && sizes.several())
+    st.diameters = sizes.assign(st.positions.size(), uint64_t(s.get_int("particles.size_seed")));
+  return st;
 }
 
 }  // namespace coflux::dem

@@ -9,9 +9,13 @@
 //             particles.pour_lo .. pour_hi (default the domain), inside the domain and the column,
 //             at rest, drawn from particles.pour_seed; gravity and the contacts then pour and
 //             settle them;
-//   "file"    a CSV file (particles.file, relative to the scene file): x,y,z[,vx,vy,vz] per line in
-//             m and m/s, '#' comments allowed; or, for a name ending in .h5, a bed saved by a run
-//             (particles.save_file, dem_node/solver/bed_file.hpp) with each particle's diameter.
+//   "file"    a CSV file (particles.file, relative to the scene file): x,y,z[,vx,vy,vz][,d] per
+//             line in m and m/s, '#' comments allowed, every line with the same fields; or, for a
+//             name ending in .h5, a bed saved by a run (particles.save_file,
+//             dem_node/solver/bed_file.hpp) with each particle's diameter. A diameter must lie
+//             within the scene's sizes (particles.diameter, or particles.diameters).
+// With particles.diameters, the beads that have no diameter of their own are dealt the scene's
+// sizes in its shares (common/bead_sizes.hpp); a pour keeps each pair apart by its own radii.
 #include <Eigen/Core>
 #include <vector>
 

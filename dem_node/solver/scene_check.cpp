@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/bead_sizes.hpp"
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "dem_node/solver/bed_figures.hpp"
@@ -97,8 +98,23 @@ static void check_discs(const scene::Scene& s) {
                                         std::string("walls.planes"));
 }
 
+// Several sizes: the references that are one bead's (its terminal velocity) or one size's (the
+// 1-D balance in which every bead's drag carries its weight at one porosity) have no value for a
+// mixture, whose sizes each balance at a porosity of their own (docs/polydisperse.md).
+static void check_sizes(const scene::Scene& s) {
+  if (!BeadSizes::from_scene(s).several()) return;
+  for (const char* key :
+       {"checks.bed_height", "checks.bed_height_uniform", "checks.terminal_velocity"})
+    if (s.has(key))
+      s.fail(key,
+             "has no reference for a bed of several sizes (particles.diameters): each size "
+             "has its own 1-D balance and terminal velocity; check pressure_drop = "
+             "\"buoyant_weight\" or \"ergun\" (at the Sauter mean diameter) instead");
+}
+
 void check_scene_names(const scene::Scene& s) {
   if (!s.has("particles.diameter")) return;  // no particles: no DEM
+  check_sizes(s);
   check_periodic(s);
   check_discs(s);
   const auto listed = s.get_strings("dem.effects");

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "common/bead_sizes.hpp"
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "fluid_node/solver/fluid_model.hpp"
@@ -36,12 +37,18 @@ void check_explicit_drag_interval(const scene::Scene& s) {
   if (!s.has("particles.diameter")) return;
   const auto effects = s.get_strings("fluid.effects");
   if (std::find(effects.begin(), effects.end(), "particle_coupling") == effects.end()) return;
-  const double d = s.get_double("particles.diameter"), vp = std::numbers::pi * d * d * d / 6;
+  // Several sizes: the lattice's sites hold beads of the mean volume, and beta is Ergun's at the
+  // Sauter mean diameter, the one his law takes for a mixture (docs/polydisperse.md); the pitch
+  // stays particles.diameter's, the largest.
+  const BeadSizes sizes = BeadSizes::from_scene(s);
+  const double d = sizes.sauter_mean(), vp = sizes.mean_volume();
+  const double d_pitch = s.get_double("particles.diameter");
   double eps = 1.0;
   const std::string init = s.get_string("particles.init");
   if (init == "lattice") {
-    const double pitch =
-        s.has("particles.lattice_spacing") ? s.get_double("particles.lattice_spacing") : 1.05 * d;
+    const double pitch = s.has("particles.lattice_spacing")
+                             ? s.get_double("particles.lattice_spacing")
+                             : 1.05 * d_pitch;
     // A cubic lattice holds one bead per pitch^3, an fcc one four per (sqrt(2) pitch)^3.
     const double per_bead = s.get_string("particles.lattice_kind") == "fcc"
                                 ? std::pow(std::numbers::sqrt2 * pitch, 3) / 4.0

@@ -57,6 +57,12 @@ void check_liggghts_scene(const scene::Scene& s) {
     s.fail("dem.liggghts_script", "cannot read '" + script + "'");
   if (s.get_string("particles.shape") != "sphere")
     s.fail("particles.shape", "the LIGGGHTS side moves spheres only");
+  // Its data file carries each bead's diameter, but no run of several sizes has been held against
+  // dem_node's: refused until one is (docs/polydisperse.md).
+  if (s.has("particles.diameters"))
+    s.fail("particles.diameters",
+           "the LIGGGHTS side takes beads of one size (particles.diameter); run several sizes "
+           "with dem.engine = \"coflux\"");
   if (exchanged_fields(s).implicit_drag)
     s.fail("coupling.scheme",
            "the LIGGGHTS side couples explicitly (explicit or one_way): its "

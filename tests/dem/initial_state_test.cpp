@@ -156,7 +156,9 @@ TEST(InitialState, CsvLinesAreParsedStrictly) {
   const Grid g = grid_from_scene(s);
   const std::pair<const char*, const char*> cases[] = {
       {"0.01,0.01,0.5xyz", "bed.csv:2: field 3 '0.5xyz' is not a number"},
-      {"0.01,0.01,0.01,abc", "bed.csv:2: 4 fields; expected x,y,z"},
+      // Four fields are x,y,z,d (docs/polydisperse.md), but not after a line of three.
+      {"0.01,0.01,0.01,abc", "bed.csv:2: 4 fields, and the first particle's line has 3"},
+      {"0.01,0.01,0.01,0,0,0,0.002,1", "bed.csv:2: 8 fields; expected x,y,z or x,y,z,vx,vy,vz"},
       {"0.01,,0.01", "bed.csv:2: field 2 '' is not a number"},
       {"0.01,0.01,0.01,", "bed.csv:2: 4 fields"},
       {"0.01 0.01 0.01 7", "bed.csv:2: 4 fields"},

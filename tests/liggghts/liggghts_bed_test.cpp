@@ -173,6 +173,7 @@ TEST(LiggghtsScene, RefusesWhatLiggghtsDoesNotRunNamingTheKey) {
       {{"coupling.scheme=\"semi_implicit\""}, "coupling.scheme"},
       {{"fluid.boundary_z_hi=\"outlet\""}, "walls.planes"},
       {{"dem.liggghts_script=\"/nonexistent/in.granular\""}, "dem.liggghts_script"},
+      {{"particles.diameters=[0.001, 0.002]"}, "particles.diameters"},
   };
   for (const auto& [sets, key] : cases) {
     const auto s = bead_scene({{0.01, 0.01, 0.01}}, {{0, 0, 0}}, sets);

@@ -22,7 +22,8 @@
 // The scene keys this style reads (common/scene_keys.hpp).
 COFLUX_SCENE_KEYS(
     Key("dem.kernel_width", Kind::Double,
-        "half-width of the kernel porosity model's hat (default: a particle diameter)")
+        "half-width of the kernel porosity model's hat (default: particles.diameter, with "
+        "several sizes the largest)")
         .gt(0)
         .in("m"))
 
