@@ -279,7 +279,14 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"fluidized_bed",
              {source("launch/scenes/fluidized_bed_small.toml"), "--set", "scene.duration=0.2",
               "--set", "output.average_from=0.0", "--set", "output.record_every=1"},
-             "fluid_node"}),
+             "fluid_node"},
+        // A bed of two sizes (docs/polydisperse.md): each bead's diameter, and the
+        // size_segregation figure's samples, carried over the checkpoint: kill the DEM side.
+        Case{"binary_bed",
+             {source("launch/scenes/binary_bed.toml"), "--set", "scene.duration=0.12", "--set",
+              "output.average_from=0.0", "--set", "output.record_every=1", "--set",
+              "output.snapshot_every=5"},
+             "dem_node"}),
     [](const auto& info) { return info.param.name; });
 
 // Flips one bit of the first value of /state/<key> in a checkpoint file, in place: HDF5 reads the
@@ -357,7 +364,8 @@ TEST(Resume, RefusesARunWithoutCheckpointsAndASceneChange) {
   o.env = loopback_env();
   runtime::ChildProcess p({bin("coflux"), "run", "--resume", dir}, o);
   EXPECT_EQ(p.wait_for(seconds(30)).value_or(-1), 2);
-  EXPECT_NE(read_file(dir + "/resume.out").find("no complete and intact checkpoint in"), std::string::npos)
+  EXPECT_NE(read_file(dir + "/resume.out").find("no complete and intact checkpoint in"),
+            std::string::npos)
       << read_file(dir + "/resume.out");
   o.stdout_file = dir + "/resume-set.out";
   runtime::ChildProcess q({bin("coflux"), "run", "--resume", dir, "--set", "fluid.density=900"}, o);
