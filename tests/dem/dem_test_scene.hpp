@@ -14,6 +14,18 @@ namespace coflux::dem::test {
 
 inline constexpr double kDiameter = 2e-3, kDensity = 2442.0;
 
+// The 20 mm box of 2 x 2 x 2 cells at a 10 us interval: [scene], [domain], [coupling].
+inline constexpr const char* kSmallBox = R"([scene]
+name = "dem_test"
+duration = 1.0
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [0.02, 0.02, 0.02]
+cells = [2, 2, 2]
+[coupling]
+interval = 1.0e-5
+)";
+
 // Water and the paper's glass beads: the [fluid] table and the head of [particles].
 inline constexpr const char* kWaterAndGlassBeads = R"([fluid]
 density = 1000.0
@@ -41,16 +53,7 @@ inline std::string vec_list(const std::vector<Eigen::Vector3d>& v) {
 inline scene::Scene bead_scene(const std::vector<Eigen::Vector3d>& positions,
                                const std::vector<Eigen::Vector3d>& velocities,
                                std::vector<std::string> sets) {
-  const std::string text = R"([scene]
-name = "dem_test"
-duration = 1.0
-[domain]
-lo = [0.0, 0.0, 0.0]
-hi = [0.02, 0.02, 0.02]
-cells = [2, 2, 2]
-[coupling]
-interval = 1.0e-5
-)" + std::string(kWaterAndGlassBeads) +
+  const std::string text = std::string(kSmallBox) + kWaterAndGlassBeads +
                            "positions = " + vec_list(positions) +
                            "\nvelocities = " + vec_list(velocities) + R"(
 [dem]

@@ -113,27 +113,13 @@ class CsvBed : public ::testing::Test {
   void TearDown() override { std::filesystem::remove_all(dir_); }
   scene::Scene file_scene(const std::string& body) {
     std::ofstream(dir_ / "bed.csv") << body;
-    const std::string text = std::string(R"([scene]
-name = "csv"
-duration = 1.0
-[domain]
-lo = [0.0, 0.0, 0.0]
-hi = [0.02, 0.02, 0.02]
-cells = [2, 2, 2]
-[coupling]
-interval = 1.0e-5
-[fluid]
-density = 1000.0
-viscosity = 1.0e-3
-[particles]
-diameter = 2.0e-3
-diameters = [1.0e-3, 2.0e-3]
-density = 2442.0
+    const std::string text =
+        std::string(test::kSmallBox) + test::kWaterAndGlassBeads + R"(diameters = [1.0e-3, 2.0e-3]
 init = "file"
 file = "bed.csv"
 [dem]
 effects = []
-)");
+)";
     return scene::Scene::load_text(text, (dir_ / "scene.toml").string());
   }
 };
