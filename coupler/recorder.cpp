@@ -23,7 +23,7 @@ h5::Compression deflate_if(bool yes) {
 
 // Every step stays in run.h5 (and output.vtk_every writes any cadence); ParaView and meshio get
 // an animation of at most this many frames.
-constexpr uint64_t kMaxXdmfFrames = 1000;
+constexpr uint64_t kMaxXdmfFrames = 200;
 
 const char* const kParticleSets[] = {"/particles/position", "/particles/velocity",
                                      "/particles/diameter", "/particles/count",
@@ -45,7 +45,7 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
         cadence_.snapshots > 0 ? cadence_.snapshots : std::max<uint64_t>(1, every_);
     const auto steps = uint64_t(
         std::llround(scene.get_double("scene.duration") / scene.get_double("coupling.interval")));
-    const uint64_t frames = steps / base + 1;
+    const uint64_t frames = (steps + base - 1) / base;  // steps 0 to steps - 1
     frame_every_ = base * ((frames + kMaxXdmfFrames - 1) / kMaxXdmfFrames);
   }
   if (scene.get_int("output.vtk_every") > 0) {

@@ -71,7 +71,7 @@ class Recorder {
   RecordCadence cadence_;
   // run.xdmf's fields are shown at the recorded steps that are multiples of this: the snapshots'
   // cadence (the record's without snapshots), times the stride that keeps a run to at most
-  // kMaxXdmfFrames frames. Each frame costs six virtual datasets, about 2.5 ms to make.
+  // kMaxXdmfFrames frames. Each frame costs six virtual datasets, 2 to 3 ms to make.
   uint64_t frame_every_ = 1;
   std::vector<uint64_t> frame_rows_;  // the recorded rows shown
   // How the fields of every cell or particle are stored (output.compression). Deflate costs the

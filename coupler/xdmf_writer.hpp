@@ -6,7 +6,7 @@
 // come last, their mesh is /xdmf/mesh (points and hexahedra, written once), and each step's field
 // is a virtual dataset /xdmf/steps/<s>/<name> that reads row s of the recorded [S, ...] dataset:
 // nothing is copied out of the record. The fields are shown at the rows the recorder picks (the
-// snapshots' steps, at most a thousand: coupler/recorder.hpp). The particles select their rows
+// snapshots' steps, at most 200: coupler/recorder.hpp). The particles select their rows
 // with a HyperSlab, which ParaView reads, at every snapshot.
 #include <cstdint>
 #include <string>

@@ -151,6 +151,12 @@ void Participant<R>::send(uint64_t k, double time, Out& out) {
 
 template <Role R>
 void Participant<R>::send_consuming(uint64_t k, double time, Out& out) {
+  send_consuming(k, time, out, {});
+}
+
+template <Role R>
+void Participant<R>::send_consuming(uint64_t k, double time, Out& out,
+                                    const std::function<void(Out&)>& for_record) {
   prepare_send(out, k, time);
   if constexpr (R == Role::dem) {
     out_.post(out);
@@ -162,7 +168,9 @@ void Participant<R>::send_consuming(uint64_t k, double time, Out& out) {
     out.pressure.swap(pressure);
     out.sent = {};  // the record's copy carries every cell
   }
-  if (record_out_ && recorded(k)) record_out_->post_swapping(out);
+  if (!record_out_ || !recorded(k)) return;
+  if (for_record) for_record(out);
+  record_out_->post_swapping(out);
 }
 
 template <Role R>

@@ -18,6 +18,7 @@
 // speaks; examples/ has a side written on it.
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -96,6 +97,11 @@ class Participant {
   // swaps instead of copying).
   void send(uint64_t k, double time, Out& out);
   void send_consuming(uint64_t k, double time, Out& out);
+  // The same, with `for_record` filling what only the record's copy carries (the fluid's pressure)
+  // after the exchange's sample has gone, off the peer's critical path; called only on the steps
+  // the record keeps.
+  void send_consuming(uint64_t k, double time, Out& out,
+                      const std::function<void(Out&)>& for_record);
   // The particle side: the cells its next exchange (of step k) reads from the fluid.
   void request_cells(uint64_t k, msgs::CellRange cells) requires(R == Role::dem);
   // The particle side with Options.snapshots: the record's copies of step k (its fields as sent,

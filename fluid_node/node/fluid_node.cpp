@@ -69,15 +69,14 @@ void FluidNode::run() {
     } else {
       model_->velocity_field(out.velocity);
     }
-    // The pressure goes to the record alone, on the steps it keeps.
-    if (p.recorded(step))
-      model_->pressure_field(out.pressure);
-    else
-      out.pressure.clear();
+    out.pressure.clear();
     const auto t1 = steady_clock::now();
     solver_s += duration<double>(t1 - t0).count();
     fields_s += duration<double>(t1 - t0).count();
-    p.send_consuming(step, time, out);  // publish() rebuilds `out` before its next send
+    // publish() rebuilds `out` before its next send. The pressure goes to the record alone, made
+    // once the particle side has its fields.
+    p.send_consuming(step, time, out,
+                     [&](msgs::FluidFields& o) { model_->pressure_field(o.pressure); });
     publish_s += duration<double>(steady_clock::now() - t1).count();
   };
 
