@@ -42,6 +42,7 @@ add_library(coflux_common STATIC
   bed_correlations.cpp
   atomic_file.cpp
   bead_sizes.cpp
+  initial_bed_porosity.cpp
 )
 target_include_directories(coflux_common PUBLIC ${COFLUX_REPO_DIR} PRIVATE ${COFLUX_GENERATED_DIR})
 target_link_libraries(coflux_common PUBLIC tomlplusplus::tomlplusplus Eigen3::Eigen)

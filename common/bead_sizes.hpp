@@ -17,6 +17,9 @@ class BeadSizes {
  public:
   // Throws scene::SceneError naming the key when the sizes or fractions do not hold together.
   static BeadSizes from_scene(const scene::Scene& s);
+  // The sizes the scene's insertion adds (insertion.diameters and insertion.fractions, shares of
+  // the scene's own sizes), or the scene's when it names none.
+  static BeadSizes of_insertion(const scene::Scene& s);
   // Several sizes with their number fractions (each > 0, summing to 1); tests build them so.
   BeadSizes(std::vector<double> diameters, std::vector<double> number_fractions);
 
@@ -47,5 +50,8 @@ class BeadSizes {
 uint64_t splitmix64(uint64_t& state);
 // A double in [0, 1) from the next 53 bits.
 double unit_draw(uint64_t& state);
+// n items dealt to k = shares.size() kinds (shares summing to 1): kind i round(n shares[i]) times,
+// the largest remainders taking the items the rounding leaves, in an order shuffled from `seed`.
+std::vector<uint32_t> deal_shares(size_t n, const std::vector<double>& shares, uint64_t seed);
 
 }  // namespace coflux

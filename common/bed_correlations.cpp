@@ -12,6 +12,11 @@ double ergun_pressure_gradient(double porosity, double u, double diameter, doubl
          1.75 * fluid_density * solid * u * u / (e3 * diameter);
 }
 
+double poured_packing_porosity(double diameter, double column_diameter) {
+  const double ratio = diameter / column_diameter;
+  return 0.4 + 0.05 * ratio + 0.412 * ratio * ratio;
+}
+
 double richardson_zaki_exponent(double terminal_reynolds) {
   const double a = 0.1 * std::pow(terminal_reynolds, 0.9);
   return (5.1 + 2.7 * a) / (1.0 + a);

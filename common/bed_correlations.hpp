@@ -1,7 +1,8 @@
 #pragma once
 // The packed- and fluidized-bed correlations a run is drawn against (docs/reference.md,
-// "Correlations"): Ergun's pressure drop of a packed bed, and Richardson & Zaki's expansion with
-// Garside & Al-Dibouni's exponent and the wall's correction to the intercept. The plots take them
+// "Correlations"): Ergun's pressure drop of a packed bed, Dixon's porosity of a packing poured in a
+// column, and Richardson & Zaki's expansion with Garside & Al-Dibouni's exponent and the wall's
+// correction to the intercept. The plots take them
 // from here (`coflux eval`), so each is written once.
 
 namespace coflux {
@@ -10,6 +11,10 @@ namespace coflux {
 // packed bed of porosity eps at superficial velocity U, Pa/m.
 double ergun_pressure_gradient(double porosity, double u, double diameter, double fluid_density,
                                double viscosity);
+
+// Dixon's mean porosity of spheres poured at random into a column of diameter D, the wall's
+// looser layer included: eps = 0.4 + 0.05 (d / D) + 0.412 (d / D)^2, for d / D <= 0.5.
+double poured_packing_porosity(double diameter, double column_diameter);
 
 // Garside & Al-Dibouni: (5.1 - n) / (n - 2.7) = 0.1 Re_t^0.9, solved for n; Re_t = rho_f d v_t /
 // mu.

@@ -33,11 +33,13 @@
 //   /fields/particles/force_on_particles [S, 3] (N), particle_count [S] u64, solid_volume [S] (m^3)
 //   /particles/position  [P, N, 3] (m), velocity [P, N, 3] (m/s), diameter [P, N] (m), 32-bit
 //                        floats (readers also take 64-bit ones and convert), count [P, 1] u64: N
-//                        is the first snapshot's count; particles removed at an outlet shorten
-//                        later rows, which hold count particles first and NaN after; step [P] u64
-//                        and time [P] (s) of each snapshot (a record without them has a snapshot
-//                        on every recorded row, P = S); id [P, N] u64 (the bead's index in
-//                        the initial bed; 2^64 - 1 past count), spin [P, N, 3] (rad/s) and, from
+//                        is the first snapshot's count plus insertion.count (the beads the
+//                        scene adds while it runs); a row of fewer particles (removed at an
+//                        outlet, not yet inserted) holds count particles first and NaN after; step
+//                        [P] u64 and time [P] (s) of each snapshot (a record without them has a
+//                        snapshot on every recorded row, P = S); id [P, N] u64 (the bead's index in
+//                        the initial bed, an inserted bead's the next unused; 2^64 - 1 past
+//                        count), spin [P, N, 3] (rad/s) and, from
 //                        a side that gives it, fluid_force [P, N, 3] (N), in records of protocol 4
 //   /xdmf/mesh/points    [(nx+1)(ny+1)(nz+1), 3] f64 (m), hexahedra [C, 8] u64 (VTK's corner
 //                        order): the fields' mesh for run.xdmf (coupler/xdmf_writer.hpp)

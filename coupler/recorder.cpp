@@ -36,6 +36,9 @@ Recorder::Recorder(const std::string& out_dir, const scene::Scene& scene, const 
       path_((std::filesystem::path(out_dir) / "run.h5").string()),
       grid_(grid),
       every_(uint64_t(scene.get_int("output.record_every"))),
+      inserted_beads_(scene.has("insertion.count") ? uint64_t(scene.get_int("insertion.count"))
+                                                   : 0),
+      bead_size_(scene.has("particles.diameter") ? scene.get_double("particles.diameter") : 0.0),
       cadence_(RecordCadence::from_scene(scene)),
       compression_(deflate_if(scene.get_string("output.compression") == "all")),
       skip_empty_(scene.get_string("output.compression") != "none"),
@@ -231,11 +234,16 @@ void Recorder::add_fields(const msgs::FluidFields& f, const msgs::ParticleFields
   set("/fields/particles/force_on_particles").append(v3(p.force_on_particles));
   set("/fields/particles/particle_count").append(uint64_t(p.particle_count));
   set("/fields/particles/solid_volume").append(p.solid_volume);
-  if (snap && snap->count > 0) {
-    // Rows are as wide as the first snapshot: particles are removed at outlets, never inserted.
-    // A row of fewer particles holds them first and NaN after; /particles/count says how many.
+  // A scene whose insertion adds beads records its snapshots from the first, empty or not, so that
+  // the rows are sized when the record starts.
+  if (snap && (snap->count > 0 || inserted_beads_ > 0)) {
+    // Rows are as wide as the first snapshot and every bead the insertion adds after it
+    // (particles are removed at outlets, added only by the insertion). A row of fewer particles
+    // holds them first and NaN after; /particles/count says how many.
     if (!particles_recorded_)
-      create_particle_sets(snap->count, snap->diameter.at(0), !snap->fluid_force.empty());
+      create_particle_sets(snap->count + inserted_beads_,
+                           snap->count > 0 ? snap->diameter.at(0) : bead_size_,
+                           !snap->fluid_force.empty());
     if (snap->count > particle_count_)
       throw h5::Error(path_ + ": the particle count grew from " + std::to_string(particle_count_) +
                       " to " + std::to_string(snap->count) + "; the record's rows hold " +

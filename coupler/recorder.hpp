@@ -68,6 +68,8 @@ class Recorder {
   std::string out_dir_, path_;
   Grid grid_;
   uint64_t every_;
+  uint64_t inserted_beads_;  // insertion.count: the beads added while the run goes
+  double bead_size_;         // particles.diameter, the diameter rows' common value
   RecordCadence cadence_;
   // run.xdmf's fields are shown at the recorded steps that are multiples of this: the snapshots'
   // cadence (the record's without snapshots), times the stride that keeps a run to at most

@@ -13,7 +13,7 @@ using nlohmann::json;
 json run_checks(const scene::Scene& s, const json& metrics, const json& references) {
   json out = json::array();
   for (const char* name : {"pressure_drop", "dp_fluidized", "bed_height", "bed_height_uniform",
-                           "terminal_velocity", "drag_coefficient"}) {
+                           "bed_core_porosity", "terminal_velocity", "drag_coefficient"}) {
     const std::string key = std::string("checks.") + name;
     if (!s.has(key)) continue;
     const std::string reference = s.get_string(key);

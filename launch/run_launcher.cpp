@@ -65,11 +65,12 @@ std::string default_out_dir(const std::string& scene_name) {
 // pass", and what the reference is.
 std::string check_line(const json& c) {
   char buf[400];
-  const std::string unit = c.value("unit", std::string());
+  const std::string given = c.value("unit", std::string());
+  const std::string unit = given.empty() ? given : " " + given;  // "0.40, expected" for no unit
   auto num = [](const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
   if (c["error"].is_number())
     std::snprintf(buf, sizeof buf,
-                  "  check %s = %.6g %s, expected %.6g %s (%s): error %+.2f%%, within %.3g%%: %s\n"
+                  "  check %s = %.6g%s, expected %.6g%s (%s): error %+.2f%%, within %.3g%%: %s\n"
                   "        %s\n",
                   c.value("figure", "").c_str(), num(c["computed"]), unit.c_str(),
                   num(c["expected"]), unit.c_str(), c.value("reference", "").c_str(),
@@ -93,6 +94,7 @@ std::string metric_unit(const std::string& name) {
                                                         {"kinetic_energy", " J"},
                                                         {"drag_force", " N"},
                                                         {"bed_porosity", " (fluid fraction)"},
+                                                        {"bed_core_porosity", " (fluid fraction)"},
                                                         {"particle_count", " beads"},
                                                         {"size_segregation", " (height ratio)"},
                                                         {"drag_coefficient", ""},

@@ -111,6 +111,10 @@ density = 2500
 [drag]
 [contacts]
 [output]
+[insertion]
+region_lo = [[0.0, 0.0, 0.0]]
+region_hi = [[0.01, 0.01, 0.01]]
+count = 1
 )",
                                    "all.toml");
   for (const auto& key : coflux::scene::all_keys()) {

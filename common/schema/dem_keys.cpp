@@ -21,6 +21,9 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
            "the virtual-mass effect (dem.effects = [..., \"virtual_mass\"])"},
           {"contacts", false, "particle-particle and particle-wall contact model"},
           {"walls", false, "walls the particles collide with (used by the contact model)"},
+          {"insertion", false,
+           "beads added while the run goes, in boxes, at a rate or all at once "
+           "(dem_node/solver/insertion.hpp)"},
       });
   keys.insert(
       keys.end(),
@@ -65,7 +68,7 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .or_default(R"("y")"),
           Key("particles.init", K::String,
               "how the particles start (dem_node/solver/initial_state.hpp)")
-              .one_of({"list", "lattice", "pour", "file"})
+              .one_of({"list", "lattice", "pour", "file", "none"})
               .or_default(R"("list")"),
           Key("particles.positions", K::Vec3List, "list: initial particle centres").in("m"),
           Key("particles.lattice_lo", K::Vec3, "lattice: lower corner of the box to fill").in("m"),
@@ -106,6 +109,43 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               "initial particle velocities, one per position (at rest if absent)")
               .in("m/s"),
 
+          Key("insertion.region_lo", K::Vec3List,
+              "lower corners of the boxes beads are added in, one per region")
+              .in("m")
+              .mandatory(),
+          Key("insertion.region_hi", K::Vec3List,
+              "upper corners of the boxes, one per region of insertion.region_lo")
+              .in("m")
+              .mandatory(),
+          Key("insertion.count", K::Int,
+              "beads added in all, dealt to the regions by their volumes (0 adds none)")
+              .ge(0)
+              .le(100000000)
+              .mandatory(),
+          Key("insertion.rate", K::Double,
+              "beads added per second from insertion.start on (absent: all at insertion.start)")
+              .gt(0)
+              .in("1/s"),
+          Key("insertion.start", K::Double, "when the first beads are added")
+              .ge(0)
+              .or_default("0.0")
+              .in("s"),
+          Key("insertion.velocity", K::Vec3, "velocity of each added bead")
+              .or_default("[0.0, 0.0, 0.0]")
+              .in("m/s"),
+          Key("insertion.seed", K::Int, "seed of the added beads' positions, sizes and regions")
+              .ge(0)
+              .or_default("1"),
+          Key("insertion.diameters", K::DoubleList,
+              "the sizes added, each one of the scene's (default the scene's sizes and shares)")
+              .in("m"),
+          Key("insertion.fractions", K::DoubleList,
+              "the share of each of insertion.diameters, summing to 1 (default equal numbers)"),
+          Key("insertion.fractions_by", K::String,
+              "what insertion.fractions count: beads (number) or their solid volume (volume)")
+              .one_of({"number", "volume"})
+              .or_default(R"("number")"),
+
           Key("dem.fixed", K::Bool,
               "hold every particle where it starts: the fluid forces are computed and exchanged, "
               "nothing moves (a packed bed held by its support)")
@@ -120,6 +160,13 @@ void add_dem_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& keys
               .ge(1)
               .le(100000)
               .or_default("10"),
+          Key("dem.drag_update", K::String,
+              "when the DEM evaluates the forces that depend on a bead's own velocity (drag, "
+              "lift): once an interval at v(t_k), the force the fluid takes (interval), or every "
+              "substep at the bead's velocity then, with the interval's fluid, the difference's "
+              "reaction reaching the fluid with the next exchange (substep)")
+              .one_of({"interval", "substep"})
+              .or_default(R"("interval")"),
           Key("dem.effects", K::StringList,
               "forces the DEM applies to the particles (names of DEM effects)")
               .or_default(R"(["gravity", "pressure_gradient", "drag"])")

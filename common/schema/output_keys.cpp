@@ -43,20 +43,33 @@ void add_output_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& k
               .or_default("0.05"),
           Key("checks.bed_height", K::String,
               "the reference for metrics.bed_height: \"drag_balance\" (the height of the 1-D "
-              "bed whose drag carries each bead's buoyant weight at the inlet velocity)")
-              .one_of({"drag_balance"}),
+              "bed whose drag carries each bead's buoyant weight at the inlet velocity) or "
+              "\"poured_packing\" (the beads at the porosity of a random packing poured into the "
+              "scene's column, Dixon's correlation)")
+              .one_of({"drag_balance", "poured_packing"}),
           Key("checks.bed_height_tolerance", K::Double,
               "largest relative error of the bed-height check that passes")
               .gt(0)
               .or_default("0.05"),
           Key("checks.bed_height_uniform", K::String,
               "the reference for metrics.bed_height_uniform (the height the bed's solid volume "
-              "would have at its mean porosity): \"drag_balance\", as for checks.bed_height")
-              .one_of({"drag_balance"}),
+              "would have at its mean porosity): \"drag_balance\" or \"poured_packing\", as "
+              "for checks.bed_height")
+              .one_of({"drag_balance", "poured_packing"}),
           Key("checks.bed_height_uniform_tolerance", K::Double,
               "largest relative error of the uniform-bed-height check that passes")
               .gt(0)
               .or_default("0.03"),
+          Key("checks.bed_core_porosity", K::String,
+              "the reference for metrics.bed_core_porosity: \"random_packing\" (equal spheres "
+              "packed at random lie between close packing, porosity 0.36, and loose packing, "
+              "0.445: the middle of the two)")
+              .one_of({"random_packing"}),
+          Key("checks.bed_core_porosity_tolerance", K::Double,
+              "largest relative error of the core-porosity check that passes (by default the "
+              "half-width of the random packings' range)")
+              .gt(0)
+              .or_default("0.106"),
           Key("checks.terminal_velocity", K::String,
               "the reference for metrics.terminal_velocity: \"drag_law\" (one bead settling "
               "alone under the scene's drag law)")

@@ -9,7 +9,8 @@
 namespace coflux::dem {
 
 std::vector<std::string> BedFigures::metric_names() {
-  return {"bed_height", "bed_porosity", "bed_height_uniform", "size_segregation"};
+  return {"bed_height", "bed_porosity", "bed_height_uniform", "bed_core_porosity",
+          "size_segregation"};
 }
 
 BedFigures::BedFigures(const scene::Scene& s) {
@@ -29,6 +30,20 @@ BedFigures::BedFigures(const scene::Scene& s) {
            "size_segregation compares the small beads with the large, and the "
            "bed has one size (give particles.diameters)");
   split_ = 0.5 * (sizes.smallest() + sizes.largest());
+  largest_ = sizes.largest();
+  if (std::count(wanted_.begin(), wanted_.end(), "bed_core_porosity")) {
+    if (!s.has("walls.cylinder_radius"))
+      s.fail("output.metrics",
+             "bed_core_porosity is measured in a column's core, and the scene has no column "
+             "(walls.cylinder_radius)");
+    const auto axis = s.get_doubles("walls.cylinder_axis");
+    core_.cx = axis.at(0), core_.cy = axis.at(1);
+    core_.radius = s.get_double("walls.cylinder_radius") - 2.0 * largest_;
+    if (!(core_.radius > 0.0))
+      s.fail("output.metrics",
+             "bed_core_porosity takes the column's core two diameters inside its wall, and "
+             "this column is narrower than four");
+  }
   plateaus_ = plateaus_from_scene(s);
   const auto intervals =
       size_t(s.get_double("scene.duration") / s.get_double("coupling.interval")) + 2;
@@ -36,6 +51,7 @@ BedFigures::BedFigures(const scene::Scene& s) {
   porosity_.reserve(intervals);
   uniform_.reserve(intervals);
   segregation_.reserve(intervals);
+  core_porosity_.reserve(intervals);
 }
 
 double BedFigures::bed_height(const Particles& p) {
@@ -53,6 +69,17 @@ double BedFigures::bed_porosity(const Particles& p, double height) const {
   double solid = 0.0;
   for (double v : p.volume) solid += v;
   return height > 0.0 ? 1.0 - solid / (area_ * height) : 1.0;
+}
+
+double BedFigures::core_porosity(const Particles& p, double height) const {
+  CylinderSlab core = core_;
+  core.z0 = floor_ + 2.0 * largest_;
+  core.z1 = floor_ + height - 3.0 * largest_;
+  if (core.z1 - core.z0 < largest_) return std::nan("");  // too shallow to have a core
+  double solid = 0.0;
+  for (size_t i = 0; i < p.size(); ++i)
+    solid += sphere_volume_inside(core, p.x[i], p.y[i], p.z[i], 0.5 * p.diameter[i]);
+  return 1.0 - solid / core.volume();
 }
 
 double BedFigures::uniform_height(const Particles& p) const {
@@ -80,6 +107,7 @@ void BedFigures::save_state(StateBlock& s) const {
   height_.save_state(s, "figures.bed_height.");
   porosity_.save_state(s, "figures.bed_porosity.");
   uniform_.save_state(s, "figures.bed_height_uniform.");
+  if (wants_core()) core_porosity_.save_state(s, "figures.bed_core_porosity.");
   if (split_ > 0.0 && std::count(wanted_.begin(), wanted_.end(), "size_segregation"))
     segregation_.save_state(s, "figures.size_segregation.");
 }
@@ -91,7 +119,8 @@ bool BedFigures::load_state(const StateBlock& s) {
   const bool u = uniform_.load_state(s, "figures.bed_height_uniform.");
   const bool g = !std::count(wanted_.begin(), wanted_.end(), "size_segregation") ||
                  segregation_.load_state(s, "figures.size_segregation.");
-  return h && e && u && g;
+  const bool c = !wants_core() || core_porosity_.load_state(s, "figures.bed_core_porosity.");
+  return h && e && u && g && c;
 }
 
 void BedFigures::sample(double time, const Particles& p) {
@@ -100,6 +129,7 @@ void BedFigures::sample(double time, const Particles& p) {
   height_.add(time, h);
   porosity_.add(time, bed_porosity(p, h));
   uniform_.add(time, uniform_height(p));
+  if (wants_core()) core_porosity_.add(time, core_porosity(p, h));
   if (std::count(wanted_.begin(), wanted_.end(), "size_segregation"))
     segregation_.add(time, size_segregation(p, floor_, split_));
 }
@@ -112,16 +142,19 @@ void BedFigures::report(nlohmann::json& m) const {
     if (wanted("bed_height")) m["bed_height"] = height_.over(p.begin, p.end).mean;
     if (wanted("bed_porosity")) m["bed_porosity"] = porosity_.over(p.begin, p.end).mean;
     if (wanted("bed_height_uniform")) m["bed_height_uniform"] = uniform_.over(p.begin, p.end).mean;
+    if (wanted("bed_core_porosity"))
+      m["bed_core_porosity"] = core_porosity_.over(p.begin, p.end).mean;
     if (wanted("size_segregation")) m["size_segregation"] = segregation_.over(p.begin, p.end).mean;
     return;
   }
-  for (const char* name :
-       {"bed_height", "bed_porosity", "bed_height_uniform", "size_segregation"}) {
+  for (const char* name : {"bed_height", "bed_porosity", "bed_height_uniform", "bed_core_porosity",
+                           "size_segregation"}) {
     if (!wanted(name)) continue;
     const std::string n(name);
     const FigureHistory& h = n == "bed_height"           ? height_
                              : n == "bed_porosity"       ? porosity_
                              : n == "bed_height_uniform" ? uniform_
+                             : n == "bed_core_porosity"  ? core_porosity_
                                                          : segregation_;
     nlohmann::json table = nlohmann::json::array();
     for (const Plateau& p : plateaus_) {

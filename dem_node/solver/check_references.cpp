@@ -14,6 +14,11 @@ namespace {
 
 using nlohmann::json;
 
+// The porosities that bound random packings of equal spheres (docs/validation.md, "A poured
+// bed"): random close packing (solid fraction 0.64) and the loosest packing that holds under
+// gravity (0.555).
+constexpr double kRandomClosePacking = 0.36, kRandomLoosePacking = 0.445;
+
 // The bed's cross-section: the column's where there is one, else the domain's.
 double bed_area(const scene::Scene& s) {
   if (s.has("walls.cylinder_radius")) {
@@ -44,7 +49,7 @@ json check_references(const scene::Scene& s, const BedCount& bed, const json& me
   json out = json::object();
   const bool height = s.has("checks.bed_height") || s.has("checks.bed_height_uniform");
   const bool any = s.has("checks.pressure_drop") || s.has("checks.dp_fluidized") || height ||
-                   s.has("checks.terminal_velocity");
+                   s.has("checks.terminal_velocity") || s.has("checks.bed_core_porosity");
   if (!any) return out;
   const auto law = DragLawRegistry::instance().make(s.get_string("drag.law"), s);
   const BeadInFluid b = bead_in_fluid(s);
@@ -77,7 +82,25 @@ json check_references(const scene::Scene& s, const BedCount& bed, const json& me
       out["ergun"] = value(std::nullopt, "Pa",
                            "needs metrics bed_porosity and bed_height and an inlet velocity");
   }
-  if (height) {
+  auto asks = [&](const char* reference) {
+    for (const char* k : {"checks.bed_height", "checks.bed_height_uniform"})
+      if (s.has(k) && s.get_string(k) == reference) return true;
+    return false;
+  };
+  if (asks("poured_packing")) {
+    if (s.has("walls.cylinder_radius")) {
+      const double column = 2.0 * s.get_double("walls.cylinder_radius");
+      const double eps = poured_packing_porosity(d, column);
+      out["poured_packing"] =
+          value(solid / (area * (1.0 - eps)), "m",
+                std::to_string(bed.particles) + " beads poured into a column of D/d = " +
+                    std::to_string(column / d) + ": Dixon's porosity " + std::to_string(eps));
+    } else {
+      out["poured_packing"] =
+          value(std::nullopt, "m", "needs a column (walls.cylinder_radius), which the law is of");
+    }
+  }
+  if (asks("drag_balance")) {
     std::optional<double> u = inlet_velocity(s);
     reported_figure(metrics, "bed_height", &u);
     const auto eps = u ? homogeneous_bed_porosity(*law, b, *u) : std::nullopt;
@@ -89,6 +112,11 @@ json check_references(const scene::Scene& s, const BedCount& bed, const json& me
                     u ? "no uniform bed at this velocity (packed below, carried out above)"
                       : "no inlet velocity");
   }
+  if (s.has("checks.bed_core_porosity"))
+    out["random_packing"] =
+        value(0.5 * (kRandomClosePacking + kRandomLoosePacking), "",
+              "equal spheres packed at random: porosity " + std::to_string(kRandomClosePacking) +
+                  " (close) to " + std::to_string(kRandomLoosePacking) + " (loose), the middle");
   if (s.has("checks.terminal_velocity"))
     out["drag_law"] = value(terminal_velocity(*law, b), "m/s",
                             "one bead settling alone under " + std::string(law->name()));

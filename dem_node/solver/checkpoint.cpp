@@ -125,10 +125,16 @@ void DemSolver::save_state(StateBlock& s) const {
   s.put_real("solver.time", t_);
   s.put_count("solver.removed", removed_);
   s.put_real("solver.removed_volume", removed_volume_);
+  if (insertion_) insertion_->save_state(s);
   if (!vm_rx_.empty()) {
     s.put("solver.vm_reaction_x", vm_rx_);
     s.put("solver.vm_reaction_y", vm_ry_);
     s.put("solver.vm_reaction_z", vm_rz_);
+  }
+  if (!drag_rx_.empty()) {
+    s.put("solver.drag_reaction_x", drag_rx_);
+    s.put("solver.drag_reaction_y", drag_ry_);
+    s.put("solver.drag_reaction_z", drag_rz_);
   }
   s.put("solver.counters",
         std::vector<uint64_t>{intervals_, substeps_done_, porosity_clamps_, porosity_clamps_last_});
@@ -139,13 +145,15 @@ void DemSolver::save_state(StateBlock& s) const {
 }
 
 void DemSolver::load_state(const StateBlock& s) {
-  // The scene's particles less those removed at the outlets before the checkpoint; get_into
-  // refuses a checkpoint of another count.
+  // The scene's particles and those the insertion added, less those removed at the outlets
+  // before the checkpoint; get_into refuses a checkpoint of another count.
   removed_ = s.counts_of("solver.removed").at(0);
   removed_volume_ = s.real("solver.removed_volume");
-  if (removed_ > initial_count_)
+  if (insertion_) insertion_->load_state(s);
+  const uint64_t added = insertion_ ? insertion_->inserted() : 0;
+  if (removed_ > initial_count_ + added)
     throw StateError("checkpoint: more particles removed than the scene has");
-  p_.resize(initial_count_ - removed_);
+  p_.resize(initial_count_ + added - removed_);
   for (const auto& [name, v] : particle_arrays(p_))
     s.get_into(std::string("particles.") + name, *v);
   const auto& ids = s.counts_of("particles.id");
@@ -156,6 +164,12 @@ void DemSolver::load_state(const StateBlock& s) {
     s.get_into("solver.vm_reaction_x", vm_rx_);
     s.get_into("solver.vm_reaction_y", vm_ry_);
     s.get_into("solver.vm_reaction_z", vm_rz_);
+  }
+  if (!drag_rx_.empty()) {
+    for (auto* v : {&drag_rx_, &drag_ry_, &drag_rz_}) v->assign(p_.size(), 0.0);
+    s.get_into("solver.drag_reaction_x", drag_rx_);
+    s.get_into("solver.drag_reaction_y", drag_ry_);
+    s.get_into("solver.drag_reaction_z", drag_rz_);
   }
   size_particle_arrays();
   t_ = s.real("solver.time");

@@ -109,9 +109,16 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid, Integrator integra
     outlet_face_[size_t(f)] = own && s.has(key) && s.get_string(key) == "outlet" &&
                               std::find(planes.begin(), planes.end(), face) == planes.end();
   }
+  substep_drag_ = own && s.get_string("dem.drag_update") == "substep";
+  if (substep_drag_)
+    for (Effect* e : fluid_force_effects_)
+      if (e->reads_particle_velocity()) slip_effects_.push_back(e);
   initial_count_ = p_.size();
+  if (own) insertion_ = Insertion::from_scene(s, grid_);
   if (!added_mass_effects_.empty())
     for (auto* v : {&vm_rx_, &vm_ry_, &vm_rz_}) v->assign(p_.size(), 0.0);
+  if (substep_drag_)
+    for (auto* v : {&drag_rx_, &drag_ry_, &drag_rz_}) v->assign(p_.size(), 0.0);
   size_particle_arrays();
   const size_t c = grid_.cells();
   sums_.porosity.assign(c, 1.0);
@@ -135,6 +142,13 @@ void DemSolver::size_particle_arrays() {
   if (!added_mass_effects_.empty()) {
     added_mass_.assign(n, 0.0);
     for (Effect* e : added_mass_effects_) e->add_added_mass(p_, added_mass_);
+  }
+  if (substep_drag_) {
+    slip_start_.assign(n);
+    slip_now_.assign(n);
+    interval_force_.assign(n);
+    slip_coefficient_.assign(n, 0.0);
+    for (auto* v : {&extra_x_, &extra_y_, &extra_z_}) v->assign(n, 0.0);
   }
 }
 
@@ -160,8 +174,19 @@ void DemSolver::remove_at_outlets() {
   if (kept == n) return;
   p_.remove(new_index_);
   for (const auto& e : effects_) e->renumber(new_index_);
-  for (auto* v : {&vm_rx_, &vm_ry_, &vm_rz_})
+  for (auto* v : {&vm_rx_, &vm_ry_, &vm_rz_, &drag_rx_, &drag_ry_, &drag_rz_})
     if (!v->empty()) compact(*v, new_index_);
+  size_particle_arrays();
+}
+
+void DemSolver::insert_due() {
+  if (!insertion_) return;
+  const size_t first = p_.size();
+  const uint32_t first_id = uint32_t(initial_count_ + insertion_->inserted());
+  if (insertion_->insert(p_, t_, intervals_, first_id) == 0) return;
+  for (const auto& e : effects_) e->append(first);
+  for (auto* v : {&vm_rx_, &vm_ry_, &vm_rz_, &drag_rx_, &drag_ry_, &drag_rz_})
+    if (!v->empty()) v->resize(p_.size(), 0.0);
   size_particle_arrays();
 }
 
@@ -211,6 +236,20 @@ Eigen::Vector3d DemSolver::kick(double h) {
   return h * Eigen::Vector3d(ix, iy, iz);
 }
 
+void DemSolver::update_slip_forces(double h) {
+  slip_now_.zero();
+  for (Effect* e : slip_effects_) e->add_fluid_force(p_, at_, slip_now_, slip_coefficient_);
+  const size_t n = p_.size();
+  for (size_t i = 0; i < n; ++i) {
+    const double dx = slip_now_.fx[i] - slip_start_.fx[i], dy = slip_now_.fy[i] - slip_start_.fy[i],
+                 dz = slip_now_.fz[i] - slip_start_.fz[i];
+    fluid_force_.fx[i] = interval_force_.fx[i] + dx;
+    fluid_force_.fy[i] = interval_force_.fy[i] + dy;
+    fluid_force_.fz[i] = interval_force_.fz[i] + dz;
+    extra_x_[i] += h * dx, extra_y_[i] += h * dy, extra_z_[i] += h * dz;
+  }
+}
+
 Eigen::Vector3d DemSolver::held_impulse(double h) const {
   double ix = 0, iy = 0, iz = 0;
   for (size_t i = 0; i < p_.size(); ++i)
@@ -257,8 +296,15 @@ Eigen::Vector3d DemSolver::advance(double dt) {
   // scheme is second order and time-reversible for conservative forces (an elastic collision gives
   // its energy back) with one force evaluation per substep. The fluid force is frozen over the
   // interval (Scheme 3); body and contact forces are evaluated every substep.
+  const bool slip_substeps = substep_drag_ && !fixed_ && !slip_effects_.empty();
+  if (slip_substeps) {
+    interval_force_.fx = fluid_force_.fx, interval_force_.fy = fluid_force_.fy;
+    interval_force_.fz = fluid_force_.fz;
+    for (auto* v : {&extra_x_, &extra_y_, &extra_z_}) std::fill(v->begin(), v->end(), 0.0);
+  }
   for (int s = 0; s < substeps_ && !fixed_; ++s) {
     substep_forces(h);
+    if (slip_substeps && s > 0) update_slip_forces(h);
     impulse += kick(h);
     for (Effect* e : impulse_effects_) e->apply_impulses(p_, h);
     plane_.project(p_);
@@ -268,11 +314,24 @@ Eigen::Vector3d DemSolver::advance(double dt) {
   t_ += dt;
   ++intervals_;
   bed_.sample(t_, p_);
+  deferred_.setZero();
+  if (slip_substeps) {
+    // What the beads took beyond the exchanged force: theirs now, the fluid's with the next
+    // exchange. fluid_forces() then gives the interval's mean force on each bead.
+    for (size_t i = 0; i < p_.size(); ++i) {
+      deferred_ += Eigen::Vector3d(extra_x_[i], extra_y_[i], extra_z_[i]);
+      drag_rx_[i] = -extra_x_[i] / dt;
+      drag_ry_[i] = -extra_y_[i] / dt;
+      drag_rz_[i] = -extra_z_[i] / dt;
+      fluid_force_.fx[i] = interval_force_.fx[i] + extra_x_[i] / dt;
+      fluid_force_.fy[i] = interval_force_.fy[i] + extra_y_[i] / dt;
+      fluid_force_.fz[i] = interval_force_.fz[i] + extra_z_[i] / dt;
+    }
+  }
   coupled_ = false;   // the next refresh_fluid_forces() needs a couple() first
   prepared_ = false;  // the particles moved
   // The added inertia's share of the fluid force, -m_a dv: on the particles now, on the fluid
   // with the next exchange.
-  deferred_.setZero();
   for (size_t i = 0; i < added_mass_.size(); ++i) {
     const Eigen::Vector3d dp =
         added_mass_[i] *
@@ -369,6 +428,7 @@ nlohmann::json DemSolver::report() const {
                                 : nscd_   ? nscd_->touching()
                                           : 0},
                    {"wall_contacts", contacts_ ? contacts["wall_contacts"].get<uint64_t>() : 0}};
+  if (insertion_) r["counters"]["insertion"] = insertion_->report();
   r["counters"]["built"] = {{"effect", EffectRegistry::instance().built()},
                             {"drag_law", DragLawRegistry::instance().built()},
                             {"contact_model", ContactModelRegistry::instance().built()},

@@ -21,6 +21,7 @@
 #include "dem_node/solver/bed_figures.hpp"
 #include "dem_node/solver/coupling_weights.hpp"
 #include "dem_node/solver/effect.hpp"
+#include "dem_node/solver/insertion.hpp"
 #include "dem_node/solver/particles.hpp"
 #include "dem_node/solver/periodic_box.hpp"
 #include "dem_node/solver/plane_of_motion.hpp"
@@ -127,6 +128,8 @@ class DemSolver {
   // Solid volume per cell from the last couple(), before the porosity clamp, m^3.
   const std::vector<double>& cell_solid_volume() const { return cell_solid_; }
   const CouplingWeights& weights() const { return weights_; }
+  // The scene's insertion (dem_node/solver/insertion.hpp), or nullptr when it adds no bead.
+  const Insertion* insertion() const { return insertion_ ? &*insertion_ : nullptr; }
   // Particles removed at the outlets so far, and their volume (m^3).
   uint64_t removed_at_outlets() const { return removed_; }
   double removed_volume() const { return removed_volume_; }
@@ -161,6 +164,8 @@ class DemSolver {
   // Removes the particles whose centre has crossed an outlet face (an open boundary of the fluid
   // with no DEM wall), counting them and their volume, and renumbers what the effects keep.
   void remove_at_outlets();
+  // Adds the beads the insertion has due by now, and tells the effects.
+  void insert_due();
   // Sizes the per-particle force and fluid arrays to the particles.
   void size_particle_arrays();
 
@@ -211,6 +216,7 @@ class DemSolver {
   // Faces (2 axis + side) through which particles leave: fluid outlets without a DEM wall.
   std::array<bool, 6> outlet_face_{};
   size_t initial_count_ = 0;
+  std::optional<Insertion> insertion_;
   uint64_t removed_ = 0;         // particles removed at the outlets so far
   double removed_volume_ = 0.0;  // their volume, m^3
   std::vector<uint32_t> new_index_;
@@ -219,6 +225,18 @@ class DemSolver {
   // the next exchange (the fluid advances alongside, so it can only take it one interval late).
   std::vector<Effect*> added_mass_effects_;
   std::vector<double> added_mass_, vx0_, vy0_, vz0_, vm_rx_, vm_ry_, vm_rz_;
+  // dem.drag_update = "substep": the velocity-dependent fluid forces (Effect::
+  // reads_particle_velocity) evaluated again at each substep with the interval's fluid. Their
+  // part at the interval's start (slip_start_), the whole exchanged force (interval_force_), the
+  // substep's evaluation (slip_now_), and the impulse each bead took beyond the exchanged force
+  // (extra_*), whose reaction -extra / dt goes to the fluid with the next exchange (drag_r*_).
+  bool substep_drag_ = false;
+  std::vector<Effect*> slip_effects_;
+  Forces slip_start_, slip_now_, interval_force_;
+  std::vector<double> slip_coefficient_, extra_x_, extra_y_, extra_z_, drag_rx_, drag_ry_, drag_rz_;
+  // The slip-dependent forces at the current velocities, the difference from the interval's
+  // start put into fluid_force_ and summed into extra_* (times h).
+  void update_slip_forces(double h);
   Eigen::Vector3d deferred_ = Eigen::Vector3d::Zero();
   double t_ = 0.0;
   uint64_t intervals_ = 0, substeps_done_ = 0;

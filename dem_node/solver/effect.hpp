@@ -49,6 +49,9 @@ class Effect {
   virtual const char* name() const = 0;
   virtual unsigned hooks() const = 0;
   virtual unsigned needs() const { return 0; }
+  // kFluidForce: whether the force depends on the particle's own velocity (a drag, a lift on the
+  // slip): with dem.drag_update = "substep" such forces are evaluated again every substep.
+  virtual bool reads_particle_velocity() const { return false; }
 
   // kFluidForce: add this effect's force on each particle to f and, for forces linear in the
   // slip, the particle's drag coefficient (N s/m) to drag_coefficient (the implicit beta).
@@ -69,6 +72,9 @@ class Effect {
   // Particles were removed (dem_node/solver/particles.hpp, kGone): whatever the effect keeps per
   // particle or per pair moves to the new numbers.
   virtual void renumber(const std::vector<uint32_t>& /*new_index*/) {}
+  // Particles were added at the end of the arrays (dem_node/solver/insertion.hpp), from index
+  // `first` on: whatever the effect keeps per particle grows to them.
+  virtual void append(size_t /*first*/) {}
 
   const EffectCounters& counters() const { return counters_; }
 

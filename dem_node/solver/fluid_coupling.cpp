@@ -65,6 +65,7 @@ void DemSolver::interpolate_fluid_range(const FluidView& f, size_t begin, size_t
 void DemSolver::prepare_coupling() {
   if (prepared_) return;
   remove_at_outlets();
+  insert_due();
   const size_t n = p_.size(), nc = grid_.cells();
   const double vcell = grid_.cell_volume();
   porosity_model_->weights(p_, grid_, weights_);
@@ -178,8 +179,19 @@ void DemSolver::fluid_forces_and_sums() {
   const size_t n = p_.size(), nc = grid_.cells();
   fluid_force_.zero();
   std::fill(drag_coefficient_.begin(), drag_coefficient_.end(), 0.0);
-  for (Effect* e : fluid_force_effects_)
-    e->add_fluid_force(p_, at_, fluid_force_, drag_coefficient_);
+  if (substep_drag_) {
+    // The slip-dependent part first and apart, so each substep can replace it (advance()).
+    slip_start_.zero();
+    for (Effect* e : slip_effects_) e->add_fluid_force(p_, at_, slip_start_, drag_coefficient_);
+    fluid_force_.fx = slip_start_.fx, fluid_force_.fy = slip_start_.fy;
+    fluid_force_.fz = slip_start_.fz;
+    for (Effect* e : fluid_force_effects_)
+      if (!e->reads_particle_velocity())
+        e->add_fluid_force(p_, at_, fluid_force_, drag_coefficient_);
+  } else {
+    for (Effect* e : fluid_force_effects_)
+      e->add_fluid_force(p_, at_, fluid_force_, drag_coefficient_);
+  }
 
   // Scheme 3: the force on the fluid is minus the sum of the particle forces, with the same
   // weights (and the virtual mass's lagged reaction). With semi_implicit the drag c_i (u_i - v_i)
@@ -206,16 +218,19 @@ void DemSolver::fluid_forces_and_sums() {
         fy -= ci * (at_.uy[i] - p_.vy[i]);
         fz -= ci * (at_.uz[i] - p_.vz[i]);
       }
-      const double rx = vm_rx_.empty() ? 0.0 : vm_rx_[i];
-      const double ry = vm_rx_.empty() ? 0.0 : vm_ry_[i];
-      const double rz = vm_rx_.empty() ? 0.0 : vm_rz_[i];
+      // The reactions the last interval left for this one: the added mass's, the substeps'
+      // drag's.
+      const double rx = (vm_rx_.empty() ? 0.0 : vm_rx_[i]) + (drag_rx_.empty() ? 0.0 : drag_rx_[i]);
+      const double ry = (vm_rx_.empty() ? 0.0 : vm_ry_[i]) + (drag_rx_.empty() ? 0.0 : drag_ry_[i]);
+      const double rz = (vm_rx_.empty() ? 0.0 : vm_rz_[i]) + (drag_rx_.empty() ? 0.0 : drag_rz_[i]);
+      const bool reacts = !vm_rx_.empty() || !drag_rx_.empty();
       for (uint32_t e = weights_.offset[i]; e < weights_.offset[i + 1]; ++e) {
         const size_t c = weights_.cell[e];
         const double w = weights_.weight[e];
         f[3 * c] -= w * fx;
         f[3 * c + 1] -= w * fy;
         f[3 * c + 2] -= w * fz;
-        if (!vm_rx_.empty()) {
+        if (reacts) {
           f[3 * c] += w * rx;
           f[3 * c + 1] += w * ry;
           f[3 * c + 2] += w * rz;

@@ -15,33 +15,12 @@
 #include "common/bead_sizes.hpp"
 #include "common/scene.hpp"
 #include "dem_node/solver/bed_file.hpp"
+#include "dem_node/solver/column_bound.hpp"
 #include "dem_node/solver/plane_of_motion.hpp"
 
 namespace coflux::dem {
 
 namespace {
-
-// The column's wall (walls.cylinder_axis, walls.cylinder_radius) as a bound on the centres of
-// beads of radius r: a centre farther than r_max from the axis puts its bead through the wall.
-struct ColumnBound {
-  bool active = false;  // the scene has a column
-  double cx = 0, cy = 0, r_max = 0;
-
-  static ColumnBound from_scene(const scene::Scene& s, double r) {
-    ColumnBound c;
-    c.active = s.has("walls.cylinder_radius");
-    if (c.active) {
-      const auto axis = s.get_doubles("walls.cylinder_axis");
-      c.cx = axis.at(0);
-      c.cy = axis.at(1);
-      c.r_max = s.get_double("walls.cylinder_radius") - r;
-    }
-    return c;
-  }
-  bool outside(const Eigen::Vector3d& x) const {
-    return active && std::hypot(x.x() - cx, x.y() - cy) > r_max;
-  }
-};
 
 std::string shortest(double v) {  // the shortest text that reads back as v
   char b[32];
@@ -292,6 +271,12 @@ InitialState from_pour(const scene::Scene& s, const Grid& g) {
 
 InitialState initial_state(const scene::Scene& s, const Grid& g) {
   const std::string how = s.get_string("particles.init");
+  if (how == "none") {
+    if (!s.has("insertion.count") || s.get_int("insertion.count") == 0)
+      s.fail("particles.init",
+             "\"none\" starts without beads, so it needs an [insertion] that adds some");
+    return {};
+  }
   InitialState st = how == "list"      ? from_list(s)
                     : how == "lattice" ? from_lattice(s, g)
                     : how == "pour"    ? from_pour(s, g)

@@ -14,6 +14,8 @@
 //             name ending in .h5, a bed saved by a run (particles.save_file,
 //             dem_node/solver/bed_file.hpp) with each particle's diameter. A diameter must lie
 //             within the scene's sizes (particles.diameter, or particles.diameters).
+//   "none"    no bead at the start: the scene's [insertion] adds them while the run goes
+//             (dem_node/solver/insertion.hpp).
 // With particles.diameters, the beads that have no diameter of their own are dealt the scene's
 // sizes in its shares (common/bead_sizes.hpp); a pour keeps each pair apart by its own radii.
 #include <Eigen/Core>

@@ -3,15 +3,20 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "common/bead_sizes.hpp"
+#include "common/exchanged_fields.hpp"
+#include "common/initial_bed_porosity.hpp"
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "dem_node/solver/bed_figures.hpp"
 #include "dem_node/solver/contact_model.hpp"
 #include "dem_node/solver/contacts.hpp"
+#include "dem_node/solver/drag_balance.hpp"
 #include "dem_node/solver/drag_law.hpp"
 #include "dem_node/solver/effect.hpp"
+#include "dem_node/solver/insertion.hpp"
 #include "dem_node/solver/nscd.hpp"
 #include "dem_node/solver/periodic_box.hpp"
 #include "dem_node/solver/porosity_model.hpp"
@@ -103,8 +108,8 @@ static void check_discs(const scene::Scene& s) {
 // mixture, whose sizes each balance at a porosity of their own (docs/polydisperse.md).
 static void check_sizes(const scene::Scene& s) {
   if (!BeadSizes::from_scene(s).several()) return;
-  for (const char* key :
-       {"checks.bed_height", "checks.bed_height_uniform", "checks.terminal_velocity"})
+  for (const char* key : {"checks.bed_height", "checks.bed_height_uniform",
+                          "checks.bed_core_porosity", "checks.terminal_velocity"})
     if (s.has(key))
       s.fail(key,
              "has no reference for a bed of several sizes (particles.diameters): each size "
@@ -112,11 +117,70 @@ static void check_sizes(const scene::Scene& s) {
              "\"buoyant_weight\" or \"ergun\" (at the Sauter mean diameter) instead");
 }
 
+// The DEM holds each bead's fluid force at its value of the interval's start, v(t_k), through
+// every substep: over the interval dt a slip w = u_f - v near a steady one relaxes as
+//   (m + m_a) (w^{k+1} - w^k) / dt = -F'(w) w^k   =>   w^{k+1} = (1 - dt / tau) w^k,
+// tau = (m + m_a) / F'(w), F(w) = c(w) w the drag law's force: the slip overshoots once dt > tau
+// and grows, alternating, once dt > 2 tau. F' is taken where a bead settles, at two slips: alone at
+// its terminal velocity (where F' exceeds c by the law's growth with Re), and at zero slip in the
+// bed's initial porosity (common/initial_bed_porosity.hpp, at least 0.36), where c is largest for a
+// packed bed; the
+// smaller tau of the two, for the smallest bead (tau goes as d^2). m_a is the added mass when
+// virtual_mass is on (the DEM takes it implicitly). The paper's 2 mm beads have tau of 0.03 s
+// alone and 0.05 s in a packed bed; beads of some tens of microns, below a millisecond.
+static void check_drag_relaxation(const scene::Scene& s) {
+  if (s.get_bool("dem.fixed") || !s.has("fluid.density")) return;
+  const auto effects = s.get_strings("dem.effects");
+  if (std::find(effects.begin(), effects.end(), "drag") == effects.end()) return;
+  const auto law = DragLawRegistry::instance().make(s.get_string("drag.law"), s);
+  BeadInFluid bead = bead_in_fluid(s);
+  bead.diameter = BeadSizes::from_scene(s).smallest();
+  const double d = bead.diameter, rho_f = bead.fluid_density, mu = bead.viscosity;
+  const double vp = std::numbers::pi * d * d * d / 6.0;
+  double mass = bead.particle_density * vp;
+  if (std::find(effects.begin(), effects.end(), "virtual_mass") != effects.end())
+    mass += s.get_double("virtual_mass.coefficient") * rho_f * vp;
+  auto slope = [&](double w, double eps) {  // dF/dw
+    if (w <= 0.0) return law->coefficient({d, 0.0, eps, rho_f, mu});
+    auto force = [&](double x) { return law->coefficient({d, x, eps, rho_f, mu}) * x; };
+    return (force(1.001 * w) - force(0.999 * w)) / (0.002 * w);
+  };
+  // No bed is denser than the densest random packings (0.36, an fcc lattice at 1.05 d): a list's
+  // fullest cell may count beads that reach into its neighbours.
+  const double eps = std::max(initial_bed_porosity(s), 0.36);
+  double tau = mass / slope(0.0, eps);
+  std::string where = "at zero slip in porosity " + fmt_jump(eps);
+  if (const auto vt = bead.gravity > 0.0 ? terminal_velocity(*law, bead) : std::nullopt) {
+    const double alone = mass / slope(*vt, 1.0);
+    if (alone < tau) tau = alone, where = "settling alone at " + fmt_jump(*vt) + " m/s";
+  }
+  const double dt = s.get_double("coupling.interval");
+  if (!(tau > 0.0) || dt < 2.0 * tau) return;
+  char msg[700];
+  std::snprintf(msg, sizeof msg,
+                "%.3g s is %.3g times the particles' drag relaxation limit dt < 2 tau = %.3g s "
+                "(tau = (m + m_a) / F' for a %.3g m bead %s under %s): the DEM holds each bead's "
+                "drag at its velocity of the interval's start, and over a longer interval the "
+                "slip would overshoot and grow; use an interval below %.3g s (and dem.substeps "
+                "to keep the DEM step)",
+                dt, dt / (2.0 * tau), 2.0 * tau, d, where.c_str(), law->name(), 2.0 * tau);
+  s.fail("coupling.interval", msg);
+}
+
 void check_scene_names(const scene::Scene& s) {
   if (!s.has("particles.diameter")) return;  // no particles: no DEM
   check_sizes(s);
   check_periodic(s);
   check_discs(s);
+  if (s.get_string("dem.drag_update") == "substep" && exchanged_fields(s).implicit_drag)
+    s.fail("dem.drag_update",
+           "\"substep\" moves the drag's reaction to the next exchange, and semi_implicit hands "
+           "the fluid the drag as beta to take at its new velocity: use one or the other");
+  if (s.has("insertion.count") && s.get_int("insertion.count") > 0) {
+    if (s.get_bool("dem.fixed"))
+      s.fail("insertion.count", "a held bed (dem.fixed) takes no beads while it runs");
+    Insertion::from_scene(s, grid_from_scene(s));  // its regions and sizes, named when wrong
+  }
   const auto listed = s.get_strings("dem.effects");
   if (std::find(listed.begin(), listed.end(), "viscous_damping") != listed.end()) {
     const double ch = s.get_double("viscous_damping.rate") * s.get_double("coupling.interval") /
@@ -140,6 +204,7 @@ void check_scene_names(const scene::Scene& s) {
     s.fail("dem.porosity_model", "unknown porosity model '" + s.get_string("dem.porosity_model") +
                                      "' (known: " + porosity.names_joined() + ")");
   check_porosity_feedback(s);
+  check_drag_relaxation(s);  // after the drag law's name is known good
   const auto& models = ContactModelRegistry::instance();
   const std::string model = s.get_string("contacts.model");
   // nscd is not a force law but an impulse solver of its own (nscd.hpp), hence not in the registry.

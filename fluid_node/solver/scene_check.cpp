@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "common/bead_sizes.hpp"
+#include "common/initial_bed_porosity.hpp"
 #include "common/scene.hpp"
 #include "common/scene_grid.hpp"
 #include "fluid_node/solver/fluid_model.hpp"
@@ -25,8 +26,8 @@ namespace {
 //   rho_f eps (u^{k+1} - u^k) / dt = -beta u^k   =>   u^{k+1} = (1 - dt beta / (rho_f eps)) u^k,
 // which grows (and alternates in sign) once dt beta / (rho_f eps) > 2: the limit is
 //   dt < 2 rho_f eps / beta.
-// beta is estimated before any particle moves, from the initial bed: eps from the lattice pitch
-// (1 - pi d^3 / (6 s^3)) or, for a list of centres, from the fullest cell, and beta from Ergun's
+// beta is estimated before any particle moves, from the initial bed
+// (common/initial_bed_porosity.hpp: the lattice pitch, or a list's fullest cell), and from Ergun's
 // viscous term 150 mu (1 - eps)^2 / (eps d^2), the zero-slip limit to which the registered laws
 // reduce within some tens of per cent; any slip only raises beta, so a scene refused here is
 // unstable, and one accepted close to the limit may still be. semi_implicit takes beta on the
@@ -37,30 +38,10 @@ void check_explicit_drag_interval(const scene::Scene& s) {
   if (!s.has("particles.diameter")) return;
   const auto effects = s.get_strings("fluid.effects");
   if (std::find(effects.begin(), effects.end(), "particle_coupling") == effects.end()) return;
-  // Several sizes: the lattice's sites hold beads of the mean volume, and beta is Ergun's at the
-  // Sauter mean diameter, the one his law takes for a mixture (docs/polydisperse.md); the pitch
-  // stays particles.diameter's, the largest.
-  const BeadSizes sizes = BeadSizes::from_scene(s);
-  const double d = sizes.sauter_mean(), vp = sizes.mean_volume();
-  const double d_pitch = s.get_double("particles.diameter");
-  double eps = 1.0;
-  const std::string init = s.get_string("particles.init");
-  if (init == "lattice") {
-    const double pitch = s.has("particles.lattice_spacing")
-                             ? s.get_double("particles.lattice_spacing")
-                             : 1.05 * d_pitch;
-    // A cubic lattice holds one bead per pitch^3, an fcc one four per (sqrt(2) pitch)^3.
-    const double per_bead = s.get_string("particles.lattice_kind") == "fcc"
-                                ? std::pow(std::numbers::sqrt2 * pitch, 3) / 4.0
-                                : pitch * pitch * pitch;
-    eps = 1.0 - vp / per_bead;
-  } else if (init == "list" && s.has("particles.positions")) {
-    const Grid g = grid_from_scene(s);
-    std::vector<double> solid(g.cells(), 0.0);
-    for (const auto& x : s.get_vec3_list("particles.positions"))
-      if (g.contains(x)) solid[g.cell_of(x)] += vp / g.cell_volume();
-    eps = 1.0 - *std::max_element(solid.begin(), solid.end());
-  }
+  // Several sizes: beta is Ergun's at the Sauter mean diameter, the one his law takes for a
+  // mixture (docs/polydisperse.md).
+  const double d = BeadSizes::from_scene(s).sauter_mean();
+  double eps = initial_bed_porosity(s);
   eps = std::max(eps, s.get_double("dem.min_porosity"));
   if (eps >= 1.0) return;
   const double mu = s.get_double("fluid.viscosity"), rho = s.get_double("fluid.density");

@@ -63,6 +63,15 @@ void check_liggghts_scene(const scene::Scene& s) {
     s.fail("particles.diameters",
            "the LIGGGHTS side takes beads of one size (particles.diameter); run several sizes "
            "with dem.engine = \"coflux\"");
+  if (s.get_string("dem.drag_update") != "interval")
+    s.fail("dem.drag_update",
+           "the LIGGGHTS side takes each interval's fluid forces as they were exchanged "
+           "(\"interval\"); evaluate the drag every substep with dem.engine = \"coflux\"");
+  if (s.has("insertion.count") && s.get_int("insertion.count") > 0)
+    s.fail("insertion.count",
+           "the LIGGGHTS side adds no beads while it runs (its own fix insert/rate/region is not "
+           "driven from the scene); insert with dem.engine = \"coflux\", or set "
+           "insertion.count = 0 and give the beads at the start");
   if (exchanged_fields(s).implicit_drag)
     s.fail("coupling.scheme",
            "the LIGGGHTS side couples explicitly (explicit or one_way): its "

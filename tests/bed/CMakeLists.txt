@@ -8,7 +8,7 @@ endforeach()
 
 # The real launcher, coupler, fluid_node and dem_node over DDS on loopback.
 foreach(t fluidized_bed_test effects_called_test hard_cases_test wide_bed_test
-          packed_bed_test binary_bed_test)
+          packed_bed_test binary_bed_test pour_column_test exchange_timing_test)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE coflux_process coflux_h5 nlohmann_json::nlohmann_json GTest::gtest_main)
   target_compile_definitions(${t} PRIVATE COFLUX_SOURCE_DIR="${COFLUX_SOURCE_DIR}"

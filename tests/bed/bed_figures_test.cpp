@@ -8,10 +8,12 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "common/min_fluidization.hpp"
 #include "common/plateaus.hpp"
 #include "common/scene.hpp"
+#include "dem_node/solver/core_volume.hpp"
 #include "fluid_node/solver/pressure_drop_probe.hpp"
 
 namespace coflux {
@@ -181,6 +183,37 @@ TEST(BedFigures, LatticeHeightAndPorosity) {
   // uniform height by 2 * 0.01 = 0.02 m.
   for (size_t i = 900; i < 1000; ++i) p.z[i] += 0.1;
   EXPECT_NEAR(bed.uniform_height(p), 0.04, 1e-14);
+}
+
+// The volume of a sphere inside a cylinder slab, held against a Monte Carlo count of points drawn
+// in the sphere (4e6 of them: the count's standard error is below 2.5e-4 of the sphere's volume,
+// so 1.5e-3 is six of them), for spheres the wall cuts, the faces cut, both, and neither.
+TEST(CoreVolume, TheExactVolumeInsideACylinderSlabMatchesACountOfPoints) {
+  const dem::CylinderSlab core{0.0, 0.0, 0.006, 0.004, 0.016};
+  const double a = 1e-3, whole = 4.0 / 3.0 * std::numbers::pi * a * a * a;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-a, a);
+  struct Case {
+    double x, y, z;
+  };
+  for (const Case& c :
+       {Case{0.0055, 0.0, 0.010}, Case{0.0042, 0.0042, 0.010}, Case{0.0, 0.0, 0.0165},
+        Case{0.0058, 0.0, 0.0038}, Case{0.0, 0.003, 0.010}, Case{0.0071, 0.0, 0.010}}) {
+    size_t in = 0, drawn = 0;
+    while (drawn < 4000000) {
+      const double dx = u(rng), dy = u(rng), dz = u(rng);
+      if (dx * dx + dy * dy + dz * dz > a * a) continue;
+      ++drawn;
+      const double x = c.x + dx, y = c.y + dy, z = c.z + dz;
+      in += std::hypot(x, y) <= core.radius && z >= core.z0 && z <= core.z1;
+    }
+    const double counted = double(in) / double(drawn);
+    EXPECT_NEAR(dem::sphere_volume_inside(core, c.x, c.y, c.z, a) / whole, counted, 1.5e-3)
+        << c.x << " " << c.y << " " << c.z;
+  }
+  // Wholly inside, and cut by a face through its centre: exactly all and half.
+  EXPECT_NEAR(dem::sphere_volume_inside(core, 0.0, 0.0, 0.01, a), whole, 1e-12 * whole);
+  EXPECT_NEAR(dem::sphere_volume_inside(core, 0.0, 0.0, 0.016, a), 0.5 * whole, 1e-12 * whole);
 }
 
 }  // namespace

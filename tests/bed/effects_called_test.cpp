@@ -6,6 +6,8 @@
 
 #include <set>
 
+#include "common/h5/dataset.hpp"
+#include "common/h5/file.hpp"
 #include "tests/run_helpers.hpp"
 
 namespace coflux::test {
@@ -43,7 +45,8 @@ class EffectsCalled : public ::testing::TestWithParam<Case> {};
 
 TEST_P(EffectsCalled, OnlyTheSceneEffectsAreBuiltAndCounted) {
   const Case c = GetParam();
-  const auto r = run(c.args, fresh_dir(std::string("effects-") + c.name));
+  const std::string out = fresh_dir(std::string("effects-") + c.name);
+  const auto r = run(c.args, out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto& s = r.summary;
   const auto& dem = s["counters"]["dem"];
@@ -56,13 +59,23 @@ TEST_P(EffectsCalled, OnlyTheSceneEffectsAreBuiltAndCounted) {
       dem["built"]["contact_model"],
       c.contact_model ? std::set<std::string>{c.contact_model} : std::set<std::string>{},
       "contact model");
-  // The per-interval fluid forces evaluate every particle once per interval, no more.
-  const uint64_t particles = dem["particles"], intervals = dem["intervals"];
+  // The per-interval fluid forces evaluate every particle once per interval, no more: as many
+  // evaluations as the particle counts the DEM sent each interval (the record's, every step;
+  // the pour's count grows as its insertion adds beads).
+  const auto counts = h5::File::open_read(out + "/run.h5")
+                          .root()
+                          .open_group("fields")
+                          .open_group("particles")
+                          .open_dataset("particle_count")
+                          .read_all_u64();
+  const uint64_t intervals = dem["intervals"];
+  ASSERT_EQ(counts.size(), intervals);
+  uint64_t evaluations = 0;
+  for (uint64_t n : counts) evaluations += n;
+  EXPECT_GT(evaluations, 0u);
   for (const auto& e : {"drag", "pressure_gradient"}) {
     if (c.dem_effects.count(e)) {
-      EXPECT_EQ(s["effects"]["dem"][e]["particle_evaluations"].get<uint64_t>(),
-                particles * intervals)
-          << e;
+      EXPECT_EQ(s["effects"]["dem"][e]["particle_evaluations"].get<uint64_t>(), evaluations) << e;
     }
   }
   if (!c.fluid_effects.empty()) {

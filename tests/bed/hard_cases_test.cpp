@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "tests/run_helpers.hpp"
@@ -203,6 +204,29 @@ TEST(HardCases, NscdAtItsLargestStepStaysStableForOneSecond) {
   ASSERT_EQ(r.summary.value("status", ""), "ok") << r.summary.dump(2);
   expect_a_steady_bed(r, 2442);
   EXPECT_EQ(r.summary["effects"]["dem"]["nscd"]["unconverged_steps"].get<uint64_t>(), 0u);
+}
+
+// The paper's own DEM: hard discs (NSCD) in the 2-D bed (launch/scenes/fluidized_bed_2d.toml,
+// 1,000 discs in a slab one bead thick fluidized at 0.06 m/s), one step per interval at the
+// bound of the skin as above, restitution 0.9. The scene's check holds its pressure drop to the
+// discs' buoyant weight over the slab's cross-section within 2%, as for its soft contacts; every
+// step's sweeps must converge.
+TEST(HardCases, NscdDiscBedCarriesItsBuoyantWeight) {
+  const auto r =
+      run({source("launch/scenes/fluidized_bed_2d.toml"), "--set", "contacts.model=\"nscd\"",
+           "--set", "contacts.nscd_tolerance=1e-3", "--set", "dem.substeps=1", "--set",
+           "contacts.max_impact_speed=0.5", "--set", "output.record_every=0"},
+          fresh_dir("hard-nscd-discs"), std::chrono::seconds(500));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.summary.value("status", ""), "ok") << r.summary.dump(2);
+  ASSERT_EQ(r.summary["checks"].size(), 1u);
+  const auto& c = r.summary["checks"][0];
+  EXPECT_EQ(c["figure"], "pressure_drop");
+  EXPECT_TRUE(c["pass"].get<bool>()) << c.dump(2);
+  std::printf("NSCD discs: dP %.2f Pa against %.2f Pa (%+.2f%%)\n", c["computed"].get<double>(),
+              c["expected"].get<double>(), 100 * c["error"].get<double>());
+  EXPECT_EQ(r.summary["effects"]["dem"]["nscd"]["unconverged_steps"].get<uint64_t>(), 0u);
+  EXPECT_LE(r.summary["balance"]["cumulative_rel_imbalance"].get<double>(), 1e-12);
 }
 
 // Particles leaving through an outlet: the small bed with its top open (no DEM wall at z_hi, the

@@ -54,14 +54,15 @@ struct StillWater {
 };
 
 TEST(CheckpointState, ContactBedContinuesBitForBitFromItsCheckpoint) {
-  // 200 beads pouring into the column: Hertz-Mindlin with friction, so the tangential springs,
-  // the neighbour list and the wall springs all carry over the checkpoint.
+  // Beads pouring into the column as the insertion adds them: Hertz-Mindlin with friction, so the
+  // tangential springs, the neighbour list, the wall springs and the insertion's count all carry
+  // over the checkpoint (the first beads reach the floor after about 0.15 s).
   const auto s = scene::Scene::load_file(source("launch/scenes/pour_column.toml"));
   const Grid g = grid_from_scene(s);
   const double dt = s.get_double("coupling.interval");
   const StillWater water(s, g);
   dem::DemSolver whole(s, g), first(s, g), second(s, g);
-  constexpr int kBefore = 60, kAfter = 40;
+  constexpr int kBefore = 200, kAfter = 40;
   for (int k = 0; k < kBefore + kAfter; ++k) {
     whole.couple(water.view);
     whole.advance(dt);

@@ -261,18 +261,24 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"vans_sphere",
              {source("launch/scenes/fluid_settling_sphere.toml"), "--set", "scene.duration=0.3"},
              "fluid_node"},
-        // 200 beads pouring into a column, Hertz-Mindlin with friction (tangential springs and a
-        // neighbour list carried over the checkpoint): kill the DEM side.
+        // Beads poured into a column as the insertion adds them, Hertz-Mindlin with friction
+        // (tangential springs, a neighbour list and the insertion's count carried over the
+        // checkpoint; the first beads land at about 0.15 s): kill the DEM side.
         Case{"pour_column",
-             {source("launch/scenes/pour_column.toml"), "--set", "scene.duration=0.12"},
+             {source("launch/scenes/pour_column.toml"), "--set", "scene.duration=0.25"},
              "dem_node"},
-        // The same pour with LIGGGHTS moving the beads (docs/liggghts.md): its restart file and
-        // the forces the last step left (LIGGGHTS's set-up pass would recompute them with other
+        // A pour with LIGGGHTS moving the beads (docs/liggghts.md), which inserts none: 200 beads
+        // dropped from a loose lattice (2.6 mm pitch) at the start. Its restart file and the
+        // forces the last step left (LIGGGHTS's set-up pass would recompute them with other
         // velocities) carry it over the checkpoint bit for bit.
-        Case{"pour_column_liggghts",
-             {source("launch/scenes/pour_column.toml"), "--set", "scene.duration=0.12", "--set",
-              "dem.engine=\"liggghts\""},
-             "dem_node"},
+        Case{
+            "pour_column_liggghts",
+            {source("launch/scenes/pour_column.toml"), "--set", "scene.duration=0.12", "--set",
+             "dem.engine=\"liggghts\"", "--set", "insertion.count=0", "--set",
+             "particles.init=\"lattice\"", "--set", "particles.count=200", "--set",
+             "particles.lattice_spacing=0.0026", "--set", "particles.lattice_lo=[0.0, 0.0, 0.0027]",
+             "--set", "particles.lattice_hi=[0.024, 0.024, 0.03]"},
+            "dem_node"},
         // The default scene's bed, its figures averaged from the start: the resumed run must
         // average the samples taken before the checkpoint too (the pressure drop's on the fluid
         // side, the bed height's on the DEM side), not only those after it.

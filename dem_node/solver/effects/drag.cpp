@@ -16,6 +16,7 @@ class Drag final : public Effect {
   const char* name() const override { return "drag"; }
   unsigned hooks() const override { return kFluidForce; }
   unsigned needs() const override { return kNeedFluidVelocity | kNeedPorosity; }
+  bool reads_particle_velocity() const override { return true; }
 
   void add_fluid_force(const Particles& p, const FluidAtParticles& u, Forces& f,
                        std::vector<double>& drag_coefficient) override {

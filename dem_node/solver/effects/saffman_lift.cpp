@@ -19,6 +19,7 @@ class SaffmanLift final : public Effect {
   const char* name() const override { return "saffman_lift"; }
   unsigned hooks() const override { return kFluidForce; }
   unsigned needs() const override { return kNeedFluidVelocity | kNeedVorticity; }
+  bool reads_particle_velocity() const override { return true; }
 
   void add_fluid_force(const Particles& p, const FluidAtParticles& u, Forces& f,
                        std::vector<double>&) override {

@@ -8,6 +8,8 @@
 // (kAddedMass), and accounts for the impulse -m_a dv that the added inertia delivered (DemSolver).
 // This class adds the explicit half, m_a Du_f/Dt, with Du_f/Dt the change of the fluid velocity
 // the particle saw between two exchanges (zero at the first).
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "common/scene.hpp"
@@ -51,6 +53,7 @@ class VirtualMass final : public Effect {
     const size_t n = p.size();
     if (ux_.size() == n) {
       for (size_t i = 0; i < n; ++i) {
+        if (std::isnan(ux_[i])) continue;  // added this interval: no fluid velocity before it
         const double k = coefficient_ * density_ * p.volume[i] / interval_;
         f.fx[i] += k * (u.ux[i] - ux_[i]);
         f.fy[i] += k * (u.uy[i] - uy_[i]);
@@ -66,6 +69,12 @@ class VirtualMass final : public Effect {
 
   void renumber(const std::vector<uint32_t>& new_index) override {
     for (auto* v : {&ux_, &uy_, &uz_}) compact(*v, new_index);
+  }
+  // The beads added have no fluid velocity of the last interval: as every bead at the start,
+  // their first interval takes the fluid's acceleration as zero.
+  void append(size_t first) override {
+    if (ux_.size() != first) return;
+    for (auto* v : {&ux_, &uy_, &uz_}) v->resize(first, std::numeric_limits<double>::quiet_NaN());
   }
 
   void save_state(StateBlock& s, const std::string& prefix) const override {
