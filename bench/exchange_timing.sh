@@ -7,6 +7,7 @@
 # first. Prints per run the pressure drop against the buoyant weight, the bed height and porosity,
 # and the wall seconds.
 #   bench/exchange_timing.sh [DURATION_S] [DEM_STEP_S]   (defaults 1.0 s simulated, 2e-5 s)
+#   INTERVALS="3.2e-3 1.6e-3 8e-4" bench/exchange_timing.sh   (other intervals)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${COFLUX_BUILD_DIR:-$root/build}/bin/coflux"
@@ -17,7 +18,7 @@ export CYCLONEDDS_URI="file://$root/launch/cyclonedds-loopback.xml"
 
 echo "drag held  interval (s)  substeps  dP (Pa)  dP/W - 1   H (m)     eps      wall (s)"
 for update in interval substep; do
-  for interval in 4e-4 2e-4 1e-4; do
+  for interval in ${INTERVALS:-4e-4 2e-4 1e-4}; do
     substeps=$(/usr/bin/python3 -c "print(round($interval / $step))")
     name="${update}_${interval}"
     "$bin" run --out "$out/$name" --quiet --set scene.duration="$duration" \

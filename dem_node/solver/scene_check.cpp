@@ -126,8 +126,8 @@ static void check_sizes(const scene::Scene& s) {
 // bed's initial porosity (common/initial_bed_porosity.hpp, at least 0.36), where c is largest for a
 // packed bed; the
 // smaller tau of the two, for the smallest bead (tau goes as d^2). m_a is the added mass when
-// virtual_mass is on (the DEM takes it implicitly). The paper's 2 mm beads have tau of 0.03 s
-// alone and 0.05 s in a packed bed; beads of some tens of microns, below a millisecond.
+// virtual_mass is on (the DEM takes it implicitly). The paper's 2 mm beads have tau of 0.028 s
+// alone and 0.04 s in a bed packed to 0.42; beads of some tens of microns, below a millisecond.
 static void check_drag_relaxation(const scene::Scene& s) {
   if (s.get_bool("dem.fixed") || !s.has("fluid.density")) return;
   const auto effects = s.get_strings("dem.effects");

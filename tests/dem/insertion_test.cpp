@@ -19,21 +19,14 @@
 #include "dem_node/solver/dem_solver.hpp"
 #include "dem_node/solver/scene_check.hpp"
 #include "tests/dem/dem_test_scene.hpp"
+#include "tests/scene_test_helpers.hpp"
 
 namespace coflux::dem {
 namespace {
 
 using V = Eigen::Vector3d;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const scene::SceneError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a SceneError";
-  return "";
-}
+using scene_test_helpers::error_of;
 
 // The 20 mm box with no bead at the start, no force unless `sets` adds one, 1 ms intervals, and
 // an [insertion] of `insertion` (TOML lines).

@@ -22,6 +22,7 @@
 #include "dem_node/solver/drag_law.hpp"
 #include "dem_node/solver/initial_state.hpp"
 #include "tests/dem/dem_test_scene.hpp"
+#include "tests/scene_test_helpers.hpp"
 
 namespace coflux::dem {
 namespace {
@@ -29,15 +30,7 @@ namespace {
 using V = Eigen::Vector3d;
 constexpr double kPi = std::numbers::pi;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const scene::SceneError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a SceneError";
-  return "";
-}
+using scene_test_helpers::error_of;
 
 // A binary scene: 1 mm and 2 mm beads at `sets`.
 scene::Scene binary(const std::vector<V>& pos, std::vector<std::string> sets) {
