@@ -23,9 +23,9 @@ COFLUX_SCENE_KEYS(
         .or_default(R"("nonsmooth_cg")"),
     Key("contacts.nscd_bounce_speed", Kind::Double,
         "nscd: an unloaded contact closing slower than this is held shut instead of "
-        "bounced (0: every impact bounces by the restitution)")
+        "bounced (absent: 2 |g| h, twice what gravity gives a bead in one DEM step, so resting "
+        "contacts do not chatter; 0: every impact bounces by the restitution)")
         .ge(0)
-        .or_default("0.0")
         .in("m/s"),
     Key("contacts.nscd_max_sweeps", Kind::Int,
         "nscd: most Gauss-Seidel sweeps per step (a step that needs more is counted)")
@@ -34,6 +34,19 @@ COFLUX_SCENE_KEYS(
         .or_default("1000"))
 
 namespace coflux::dem {
+
+namespace {
+// A bead resting on others recloses, after a step in which the sweeps left its contact unloaded,
+// at about the speed gravity gives it in one step, g h; bounced at e g h it leaves again, and the
+// bed chatters whatever e. Twice g h is held shut; it vanishes with the step.
+double bounce_speed_of(const scene::Scene& s) {
+  if (s.has("contacts.nscd_bounce_speed")) return s.get_double("contacts.nscd_bounce_speed");
+  const auto effects = s.get_strings("dem.effects");
+  if (std::find(effects.begin(), effects.end(), "gravity") == effects.end()) return 0.0;
+  const double h = s.get_double("coupling.interval") / double(s.get_int("dem.substeps"));
+  return 2.0 * s.get_vec3("gravity.g").norm() * h;
+}
+}  // namespace
 
 Nscd::Nscd(const scene::Scene& s, const Grid& g)
     : walls_(walls_from_scene(s, g)),
@@ -48,7 +61,7 @@ Nscd::Nscd(const scene::Scene& s, const Grid& g)
             s.get_double("contacts.wall_rolling_friction")},
       rolls_(mu_r_[0] > 0 || mu_r_[1] > 0),
       tolerance_(s.get_double("contacts.nscd_tolerance")),
-      bounce_speed_(s.get_double("contacts.nscd_bounce_speed")),
+      bounce_speed_(bounce_speed_of(s)),
       max_sweeps_(int(s.get_int("contacts.nscd_max_sweeps"))),
       conjugate_(s.get_string("contacts.nscd_solver") == "nonsmooth_cg") {}
 

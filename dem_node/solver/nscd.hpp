@@ -37,7 +37,8 @@
 // (non-penetration) rather than bounced by Newton's law. In a resting bed, contacts that a sweep
 // left unloaded reclose at about g h, and bouncing each at e g h keeps a time-stepped bed
 // chattering (real beads do not bounce at such speeds: their restitution falls to zero at low
-// impact speeds, and more so in a liquid). 0 (the default) bounces every impact.
+// impact speeds, and more so in a liquid). By default 2 |g| h with gravity on (nothing without):
+// a contact gravity alone recloses is held; 0 bounces every impact.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 

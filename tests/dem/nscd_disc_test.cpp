@@ -2,7 +2,7 @@
 // the plane, a collision is one impulse as in 3-D, so the rigid-body results hold to the
 // Gauss-Seidel tolerance (1e-9 here): head-on restitution between discs and against a wall at
 // three speeds, a sliding impact on the floor, and a resting column of discs whose contacts
-// satisfy the unilateral law, every centre staying on its plane.
+// satisfy the unilateral law at any restitution, every centre staying on its plane.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,30 +72,33 @@ TEST(NscdDiscs, ASlidingImpactOnTheFloorIsTheRigidBodyResult) {
   EXPECT_EQ(p.wz[0], 0.0);
 }
 
-// Five discs stacked on the floor under gravity, at a step 100 times the soft model's limit and
-// restitution 0 (with e > 0 a time-stepped stack chatters at about e g h: Nscd, RestingStack...):
-// after 0.1 s at rest without overlaps, every step's sweeps converged.
-TEST(NscdDiscs, ARestingColumnOfDiscsSatisfiesTheContactLawsToTheTolerance) {
+// Five discs stacked on the floor under gravity, at a step 100 times the soft model's limit: after
+// 0.1 s at rest without overlaps at any restitution (the default bounce speed, 2 |g| h, holds shut
+// the contacts gravity recloses: Nscd.RestingStack...), every step's sweeps converged.
+TEST(NscdDiscs, ARestingColumnOfDiscsSatisfiesTheContactLawsAtAnyRestitution) {
   std::vector<V> pos;
   for (int k = 0; k < 5; ++k) pos.emplace_back(0.01, kPlane, kR + k * (2 * kR + 1e-5) + 1e-5);
-  const auto s = bead_scene(pos, std::vector<V>(5, V::Zero()),
-                            hard_disc_sets({"walls.planes=[\"z_lo\"]", "dem.effects=[\"gravity\"]",
-                                            "coupling.interval=1e-3", "contacts.restitution=0.0",
-                                            "contacts.wall_restitution=0.0", "dem.substeps=1",
-                                            "contacts.max_impact_speed=0.1"}));
-  DemSolver solver(s, grid_from_scene(s));
-  for (int k = 0; k < 100; ++k) solver.advance(1e-3);
-  const auto& p = solver.particles();
-  EXPECT_GE(p.z[0], kR - 1e-9);
-  for (int k = 1; k < 5; ++k) EXPECT_GE(p.z[k] - p.z[k - 1], 2 * kR - 1e-9) << k;
-  for (int k = 0; k < 5; ++k) {
-    EXPECT_LT(std::abs(p.vz[k]), 1e-6) << k;
-    EXPECT_EQ(p.y[k], kPlane) << k;
+  for (double e : {0.0, 0.9}) {
+    const auto s = bead_scene(
+        pos, std::vector<V>(5, V::Zero()),
+        hard_disc_sets({"walls.planes=[\"z_lo\"]", "dem.effects=[\"gravity\"]",
+                        "coupling.interval=1e-3", "contacts.restitution=" + std::to_string(e),
+                        "contacts.wall_restitution=" + std::to_string(e), "dem.substeps=1",
+                        "contacts.max_impact_speed=0.1"}));
+    DemSolver solver(s, grid_from_scene(s));
+    for (int k = 0; k < 100; ++k) solver.advance(1e-3);
+    const auto& p = solver.particles();
+    EXPECT_GE(p.z[0], kR - 1e-9) << e;
+    for (int k = 1; k < 5; ++k) EXPECT_GE(p.z[k] - p.z[k - 1], 2 * kR - 1e-9) << k << " " << e;
+    for (int k = 0; k < 5; ++k) {
+      EXPECT_LT(std::abs(p.vz[k]), 1e-6) << k << " " << e;
+      EXPECT_EQ(p.y[k], kPlane) << k;
+    }
+    const auto r = solver.report()["effects"]["nscd"];
+    EXPECT_EQ(r["contacts"].get<uint64_t>(), 5u) << e;
+    EXPECT_LE(r["residual"].get<double>(), 1e-9) << e;
+    EXPECT_EQ(r["unconverged_steps"].get<uint64_t>(), 0u) << e;
   }
-  const auto r = solver.report()["effects"]["nscd"];
-  EXPECT_EQ(r["contacts"].get<uint64_t>(), 5u);
-  EXPECT_LE(r["residual"].get<double>(), 1e-9);
-  EXPECT_EQ(r["unconverged_steps"].get<uint64_t>(), 0u);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "dem_node/solver/dem_solver.hpp"
 #include "tests/dem/dem_test_scene.hpp"
@@ -26,7 +27,7 @@ std::vector<std::string> nscd_sets(std::vector<std::string> more) {
   return s;
 }
 
-// Head-on: 1% is the task's figure; the impulse gives a^+ = -e a^- to the sweep tolerance.
+// Head-on: the impulse gives a^+ = -e a^- to the sweep tolerance (1e-9), held here to 1e-6.
 TEST(Nscd, HeadOnRestitutionIsTheScenesAtThreeSpeeds) {
   for (double v : {0.1, 0.5, 2.0}) {
     const double gap = 3e-5;  // closes within a few steps at every speed
@@ -35,7 +36,7 @@ TEST(Nscd, HeadOnRestitutionIsTheScenesAtThreeSpeeds) {
                    {V(v / 2, 0, 0), V(-v / 2, 0, 0)}, nscd_sets({}));
     DemSolver a(pp, grid_from_scene(pp));
     for (int k = 0; k < 20; ++k) a.advance(1e-4);
-    EXPECT_NEAR((a.particles().vx[1] - a.particles().vx[0]) / v, 0.9, 0.009) << v;
+    EXPECT_NEAR((a.particles().vx[1] - a.particles().vx[0]) / v, 0.9, 1e-6) << v;
     EXPECT_GT(a.report()["effects"]["nscd"]["contacts_found"].get<uint64_t>(), 0u);
     // Never overlapping: hard spheres.
     EXPECT_GE(a.particles().x[1] - a.particles().x[0], 2 * kR - 1e-12);
@@ -45,7 +46,7 @@ TEST(Nscd, HeadOnRestitutionIsTheScenesAtThreeSpeeds) {
                    nscd_sets({"walls.planes=[\"z_lo\"]", "contacts.wall_restitution=0.8"}));
     DemSolver b(pw, grid_from_scene(pw));
     for (int k = 0; k < 20; ++k) b.advance(1e-4);
-    EXPECT_NEAR(b.particles().vz[0] / v, 0.8, 0.008) << v;
+    EXPECT_NEAR(b.particles().vz[0] / v, 0.8, 1e-6) << v;
     EXPECT_GE(b.particles().z[0], kR - 1e-12);
   }
 }
@@ -71,31 +72,42 @@ TEST(Nscd, ObliqueImpactsMatchTheRigidBodyResults) {
 }
 
 // Five beads stacked on the floor under gravity, a step 100 times the soft model's limit: after
-// 0.1 s the stack is at rest without overlaps, each step's sweeps converged to the tolerance.
-// Restitution 0 here: with e > 0 every re-closing contact is a new impact at the speed g h that
-// gravity gives it in one step, so a time-stepped stack keeps chattering at about e g h (there is
-// no bounce threshold).
-TEST(Nscd, RestingStackSatisfiesTheContactLawsToTheTolerance) {
+// 0.1 s the stack is at rest without overlaps, each step's sweeps converged to the tolerance, at
+// any restitution. With e > 0 every contact the sweeps left unloaded recloses at the speed g h that
+// gravity gives it in one step; the default bounce speed, 2 |g| h, holds it shut. With every impact
+// bounced (nscd_bounce_speed = 0) the stack chatters at about e g h.
+TEST(Nscd, RestingStackSatisfiesTheContactLawsToTheToleranceAtAnyRestitution) {
   std::vector<V> pos;
   for (int k = 0; k < 5; ++k) pos.emplace_back(0.01, 0.01, kR + k * (2 * kR + 1e-5) + 1e-5);
-  const auto s = bead_scene(
-      pos, std::vector<V>(5, V::Zero()),
-      nscd_sets({"walls.planes=[\"z_lo\"]", "dem.effects=[\"gravity\"]", "coupling.interval=1e-3",
-                 "contacts.restitution=0.0", "contacts.wall_restitution=0.0", "dem.substeps=1",
-                 "contacts.max_impact_speed=0.1"}));
-  DemSolver solver(s, grid_from_scene(s));
-  for (int k = 0; k < 100; ++k) solver.advance(1e-3);
-  const auto& p = solver.particles();
-  EXPECT_GE(p.z[0], kR - 1e-9);
-  for (int k = 1; k < 5; ++k) EXPECT_GE(p.z[k] - p.z[k - 1], 2 * kR - 1e-9) << k;
-  for (int k = 0; k < 5; ++k) EXPECT_LT(std::abs(p.vz[k]), 1e-6) << k;
-  const auto r = solver.report()["effects"]["nscd"];
-  EXPECT_EQ(r["contacts"].get<uint64_t>(), 5u);  // four pairs and the floor
-  EXPECT_LE(r["residual"].get<double>(), 1e-9);
-  EXPECT_EQ(r["unconverged_steps"].get<uint64_t>(), 0u);
-  // The load has to pass down the stack, one contact per sweep: more than one sweep a step over
-  // the run (at rest the warm start may need just one; 1,162 in all here).
-  EXPECT_GT(r["sweeps_total"].get<uint64_t>(), 100u * 5u);
+  auto stack = [&](double e, std::vector<std::string> more) {
+    std::vector<std::string> sets{"walls.planes=[\"z_lo\"]", "dem.effects=[\"gravity\"]",
+                                  "coupling.interval=1e-3", "contacts.restitution=" + std::to_string(e),
+                                  "contacts.wall_restitution=" + std::to_string(e), "dem.substeps=1",
+                                  "contacts.max_impact_speed=0.1"};
+    sets.insert(sets.end(), more.begin(), more.end());
+    const auto s = bead_scene(pos, std::vector<V>(5, V::Zero()), nscd_sets(sets));
+    auto solver = std::make_unique<DemSolver>(s, grid_from_scene(s));
+    for (int k = 0; k < 100; ++k) solver->advance(1e-3);
+    return solver;
+  };
+  for (double e : {0.0, 0.5, 0.9}) {
+    const auto solver = stack(e, {});
+    const auto& p = solver->particles();
+    EXPECT_GE(p.z[0], kR - 1e-9) << e;
+    for (int k = 1; k < 5; ++k) EXPECT_GE(p.z[k] - p.z[k - 1], 2 * kR - 1e-9) << k << " " << e;
+    for (int k = 0; k < 5; ++k) EXPECT_LT(std::abs(p.vz[k]), 1e-6) << k << " " << e;
+    const auto r = solver->report()["effects"]["nscd"];
+    EXPECT_EQ(r["contacts"].get<uint64_t>(), 5u) << e;  // four pairs and the floor
+    EXPECT_LE(r["residual"].get<double>(), 1e-9) << e;
+    EXPECT_EQ(r["unconverged_steps"].get<uint64_t>(), 0u) << e;
+    // The load has to pass down the stack, one contact per sweep: more than one sweep a step.
+    EXPECT_GT(r["sweeps_total"].get<uint64_t>(), 100u * 5u) << e;
+  }
+  // Every impact bounced: the top bead still moves at a sizeable share of e g h = 8.8 mm/s.
+  const auto chattering = stack(0.9, {"contacts.nscd_bounce_speed=0.0"});
+  double fastest = 0;
+  for (int k = 0; k < 5; ++k) fastest = std::max(fastest, std::abs(chattering->particles().vz[k]));
+  EXPECT_GT(fastest, 1e-4);
 }
 
 // A bead rolling on the floor under viscous damping at c = 50/s: once it rolls without slip,
