@@ -80,9 +80,12 @@ TEST(Nscd, RestingStackSatisfiesTheContactLawsToTheToleranceAtAnyRestitution) {
   std::vector<V> pos;
   for (int k = 0; k < 5; ++k) pos.emplace_back(0.01, 0.01, kR + k * (2 * kR + 1e-5) + 1e-5);
   auto stack = [&](double e, std::vector<std::string> more) {
-    std::vector<std::string> sets{"walls.planes=[\"z_lo\"]", "dem.effects=[\"gravity\"]",
-                                  "coupling.interval=1e-3", "contacts.restitution=" + std::to_string(e),
-                                  "contacts.wall_restitution=" + std::to_string(e), "dem.substeps=1",
+    std::vector<std::string> sets{"walls.planes=[\"z_lo\"]",
+                                  "dem.effects=[\"gravity\"]",
+                                  "coupling.interval=1e-3",
+                                  "contacts.restitution=" + std::to_string(e),
+                                  "contacts.wall_restitution=" + std::to_string(e),
+                                  "dem.substeps=1",
                                   "contacts.max_impact_speed=0.1"};
     sets.insert(sets.end(), more.begin(), more.end());
     const auto s = bead_scene(pos, std::vector<V>(5, V::Zero()), nscd_sets(sets));
