@@ -36,6 +36,7 @@ DemNode::DemNode(msgs::Bus& bus, const scene::Scene& scene, runtime::CheckpointO
   // The fluid waits for the exchange's forces before it can step, so the exchange may take its
   // share of the cores too (the launcher gives each node half).
   solver_.set_exchange_threads(std::min(2 * omp_get_max_threads(), omp_get_num_procs()));
+  solver_.set_contact_threads(std::min(2 * omp_get_max_threads(), omp_get_num_procs()));
   std::string effects;
   for (const auto& e : solver_.active_effects()) effects += (effects.empty() ? "" : ", ") + e;
   spdlog::info("{} particles; active effects: {}; {} coupling", solver_.particles().size(),

@@ -133,6 +133,10 @@ DemSolver::DemSolver(const scene::Scene& s, const Grid& grid, Integrator integra
 
 DemSolver::~DemSolver() = default;
 
+void DemSolver::set_contact_threads(int n) {
+  if (nscd_) nscd_->set_threads(n);
+}
+
 void DemSolver::size_particle_arrays() {
   const size_t n = p_.size();
   fluid_force_.assign(n);

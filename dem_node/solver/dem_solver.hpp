@@ -114,6 +114,10 @@ class DemSolver {
   // share of the cores too, as the fluid waits for these forces before it can step; 1 (the
   // default) keeps the serial order of the cell sums.
   void set_exchange_threads(int n) { exchange_threads_ = n < 1 ? 1 : n; }
+  // Threads the hard-contact sweeps of a large bed may take (dem_node/solver/nscd.hpp: at most
+  // two, the same impulses on any count); dem_node gives them the fluid's core too, which the
+  // fluid's short step leaves idle for most of an NSCD step.
+  void set_contact_threads(int n);
 
   const Particles& particles() const { return p_; }
   // For tests and set-up code that place particles or give them spin before the first step.

@@ -1,5 +1,7 @@
 #include "dem_node/solver/nscd.hpp"
 
+#include <omp.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -191,8 +193,60 @@ void Nscd::gather(const Particles& p, double h) {
   }
 }
 
+int Nscd::sweep_threads() const {
+  return std::min(2, threads_ > 0 ? threads_ : omp_get_max_threads());
+}
+
+void Nscd::split_contacts(const Particles& p) {
+  const size_t n = contacts_.size(), np = p.size();
+  keys_.resize(n);
+  for (size_t k = 0; k < n; ++k) keys_[k] = uint64_t(contacts_[k].i) << 32 | contacts_[k].j;
+  split_ = n > kParallelContacts;
+  part_ = {0, n, n, n};
+  if (!split_) return;
+  split_z_.resize(n);
+  for (size_t k = 0; k < n; ++k) split_z_[k] = p.z[contacts_[k].i];
+  std::nth_element(split_z_.begin(), split_z_.begin() + std::ptrdiff_t(n / 2), split_z_.end());
+  const double split = split_z_[n / 2];
+  // The beads below first, then those above, each in their own order.
+  size_t below = 0;
+  for (size_t i = 0; i < np; ++i) below += p.z[i] < split;
+  slot_.resize(np);
+  split_bodies_.resize(np);
+  for (size_t i = 0, lo = 0, hi = below; i < np; ++i) {
+    slot_[i] = uint32_t(p.z[i] < split ? lo++ : hi++);
+    split_bodies_[slot_[i]] = bodies_[i];
+  }
+  bodies_.swap(split_bodies_);
+  auto side = [&](const Contact& c) {  // 0 below, 1 above, 2 across
+    const int a = p.z[c.i] < split ? 0 : 1;
+    if (c.j >= kWall) return a;
+    return (p.z[c.j] < split ? 0 : 1) == a ? a : 2;
+  };
+  size_t count[3] = {0, 0, 0};
+  for (const Contact& c : contacts_) ++count[side(c)];
+  size_t at[3] = {0, count[0], count[0] + count[1]};
+  split_contacts_.resize(n);
+  split_keys_.resize(n);
+  if (rolls_) split_rolling_.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    Contact c = contacts_[k];
+    const size_t o = at[side(c)]++;
+    c.i = slot_[c.i];
+    if (c.j < kWall) c.j = slot_[c.j];
+    split_contacts_[o] = c;
+    split_keys_[o] = keys_[k];
+    if (rolls_) split_rolling_[o] = rolling_[k];
+  }
+  contacts_.swap(split_contacts_);
+  keys_.swap(split_keys_);
+  if (rolls_) rolling_.swap(split_rolling_);
+  part_ = {0, count[0], count[0] + count[1], n};
+}
+
 void Nscd::apply_impulses(Particles& p, double h) {
   gather(p, h);
+  split_contacts(p);
   contacts_now_ = contacts_.size();
   contacts_found_ += contacts_.size();
   sweeps_last_ = 0;
@@ -224,7 +278,7 @@ void Nscd::apply_impulses(Particles& p, double h) {
     if (residual_last_ <= tolerance_) break;
   }
   for (size_t i = 0; i < p.size(); ++i) {
-    const Body& b = bodies_[i];
+    const Body& b = bodies_[split_ ? slot_[i] : i];
     p.vx[i] = b.v.x(), p.vy[i] = b.v.y(), p.vz[i] = b.v.z();
     p.wx[i] = b.w.x(), p.wy[i] = b.w.y(), p.wz[i] = b.w.z();
   }
@@ -232,7 +286,7 @@ void Nscd::apply_impulses(Particles& p, double h) {
   order_.clear();
   for (uint32_t k = 0; k < contacts_.size(); ++k)
     if (contacts_[k].pn > 0) order_.push_back(k);
-  auto key_of = [&](uint32_t k) { return uint64_t(contacts_[k].i) << 32 | contacts_[k].j; };
+  auto key_of = [&](uint32_t k) { return keys_[k]; };
   std::sort(order_.begin(), order_.end(),
             [&](uint32_t a, uint32_t b) { return key_of(a) < key_of(b); });
   loaded_now_.resize(order_.size());
@@ -266,7 +320,23 @@ double cut_to_disc(Eigen::Vector3d& pt, double limit) {
 }  // namespace
 
 void Nscd::sweep(double& change, double& largest, double& change2) {
-  for (size_t k = 0; k < contacts_.size(); ++k) {
+  if (!split_) return sweep_range(0, contacts_.size(), change, largest, change2);
+  // Below and above at once, each with its own figures, added in a fixed order; then across.
+  double c[3] = {0, 0, 0}, l[3] = {0, 0, 0}, c2[3] = {0, 0, 0};
+#pragma omp parallel for schedule(static, 1) num_threads(sweep_threads())
+  for (int part = 0; part < 2; ++part)
+    sweep_range(part_[size_t(part)], part_[size_t(part) + 1], c[part], l[part], c2[part]);
+  sweep_range(part_[2], part_[3], c[2], l[2], c2[2]);
+  change = std::max({c[0], c[1], c[2]});
+  largest = std::max({l[0], l[1], l[2]});
+  change2 = c2[0] + c2[1] + c2[2];
+}
+
+void Nscd::sweep_range(size_t begin, size_t end, double& change_out, double& largest_out,
+                       double& change2_out) {
+  // Summed in locals: two threads' figures side by side in memory would share a cache line.
+  double change = change_out, largest = largest_out, change2 = change2_out;
+  for (size_t k = begin; k < end; ++k) {
     Contact& c = contacts_[k];
     double a;
     Eigen::Vector3d slip;
@@ -301,6 +371,7 @@ void Nscd::sweep(double& change, double& largest, double& change2) {
     largest = std::max(largest, pn + std::min(norm, limit));
     if (conjugate_) directions_[k].step_n = dpn, directions_[k].step_t = dpt;
   }
+  change_out = change, largest_out = largest, change2_out = change2;
 }
 
 void Nscd::conjugate(double change2, double& previous2) {
@@ -312,7 +383,15 @@ void Nscd::conjugate(double change2, double& previous2) {
     for (RollingDirection& d : rolling_directions_) d.dir.setZero();
     return;
   }
-  for (size_t k = 0; k < contacts_.size(); ++k) {
+  if (!split_) return conjugate_range(0, contacts_.size(), beta);
+#pragma omp parallel for schedule(static, 1) num_threads(sweep_threads())
+  for (int part = 0; part < 2; ++part)
+    conjugate_range(part_[size_t(part)], part_[size_t(part) + 1], beta);
+  conjugate_range(part_[2], part_[3], beta);
+}
+
+void Nscd::conjugate_range(size_t begin, size_t end, double beta) {
+  for (size_t k = begin; k < end; ++k) {
     Contact& c = contacts_[k];
     Direction& d = directions_[k];
     if (beta > 0) {

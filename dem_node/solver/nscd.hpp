@@ -39,6 +39,7 @@
 // chattering (real beads do not bounce at such speeds: their restitution falls to zero at low
 // impact speeds, and more so in a liquid). By default 2 |g| h with gravity on (nothing without):
 // a contact gravity alone recloses is held; 0 bounces every impact.
+#include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 
@@ -63,6 +64,9 @@ class Nscd final : public Effect {
   uint64_t neighbour_rebuilds() const { return list_.rebuilds(); }
   uint64_t touching() const { return contacts_now_; }  // active contacts at the last substep
   int last_sweeps() const { return sweeps_last_; }
+  // Threads a large bed's sweeps may take (at most two are used; split_contacts()); by default
+  // OpenMP's count.
+  void set_threads(int n) { threads_ = n; }
   double last_residual() const { return residual_last_; }
   void save_state(StateBlock& s, const std::string& prefix) const override;
   void load_state(const StateBlock& s, const std::string& prefix) override;
@@ -109,12 +113,22 @@ class Nscd final : public Effect {
   // The relative rolling w_i - w_j (w_i at a wall), its part in the tangent plane.
   Eigen::Vector3d relative_rolling(const Contact& c) const;
   void apply_rolling(const Contact& c, const Eigen::Vector3d& dpr);
+  // Large beds (more than kParallelContacts contacts): the contacts split at the median height
+  // of their first beads into those below it, those above and those across (part_ holds the three
+  // ranges), and the beads reordered in bodies_ so that each part's lie together (slot_): the
+  // first two parts share no bead and no cache line, and are swept at once on two threads, then
+  // the third. The order is the same on one thread as on two, and so is every impulse. Below the
+  // size, the contacts keep their own order and bodies_ the particles'.
+  void split_contacts(const Particles& p);
   // One Gauss-Seidel sweep; returns the largest change and the largest impulse, and the sum of
   // the squared changes.
   void sweep(double& change, double& largest, double& change2);
+  void sweep_range(size_t begin, size_t end, double& change, double& largest, double& change2);
   // The nonsmooth CG step after a sweep whose squared change is change2 (previous2: the last
   // sweep's, 0 before the first).
   void conjugate(double change2, double& previous2);
+  void conjugate_range(size_t begin, size_t end, double beta);
+  int sweep_threads() const;
 
   std::vector<Wall> walls_;
   PeriodicBox box_;
@@ -139,6 +153,17 @@ class Nscd final : public Effect {
   // loaded_pr_ is zero without rolling friction, so a checkpoint has the same arrays either way.
   std::vector<Eigen::Vector3d> loaded_pt_, pt_now_, loaded_pr_, pr_now_;
   std::vector<uint32_t> order_;
+  // A fork per sweep costs more than sweeping a few thousand contacts.
+  static constexpr size_t kParallelContacts = 8192;
+  int threads_ = 0;  // 0: OpenMP's count
+  bool split_ = false;
+  std::array<size_t, 4> part_{};
+  std::vector<uint32_t> slot_;               // particle i's place in bodies_ while split_
+  std::vector<uint64_t> keys_, split_keys_;  // each contact's (i << 32 | j), particle numbers
+  std::vector<double> split_z_;
+  std::vector<Contact> split_contacts_;
+  std::vector<Rolling> split_rolling_;
+  std::vector<Body> split_bodies_;
   uint64_t contacts_now_ = 0, contacts_found_ = 0, sweeps_total_ = 0, unconverged_ = 0;
   int sweeps_last_ = 0;
   double residual_last_ = 0;

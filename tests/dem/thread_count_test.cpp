@@ -4,7 +4,8 @@
 // (dem_node/solver/contacts.cpp); with rolling friction each particle gathers its stored pairs
 // instead. A bed of 6,000 beads on an fcc lattice (36,000 listed pairs: above the size at which the
 // pass forks) falls onto the floor and against the column's wall for 20 ms, with friction, so that
-// contacts are made, held, slid and broken. Positions, velocities and spins must agree exactly.
+// contacts are made, held, slid and broken. Positions, velocities and spins must agree exactly;
+// under NSCD too, whose sweeps of a bed this large go in two parts at once.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -39,12 +40,16 @@ Particles run(int threads, const std::vector<std::string>& sets) {
   DemSolver solver(s, grid_from_scene(s));
   for (int k = 0; k < 20; ++k) solver.advance(1e-3);
   omp_set_num_threads(before);
-  const auto c = solver.report()["effects"]["contacts"];
+  const auto report = solver.report();
+  const auto& effects = report["effects"];
+  const bool hard = effects.contains("nscd");
+  const auto c = hard ? effects["nscd"] : effects["contacts"];
   EXPECT_GT(c["listed_pairs"].get<uint64_t>(), 16384u);
-  EXPECT_GT(c["contacts"].get<uint64_t>(), 1000u);
+  // NSCD sweeps its contacts in two parts at once above 8,192 of them (Nscd::split_contacts).
+  EXPECT_GT(c["contacts"].get<uint64_t>(), hard ? 8192u : 1000u);
   std::printf("%d thread(s): %llu touching pairs and %llu wall contacts at the end\n", threads,
               (unsigned long long)c["contacts"].get<uint64_t>(),
-              (unsigned long long)c["wall_contacts"].get<uint64_t>());
+              (unsigned long long)c.value("wall_contacts", uint64_t(0)));
   return solver.particles();
 }
 
@@ -85,6 +90,14 @@ TEST(ThreadCount, HertzMindlinGivesTheSameBitsOnOneTwoAndThreeThreads) {
 
 TEST(ThreadCount, LinearSpringDashpotGivesTheSameBitsOnOneTwoAndThreeThreads) {
   expect_same_bits({"contacts.model=\"linear_spring_dashpot\"", "contacts.stiffness=1000"});
+}
+
+// NSCD splits a large bed's contacts at their median height into two parts that share no bead,
+// swept at once, and the contacts across, swept after (dem_node/solver/nscd.hpp): the same order
+// on any thread count, so the same bits. At its larger step (0.2 ms, five a millisecond).
+TEST(ThreadCount, NscdGivesTheSameBitsOnOneTwoAndThreeThreads) {
+  expect_same_bits({"contacts.model=\"nscd\"", "dem.substeps=5", "contacts.max_impact_speed=0.5",
+                    "contacts.nscd_tolerance=1e-3"});
 }
 
 // Rolling friction keeps the per-pair results on one thread too: still the same bits.
