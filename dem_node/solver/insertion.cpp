@@ -32,8 +32,30 @@ uint64_t bin_key(const Eigen::Vector3d& x, const Eigen::Vector3d& origin, double
 
 }  // namespace
 
+void Insertion::check_scene(const scene::Scene& s, const Grid& g) {
+  std::vector<double> shares;
+  if (s.has("insertion.count") && s.get_int("insertion.count") > 0) geometry(s, g, shares);
+}
+
 std::optional<Insertion> Insertion::from_scene(const scene::Scene& s, const Grid& g) {
   if (!s.has("insertion.count") || s.get_int("insertion.count") == 0) return std::nullopt;
+  std::vector<double> shares;
+  Insertion in = geometry(s, g, shares);
+  const BeadSizes sizes = BeadSizes::of_insertion(s);
+  const size_t n = size_t(s.get_int("insertion.count"));
+  in.seed_ = uint64_t(s.get_int("insertion.seed"));
+  uint64_t mix = in.seed_;
+  in.size_ = sizes.several() ? sizes.assign(n, splitmix64(mix))
+                             : std::vector<double>(n, sizes.diameters()[0]);
+  in.region_ = deal_shares(n, shares, splitmix64(mix));
+  in.velocity_ = s.get_vec3("insertion.velocity");
+  in.start_ = s.get_double("insertion.start");
+  if (s.has("insertion.rate")) in.rate_ = s.get_double("insertion.rate");
+  in.density_ = s.get_double("particles.density");
+  return in;
+}
+
+Insertion Insertion::geometry(const scene::Scene& s, const Grid& g, std::vector<double>& measure) {
   Insertion in;
   const auto lo = s.get_vec3_list("insertion.region_lo"),
              hi = s.get_vec3_list("insertion.region_hi");
@@ -47,7 +69,7 @@ std::optional<Insertion> Insertion::from_scene(const scene::Scene& s, const Grid
   in.domain_hi_ = g.hi;
   in.column_ = ColumnBound::from_scene(s, 0.0);
   in.plane_ = PlaneOfMotion::from_scene(s, g);
-  std::vector<double> measure;
+  measure.clear();
   for (size_t r = 0; r < lo.size(); ++r) {
     for (int a = 0; a < 3; ++a)
       if (!(hi[r][a] >= lo[r][a]))
@@ -86,17 +108,6 @@ std::optional<Insertion> Insertion::from_scene(const scene::Scene& s, const Grid
   double all = 0.0;
   for (double m : measure) all += m;
   for (double& m : measure) m = all > 0.0 ? m / all : 1.0 / double(measure.size());
-
-  const size_t n = size_t(s.get_int("insertion.count"));
-  in.seed_ = uint64_t(s.get_int("insertion.seed"));
-  uint64_t mix = in.seed_;
-  in.size_ = sizes.several() ? sizes.assign(n, splitmix64(mix))
-                             : std::vector<double>(n, sizes.diameters()[0]);
-  in.region_ = deal_shares(n, measure, splitmix64(mix));
-  in.velocity_ = s.get_vec3("insertion.velocity");
-  in.start_ = s.get_double("insertion.start");
-  if (s.has("insertion.rate")) in.rate_ = s.get_double("insertion.rate");
-  in.density_ = s.get_double("particles.density");
   return in;
 }
 

@@ -44,6 +44,8 @@ class Insertion {
   // nullopt when the scene adds no bead. Throws scene::SceneError naming the key when a region
   // holds no bead inside the domain and the column.
   static std::optional<Insertion> from_scene(const scene::Scene& s, const Grid& g);
+  // The same refusals, without dealing every bead's size and box (the scene check's).
+  static void check_scene(const scene::Scene& s, const Grid& g);
 
   uint64_t total() const { return size_.size(); }
   uint64_t inserted() const { return inserted_; }
@@ -63,6 +65,9 @@ class Insertion {
     // each bead's radius then keeps it whole inside (fits_inside).
     Eigen::Vector3d lo, hi;
   };
+  // The regions cut to the domain and the column, each checked, and their shares of the beads
+  // by volume (`shares`); the sizes checked.
+  static Insertion geometry(const scene::Scene& s, const Grid& g, std::vector<double>& shares);
   // Whether a bead of diameter d centred at x lies whole in the domain and the column.
   bool fits_inside(const Eigen::Vector3d& x, double d) const;
 

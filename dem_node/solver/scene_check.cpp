@@ -179,7 +179,7 @@ void check_scene_names(const scene::Scene& s) {
   if (s.has("insertion.count") && s.get_int("insertion.count") > 0) {
     if (s.get_bool("dem.fixed"))
       s.fail("insertion.count", "a held bed (dem.fixed) takes no beads while it runs");
-    Insertion::from_scene(s, grid_from_scene(s));  // its regions and sizes, named when wrong
+    Insertion::check_scene(s, grid_from_scene(s));  // its regions and sizes, named when wrong
   }
   const auto listed = s.get_strings("dem.effects");
   if (std::find(listed.begin(), listed.end(), "viscous_damping") != listed.end()) {
