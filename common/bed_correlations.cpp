@@ -12,6 +12,30 @@ double ergun_pressure_gradient(double porosity, double u, double diameter, doubl
          1.75 * fluid_density * solid * u * u / (e3 * diameter);
 }
 
+double kozeny_carman_pressure_gradient(double porosity, double u, double diameter,
+                                       double viscosity) {
+  const double solid = 1.0 - porosity, e3 = porosity * porosity * porosity;
+  return 180.0 * viscosity * solid * solid * u / (e3 * diameter * diameter);
+}
+
+double ergun_min_fluidization_velocity(double porosity, double diameter, double particle_density,
+                                       double fluid_density, double viscosity, double gravity) {
+  // a U^2 + b U = w, the positive root.
+  const double solid = 1.0 - porosity, e3 = porosity * porosity * porosity;
+  const double a = 1.75 * fluid_density * solid / (e3 * diameter);
+  const double b = 150.0 * viscosity * solid * solid / (e3 * diameter * diameter);
+  const double w = solid * (particle_density - fluid_density) * gravity;
+  return 2.0 * w / (b + std::sqrt(b * b + 4.0 * a * w));
+}
+
+double kozeny_carman_min_fluidization_velocity(double porosity, double diameter,
+                                               double particle_density, double fluid_density,
+                                               double viscosity, double gravity) {
+  const double solid = 1.0 - porosity;
+  return solid * (particle_density - fluid_density) * gravity /
+         kozeny_carman_pressure_gradient(porosity, 1.0, diameter, viscosity);
+}
+
 double poured_packing_porosity(double diameter, double column_diameter) {
   const double ratio = diameter / column_diameter;
   return 0.4 + 0.05 * ratio + 0.412 * ratio * ratio;

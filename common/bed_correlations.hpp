@@ -12,6 +12,19 @@ namespace coflux {
 double ergun_pressure_gradient(double porosity, double u, double diameter, double fluid_density,
                                double viscosity);
 
+// Kozeny-Carman: -dp/dz = 180 mu (1 - eps)^2 U / (eps^3 d^2), the viscous limit of a packed bed
+// (Ergun's first term with 180 for 150), Pa/m.
+double kozeny_carman_pressure_gradient(double porosity, double u, double diameter,
+                                       double viscosity);
+
+// The superficial velocity at which `gradient`(U) carries a packed bed's buoyant weight per
+// volume, (1 - eps)(rho_p - rho_f) g: the packed line's v_mf at porosity eps, m/s.
+double ergun_min_fluidization_velocity(double porosity, double diameter, double particle_density,
+                                       double fluid_density, double viscosity, double gravity);
+double kozeny_carman_min_fluidization_velocity(double porosity, double diameter,
+                                               double particle_density, double fluid_density,
+                                               double viscosity, double gravity);
+
 // Dixon's mean porosity of spheres poured at random into a column of diameter D, the wall's
 // looser layer included: eps = 0.4 + 0.05 (d / D) + 0.412 (d / D)^2, for d / D <= 0.5.
 double poured_packing_porosity(double diameter, double column_diameter);

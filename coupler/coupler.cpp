@@ -28,6 +28,15 @@ double balance_tolerance(const scene::Scene& s) {
   if (s.has("coupling.balance_tolerance")) return s.get_double("coupling.balance_tolerance");
   return s.get_string("coupling.scheme") == "semi_implicit" ? 0.5 : 1e-10;
 }
+
+// code_Saturne's porous equations carry the pressure gradient's share on the particles' volume at
+// the gradient they solve, the particles took it at the one before (docs/saturne.md, "The
+// momentum audit"): the two differ while the flow changes, so the audit reports without handing
+// back unless the scene sets a tolerance.
+bool audit_enforced(const scene::Scene& s) {
+  if (s.get_string("coupling.scheme") == "one_way") return false;
+  return s.get_string("fluid.engine") != "code_saturne" || s.has("coupling.balance_tolerance");
+}
 }  // namespace
 
 Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions options)
@@ -37,7 +46,7 @@ Coupler::Coupler(msgs::Bus& bus, const scene::Scene& scene, CouplerOptions optio
       grid_hash_(grid_from_scene(scene).hash()),
       scheme_(scene.get_string("coupling.scheme")),
       protocol_(bus, scene, grid_hash_),
-      audit_(scheme_ != "one_way" && !opt_.audit_only, balance_tolerance(scene)),
+      audit_(audit_enforced(scene) && !opt_.audit_only, balance_tolerance(scene)),
       timing_(scheme_ == "semi_implicit"),
       progress_(opt_.progress) {
   checkpoint_every_ = uint64_t(scene.get_int("output.checkpoint_every"));

@@ -119,6 +119,10 @@ int main(int argc, char** argv) {
                 "MPI ranks of the particle side when LIGGGHTS moves the beads (dem.engine = "
                 "\"liggghts\"; started under mpirun)")
       ->check(CLI::Range(1, 1024));
+  r->add_option("--fluid-ranks", run.fluid_ranks,
+                "MPI ranks of the fluid side when code_Saturne solves the fluid (fluid.engine = "
+                "\"code_saturne\"; started under mpiexec)")
+      ->check(CLI::Range(1, 1024));
   std::string resume_dir;
   r->add_option("--resume", resume_dir,
                 "Continue the run in this folder from its latest complete checkpoint (same folder; "

@@ -29,6 +29,7 @@
 #include "launch/run_credentials.hpp"
 #include "launch/run_folder.hpp"
 #include "launch/side_scene_check.hpp"
+#include "msgs/bus.hpp"
 #include "runtime/child_process.hpp"
 #include "runtime/local_process.hpp"
 
@@ -313,6 +314,12 @@ int run_scene(const RunRequest& given) {
     return 2;
   }
   const std::string particle_side = particle_program(*sc);
+  const std::string fluid_side = fluid_program(*sc);
+  if (req.fluid_ranks > 1 && fluid_side != "saturne_node") {
+    std::cerr << "coflux: --fluid-ranks is for fluid.engine = \"code_saturne\" (fluid_node takes "
+                 "its threads from OMP_NUM_THREADS)\n";
+    return 2;
+  }
   if (req.dem_ranks > 1 && particle_side != "liggghts_node") {
     std::cerr << "coflux: --dem-ranks is for dem.engine = \"liggghts\" (dem_node takes its "
                  "threads from OMP_NUM_THREADS)\n";
@@ -353,6 +360,12 @@ int run_scene(const RunRequest& given) {
   // policy"). Idle workers sleep instead.
   if (!std::getenv("OMP_WAIT_POLICY")) base.env["OMP_WAIT_POLICY"] = "passive";
   base.env["COFLUX_RUN_ID"] = run_id;
+  // The run's own DDS domain (msgs/bus.hpp), unless the user chose one.
+  const char* chosen_domain = std::getenv("COFLUX_DDS_DOMAIN");
+  const std::string dds_domain = chosen_domain && *chosen_domain
+                                     ? std::string(chosen_domain)
+                                     : std::to_string(msgs::run_domain(run_id));
+  base.env["COFLUX_DDS_DOMAIN"] = dds_domain;
 
   std::vector<std::string> scene_args;
   if (!req.scene_file.empty()) scene_args = {"--scene", fs::absolute(req.scene_file).string()};
@@ -406,6 +419,13 @@ int run_scene(const RunRequest& given) {
     if ((!req.stand_in || req.stand_in->node != node) && node == "dem_node" &&
         particle_side == "liggghts_node")
       return liggghts_argv(argv_of(particle_side, checkpoint_args), out, req.dem_ranks);
+    if ((!req.stand_in || req.stand_in->node != node) && node == "fluid_node" &&
+        fluid_side == "saturne_node") {
+      auto a = argv_of(fluid_side, checkpoint_args);
+      a.insert(a.end(), {"--case-dir", fs::absolute(fs::path(out) / "saturne").string(), "--ranks",
+                         std::to_string(req.fluid_ranks)});
+      return a;
+    }
     if (!req.stand_in || req.stand_in->node != node) return argv_of(node, checkpoint_args);
     o.stdout_file = out + "/" + fs::path(req.stand_in->program).filename().string() + ".log";
     if (req.stand_in->as_node) return argv_of(req.stand_in->program, checkpoint_args);
@@ -415,6 +435,7 @@ int run_scene(const RunRequest& given) {
   runtime::ChildProcess dem(node_argv("dem_node", dopt), dopt);
   try {
     write_json(out + "/processes.json", {{"run_id", run_id},
+                                         {"dds_domain", dds_domain},
                                          {"coupler", coupler.pid()},
                                          {"fluid_node", fluid.pid()},
                                          {"dem_node", dem.pid()}});

@@ -38,6 +38,7 @@ struct RunRequest {
   bool require_checks = false;  // --require-checks: a failed check makes the exit code 3
   // MPI ranks of the particle side when LIGGGHTS moves the beads (mpirun -np; docs/liggghts.md).
   int dem_ranks = 1;
+  int fluid_ranks = 1;  // code_Saturne's MPI ranks (fluid.engine = "code_saturne")
 };
 
 // Returns the launcher's exit code: 0 when the run finished with status ok.

@@ -12,6 +12,7 @@ packages=(
   python3 python3-matplotlib python3-h5py python3-numpy python3-paraview python3-meshio
   iproute2
   liggghts libliggghts-dev libopenmpi-dev openmpi-bin
+  code-saturne code-saturne-include gfortran
   openssl
 )
 

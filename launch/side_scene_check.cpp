@@ -64,7 +64,8 @@ void check_scene_with_sides(const RunRequest& req, const scene::Scene& s) {
   std::vector<SideCheck> checks;
   for (const char* node : {"fluid_node", "dem_node"}) {
     if (req.stand_in && req.stand_in->node == node) continue;
-    const std::string program = std::string(node) == "dem_node" ? particle_program(s) : node;
+    const std::string program =
+        std::string(node) == "dem_node" ? particle_program(s) : fluid_program(s);
     std::vector<std::string> argv{(fs::path(req.bin_dir) / program).string()};
     argv.insert(argv.end(), scene_args.begin(), scene_args.end());
     checks.push_back({node, std::make_unique<runtime::ChildProcess>(argv, opt), ""});
@@ -102,6 +103,10 @@ std::map<std::string, std::string> registered_styles(const std::string& bin_dir)
     }
   }
   return out;
+}
+
+std::string fluid_program(const scene::Scene& s) {
+  return s.get_string("fluid.engine") == "code_saturne" ? "saturne_node" : "fluid_node";
 }
 
 std::string particle_program(const scene::Scene& s) {

@@ -25,4 +25,8 @@ std::map<std::string, std::string> registered_styles(const std::string& bin_dir)
 // (docs/liggghts.md).
 std::string particle_program(const scene::Scene& s);
 
+// The program of the scene's fluid side: fluid_node, or saturne_node for fluid.engine =
+// "code_saturne" (docs/saturne.md).
+std::string fluid_program(const scene::Scene& s);
+
 }  // namespace coflux::launch

@@ -4,6 +4,7 @@
 #include <dds/ddsi/ddsi_serdata.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <iterator>
@@ -103,9 +104,26 @@ const char* state_name(NodeState s) {
   return "unknown";
 }
 
+uint32_t bus_domain() {
+  const char* v = std::getenv("COFLUX_DDS_DOMAIN");
+  if (!v || !*v) return DDS_DOMAIN_DEFAULT;
+  char* end = nullptr;
+  const long d = std::strtol(v, &end, 10);
+  if (*end != '\0' || d < 0 || d > kMaxRunDomain)
+    throw BusError(std::string("COFLUX_DDS_DOMAIN = '") + v + "': must be a DDS domain id, 0 to " +
+                   std::to_string(kMaxRunDomain));
+  return uint32_t(d);
+}
+
+uint32_t run_domain(const std::string& run_id) {
+  uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : run_id) h = (h ^ c) * 1099511628211ull;
+  return 1 + uint32_t(h % uint64_t(kMaxRunDomain));
+}
+
 Bus::Bus(std::string run_id) : run_id_(std::move(run_id)) {
   if (run_id_.empty()) throw BusError("the run id must not be empty (it is the DDS partition)");
-  participant_ = check(dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr),
+  participant_ = check(dds_create_participant(bus_domain(), nullptr, nullptr),
                        "dds_create_participant (is CYCLONEDDS_URI a valid configuration?)");
   waitset_ = check(dds_create_waitset(participant_), "dds_create_waitset");
 }

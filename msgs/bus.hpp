@@ -22,6 +22,15 @@ class BusError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The DDS domain a process's bus joins: $COFLUX_DDS_DOMAIN, else the configuration's default.
+// `coflux run` gives each run its own (run_domain), so the participants of two runs on one host
+// never meet: no discovery across runs, no handshakes a run's authority refuses (docs/protocol.md,
+// "Partitions and the run id"). Throws BusError for a value that is no domain id.
+inline constexpr long kMaxRunDomain = 200;
+uint32_t bus_domain();  // DDS's default domain is 0xffffffff
+// 1 + FNV-1a(run id) mod 200.
+uint32_t run_domain(const std::string& run_id);
+
 // A participant's DDS GUID: which process (which participant) a sample's writer belongs to.
 struct ParticipantId {
   std::array<uint8_t, 16> guid{};

@@ -74,6 +74,7 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const SpawnOpti
     }
     if (out >= 0) ::dup2(out, STDOUT_FILENO);
     if (err >= 0) ::dup2(err, STDERR_FILENO);
+    if (!opt.cwd.empty() && ::chdir(opt.cwd.c_str()) != 0) ::_exit(127);
     ::execve(args[0], args.data(), envp.data());
     const char msg[] = "exec failed\n";
     (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);

@@ -19,6 +19,7 @@ struct SpawnOptions {
   // A signal the child gets when its parent dies (prctl PR_SET_PDEATHSIG), however it dies; 0:
   // none. The launcher's coupler gets SIGTERM and ends the run with its nodes.
   int parent_death_signal = 0;
+  std::string cwd;  // the child's working folder; empty: the parent's
 };
 
 // The program `name` as the shell would find it on PATH (ChildProcess execs without a search), or

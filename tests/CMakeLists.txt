@@ -59,6 +59,7 @@ add_subdirectory(coupler)
 add_subdirectory(launch)
 add_subdirectory(bed)
 add_subdirectory(liggghts)
+add_subdirectory(saturne)
 
 # The house's floors: which part may include which (docs/architecture.md).
 add_test(NAME Layering.EveryIncludeKeepsToItsFloor

@@ -13,6 +13,12 @@ void add_fluid_keys(std::vector<SectionSpec>& sections, std::vector<KeySpec>& ke
   keys.insert(
       keys.end(),
       {
+          // The launcher starts the fluid side this names (docs/saturne.md).
+          Key("fluid.engine", K::String,
+              "the CFD code that solves the fluid: coflux (fluid_node) or code_saturne "
+              "(saturne_node)")
+              .one_of({"coflux", "code_saturne"})
+              .or_default(R"("coflux")"),
           Key("fluid.model", K::String,
               "fluid solver: prescribed reservoir or volume-averaged Navier-Stokes")
               .or_default(R"("reservoir")"),

@@ -39,8 +39,8 @@ json evaluate_formulas(const json& request) {
   if (!request.is_object() || !request.contains("scene") || !request["scene"].is_string())
     throw std::invalid_argument("eval: the request needs \"scene\", the run's scene as TOML text");
   static const std::vector<std::string> kQuestions{
-      "scene",           "drag",  "bed_porosity", "terminal_velocity",
-      "richardson_zaki", "ergun", "plateaus",     "min_fluidization"};
+      "scene", "drag",     "bed_porosity",     "terminal_velocity",        "richardson_zaki",
+      "ergun", "plateaus", "min_fluidization", "min_fluidization_velocity"};
   for (const auto& [key, value] : request.items())
     if (std::find(kQuestions.begin(), kQuestions.end(), key) == kQuestions.end())
       throw std::invalid_argument("eval: unknown question \"" + key + "\"");
@@ -98,6 +98,23 @@ json evaluate_formulas(const json& request) {
       list.push_back(
           {{"begin", p.begin}, {"end", p.end}, {"velocity", p.velocity}, {"rising", p.rising}});
     out["plateaus"] = list;
+  }
+  if (request.contains("min_fluidization_velocity")) {
+    json by_law = json::array(), ergun = json::array(), kc = json::array();
+    for (double eps :
+         numbers(request["min_fluidization_velocity"], "min_fluidization_velocity", "porosity")) {
+      if (!(eps > 0.0 && eps < 1.0))
+        throw std::invalid_argument("eval: \"min_fluidization_velocity\".porosity holds " +
+                                    std::to_string(eps) + ", not in (0, 1)");
+      by_law.push_back(optional_number(bed_velocity_at_porosity(*law, bead, eps)));
+      ergun.push_back(ergun_min_fluidization_velocity(eps, bead.diameter, bead.particle_density,
+                                                      bead.fluid_density, bead.viscosity,
+                                                      bead.gravity));
+      kc.push_back(kozeny_carman_min_fluidization_velocity(
+          eps, bead.diameter, bead.particle_density, bead.fluid_density, bead.viscosity,
+          bead.gravity));
+    }
+    out["min_fluidization_velocity"] = {{"law", by_law}, {"ergun", ergun}, {"kozeny_carman", kc}};
   }
   if (request.contains("min_fluidization")) {
     const auto u = numbers(request["min_fluidization"], "min_fluidization", "velocity");

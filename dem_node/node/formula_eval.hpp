@@ -14,6 +14,9 @@
 //    "min_fluidization":  {"velocity": [..], "pressure_drop": [..]}
 //                                         -> {"v_mf", "dp_fluidized", "slope", "packed_points"}
 //                                            or null}
+//    "min_fluidization_velocity": {"porosity": [..]}   -> {"law", "ergun", "kozeny_carman"}: each
+//                                         [m/s, ..], the U at which a packed bed of that porosity
+//                                         carries its buoyant weight (the law's: its 1-D balance)
 // and the answer holds one entry per question asked, plus "drag_law", the law's name. All SI.
 #include <nlohmann/json.hpp>
 

@@ -4,6 +4,7 @@
 #include <functional>
 #include <numbers>
 
+#include "common/exchanged_fields.hpp"
 #include "common/scene.hpp"
 
 namespace coflux::dem {
@@ -31,10 +32,14 @@ double BeadInFluid::buoyant_weight() const {
          diameter / 6.0;
 }
 
+double BeadInFluid::weight_on_drag(double porosity) const {
+  return (whole_pressure_gradient ? porosity : 1.0) * buoyant_weight();
+}
+
 BeadInFluid bead_in_fluid(const scene::Scene& s) {
-  return {s.get_double("particles.diameter"), s.get_double("particles.density"),
-          s.get_double("fluid.density"), s.get_double("fluid.viscosity"),
-          std::abs(s.get_vec3("gravity.g")[2])};
+  return {s.get_double("particles.diameter"),   s.get_double("particles.density"),
+          s.get_double("fluid.density"),        s.get_double("fluid.viscosity"),
+          std::abs(s.get_vec3("gravity.g")[2]), particles_take_whole_pressure_gradient(s)};
 }
 
 double drag_on_resting_bead(const DragLaw& law, const BeadInFluid& b, double porosity,
@@ -44,9 +49,17 @@ double drag_on_resting_bead(const DragLaw& law, const BeadInFluid& b, double por
 
 std::optional<double> homogeneous_bed_porosity(const DragLaw& law, const BeadInFluid& b, double u) {
   if (!(u > 0.0)) return std::nullopt;
-  const double weight = b.buoyant_weight();
-  return bisect([&](double e) { return drag_on_resting_bead(law, b, e, u / e) - weight; }, 0.2,
-                0.999999);
+  return bisect(
+      [&](double e) { return drag_on_resting_bead(law, b, e, u / e) - b.weight_on_drag(e); }, 0.2,
+      0.999999);
+}
+
+std::optional<double> bed_velocity_at_porosity(const DragLaw& law, const BeadInFluid& b,
+                                               double porosity) {
+  const double weight = b.weight_on_drag(porosity);
+  return bisect(
+      [&](double u) { return drag_on_resting_bead(law, b, porosity, u / porosity) - weight; },
+      1e-12, 100.0);
 }
 
 std::optional<double> terminal_velocity(const DragLaw& law, const BeadInFluid& b) {

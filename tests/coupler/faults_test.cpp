@@ -5,7 +5,9 @@
 // coupling.step_deadline, or stopped, ends the run with an error naming it.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <unistd.h>
 
+#include <cstdlib>
 #include <sstream>
 #include <thread>
 
@@ -37,7 +39,9 @@ std::unique_ptr<runtime::ChildProcess> start_intruder(const std::string& out,
   o.stdout_file = out + "/intruder.log";
   o.stderr_file = "=stdout";
   o.env = loopback_env();
-  std::vector<std::string> argv{bin("intruder"), "--partition", procs["run_id"].get<std::string>()};
+  // In the run's own DDS domain, as a stranger who has read the run's folder would be.
+  std::vector<std::string> argv{bin("intruder"), "--partition", procs["run_id"].get<std::string>(),
+                                "--domain", procs["dds_domain"].get<std::string>()};
   argv.insert(argv.end(), extra.begin(), extra.end());
   return std::make_unique<runtime::ChildProcess>(argv, o);
 }
@@ -113,13 +117,18 @@ TEST(Faults, AStrangerWritingBeforeTheHandshakeStopsTheRunFromStarting) {
   o.stdout_file = out + "-intruder.log";
   o.stderr_file = "=stdout";
   o.env = loopback_env();
+  // Each run has its own DDS domain unless the user sets one (msgs/bus.hpp): here the user has,
+  // and the stranger is in it.
+  const std::string domain = std::to_string(1 + ::getpid() % 200);
   runtime::ChildProcess intruder({bin("intruder"), "--partition", "*", "--blind", "--count",
-                                  "1000000", "--give-up-after", "30"},
+                                  "1000000", "--give-up-after", "30", "--domain", domain},
                                  o);
   std::this_thread::sleep_for(milliseconds(800));  // its writers are there
   auto insecure = kSettlingInRisingWater;
   insecure.push_back("--insecure");
+  ::setenv("COFLUX_DDS_DOMAIN", domain.c_str(), 1);
   const auto r = run(insecure, out, seconds(60));
+  ::unsetenv("COFLUX_DDS_DOMAIN");
   intruder.signal(SIGKILL);
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.summary.value("status", ""), "error");

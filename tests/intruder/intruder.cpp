@@ -149,10 +149,15 @@ int main(int argc, char** argv) {
   app.add_option("--give-up-after", give_up_s, "seconds to try for");
   bool blind = false;
   app.add_flag("--blind", blind, "forge stops and error statuses without reading a step first");
+  long domain = -1;
+  app.add_option("--domain", domain, "the DDS domain (default: the configuration's)")
+      ->check(CLI::Range(0, 230));
   CLI11_PARSE(app, argc, argv);
 
   const dds_entity_t pp =
-      checked(dds_create_participant(DDS_DOMAIN_DEFAULT, nullptr, nullptr), "participant");
+      checked(dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : dds_domainid_t(domain),
+                                     nullptr, nullptr),
+              "participant");
   dds_guid_t ours;
   checked(dds_get_guid(pp, &ours), "dds_get_guid");
 
