@@ -115,12 +115,14 @@ def fixed_name(sweep, law):
 
 
 PACKED_VELOCITIES = [0.005, 0.01, 0.015]
+NEAR_OWN = [0.9, 1.05, 1.2, 1.35]  # times the law's own v_mf at the packing
 
 
-def fixed_sets(column, sweep_dir, law):
-    table = [0.0, PACKED_VELOCITIES[0]]
+def fixed_sets(column, sweep_dir, law, velocities=None):
+    velocities = velocities or PACKED_VELOCITIES
+    table = [0.0, velocities[0]]
     t = 0.0
-    for i, v in enumerate(PACKED_VELOCITIES):
+    for i, v in enumerate(velocities):
         if i:
             t += 0.05
             table += [round(t, 6), v]
@@ -140,8 +142,9 @@ def fixed_sets(column, sweep_dir, law):
 
 def run(scene, out, sets):
     sets = [s for s in sets if s]
-    if os.path.exists(os.path.join(out, "summary.json")):
-        return json.load(open(os.path.join(out, "summary.json")))
+    done = os.path.join(out, "summary.json")
+    if os.path.exists(done) and json.load(open(done)).get("status") == "ok":
+        return json.load(open(done))
     if os.path.isdir(os.path.join(out, "checkpoints")) and os.listdir(os.path.join(out, "checkpoints")):
         cmd = [COFLUX, "run", "--resume", out, "--quiet"]
     else:
@@ -151,7 +154,8 @@ def run(scene, out, sets):
     print("$", " ".join(cmd), flush=True)
     subprocess.run(cmd, check=False)
     path = os.path.join(out, "summary.json")
-    return json.load(open(path)) if os.path.exists(path) else None
+    s = json.load(open(path)) if os.path.exists(path) else None
+    return s if s and s.get("status") == "ok" else None
 
 
 # The packings each law's own v_mf is evaluated at (the 1-D balance, `coflux eval`), besides each
@@ -196,14 +200,43 @@ def packed_slope(summary):
     return sum(u * dp for u, dp in pts) / sum(u * u for u, _ in pts), pts
 
 
+def record_plateau(sweep_dir):
+    """The defluidization branch from a sweep's record (every recorded step's pressure drop), for
+    a sweep still running or stopped: [(U, mean dP over the hold's second half)], holds up to the
+    packed one."""
+    import h5py
+    os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
+    f = h5py.File(os.path.join(sweep_dir, "run.h5"), "r")
+    t = f["steps/time"][:]
+    dp = f["fields/fluid/pressure_drop"][:].ravel()
+    out = []
+    for i in range(0, len(TABLE) - 2, 2):
+        t0, u0, t1, u1 = TABLE[i:i + 4]
+        if u0 != u1 or t0 < 1.0 or t1 > PACKED_END + 1e-9 or t1 > t[-1]:
+            continue
+        m = (t >= 0.5 * (t0 + t1) - 1e-9) & (t <= t1 + 1e-9)
+        out.append((u0, float(dp[m].mean())))
+    return out
+
+
+def held_bed_vmf(summary, plateau):
+    """Where a held bed's pressure drop, at velocities about v_mf, reaches the plateau."""
+    pts = [(p["velocity"], p["pressure_drop"]) for p in summary["metrics"]["pressure_drop"]]
+    for (u0, p0), (u1, p1) in zip(pts, pts[1:]):
+        if p0 <= plateau <= p1:
+            return u0 + (plateau - p0) * (u1 - u0) / (p1 - p0)
+    return None
+
+
 def table(runs_dir):
-    """bench-results/vmf_study.csv: per column and law, v_mf from every source there is."""
+    """bench-results/vmf_study.csv: per column, sweep and law, v_mf from every source there is."""
     rows = []
     for column in COLUMNS:
         for law in LAWS:
             own = eval_law(column, law, POROSITIES)
-            row = {"column": column, "law": law, "sweep": "", "eps_mf": "", "v_mf_sweep": "",
-                   "v_mf_rising": "", "v_mf_packed_bed": "", "v_mf_law_at_eps_mf": "",
+            row = {"column": column, "law": law, "sweep": "", "eps_mf": "", "plateau_pa": "",
+                   "v_mf_sweep": "", "v_mf_rising": "", "v_mf_held_bed": "",
+                   "v_mf_held_bed_line_fit": "", "v_mf_law_at_eps_mf": "",
                    "v_mf_ergun_at_eps_mf": "", "v_mf_kozeny_carman_at_eps_mf": "",
                    "measured": COLUMNS[column]["measured"]}
             for i, e in enumerate(POROSITIES):
@@ -213,38 +246,47 @@ def table(runs_dir):
                 if column_ != column:
                     continue
                 name = sweep_name(column, wf, contact)
-                sp = os.path.join(runs_dir, name, "summary.json")
+                sdir = os.path.join(runs_dir, name)
                 fp = os.path.join(runs_dir, fixed_name(name, law), "summary.json")
-                if not os.path.exists(sp):
+                if not os.path.exists(os.path.join(sdir, "run.h5")):
                     continue
-                s = json.load(open(sp))
                 r = dict(row, sweep=name)
-                eps = next((p for p in s["metrics"].get("bed_porosity", []) if isinstance(p, dict)
-                            and p.get("velocity") == PACKED_AT and p.get("branch") == "defluidization"),
-                           None) if isinstance(s["metrics"].get("bed_porosity"), list) else None
-                if os.path.exists(fp):
+                sp = os.path.join(sdir, "summary.json")
+                s = json.load(open(sp)) if os.path.exists(sp) else None
+                if s and s.get("status") == "ok":
+                    plateau = s["metrics"].get("dp_fluidized")
+                    if law == "paper_3.0":
+                        r["v_mf_sweep"] = s["metrics"].get("v_mf")
+                        r["v_mf_rising"] = s["metrics"].get("v_mf_rising")
+                else:  # from the record: the defluidization branch is complete before PACKED_END
+                    down = record_plateau(sdir)
+                    req = {"scene": law_scene_text(column, "paper_3.0"),
+                           "min_fluidization": {"velocity": [d[0] for d in down],
+                                                "pressure_drop": [d[1] for d in down]}}
+                    m = json.loads(subprocess.run([COFLUX, "eval"], input=json.dumps(req),
+                                                  capture_output=True, text=True, check=True).stdout)
+                    m = m["min_fluidization"]
+                    plateau = m["dp_fluidized"] if m else None
+                    if law == "paper_3.0" and m:
+                        r["v_mf_sweep"] = m["v_mf"]
+                r["plateau_pa"] = plateau
+                if os.path.exists(fp) and plateau:
                     f = json.load(open(fp))
                     eps_f = f["metrics"]["bed_porosity"]
                     eps_f = eps_f[0]["bed_porosity"] if isinstance(eps_f, list) else eps_f
                     r["eps_mf"] = eps_f
                     a, _ = packed_slope(f)
-                    plateau = s["metrics"].get("dp_fluidized")
-                    if plateau:
-                        r["v_mf_packed_bed"] = plateau / a
+                    r["v_mf_held_bed_line_fit"] = plateau / a
+                    near = fp.replace("/summary.json", "-near/summary.json")
+                    if os.path.exists(near):
+                        r["v_mf_held_bed"] = held_bed_vmf(json.load(open(near)), plateau)
                     e = eval_law(column, law, [eps_f])
                     r["v_mf_law_at_eps_mf"] = e["law"][0]
                     r["v_mf_ergun_at_eps_mf"] = e["ergun"][0]
                     r["v_mf_kozeny_carman_at_eps_mf"] = e["kozeny_carman"][0]
-                if law == "paper_3.0":
-                    r["v_mf_sweep"] = s["metrics"].get("v_mf")
-                    r["v_mf_rising"] = s["metrics"].get("v_mf_rising")
                 rows.append(r)
     out = os.path.join(ROOT, "bench-results", "vmf_study.csv")
     keys = list(rows[0].keys())
-    for r in rows:
-        for k in r:
-            if k not in keys:
-                keys.append(k)
     with open(out, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys)
         w.writeheader()
@@ -258,6 +300,9 @@ def main():
     ap.add_argument("--only", nargs="*", help="sweep names to run (default: all, in order)")
     ap.add_argument("--list", action="store_true", help="list the sweeps and stop")
     ap.add_argument("--no-packed", action="store_true", help="run the sweeps only")
+    ap.add_argument("--packed-only", action="store_true",
+                    help="the packed beds of the named sweeps (--only), from their checkpoint at the "
+                    "end of the 0.005 m/s hold, whether or not the sweep has ended")
     ap.add_argument("--table", action="store_true", help="write bench-results/vmf_study.csv from the runs there are, and stop")
     args = ap.parse_args()
     os.environ["CYCLONEDDS_URI"] = "file://" + os.path.join(ROOT, "launch", "cyclonedds-loopback.xml")
@@ -276,18 +321,33 @@ def main():
         name = sweep_name(column, wf, contact)
         out = os.path.join(args.runs, name)
         scene = os.path.join(SCENES, COLUMNS[column]["scene"])
-        s = run(scene, out, sweep_sets(column, wf, contact))
-        if s is None:
+        s = None if args.packed_only else run(scene, out, sweep_sets(column, wf, contact))
+        if args.packed_only:
+            bed = os.path.join(out, "checkpoints", f"step_{PACKED_STEP:09d}", "coupler.h5")
+            if not os.path.exists(bed):
+                print(f"{name}: no checkpoint at step {PACKED_STEP} yet", file=sys.stderr)
+                continue
+        elif s is None:
             print(f"{name}: no summary", file=sys.stderr)
             continue
-        print(f"{name}: v_mf {s['metrics'].get('v_mf')} rising {s['metrics'].get('v_mf_rising')}", flush=True)
+        if s:
+            print(f"{name}: v_mf {s['metrics'].get('v_mf')} rising {s['metrics'].get('v_mf_rising')}", flush=True)
         if args.no_packed:
             continue
         for law in LAWS:
             fout = os.path.join(args.runs, fixed_name(name, law))
             f = run(scene, fout, fixed_sets(column, out, law))
-            if f:
-                print(f"  {law}: {f['metrics'].get('pressure_drop')}", flush=True)
+            if not f:
+                continue
+            print(f"  {law}: {f['metrics'].get('pressure_drop')}", flush=True)
+            # Then about the law's own v_mf at this packing, where the held bed's pressure drop
+            # reaches the fluidized plateau: v_mf on the packing itself, no line extrapolated.
+            eps = f["metrics"]["bed_porosity"][0]["bed_porosity"]
+            own = eval_law(column, law, [eps])["law"][0]
+            near = [round(own * x, 6) for x in NEAR_OWN]
+            f2 = run(scene, fout + "-near", fixed_sets(column, out, law, near))
+            if f2:
+                print(f"  {law} near {near}: {f2['metrics'].get('pressure_drop')}", flush=True)
 
 
 if __name__ == "__main__":
