@@ -95,6 +95,41 @@ TEST(SaturneFluid, PackedBedPressureDropIsErgunsOnOneAndTwoRanks) {
   }
 }
 
+// One bead settling in a closed tank of still water (launch/scenes/settling_sphere.toml) with
+// code_Saturne as the fluid: one way, the water code_Saturne holds at rest is the reservoir's, so
+// the bead's terminal velocity is the reservoir run's to the last bits (its pressure gradient plus
+// rho g is exactly hydrostatic); two way, the bead's wake moves the water a little, and the
+// velocity must stay within the scene's 0.5% of the drag law's own.
+TEST(SaturneFluid, SettlingBeadInATankReachesTheLawsTerminalVelocity) {
+  auto settle = [](const std::string& name, std::vector<std::string> sets) {
+    std::vector<std::string> args{source("launch/scenes/settling_sphere.toml")};
+    for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+    const std::string out = fresh_dir(name);
+    auto r = run(args, out, std::chrono::seconds(300));
+    EXPECT_EQ(r.summary.value("status", ""), "ok") << r.output;
+    return r;
+  };
+  const auto reservoir = settle("saturne-settle-reservoir", {});
+  const std::vector<std::string> saturne{"fluid.engine=\"code_saturne\"", "fluid.model=\"vans\"",
+                                         "fluid.vans_model=\"A\""};
+  auto one_way = saturne;
+  one_way.push_back("coupling.scheme=\"one_way\"");
+  auto two_way = saturne;
+  two_way.push_back("dem.porosity_model=\"divided\"");
+  const auto a = settle("saturne-settle-one-way", one_way);
+  const auto b = settle("saturne-settle-two-way", two_way);
+  const double v0 = reservoir.summary["metrics"]["terminal_velocity"].get<double>();
+  const double v1 = a.summary["metrics"]["terminal_velocity"].get<double>();
+  const double v2 = b.summary["metrics"]["terminal_velocity"].get<double>();
+  const double law = b.summary["checks"][0]["expected"].get<double>();
+  std::printf(
+      "terminal velocity: reservoir %.6f, code_Saturne one way %.6f, two way %.6f (%+.3f%% "
+      "on the law's %.6f m/s)\n",
+      v0, v1, v2, 100 * (v2 / law - 1), law);
+  EXPECT_NEAR(v1, v0, 1e-12 * v0);
+  EXPECT_NEAR(v2, law, 0.005 * law);
+}
+
 TEST(SaturneFluid, SceneErrorsNameTheKey) {
   struct Bad {
     std::vector<std::string> sets;
