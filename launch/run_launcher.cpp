@@ -173,28 +173,12 @@ bool render_progress(const std::string& line, bool print, bool tty, uint64_t& st
 }
 
 // liggghts_node's command line: its LIGGGHTS log in the run folder, and with several ranks under
-// mpirun, which keeps its own traffic on this host (shared memory, the loopback for its daemons)
-// and leaves the cores unbound so the fluid shares them.
+// mpirun on this host (runtime::local_mpirun).
 std::vector<std::string> liggghts_argv(std::vector<std::string> node, const std::string& out,
                                        int ranks) {
   node.insert(node.end(), {"--liggghts-log", fs::absolute(fs::path(out) / "liggghts.log")});
   if (ranks <= 1) return node;
-  const std::string mpirun = runtime::program_in_path("mpirun");
-  if (mpirun.empty())
-    throw std::runtime_error("--dem-ranks needs mpirun (Debian openmpi-bin; launch/setup.sh)");
-  std::vector<std::string> a{mpirun,
-                             "-np",
-                             std::to_string(ranks),
-                             "--bind-to",
-                             "none",
-                             "--oversubscribe",
-                             "--mca",
-                             "btl",
-                             "self,vader",
-                             "--mca",
-                             "oob_tcp_if_include",
-                             "lo"};
-  if (::geteuid() == 0) a.push_back("--allow-run-as-root");
+  std::vector<std::string> a = runtime::local_mpirun(ranks);
   a.insert(a.end(), node.begin(), node.end());
   return a;
 }

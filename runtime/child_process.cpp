@@ -148,4 +148,24 @@ std::optional<std::string> ChildProcess::read_line(std::chrono::milliseconds tim
   }
 }
 
+std::vector<std::string> local_mpirun(int ranks) {
+  const std::string mpirun = program_in_path("mpirun");
+  if (mpirun.empty())
+    throw std::runtime_error("several ranks need mpirun (Debian openmpi-bin; launch/setup.sh)");
+  std::vector<std::string> a{mpirun,
+                             "-np",
+                             std::to_string(ranks),
+                             "--bind-to",
+                             "none",
+                             "--oversubscribe",
+                             "--mca",
+                             "btl",
+                             "self,vader",
+                             "--mca",
+                             "oob_tcp_if_include",
+                             "lo"};
+  if (::geteuid() == 0) a.push_back("--allow-run-as-root");
+  return a;
+}
+
 }  // namespace coflux::runtime

@@ -26,6 +26,11 @@ struct SpawnOptions {
 // empty when no executable of that name is there.
 std::string program_in_path(const std::string& name);
 
+// mpirun's command line for `ranks` ranks on this host, the program and its arguments to follow:
+// its own traffic kept on the host (shared memory, the loopback for its daemons), the cores left
+// unbound so the other side shares them, root allowed. Throws when Open MPI's mpirun is missing.
+std::vector<std::string> local_mpirun(int ranks);
+
 class ChildProcess {
  public:
   ChildProcess(const std::vector<std::string>& argv, const SpawnOptions& opt);

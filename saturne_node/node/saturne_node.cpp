@@ -94,26 +94,10 @@ void SaturneNode::run() {
   spdlog::info("code_Saturne case in {} prepared in {:.1f} s", c.case_dir,
                duration<double>(steady_clock::now() - t_prepare).count());
 
-  std::vector<std::string> argv{"./cs_solver"};
-  if (options_.ranks > 1) {
-    const std::string mpiexec = runtime::program_in_path("mpiexec");
-    if (mpiexec.empty()) throw std::runtime_error("--ranks needs mpiexec (Debian openmpi-bin)");
-    argv = {mpiexec,
-            "-n",
-            std::to_string(options_.ranks),
-            "--bind-to",
-            "none",
-            "--oversubscribe",
-            "--mca",
-            "btl",
-            "self,vader",
-            "--mca",
-            "oob_tcp_if_include",
-            "lo"};
-    argv.insert(argv.end(), {(fs::path(exec_dir) / "cs_solver").string(), "--mpi"});
-  } else {
-    argv = {(fs::path(exec_dir) / "cs_solver").string()};
-  }
+  std::vector<std::string> argv;
+  if (options_.ranks > 1) argv = runtime::local_mpirun(options_.ranks);
+  argv.push_back((fs::path(exec_dir) / "cs_solver").string());
+  if (options_.ranks > 1) argv.push_back("--mpi");
   runtime::SpawnOptions so = saturne_env(c, root + "/solver.log");
   so.cwd = exec_dir;
   std::unique_ptr<runtime::ChildProcess> solver;
